@@ -1,0 +1,316 @@
+//! The headless commands. Each one parses its flags into core [`Settings`], calls the core, and
+//! prints; there is no logic here that the explorer does not share.
+//!
+//! Errors are handled once, in [`main`]: one line on stderr and a non-zero exit (2 for a bad
+//! command line, 1 for bad input), never a panic and never a half-written output.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use metamer::core::basis::BASES;
+use metamer::core::builtin::{ILLUMINANTS, REFLECTANCES, RESPONSES};
+use metamer::core::constraint::CONSTRAINT_FORMS;
+use metamer::core::error::Error;
+use metamer::core::grid::WavelengthGrid;
+use metamer::core::reconstruct::{reconstruct, Settings, Setup, SOLVERS};
+use metamer::core::solver::{ChannelOrder, Solution};
+use metamer::core::space::Target;
+use rayon::prelude::*;
+use serde_json::json;
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Reconstruct light spectra from RGB colours with the paper's iterative per-channel method.
+#[derive(Debug, Parser)]
+#[command(name = "metamer", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Reconstruct a spectrum for one colour (--rgb) or for every row of a CSV (--rgb-file).
+    Reconstruct(ReconstructArgs),
+    /// List the built-in response curves, bases, constraints, illuminants and solvers.
+    Curves,
+}
+
+/// Output formats of `reconstruct`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// One JSON object per colour (one per line with --rgb-file).
+    Json,
+    /// `wavelength_nm` then one column per colour.
+    Csv,
+}
+
+/// The flags of `reconstruct`.
+#[derive(Debug, Args)]
+pub struct ReconstructArgs {
+    /// The target, one comma-separated value per channel, in the response space (e.g. 0.2,0.4,0.1).
+    #[arg(long, value_name = "R,G,B", allow_hyphen_values = true, required_unless_present = "rgb_file", conflicts_with = "rgb_file")]
+    pub rgb: Option<String>,
+    /// A CSV of targets, one `r,g,b` row each (optional header line, `#` comments); solved in parallel.
+    #[arg(long, value_name = "FILE")]
+    pub rgb_file: Option<PathBuf>,
+    /// Response curves: a built-in name (see `metamer curves`) or a CSV file.
+    #[arg(long, value_name = "NAME|FILE.csv", default_value = "srgb")]
+    pub response: String,
+    /// Basis functions: response, phosphors, glassner, gaussian:C/W,… or a CSV file.
+    #[arg(long, value_name = "NAME|FILE.csv", default_value = "response")]
+    pub basis: String,
+    /// A constraint; repeat to chain them in order (none, nonneg, box:LO,HI, slope:D, smooth:S, band:LO,HI).
+    #[arg(long = "constraint", value_name = "SPEC", default_values_t = vec!["nonneg".to_string()])]
+    pub constraints: Vec<String>,
+    /// emission, or reflectance:ILLUMINANT (d65, a, e or a CSV file).
+    #[arg(long, value_name = "MODE", default_value = "emission")]
+    pub mode: String,
+    /// Absolute tolerance on ‖target − achieved‖.
+    #[arg(long, value_name = "E", allow_hyphen_values = true)]
+    pub eps: Option<f64>,
+    /// Relative tolerance on ‖target − achieved‖ / ‖target‖ (default 1e-6 when --eps is not given).
+    #[arg(long, value_name = "E", allow_hyphen_values = true)]
+    pub rel_eps: Option<f64>,
+    /// The most correction steps (one step corrects one channel).
+    #[arg(long, value_name = "N", default_value_t = 100_000)]
+    pub max_steps: usize,
+    /// The solver (see `metamer curves`).
+    #[arg(long, value_name = "NAME", default_value = "cycle")]
+    pub solver: String,
+    /// The channel order: cyclic (the paper's) or largest-residual.
+    #[arg(long, value_name = "ORDER", default_value = "cyclic")]
+    pub order: String,
+    /// The wavelength grid START,END,STEP in nm.
+    #[arg(long, value_name = "START,END,STEP", default_value = "380,780,5")]
+    pub grid: String,
+    /// The output format.
+    #[arg(long, value_enum, default_value_t = Format::Json)]
+    pub format: Format,
+}
+
+/// Runs the command line; prints one line on stderr and returns a failure code on any error.
+pub fn main(args: Vec<String>) -> ExitCode {
+    let cli = match Cli::try_parse_from(&args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            // clap's own text spans several lines; its first line says what is wrong.
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("bad command line");
+            eprintln!("metamer: {}", first.trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        None => {
+            print_help();
+            Ok(())
+        }
+        Some(Command::Curves) => curves(),
+        Some(Command::Reconstruct(args)) => run_reconstruct(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("metamer: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Prints the top-level help.
+pub fn print_help() {
+    use clap::CommandFactory;
+    let _ = Cli::command().print_help();
+}
+
+fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
+    let settings = settings_from(args)?;
+    let setup = settings.prepare()?;
+    let targets: Vec<Target> = match (&args.rgb, &args.rgb_file) {
+        (Some(rgb), _) => vec![parse_target(rgb, setup.space.channels(), None)?],
+        (None, Some(path)) => read_targets(path, setup.space.channels())?,
+        (None, None) => return Err(Error::BadArgument("give --rgb or --rgb-file".into())),
+    };
+    // All rows are solved before anything is printed, so a failure leaves no partial output.
+    let solutions = targets
+        .par_iter()
+        .map(|t| reconstruct(t, &setup))
+        .collect::<Result<Vec<_>, _>>()?;
+    let text = match args.format {
+        Format::Json => solutions
+            .iter()
+            .map(|s| solution_json(s, &setup).to_string() + "\n")
+            .collect::<String>(),
+        Format::Csv => solutions_csv(&solutions, &setup.settings.grid),
+    };
+    std::io::stdout()
+        .lock()
+        .write_all(text.as_bytes())
+        .map_err(|e| Error::BadArgument(format!("cannot write the output: {e}")))
+}
+
+/// The core settings named by the flags.
+fn settings_from(args: &ReconstructArgs) -> Result<Settings, Error> {
+    let rel_eps = match (args.eps, args.rel_eps) {
+        (None, None) => Settings::default().rel_eps,
+        (_, rel) => rel,
+    };
+    ChannelOrder::parse(&args.order)?;
+    Ok(Settings {
+        response: args.response.clone(),
+        basis: args.basis.clone(),
+        constraints: args.constraints.clone(),
+        mode: args.mode.clone(),
+        eps: args.eps,
+        rel_eps,
+        max_steps: args.max_steps,
+        order: args.order.clone(),
+        solver: args.solver.clone(),
+        grid: parse_grid(&args.grid)?,
+    })
+}
+
+fn parse_grid(spec: &str) -> Result<WavelengthGrid, Error> {
+    let parts: Vec<f64> = spec
+        .split(',')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| Error::BadGrid(format!("`{spec}` is not START,END,STEP in nm")))?;
+    match parts.as_slice() {
+        [start, end, step] => WavelengthGrid::from_range(*start, *end, *step),
+        _ => Err(Error::BadGrid(format!("`{spec}` is not START,END,STEP in nm"))),
+    }
+}
+
+/// A target from `a,b,c`: exactly `channels` finite numbers.
+fn parse_target(text: &str, channels: usize, line: Option<usize>) -> Result<Target, Error> {
+    let at = line.map_or(String::new(), |l| format!("line {l}: "));
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|p| {
+            p.trim()
+                .parse::<f64>()
+                .map_err(|_| Error::BadArgument(format!("{at}`{}` is not a number", p.trim())))
+        })
+        .collect::<Result<_, _>>()?;
+    if values.len() != channels {
+        return Err(Error::Mismatch {
+            what: format!("{at}target components (one per response channel)"),
+            expected: channels,
+            found: values.len(),
+        });
+    }
+    let target = Target(values);
+    target
+        .validate()
+        .map_err(|e| Error::BadArgument(format!("{at}{e}")))?;
+    Ok(target)
+}
+
+/// Every target of a CSV file, with the file and line named in any error.
+fn read_targets(path: &PathBuf, channels: usize) -> Result<Vec<Target>, Error> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        Error::BadArgument(format!("{}: cannot read: {e}", path.display()))
+    })?;
+    let mut targets = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line_no = i + 1;
+        let trimmed = line.trim();
+        if trimmed.is_empty() || trimmed.starts_with('#') {
+            continue;
+        }
+        let is_header = line_no == 1
+            && trimmed
+                .split(',')
+                .all(|c| c.trim().chars().next().is_some_and(char::is_alphabetic));
+        if is_header {
+            continue;
+        }
+        let t = parse_target(trimmed, channels, Some(line_no))
+            .map_err(|e| Error::BadArgument(format!("{}: {e}", path.display())))?;
+        targets.push(t);
+    }
+    if targets.is_empty() {
+        return Err(Error::BadArgument(format!(
+            "{}: no target rows",
+            path.display()
+        )));
+    }
+    Ok(targets)
+}
+
+/// The JSON object of DESIGN.md's contract for one solution.
+fn solution_json(s: &Solution, setup: &Setup) -> serde_json::Value {
+    let space = &setup.space;
+    let norm = s.target.norm();
+    let de = (space.channels() == 3).then(|| space.delta_e(&s.target.0, &s.achieved.0));
+    json!({
+        "wavelengths_nm": setup.settings.grid.wavelengths_nm(),
+        "values": s.values,
+        "target": s.target.0,
+        "achieved": s.achieved.0,
+        "residual": s.residual,
+        "relative_residual": if norm > 0.0 { s.residual / norm } else { s.residual },
+        "de2000": de,
+        "steps": s.steps,
+        "status": s.status.name(),
+        "elapsed_s": s.elapsed.as_secs_f64(),
+        "settings": setup.settings,
+    })
+}
+
+/// `wavelength_nm` then one column per solution.
+fn solutions_csv(solutions: &[Solution], grid: &WavelengthGrid) -> String {
+    let mut out = String::from("wavelength_nm");
+    for i in 0..solutions.len() {
+        if solutions.len() == 1 {
+            out.push_str(",value");
+        } else {
+            out.push_str(&format!(",row{}", i + 1));
+        }
+    }
+    out.push('\n');
+    for (i, nm) in grid.wavelengths_nm().into_iter().enumerate() {
+        out.push_str(&nm.to_string());
+        for s in solutions {
+            out.push(',');
+            out.push_str(&s.values[i].to_string());
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// `metamer curves`: everything that can be named on the command line.
+fn curves() -> Result<(), Error> {
+    let mut out = String::new();
+    let mut section = |title: &str, rows: &[(&str, &str)]| {
+        out.push_str(title);
+        out.push('\n');
+        for (name, what) in rows {
+            out.push_str(&format!("  {name:<18} {what}\n"));
+        }
+        out.push('\n');
+    };
+    section("response curves (--response):", RESPONSES);
+    section("bases (--basis):", BASES);
+    section("constraints (--constraint, repeatable):", CONSTRAINT_FORMS);
+    section("illuminants (--mode reflectance:NAME):", ILLUMINANTS);
+    section("reflectance sets:", REFLECTANCES);
+    section("solvers (--solver):", SOLVERS);
+    section(
+        "channel orders (--order):",
+        &[
+            ("cyclic", "0, 1, …, N−1, 0, … (the paper's R, G, B, …)"),
+            ("largest-residual", "the channel with the largest |error| first"),
+        ],
+    );
+    print!("{out}");
+    Ok(())
+}

@@ -1,0 +1,170 @@
+//! Colorimetry for reporting errors: XYZ, xyY, CIELAB and the CIEDE2000 colour difference.
+//!
+//! CIELAB (CIE 15): with the white (Xn, Yn, Zn), f(t) = t^(1/3) for t > (6/29)³ else
+//! t/(3·(6/29)²) + 4/29; L* = 116·f(Y/Yn) − 16, a* = 500·(f(X/Xn) − f(Y/Yn)), b* = 200·(f(Y/Yn) − f(Z/Zn)).
+//! CIEDE2000 follows Sharma, Wu & Dalal, "The CIEDE2000 color-difference formula: implementation
+//! notes, supplementary test data, and mathematical observations", Color Res. Appl. 30(1), 2005,
+//! doi:10.1002/col.20070, equations (1)–(22), with kL = kC = kH = 1.
+
+use serde::{Deserialize, Serialize};
+
+/// CIE XYZ tristimulus values.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Xyz(pub [f64; 3]);
+
+/// CIE xyY: chromaticity and luminance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct XyY(pub [f64; 3]);
+
+/// CIELAB L*, a*, b*.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Lab(pub [f64; 3]);
+
+impl Xyz {
+    /// Chromaticity and luminance; black maps to chromaticity (0, 0) with Y = 0.
+    pub fn to_xyy(self) -> XyY {
+        let [x, y, z] = self.0;
+        let s = x + y + z;
+        if s == 0.0 {
+            return XyY([0.0, 0.0, 0.0]);
+        }
+        XyY([x / s, y / s, y])
+    }
+
+    /// CIELAB relative to `white`.
+    pub fn to_lab(self, white: Xyz) -> Lab {
+        const D: f64 = 6.0 / 29.0;
+        let f = |t: f64| {
+            if t > D * D * D {
+                t.cbrt()
+            } else {
+                t / (3.0 * D * D) + 4.0 / 29.0
+            }
+        };
+        let [x, y, z] = self.0;
+        let [xn, yn, zn] = white.0;
+        let (fx, fy, fz) = (f(x / xn), f(y / yn), f(z / zn));
+        Lab([116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)])
+    }
+}
+
+impl XyY {
+    /// Back to XYZ; a zero y gives black.
+    pub fn to_xyz(self) -> Xyz {
+        let [x, y, yy] = self.0;
+        if y == 0.0 {
+            return Xyz([0.0, 0.0, 0.0]);
+        }
+        Xyz([x * yy / y, yy, (1.0 - x - y) * yy / y])
+    }
+}
+
+/// The CIEDE2000 colour difference ΔE₀₀ between two CIELAB colours (kL = kC = kH = 1).
+pub fn delta_e_2000(lab1: Lab, lab2: Lab) -> f64 {
+    let [l1, a1, b1] = lab1.0;
+    let [l2, a2, b2] = lab2.0;
+    let pow7 = |x: f64| x.powi(7);
+    let twenty_five_7 = pow7(25.0);
+
+    // (2)–(5): chroma-dependent stretch of a*.
+    let c_bar = ((a1.hypot(b1)) + (a2.hypot(b2))) / 2.0;
+    let g = 0.5 * (1.0 - (pow7(c_bar) / (pow7(c_bar) + twenty_five_7)).sqrt());
+    let a1p = (1.0 + g) * a1;
+    let a2p = (1.0 + g) * a2;
+    let c1p = a1p.hypot(b1);
+    let c2p = a2p.hypot(b2);
+    // (7): hue angles in degrees, 0 for achromatic colours.
+    let hue = |b: f64, ap: f64| {
+        if b == 0.0 && ap == 0.0 {
+            0.0
+        } else {
+            let h = b.atan2(ap).to_degrees();
+            if h < 0.0 {
+                h + 360.0
+            } else {
+                h
+            }
+        }
+    };
+    let h1p = hue(b1, a1p);
+    let h2p = hue(b2, a2p);
+
+    // (8)–(10): differences.
+    let dlp = l2 - l1;
+    let dcp = c2p - c1p;
+    let dhp = if c1p * c2p == 0.0 {
+        0.0
+    } else {
+        let d = h2p - h1p;
+        if d > 180.0 {
+            d - 360.0
+        } else if d < -180.0 {
+            d + 360.0
+        } else {
+            d
+        }
+    };
+    let dhp_big = 2.0 * (c1p * c2p).sqrt() * (dhp.to_radians() / 2.0).sin();
+
+    // (12)–(14): means, with the hue mean taken the short way round.
+    let lbp = (l1 + l2) / 2.0;
+    let cbp = (c1p + c2p) / 2.0;
+    let hbp = if c1p * c2p == 0.0 {
+        h1p + h2p
+    } else if (h1p - h2p).abs() <= 180.0 {
+        (h1p + h2p) / 2.0
+    } else if h1p + h2p < 360.0 {
+        (h1p + h2p + 360.0) / 2.0
+    } else {
+        (h1p + h2p - 360.0) / 2.0
+    };
+
+    // (15)–(21): weights and the rotation term.
+    let t = 1.0 - 0.17 * (hbp - 30.0).to_radians().cos()
+        + 0.24 * (2.0 * hbp).to_radians().cos()
+        + 0.32 * (3.0 * hbp + 6.0).to_radians().cos()
+        - 0.20 * (4.0 * hbp - 63.0).to_radians().cos();
+    let d_theta = 30.0 * (-((hbp - 275.0) / 25.0).powi(2)).exp();
+    let rc = 2.0 * (pow7(cbp) / (pow7(cbp) + twenty_five_7)).sqrt();
+    let lm50 = (lbp - 50.0).powi(2);
+    let sl = 1.0 + 0.015 * lm50 / (20.0 + lm50).sqrt();
+    let sc = 1.0 + 0.045 * cbp;
+    let sh = 1.0 + 0.015 * cbp * t;
+    let rt = -(2.0 * d_theta).to_radians().sin() * rc;
+
+    // (22)
+    let (tl, tc, th) = (dlp / sl, dcp / sc, dhp_big / sh);
+    (tl * tl + tc * tc + th * th + rt * tc * th).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn xyy_round_trips() {
+        let c = Xyz([0.2, 0.3, 0.4]);
+        let back = c.to_xyy().to_xyz();
+        for i in 0..3 {
+            assert!((back.0[i] - c.0[i]).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn white_is_l100_and_neutral() {
+        let w = Xyz([0.95047, 1.0, 1.08883]);
+        let lab = w.to_lab(w);
+        assert!((lab.0[0] - 100.0).abs() < 1e-12);
+        assert!(lab.0[1].abs() < 1e-12 && lab.0[2].abs() < 1e-12);
+    }
+
+    #[test]
+    fn delta_e_is_symmetric_and_zero_on_identity() {
+        let a = Lab([50.0, 2.6772, -79.7751]);
+        let b = Lab([50.0, 0.0, -82.7485]);
+        assert_eq!(delta_e_2000(a, a), 0.0);
+        assert!((delta_e_2000(a, b) - delta_e_2000(b, a)).abs() < 1e-12);
+        // Sharma et al. 2005, Table 1, pair 1.
+        assert!((delta_e_2000(a, b) - 2.0425).abs() < 1e-4);
+    }
+}

@@ -1,0 +1,150 @@
+//! The error types of the core: one small enum for curve files, one for everything else.
+//!
+//! Each error is handled exactly once by the caller: the CLI prints it as one line on stderr, the
+//! explorer shows it in its status area. The `Display` text is that one line, so it names what is
+//! wrong (the file and line, the channel, the valid names) without needing the source chain.
+
+use std::fmt;
+
+/// What is wrong with a curve CSV file (the file and line are in [`CurveFileError`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum CsvProblem {
+    /// The file has no bytes, or only blank lines.
+    Empty,
+    /// The header has only a wavelength column: there is no curve to read.
+    NoCurveColumns,
+    /// Fewer than two data rows: a curve needs at least two samples to be interpolated.
+    TooFewRows { rows: usize },
+    /// A row has a different number of cells than the header.
+    Ragged { expected: usize, found: usize },
+    /// A cell is not a number.
+    NonNumeric { column: String, cell: String },
+    /// A cell is NaN or infinite.
+    NotFinite { column: String, cell: String },
+    /// The wavelength cell of a row is empty.
+    MissingWavelength,
+    /// Wavelengths must increase down the file.
+    Unsorted { previous_nm: f64, this_nm: f64 },
+    /// The same wavelength appears twice.
+    Duplicate { wavelength_nm: f64 },
+    /// The file could not be read at all (the OS error text).
+    Io(String),
+    /// The CSV itself is malformed (e.g. bad quoting or invalid UTF-8).
+    Malformed(String),
+}
+
+impl fmt::Display for CsvProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CsvProblem::Empty => write!(f, "the file is empty"),
+            CsvProblem::NoCurveColumns => {
+                write!(f, "the header names a wavelength column but no curve column")
+            }
+            CsvProblem::TooFewRows { rows } => {
+                write!(f, "too few rows: {rows} data row(s), at least 2 are needed")
+            }
+            CsvProblem::Ragged { expected, found } => write!(
+                f,
+                "ragged row: {found} cell(s) where the header has {expected}"
+            ),
+            CsvProblem::NonNumeric { column, cell } => {
+                write!(f, "column `{column}`: `{cell}` is not a number")
+            }
+            CsvProblem::NotFinite { column, cell } => {
+                write!(f, "column `{column}`: `{cell}` is not a finite number")
+            }
+            CsvProblem::MissingWavelength => write!(f, "the wavelength cell is empty"),
+            CsvProblem::Unsorted {
+                previous_nm,
+                this_nm,
+            } => write!(
+                f,
+                "wavelengths are not increasing: {this_nm} nm after {previous_nm} nm"
+            ),
+            CsvProblem::Duplicate { wavelength_nm } => {
+                write!(f, "duplicate wavelength {wavelength_nm} nm")
+            }
+            CsvProblem::Io(e) => write!(f, "cannot read: {e}"),
+            CsvProblem::Malformed(e) => write!(f, "malformed CSV: {e}"),
+        }
+    }
+}
+
+/// A curve file that could not be loaded: which file, which line (1-based, the header is line 1) and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct CurveFileError {
+    /// The path or built-in name of the file.
+    pub file: String,
+    /// The 1-based line, where the problem is on one line.
+    pub line: Option<u64>,
+    /// What is wrong.
+    pub problem: CsvProblem,
+}
+
+impl fmt::Display for CurveFileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(line) => write!(f, "{}: line {}: {}", self.file, line, self.problem),
+            None => write!(f, "{}: {}", self.file, self.problem),
+        }
+    }
+}
+
+/// Every other way a request to the core can be wrong.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// A curve file could not be loaded.
+    #[error(transparent)]
+    CurveFile(#[from] CurveFileError),
+    /// A built-in name that does not exist; `valid` lists the ones that do.
+    #[error("unknown {kind} `{name}`; valid: {valid}")]
+    UnknownName {
+        kind: &'static str,
+        name: String,
+        valid: String,
+    },
+    /// A target component that is NaN or infinite.
+    #[error("target channel {channel} is {value}: every component must be a finite number")]
+    NonFiniteTarget { channel: usize, value: f64 },
+    /// A tolerance that is not a finite number > 0.
+    #[error("{name} must be a finite number > 0, got {value}")]
+    BadTolerance { name: &'static str, value: f64 },
+    /// ∫Base_c·c dλ = 0: the correction k = diff / ∫Base_c·c is undefined for this channel.
+    #[error("basis function {channel} (`{label}`) is {why} to its channel's response curve (∫Base·c dλ = {integral:e}): k is undefined")]
+    DegenerateBasis {
+        channel: usize,
+        label: String,
+        why: &'static str,
+        integral: f64,
+    },
+    /// Two basis functions are (numerically) the same direction, so the cycle cannot separate their channels.
+    #[error("basis functions {a} (`{label_a}`) and {b} (`{label_b}`) are collinear")]
+    CollinearBasis {
+        a: usize,
+        b: usize,
+        label_a: String,
+        label_b: String,
+    },
+    /// The N×N matrix ⟨c_i, Base_j⟩ is singular: some colours cannot be reached by any combination of the basis.
+    #[error("the basis spans too few colours: the matrix of ∫c_i·Base_j dλ is singular (condition {condition:e})")]
+    SingularBasis { condition: f64 },
+    /// Two inputs that must agree in size do not.
+    #[error("{what}: expected {expected}, found {found}")]
+    Mismatch {
+        what: String,
+        expected: usize,
+        found: usize,
+    },
+    /// A wavelength grid that is not uniform, finite and at least two samples long.
+    #[error("bad wavelength grid: {0}")]
+    BadGrid(String),
+    /// A constraint spelled wrong or with parameters out of range.
+    #[error("bad constraint `{spec}`: {why}")]
+    BadConstraint { spec: String, why: String },
+    /// Any other argument out of its range.
+    #[error("{0}")]
+    BadArgument(String),
+}
+
+/// The core's result type.
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,169 @@
+//! Uniform wavelength grids and the paper's integration rule.
+//!
+//! The paper samples every spectrum and curve piecewise-constantly (5 nm steps). On a grid
+//! λᵢ = λ₀ + i·Δλ, i = 0 … n−1, the integral of a product of two sampled functions is
+//!
+//! ```text
+//!     ∫ S(λ) c(λ) dλ  ≈  Σᵢ S(λᵢ) · c(λᵢ) · Δλ
+//! ```
+//!
+//! [`integrate`] is that one rule, used everywhere: by the solver, by the reported colours and by
+//! the tests, so no two parts of the program disagree about what "the colour of a spectrum" is.
+
+use crate::core::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// A uniform grid of wavelengths in nm: `start_nm + i · step_nm` for `i` in `0..count`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WavelengthGrid {
+    start_nm: f64,
+    step_nm: f64,
+    count: usize,
+}
+
+impl Default for WavelengthGrid {
+    /// 380–780 nm at 5 nm: 81 samples, the paper's grid.
+    fn default() -> Self {
+        Self {
+            start_nm: 380.0,
+            step_nm: 5.0,
+            count: 81,
+        }
+    }
+}
+
+impl WavelengthGrid {
+    /// A grid of `count` samples from `start_nm` in steps of `step_nm`.
+    ///
+    /// Errors unless the start is finite, the step finite and > 0, and there are at least two samples.
+    pub fn new(start_nm: f64, step_nm: f64, count: usize) -> Result<Self> {
+        if !start_nm.is_finite() || start_nm < 0.0 {
+            return Err(Error::BadGrid(format!(
+                "start {start_nm} nm must be a finite wavelength ≥ 0"
+            )));
+        }
+        if !(step_nm.is_finite() && step_nm > 0.0) {
+            return Err(Error::BadGrid(format!(
+                "step {step_nm} nm must be finite and > 0"
+            )));
+        }
+        if count < 2 {
+            return Err(Error::BadGrid(format!(
+                "{count} sample(s): at least 2 are needed"
+            )));
+        }
+        Ok(Self {
+            start_nm,
+            step_nm,
+            count,
+        })
+    }
+
+    /// The grid from `start_nm` to `end_nm` inclusive in steps of `step_nm`; the range must be a whole number of steps.
+    pub fn from_range(start_nm: f64, end_nm: f64, step_nm: f64) -> Result<Self> {
+        let steps = (end_nm - start_nm) / step_nm;
+        if !steps.is_finite() || steps < 1.0 || (steps - steps.round()).abs() > 1e-9 {
+            return Err(Error::BadGrid(format!(
+                "{start_nm}–{end_nm} nm is not a whole number (≥ 1) of {step_nm} nm steps"
+            )));
+        }
+        Self::new(start_nm, step_nm, steps.round() as usize + 1)
+    }
+
+    /// The first wavelength, nm.
+    pub fn start_nm(&self) -> f64 {
+        self.start_nm
+    }
+
+    /// The spacing Δλ, nm.
+    pub fn step_nm(&self) -> f64 {
+        self.step_nm
+    }
+
+    /// The number of samples.
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Always false: a grid has at least two samples.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The last wavelength, nm.
+    pub fn end_nm(&self) -> f64 {
+        self.wavelength_nm(self.count - 1)
+    }
+
+    /// The wavelength of sample `i`, nm.
+    pub fn wavelength_nm(&self, i: usize) -> f64 {
+        self.start_nm + i as f64 * self.step_nm
+    }
+
+    /// All wavelengths, nm.
+    pub fn wavelengths_nm(&self) -> Vec<f64> {
+        (0..self.count).map(|i| self.wavelength_nm(i)).collect()
+    }
+
+    /// The index of the sample nearest to `nm`, if `nm` lies within half a step of the grid.
+    pub fn nearest_index(&self, nm: f64) -> Option<usize> {
+        let x = (nm - self.start_nm) / self.step_nm;
+        if !x.is_finite() || x < -0.5 || x > self.count as f64 - 0.5 {
+            return None;
+        }
+        Some((x.round().max(0.0) as usize).min(self.count - 1))
+    }
+
+    /// Σᵢ a(λᵢ)·b(λᵢ)·Δλ, the paper's piecewise-constant rule for ∫ a(λ) b(λ) dλ on this grid.
+    pub fn integrate(&self, a: &[f64], b: &[f64]) -> f64 {
+        integrate(a, b, self.step_nm)
+    }
+}
+
+/// Σᵢ aᵢ·bᵢ·Δλ: the piecewise-constant integral of a product of two sampled functions.
+///
+/// The slices must have the same length (checked in debug builds; callers validate sizes once,
+/// when a problem is set up, so the hot loop does not).
+#[inline]
+pub fn integrate(a: &[f64], b: &[f64], step_nm: f64) -> f64 {
+    debug_assert_eq!(a.len(), b.len());
+    a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>() * step_nm
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_grid_is_the_papers() {
+        let g = WavelengthGrid::default();
+        assert_eq!(g.len(), 81);
+        assert_eq!(g.end_nm(), 780.0);
+        assert_eq!(g, WavelengthGrid::from_range(380.0, 780.0, 5.0).unwrap());
+    }
+
+    #[test]
+    fn bad_grids_are_refused() {
+        assert!(WavelengthGrid::new(380.0, 0.0, 81).is_err());
+        assert!(WavelengthGrid::new(380.0, f64::NAN, 81).is_err());
+        assert!(WavelengthGrid::new(380.0, 5.0, 1).is_err());
+        assert!(WavelengthGrid::from_range(380.0, 781.0, 5.0).is_err());
+    }
+
+    #[test]
+    fn integral_of_constants_is_area() {
+        let g = WavelengthGrid::new(400.0, 10.0, 11).unwrap();
+        let one = vec![1.0; 11];
+        let two = vec![2.0; 11];
+        // Piecewise-constant: n samples of width Δλ, so 11 · 10 nm · 2.
+        assert_eq!(g.integrate(&one, &two), 220.0);
+    }
+
+    #[test]
+    fn nearest_index_rounds_and_bounds() {
+        let g = WavelengthGrid::default();
+        assert_eq!(g.nearest_index(552.4), Some(34));
+        assert_eq!(g.nearest_index(378.0), Some(0));
+        assert_eq!(g.nearest_index(300.0), None);
+    }
+}

@@ -1,0 +1,18 @@
+//! The science of Metamer, shared by the command line, the explorer and the tests.
+//!
+//! No UI crate is imported anywhere below this module: `cargo test --no-default-features` builds
+//! and tests it alone.
+
+pub mod basis;
+pub mod builtin;
+pub mod colorimetry;
+pub mod constraint;
+pub mod csv_curves;
+pub mod curve_set;
+pub mod error;
+pub mod grid;
+pub mod reconstruct;
+pub mod solver;
+pub mod space;
+pub mod srgb;
+pub mod system;

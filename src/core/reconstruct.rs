@@ -1,0 +1,140 @@
+//! One entry point for a reconstruction: [`Settings`] name every choice, [`Setup`] is what they
+//! build, and [`reconstruct`] dispatches to the chosen solver. The CLI and the explorer both go
+//! through here, so the same settings give the same spectrum in both.
+
+use crate::core::basis::BasisSpec;
+use crate::core::constraint::Chain;
+use crate::core::error::{Error, Result};
+use crate::core::grid::WavelengthGrid;
+use crate::core::solver::{ChannelOrder, Solution, SolverSettings, Tolerance};
+use crate::core::space::{load_response, Mode, ResponseSpace, Target};
+use crate::core::system::System;
+use serde::{Deserialize, Serialize};
+
+/// The solvers, by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SolverKind {
+    /// The paper's per-channel cycle, exactly as published (the default).
+    #[default]
+    Cycle,
+}
+
+/// The built-in solvers, with a one-line description each.
+pub const SOLVERS: &[(&str, &str)] = &[(
+    "cycle",
+    "the paper's cycle: S += k·Base_c per channel, then Constrain(S)",
+)];
+
+impl SolverKind {
+    /// A solver by name; an unknown name lists the valid ones.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "cycle" => Ok(Self::Cycle),
+            _ => Err(Error::UnknownName {
+                kind: "solver",
+                name: name.into(),
+                valid: SOLVERS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "),
+            }),
+        }
+    }
+
+    /// The name [`SolverKind::parse`] reads back.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Cycle => "cycle",
+        }
+    }
+}
+
+/// Every choice of a reconstruction, by name: what is saved, printed and compared.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    /// A built-in response set or a CSV path.
+    pub response: String,
+    /// A basis spelling ([`BasisSpec::parse`]).
+    pub basis: String,
+    /// Constraint spellings, applied in order.
+    pub constraints: Vec<String>,
+    /// `emission` or `reflectance:ILLUMINANT`.
+    pub mode: String,
+    /// Absolute tolerance on ‖t − achieved‖, if any.
+    pub eps: Option<f64>,
+    /// Relative tolerance on ‖t − achieved‖ / ‖t‖, if any.
+    pub rel_eps: Option<f64>,
+    /// The step cap.
+    pub max_steps: usize,
+    /// `cyclic` or `largest-residual`.
+    pub order: String,
+    /// The solver's name.
+    pub solver: String,
+    /// The wavelength grid.
+    pub grid: WavelengthGrid,
+}
+
+impl Default for Settings {
+    /// Linear-sRGB curves, Base = those curves, the paper's S ≥ 0, emission, relative ε = 1e-6.
+    fn default() -> Self {
+        let solver = SolverSettings::default();
+        Self {
+            response: "srgb".into(),
+            basis: "response".into(),
+            constraints: vec!["nonneg".into()],
+            mode: "emission".into(),
+            eps: solver.tolerance.abs,
+            rel_eps: solver.tolerance.rel,
+            max_steps: solver.max_steps,
+            order: solver.order.name().into(),
+            solver: SolverKind::default().name().into(),
+            grid: WavelengthGrid::default(),
+        }
+    }
+}
+
+/// What [`Settings`] build: the response space, the checked system and the solver's parameters.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    /// The settings this was built from.
+    pub settings: Settings,
+    /// Curves, mode and the pixel mapping.
+    pub space: ResponseSpace,
+    /// Response, basis and constraint, validated.
+    pub system: System,
+    /// Tolerance, step cap, order, stall rule.
+    pub solver: SolverSettings,
+    /// The solver to use.
+    pub kind: SolverKind,
+}
+
+impl Settings {
+    /// Loads and checks everything the settings name; every problem is an error here, before solving.
+    pub fn prepare(&self) -> Result<Setup> {
+        let kind = SolverKind::parse(&self.solver)?;
+        let mode = Mode::parse(&self.mode)?;
+        let space = ResponseSpace::new(&load_response(&self.response)?, &self.grid, mode)?;
+        // Base = response means the observer's own curves, not the illuminant-weighted ones.
+        let basis = BasisSpec::parse(&self.basis)?.build(&space.raw)?;
+        let system = System::new(&space.effective, &basis, Chain::parse(&self.constraints)?)?;
+        let solver = SolverSettings {
+            tolerance: Tolerance::new(self.eps, self.rel_eps)?,
+            max_steps: self.max_steps,
+            order: ChannelOrder::parse(&self.order)?,
+            ..SolverSettings::default()
+        };
+        solver.validate()?;
+        Ok(Setup {
+            settings: self.clone(),
+            space,
+            system,
+            solver,
+            kind,
+        })
+    }
+}
+
+/// Reconstructs a spectrum for `target` with the solver `setup` names.
+pub fn reconstruct(target: &Target, setup: &Setup) -> Result<Solution> {
+    match setup.kind {
+        SolverKind::Cycle => setup.system.solve(target, &setup.solver),
+    }
+}

@@ -1,0 +1,425 @@
+//! The paper's iterative method, as a step-by-step iterator.
+//!
+//! ```text
+//!     S₀ := 0
+//!     repeat, with c cycling over the channels 0, 1, …, N−1, 0, 1, …:
+//!         diff := t_c − ∫ S(λ) c(λ) dλ                 (the channel's error)
+//!         k    := diff / ∫ Base_c(λ) c(λ) dλ            (makes that error zero)
+//!         S    := Constrain(S + k · Base_c)
+//!     until ‖t − RGB(S)‖ ≤ ε
+//! ```
+//!
+//! Integrals are the piecewise-constant sums of [`crate::core::grid`]. The denominator
+//! ∫ Base_c·c is checked to be non-zero when the [`System`] is built. With no constraint and
+//! Base = the response curves this is Kaczmarz's method on T·S = t from S₀ = 0, which converges to
+//! the minimum-norm solution Tᵀ(TTᵀ)⁻¹t (the paper's equivalence with its ref. [1]); with a
+//! constraint, convergence is not guaranteed, which is why the run also stops on a step cap and on
+//! a stall, and says which.
+//!
+//! A [`Run`] performs one step per [`Run::advance`]; as an [`Iterator`] it yields a [`StepReport`]
+//! per step, so a caller (the explorer, a test) can watch it. [`Run::finish`] runs it out and
+//! returns a [`Solution`] whose colour and residual are recomputed from the returned spectrum.
+
+use crate::core::error::{Error, Result};
+use crate::core::grid::integrate;
+use crate::core::space::{Achieved, Target};
+use crate::core::system::System;
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
+
+/// When a colour counts as matched: ‖t − achieved‖ ≤ max(abs, rel·‖t‖), over the parts given.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Tolerance {
+    /// An absolute bound on ‖t − achieved‖, in the units of the target.
+    pub abs: Option<f64>,
+    /// A bound relative to ‖t‖.
+    pub rel: Option<f64>,
+}
+
+impl Default for Tolerance {
+    /// Relative 1e-6: far below any visible difference (ΔE₀₀ ≈ 1e-4 for mid colours).
+    fn default() -> Self {
+        Self {
+            abs: None,
+            rel: Some(1e-6),
+        }
+    }
+}
+
+impl Tolerance {
+    /// A tolerance from an absolute and/or a relative bound; each given one must be finite and > 0,
+    /// and at least one must be given.
+    pub fn new(abs: Option<f64>, rel: Option<f64>) -> Result<Self> {
+        for (name, v) in [("eps", abs), ("rel-eps", rel)] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(Error::BadTolerance { name, value: v });
+                }
+            }
+        }
+        if abs.is_none() && rel.is_none() {
+            return Err(Error::BadArgument(
+                "a tolerance needs an absolute or a relative bound".into(),
+            ));
+        }
+        Ok(Self { abs, rel })
+    }
+
+    /// The bound on ‖t − achieved‖ for a target of norm `target_norm`.
+    pub fn threshold(&self, target_norm: f64) -> f64 {
+        let abs = self.abs.unwrap_or(0.0);
+        let rel = self.rel.map_or(0.0, |r| r * target_norm);
+        abs.max(rel)
+    }
+}
+
+/// Which channel each step corrects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ChannelOrder {
+    /// 0, 1, …, N−1, 0, 1, … (the paper's R, G, B, R, G, B, …).
+    #[default]
+    Cyclic,
+    /// The channel with the largest |t_c − C_c(S)| (greedy; ties go to the lowest channel).
+    LargestResidual,
+}
+
+impl ChannelOrder {
+    /// The valid spellings.
+    pub const NAMES: &'static [&'static str] = &["cyclic", "largest-residual"];
+
+    /// Reads `cyclic` or `largest-residual`.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "cyclic" => Ok(Self::Cyclic),
+            "largest-residual" => Ok(Self::LargestResidual),
+            _ => Err(Error::UnknownName {
+                kind: "channel order",
+                name: s.into(),
+                valid: Self::NAMES.join(", "),
+            }),
+        }
+    }
+
+    /// The spelling [`ChannelOrder::parse`] reads back.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Cyclic => "cyclic",
+            Self::LargestResidual => "largest-residual",
+        }
+    }
+}
+
+/// How long a run may go and when it has stopped making progress.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SolverSettings {
+    /// When to stop as converged.
+    pub tolerance: Tolerance,
+    /// The most correction steps (one step corrects one channel).
+    pub max_steps: usize,
+    /// Which channel each step corrects.
+    pub order: ChannelOrder,
+    /// The stall window, in sweeps (a sweep is N steps).
+    pub stall_window_sweeps: usize,
+    /// The least relative decrease of the best residual over a window that counts as progress.
+    pub stall_min_progress: f64,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            tolerance: Tolerance::default(),
+            max_steps: 100_000,
+            order: ChannelOrder::Cyclic,
+            stall_window_sweeps: 20,
+            stall_min_progress: 1e-3,
+        }
+    }
+}
+
+impl SolverSettings {
+    /// Errors unless the step cap is ≥ 1, the window ≥ 1 and the progress threshold in [0, 1).
+    pub fn validate(&self) -> Result<()> {
+        if self.max_steps == 0 {
+            return Err(Error::BadArgument("max-steps must be at least 1".into()));
+        }
+        if self.stall_window_sweeps == 0 {
+            return Err(Error::BadArgument(
+                "the stall window must be at least 1 sweep".into(),
+            ));
+        }
+        if !(0.0..1.0).contains(&self.stall_min_progress) {
+            return Err(Error::BadArgument(format!(
+                "the stall progress threshold {} must be in [0, 1)",
+                self.stall_min_progress
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// ‖t − achieved‖ ≤ the tolerance.
+    Converged,
+    /// The step cap was reached while still making progress.
+    StepCap,
+    /// The best residual did not improve by the required fraction over the stall window.
+    Stalled,
+}
+
+impl Status {
+    /// The name used in outputs: `converged`, `step_cap`, `stalled`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Converged => "converged",
+            Self::StepCap => "step_cap",
+            Self::Stalled => "stalled",
+        }
+    }
+}
+
+/// What one step did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepReport {
+    /// 1-based step number.
+    pub step: usize,
+    /// The channel corrected.
+    pub channel: usize,
+    /// The multiple of Base_channel added (before the constraint).
+    pub k: f64,
+    /// t − achieved after the step and the constraint.
+    pub residual: Vec<f64>,
+    /// ‖residual‖.
+    pub residual_norm: f64,
+    /// Time since the run started.
+    pub elapsed: Duration,
+}
+
+/// The outcome of a run; `achieved` and `residual` are recomputed from `values`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// The spectrum, one value per grid sample.
+    pub values: Vec<f64>,
+    /// The colour asked for.
+    pub target: Target,
+    /// The colour `values` gives, recomputed.
+    pub achieved: Achieved,
+    /// ‖target − achieved‖.
+    pub residual: f64,
+    /// The bound the residual was held to.
+    pub threshold: f64,
+    /// Correction steps taken.
+    pub steps: usize,
+    /// How the run ended.
+    pub status: Status,
+    /// Wall time of the run.
+    pub elapsed: Duration,
+}
+
+/// A run of the paper's cycle on one target (module doc).
+#[derive(Debug, Clone)]
+pub struct Run<'a> {
+    system: &'a System,
+    target: Target,
+    settings: SolverSettings,
+    threshold: f64,
+    values: Vec<f64>,
+    residual: Vec<f64>,
+    norm: f64,
+    steps: usize,
+    last: Option<(usize, f64)>,
+    sweep_norms: Vec<f64>,
+    best_norm: f64,
+    status: Option<Status>,
+    started: Instant,
+}
+
+impl System {
+    /// Starts a run toward `target` (errors: a non-finite target, a wrong channel count, bad settings).
+    pub fn run(&self, target: &Target, settings: &SolverSettings) -> Result<Run<'_>> {
+        target.validate()?;
+        settings.validate()?;
+        if target.0.len() != self.channels() {
+            return Err(Error::Mismatch {
+                what: "target components (one per response channel)".into(),
+                expected: self.channels(),
+                found: target.0.len(),
+            });
+        }
+        let threshold = settings.tolerance.threshold(target.norm());
+        let mut run = Run {
+            system: self,
+            target: target.clone(),
+            settings: *settings,
+            threshold,
+            values: vec![0.0; self.samples()],
+            residual: target.0.clone(),
+            norm: target.norm(),
+            steps: 0,
+            last: None,
+            sweep_norms: vec![target.norm()],
+            best_norm: target.norm(),
+            status: None,
+            started: Instant::now(),
+        };
+        if run.norm <= threshold {
+            run.status = Some(Status::Converged);
+        }
+        Ok(run)
+    }
+
+    /// Runs the cycle toward `target` to its end.
+    pub fn solve(&self, target: &Target, settings: &SolverSettings) -> Result<Solution> {
+        Ok(self.run(target, settings)?.finish())
+    }
+}
+
+impl Run<'_> {
+    /// Performs one correction step; false (and nothing done) once the run has ended.
+    pub fn advance(&mut self) -> bool {
+        if self.status.is_some() {
+            return false;
+        }
+        let sys = self.system;
+        let (n, l) = (sys.channels(), sys.samples());
+        let step = sys.grid().step_nm();
+        let c = match self.settings.order {
+            ChannelOrder::Cyclic => self.steps % n,
+            ChannelOrder::LargestResidual => (0..n)
+                .max_by(|&a, &b| {
+                    self.residual[a]
+                        .abs()
+                        .total_cmp(&self.residual[b].abs())
+                        .then(b.cmp(&a))
+                })
+                .unwrap_or(0),
+        };
+        // k = diff / ∫Base_c·c dλ; S := Constrain(S + k·Base_c).
+        let k = self.residual[c] / sys.denominators[c];
+        for (s, b) in self.values.iter_mut().zip(&sys.basis_flat[c * l..(c + 1) * l]) {
+            *s += k * b;
+        }
+        sys.constraint.apply(&mut self.values, sys.grid());
+        // The whole residual is recomputed: a constraint changes S everywhere, not along Base_c.
+        for (i, r) in self.residual.iter_mut().enumerate() {
+            let curve = &sys.response_flat[i * l..(i + 1) * l];
+            *r = self.target.0[i] - integrate(&self.values, curve, step);
+        }
+        self.norm = self.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
+        self.steps += 1;
+        self.last = Some((c, k));
+        self.status = self.stop_reason();
+        true
+    }
+
+    /// Why the run should stop after the current step, if it should.
+    fn stop_reason(&mut self) -> Option<Status> {
+        self.best_norm = self.best_norm.min(self.norm);
+        if !self.norm.is_finite() {
+            // Only reachable through a constraint that produced non-finite values; the spectrum is
+            // then no answer, and progress has certainly stopped.
+            return Some(Status::Stalled);
+        }
+        if self.norm <= self.threshold {
+            return Some(Status::Converged);
+        }
+        if self.steps >= self.settings.max_steps {
+            return Some(Status::StepCap);
+        }
+        let n = self.system.channels();
+        if self.steps % n == 0 {
+            // Stall test at the end of each sweep: compare the best residual of the last window
+            // with the best before it.
+            let w = self.settings.stall_window_sweeps;
+            self.sweep_norms.push(self.norm);
+            let len = self.sweep_norms.len();
+            if len > w {
+                let before = self.sweep_norms[..len - w]
+                    .iter()
+                    .fold(f64::INFINITY, |m, &v| m.min(v));
+                let recent = self.sweep_norms[len - w..]
+                    .iter()
+                    .fold(f64::INFINITY, |m, &v| m.min(v));
+                if recent > before * (1.0 - self.settings.stall_min_progress) {
+                    return Some(Status::Stalled);
+                }
+            }
+        }
+        None
+    }
+
+    /// The report of the last step (step 0 with no channel before the first step).
+    pub fn report(&self) -> StepReport {
+        let (channel, k) = self.last.unwrap_or((0, 0.0));
+        StepReport {
+            step: self.steps,
+            channel,
+            k,
+            residual: self.residual.clone(),
+            residual_norm: self.norm,
+            elapsed: self.started.elapsed(),
+        }
+    }
+
+    /// The current spectrum Sᵢ.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// The last correction: the channel and k (k·Base_channel was added), if a step was made.
+    pub fn last_correction(&self) -> Option<(usize, f64)> {
+        self.last
+    }
+
+    /// How the run ended, or `None` while it goes on.
+    pub fn status(&self) -> Option<Status> {
+        self.status
+    }
+
+    /// The smallest residual norm seen so far.
+    pub fn best_residual(&self) -> f64 {
+        self.best_norm
+    }
+
+    /// Runs to the end and returns the solution, its colour and residual recomputed from the spectrum.
+    pub fn finish(mut self) -> Solution {
+        while self.advance() {}
+        let status = self.status.unwrap_or(Status::StepCap);
+        let achieved = Achieved(self.system.response.response(&self.values));
+        let residual = self
+            .target
+            .0
+            .iter()
+            .zip(&achieved.0)
+            .map(|(t, a)| (t - a) * (t - a))
+            .sum::<f64>()
+            .sqrt();
+        // The status rests on the recomputed residual: never claim a match the spectrum lacks.
+        let status = match status {
+            Status::Converged if !(residual <= self.threshold) => Status::Stalled,
+            s => s,
+        };
+        Solution {
+            values: self.values,
+            target: self.target,
+            achieved,
+            residual,
+            threshold: self.threshold,
+            steps: self.steps,
+            status,
+            elapsed: self.started.elapsed(),
+        }
+    }
+}
+
+impl Iterator for Run<'_> {
+    type Item = StepReport;
+
+    /// One step and its report; `None` once the run has ended.
+    fn next(&mut self) -> Option<StepReport> {
+        self.advance().then(|| self.report())
+    }
+}

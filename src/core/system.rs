@@ -1,0 +1,122 @@
+//! The fixed part of a reconstruction problem: response curves, basis and constraint, checked once.
+//!
+//! Solving many colours with the same settings (a region, an image, a batch file) shares one
+//! [`System`]; only the target changes. Everything that can be wrong with the settings is found
+//! here, before any solve starts, so the hot loop needs no checks.
+
+use crate::core::constraint::Chain;
+use crate::core::curve_set::Curves;
+use crate::core::error::{Error, Result};
+use crate::core::grid::WavelengthGrid;
+use nalgebra::DMatrix;
+
+/// A basis function whose ⟨Base_c, c⟩ is below this fraction of ‖Base_c‖·‖c‖ counts as orthogonal.
+const ORTHOGONAL_RELATIVE: f64 = 1e-12;
+/// Two basis functions whose |cos angle| is within this of 1 count as collinear.
+const COLLINEAR_GAP: f64 = 1e-12;
+/// A coupling matrix ⟨c_i, Base_j⟩ with a condition number above this counts as singular.
+const MAX_CONDITION: f64 = 1e12;
+
+/// Response curves, basis functions and constraint chain, validated against each other.
+#[derive(Debug, Clone)]
+pub struct System {
+    /// The curves the solver integrates against (the effective response of the mode).
+    pub response: Curves,
+    /// Base_c, one per channel.
+    pub basis: Curves,
+    /// Constrain(S), applied after every correction.
+    pub constraint: Chain,
+    /// Row-major N×L copy of `response.values`, for the hot loop.
+    pub(crate) response_flat: Vec<f64>,
+    /// Row-major N×L copy of `basis.values`.
+    pub(crate) basis_flat: Vec<f64>,
+    /// d_c = ∫ Base_c(λ)·c(λ) dλ, the denominator of the paper's k.
+    pub(crate) denominators: Vec<f64>,
+}
+
+impl System {
+    /// Checks and assembles a system (errors: sizes, non-finite samples, a basis function
+    /// orthogonal to its channel or zero, two collinear basis functions, a singular coupling).
+    pub fn new(response: &Curves, basis: &Curves, constraint: Chain) -> Result<Self> {
+        let grid = response.grid;
+        let n = response.len();
+        if n == 0 {
+            return Err(Error::BadArgument("the response set has no curves".into()));
+        }
+        response.check_shape(&grid, n, "response")?;
+        if basis.grid != grid {
+            return Err(Error::BadArgument(format!(
+                "the basis `{}` is on a different wavelength grid from the response curves",
+                basis.name
+            )));
+        }
+        basis.check_shape(&grid, n, "basis")?;
+
+        let norm = |v: &[f64]| grid.integrate(v, v).sqrt();
+        let mut denominators = Vec::with_capacity(n);
+        for c in 0..n {
+            let (b, r) = (&basis.values[c], &response.values[c]);
+            let d = grid.integrate(b, r);
+            let scale = norm(b) * norm(r);
+            if scale == 0.0 || d.abs() <= ORTHOGONAL_RELATIVE * scale {
+                return Err(Error::DegenerateBasis {
+                    channel: c,
+                    label: basis.labels[c].clone(),
+                    why: if norm(b) == 0.0 {
+                        "zero, hence orthogonal"
+                    } else {
+                        "orthogonal"
+                    },
+                    integral: d,
+                });
+            }
+            denominators.push(d);
+        }
+        for a in 0..n {
+            for b in a + 1..n {
+                let (u, v) = (&basis.values[a], &basis.values[b]);
+                let cos = grid.integrate(u, v) / (norm(u) * norm(v));
+                if cos.abs() >= 1.0 - COLLINEAR_GAP {
+                    return Err(Error::CollinearBasis {
+                        a,
+                        b,
+                        label_a: basis.labels[a].clone(),
+                        label_b: basis.labels[b].clone(),
+                    });
+                }
+            }
+        }
+        let coupling = DMatrix::from_fn(n, n, |i, j| {
+            grid.integrate(&response.values[i], &basis.values[j])
+        });
+        let sv = coupling.singular_values();
+        let condition = sv.max() / sv.min();
+        if !(condition <= MAX_CONDITION) {
+            return Err(Error::SingularBasis { condition });
+        }
+
+        Ok(Self {
+            response: response.clone(),
+            basis: basis.clone(),
+            constraint,
+            response_flat: response.values.concat(),
+            basis_flat: basis.values.concat(),
+            denominators,
+        })
+    }
+
+    /// The wavelength grid.
+    pub fn grid(&self) -> &WavelengthGrid {
+        &self.response.grid
+    }
+
+    /// The number of channels N.
+    pub fn channels(&self) -> usize {
+        self.denominators.len()
+    }
+
+    /// The number of wavelength samples L.
+    pub fn samples(&self) -> usize {
+        self.response.grid.len()
+    }
+}
