@@ -1,1 +1,48 @@
-fn main(){}
+//! `cargo bench --bench solve`: the paper's cycle on the 24 ColorChecker colours (D65, linear
+//! sRGB, Base = response curves, S ≥ 0, relative ε = 1e-6), the setting of METHOD.md's measurements.
+//! Criterion reports the time for all 24; divide by 24 for the time per colour.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use metamer::core::builtin::reflectances;
+use metamer::core::reconstruct::{reconstruct, Settings};
+use std::hint::black_box;
+
+fn colorchecker(c: &mut Criterion) {
+    let setup = Settings {
+        mode: "reflectance:d65".into(),
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let patches = reflectances("colorchecker")
+        .unwrap()
+        .on_grid(&setup.settings.grid);
+    let targets: Vec<_> = patches
+        .values
+        .iter()
+        .map(|r| setup.space.target_of(r))
+        .collect();
+    c.bench_function("cycle_nonneg_colorchecker_24", |b| {
+        b.iter(|| {
+            for t in &targets {
+                black_box(reconstruct(black_box(t), &setup).unwrap());
+            }
+        })
+    });
+    let unconstrained = Settings {
+        constraints: vec!["none".into()],
+        ..setup.settings.clone()
+    }
+    .prepare()
+    .unwrap();
+    c.bench_function("cycle_none_colorchecker_24", |b| {
+        b.iter(|| {
+            for t in &targets {
+                black_box(reconstruct(black_box(t), &unconstrained).unwrap());
+            }
+        })
+    });
+}
+
+criterion_group!(benches, colorchecker);
+criterion_main!(benches);

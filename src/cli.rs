@@ -31,7 +31,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Reconstruct a spectrum for one colour (--rgb) or for every row of a CSV (--rgb-file).
-    Reconstruct(ReconstructArgs),
+    Reconstruct(Box<ReconstructArgs>),
     /// List the built-in response curves, bases, constraints, illuminants and solvers.
     Curves,
 }
@@ -49,7 +49,13 @@ pub enum Format {
 #[derive(Debug, Args)]
 pub struct ReconstructArgs {
     /// The target, one comma-separated value per channel, in the response space (e.g. 0.2,0.4,0.1).
-    #[arg(long, value_name = "R,G,B", allow_hyphen_values = true, required_unless_present = "rgb_file", conflicts_with = "rgb_file")]
+    #[arg(
+        long,
+        value_name = "R,G,B",
+        allow_hyphen_values = true,
+        required_unless_present = "rgb_file",
+        conflicts_with = "rgb_file"
+    )]
     pub rgb: Option<String>,
     /// A CSV of targets, one `r,g,b` row each (optional header line, `#` comments); solved in parallel.
     #[arg(long, value_name = "FILE")]
@@ -99,10 +105,14 @@ pub fn main(args: Vec<String>) -> ExitCode {
                 let _ = e.print();
                 return ExitCode::SUCCESS;
             }
-            // clap's own text spans several lines; its first line says what is wrong.
+            // clap's own text spans several lines; its first paragraph says what is wrong.
             let text = e.render().to_string();
-            let first = text.lines().next().unwrap_or("bad command line");
-            eprintln!("metamer: {}", first.trim_start_matches("error: "));
+            let first: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .take_while(|l| !l.is_empty() && !l.starts_with("Usage:"))
+                .collect();
+            eprintln!("metamer: {}", first.join(" ").trim_start_matches("error: "));
             return ExitCode::from(2);
         }
     };
@@ -184,7 +194,9 @@ fn parse_grid(spec: &str) -> Result<WavelengthGrid, Error> {
         .map_err(|_| Error::BadGrid(format!("`{spec}` is not START,END,STEP in nm")))?;
     match parts.as_slice() {
         [start, end, step] => WavelengthGrid::from_range(*start, *end, *step),
-        _ => Err(Error::BadGrid(format!("`{spec}` is not START,END,STEP in nm"))),
+        _ => Err(Error::BadGrid(format!(
+            "`{spec}` is not START,END,STEP in nm"
+        ))),
     }
 }
 
@@ -215,9 +227,8 @@ fn parse_target(text: &str, channels: usize, line: Option<usize>) -> Result<Targ
 
 /// Every target of a CSV file, with the file and line named in any error.
 fn read_targets(path: &PathBuf, channels: usize) -> Result<Vec<Target>, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        Error::BadArgument(format!("{}: cannot read: {e}", path.display()))
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::BadArgument(format!("{}: cannot read: {e}", path.display())))?;
     let mut targets = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line_no = i + 1;
@@ -308,7 +319,10 @@ fn curves() -> Result<(), Error> {
         "channel orders (--order):",
         &[
             ("cyclic", "0, 1, …, N−1, 0, … (the paper's R, G, B, …)"),
-            ("largest-residual", "the channel with the largest |error| first"),
+            (
+                "largest-residual",
+                "the channel with the largest |error| first",
+            ),
         ],
     );
     print!("{out}");

@@ -35,8 +35,14 @@ pub enum BasisSpec {
 
 /// The built-in basis names, with a one-line description each.
 pub const BASES: &[(&str, &str)] = &[
-    ("response", "the response curves themselves (the paper's default)"),
-    ("phosphors", "CRT phosphor emission spectra, Brainard 1997 (ref. [1])"),
+    (
+        "response",
+        "the response curves themselves (the paper's default)",
+    ),
+    (
+        "phosphors",
+        "CRT phosphor emission spectra, Brainard 1997 (ref. [1])",
+    ),
     (
         "glassner",
         "constant, sine, cosine over the grid's range (ref. [2], Glassner 1989)",
@@ -109,8 +115,9 @@ impl BasisSpec {
 
     /// The basis functions on the grid of `response`, one per response channel.
     ///
-    /// `response` is the raw (not illuminant-weighted) response: Base_c = the response curves means
-    /// the observer's or camera's own curves. Errors when the basis has a different channel count.
+    /// `response` is the effective response (illuminant-weighted in reflectance mode), so that
+    /// Base_c = the response curve of channel c is the curve the solver integrates against.
+    /// Errors when the basis has a different channel count.
     pub fn build(&self, response: &Curves) -> Result<Curves> {
         let grid = response.grid;
         let n = response.len();
@@ -200,7 +207,12 @@ mod tests {
 
     #[test]
     fn specs_round_trip() {
-        for s in ["response", "phosphors", "glassner", "gaussian:600/30,550/30,450/20"] {
+        for s in [
+            "response",
+            "phosphors",
+            "glassner",
+            "gaussian:600/30,550/30,450/20",
+        ] {
             assert_eq!(BasisSpec::parse(s).unwrap().spec(), s);
         }
     }

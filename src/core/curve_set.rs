@@ -80,7 +80,11 @@ impl CurveSet {
             values: self
                 .columns
                 .iter()
-                .map(|col| xs.iter().map(|&x| interpolate(&self.wavelengths_nm, col, x)).collect())
+                .map(|col| {
+                    xs.iter()
+                        .map(|&x| interpolate(&self.wavelengths_nm, col, x))
+                        .collect()
+                })
                 .collect(),
             resampled: !exact,
         }

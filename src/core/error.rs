@@ -38,7 +38,10 @@ impl fmt::Display for CsvProblem {
         match self {
             CsvProblem::Empty => write!(f, "the file is empty"),
             CsvProblem::NoCurveColumns => {
-                write!(f, "the header names a wavelength column but no curve column")
+                write!(
+                    f,
+                    "the header names a wavelength column but no curve column"
+                )
             }
             CsvProblem::TooFewRows { rows } => {
                 write!(f, "too few rows: {rows} data row(s), at least 2 are needed")

@@ -124,10 +124,26 @@ impl WavelengthGrid {
 ///
 /// The slices must have the same length (checked in debug builds; callers validate sizes once,
 /// when a problem is set up, so the hot loop does not).
+///
+/// The sum is taken in four interleaved partial sums, which lets the compiler vectorise it (a
+/// single running sum must be added strictly in order); it is the solver's innermost loop.
 #[inline]
 pub fn integrate(a: &[f64], b: &[f64], step_nm: f64) -> f64 {
     debug_assert_eq!(a.len(), b.len());
-    a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>() * step_nm
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    ((acc[0] + acc[1]) + (acc[2] + acc[3]) + tail) * step_nm
 }
 
 #[cfg(test)]

@@ -34,7 +34,11 @@ impl SolverKind {
             _ => Err(Error::UnknownName {
                 kind: "solver",
                 name: name.into(),
-                valid: SOLVERS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "),
+                valid: SOLVERS
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
             }),
         }
     }
@@ -112,8 +116,9 @@ impl Settings {
         let kind = SolverKind::parse(&self.solver)?;
         let mode = Mode::parse(&self.mode)?;
         let space = ResponseSpace::new(&load_response(&self.response)?, &self.grid, mode)?;
-        // Base = response means the observer's own curves, not the illuminant-weighted ones.
-        let basis = BasisSpec::parse(&self.basis)?.build(&space.raw)?;
+        // Base = response means the curves the solver integrates against: in reflectance mode the
+        // illuminant-weighted ones, so that the unconstrained cycle is still the minimum-norm solution.
+        let basis = BasisSpec::parse(&self.basis)?.build(&space.effective)?;
         let system = System::new(&space.effective, &basis, Chain::parse(&self.constraints)?)?;
         let solver = SolverSettings {
             tolerance: Tolerance::new(self.eps, self.rel_eps)?,

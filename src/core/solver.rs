@@ -232,6 +232,7 @@ pub struct Run<'a> {
     steps: usize,
     last: Option<(usize, f64)>,
     sweep_norms: Vec<f64>,
+    best_before_window: f64,
     best_norm: f64,
     status: Option<Status>,
     started: Instant,
@@ -261,6 +262,7 @@ impl System {
             steps: 0,
             last: None,
             sweep_norms: vec![target.norm()],
+            best_before_window: f64::INFINITY,
             best_norm: target.norm(),
             status: None,
             started: Instant::now(),
@@ -299,7 +301,11 @@ impl Run<'_> {
         };
         // k = diff / ∫Base_c·c dλ; S := Constrain(S + k·Base_c).
         let k = self.residual[c] / sys.denominators[c];
-        for (s, b) in self.values.iter_mut().zip(&sys.basis_flat[c * l..(c + 1) * l]) {
+        for (s, b) in self
+            .values
+            .iter_mut()
+            .zip(&sys.basis_flat[c * l..(c + 1) * l])
+        {
             *s += k * b;
         }
         sys.constraint.apply(&mut self.values, sys.grid());
@@ -330,20 +336,21 @@ impl Run<'_> {
             return Some(Status::StepCap);
         }
         let n = self.system.channels();
-        if self.steps % n == 0 {
+        if self.steps.is_multiple_of(n) {
             // Stall test at the end of each sweep: compare the best residual of the last window
             // with the best before it.
+            // The best before the window is kept as a running minimum (O(1) per sweep); the window
+            // itself is scanned (O(w)).
             let w = self.settings.stall_window_sweeps;
             self.sweep_norms.push(self.norm);
             let len = self.sweep_norms.len();
             if len > w {
-                let before = self.sweep_norms[..len - w]
-                    .iter()
-                    .fold(f64::INFINITY, |m, &v| m.min(v));
+                self.best_before_window =
+                    self.best_before_window.min(self.sweep_norms[len - 1 - w]);
                 let recent = self.sweep_norms[len - w..]
                     .iter()
                     .fold(f64::INFINITY, |m, &v| m.min(v));
-                if recent > before * (1.0 - self.settings.stall_min_progress) {
+                if recent > self.best_before_window * (1.0 - self.settings.stall_min_progress) {
                     return Some(Status::Stalled);
                 }
             }
@@ -399,7 +406,8 @@ impl Run<'_> {
             .sqrt();
         // The status rests on the recomputed residual: never claim a match the spectrum lacks.
         let status = match status {
-            Status::Converged if !(residual <= self.threshold) => Status::Stalled,
+            // (`is_nan` too: a NaN residual is no match.)
+            Status::Converged if residual > self.threshold || residual.is_nan() => Status::Stalled,
             s => s,
         };
         Solution {

@@ -171,7 +171,7 @@ impl ResponseSpace {
                     )));
                 }
                 let norm = grid.integrate(power, &xyz_raw.values[1]);
-                if !(norm > 0.0) {
+                if norm.is_nan() || norm <= 0.0 {
                     return Err(Error::BadArgument(format!(
                         "illuminant `{illuminant}` has no luminance on {}–{} nm",
                         grid.start_nm(),

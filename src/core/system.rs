@@ -91,7 +91,7 @@ impl System {
         });
         let sv = coupling.singular_values();
         let condition = sv.max() / sv.min();
-        if !(condition <= MAX_CONDITION) {
+        if condition.is_nan() || condition > MAX_CONDITION {
             return Err(Error::SingularBasis { condition });
         }
 

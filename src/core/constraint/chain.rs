@@ -4,7 +4,8 @@
 //! may be broken by a later one (a band's zeros can break a slope limit). So a chain of several
 //! repeats the pass — alternating projections, which converge for convex sets that intersect —
 //! until every constraint holds to [`Chain::TOLERANCE`] (relative to the spectrum's scale) or
-//! [`Chain::MAX_PASSES`] is reached.
+//! [`Chain::MAX_PASSES`] is reached. Sets with no spectrum in common (a band with box:0.1,1) cannot
+//! all hold: then the last one holds, and the solver reports the colour it reaches honestly.
 
 use super::{parse_constraint, Constraint};
 use crate::core::error::Result;

@@ -38,9 +38,18 @@ pub trait Constraint: Debug + Send + Sync {
 
 /// The spellings [`parse_constraint`] accepts, with what each does.
 pub const CONSTRAINT_FORMS: &[(&str, &str)] = &[
-    ("none", "no constraint: the unconstrained cycle (minimum-norm solution)"),
-    ("nonneg", "S(λ) ≥ 0: negative samples set to 0 (the paper's choice)"),
-    ("box:LO,HI", "LO ≤ S(λ) ≤ HI: samples clipped (e.g. box:0,1 for reflectance)"),
+    (
+        "none",
+        "no constraint: the unconstrained cycle (minimum-norm solution)",
+    ),
+    (
+        "nonneg",
+        "S(λ) ≥ 0: negative samples set to 0 (the paper's choice)",
+    ),
+    (
+        "box:LO,HI",
+        "LO ≤ S(λ) ≤ HI: samples clipped (e.g. box:0,1 for reflectance)",
+    ),
     (
         "slope:D",
         "|S(λᵢ₊₁) − S(λᵢ)| ≤ D per grid step: mean of a forward and a backward clamping pass",
@@ -115,7 +124,13 @@ mod tests {
 
     #[test]
     fn specs_round_trip() {
-        for spec in ["nonneg", "box:0,1", "slope:0.05", "smooth:15", "band:400,700"] {
+        for spec in [
+            "nonneg",
+            "box:0,1",
+            "slope:0.05",
+            "smooth:15",
+            "band:400,700",
+        ] {
             let c = parse_constraint(spec).unwrap().unwrap();
             assert_eq!(c.spec(), spec);
         }

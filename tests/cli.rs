@@ -1,0 +1,284 @@
+//! The command-line contract of DESIGN.md, through the real binary.
+
+use metamer::core::reconstruct::Settings;
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn metamer(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_metamer"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+/// A failure: non-zero exit, nothing on stdout, exactly one line on stderr, no panic.
+fn assert_one_line_error(o: &Output, needle: &str) {
+    let err = stderr(o);
+    assert!(!o.status.success(), "exit 0 with stderr {err:?}");
+    assert!(o.stdout.is_empty(), "stdout: {}", stdout(o));
+    assert_eq!(err.lines().count(), 1, "stderr: {err:?}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(err.contains(needle), "{err:?} lacks {needle:?}");
+}
+
+fn tmp(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("metamer-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn reconstruct_prints_the_contract_json_with_recomputed_colour() {
+    let o = metamer(&[
+        "reconstruct",
+        "--rgb",
+        "0.3,0.2,0.1",
+        "--mode",
+        "reflectance:d65",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for key in [
+        "wavelengths_nm",
+        "values",
+        "target",
+        "achieved",
+        "residual",
+        "steps",
+        "status",
+        "elapsed_s",
+        "settings",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["status"], "converged");
+    let values: Vec<f64> = serde_json::from_value(v["values"].clone()).unwrap();
+    let wl: Vec<f64> = serde_json::from_value(v["wavelengths_nm"].clone()).unwrap();
+    assert_eq!((values.len(), wl[0], wl[80]), (81, 380.0, 780.0));
+    // Recompute the colour from the printed spectrum with the library's own curves.
+    let setup = Settings {
+        mode: "reflectance:d65".into(),
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let achieved = setup.space.achieved(&values).0;
+    let printed: Vec<f64> = serde_json::from_value(v["achieved"].clone()).unwrap();
+    let target = [0.3, 0.2, 0.1];
+    let mut sq = 0.0;
+    for c in 0..3 {
+        assert!((achieved[c] - printed[c]).abs() < 1e-12);
+        sq += (target[c] - achieved[c]).powi(2);
+    }
+    assert!((sq.sqrt() - v["residual"].as_f64().unwrap()).abs() < 1e-12);
+    assert!(sq.sqrt() <= 1e-6 * 0.374);
+}
+
+#[test]
+fn constraints_chain_in_the_order_given() {
+    let o = metamer(&[
+        "reconstruct",
+        "--rgb",
+        "0.3,0.2,0.1",
+        "--mode",
+        "reflectance",
+        "--constraint",
+        "slope:0.05",
+        "--constraint",
+        "box:0,1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(
+        v["settings"]["constraints"],
+        serde_json::json!(["slope:0.05", "box:0,1"])
+    );
+    let values: Vec<f64> = serde_json::from_value(v["values"].clone()).unwrap();
+    assert!(values.iter().all(|&x| (0.0..=1.0).contains(&x)));
+    assert!(values
+        .windows(2)
+        .all(|w| (w[1] - w[0]).abs() <= 0.05 + 1e-9));
+}
+
+#[test]
+fn rgb_file_gives_one_json_line_per_row_in_order() {
+    let rows = ["0.1,0.2,0.3", "0.5,0.5,0.5", "0,0,0", "0.9,0.1,0.05"];
+    let path = tmp("batch.csv", &format!("r,g,b\n{}\n", rows.join("\n")));
+    let o = metamer(&["reconstruct", "--rgb-file", path.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let lines: Vec<Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), rows.len());
+    for (line, row) in lines.iter().zip(rows) {
+        let t: Vec<f64> = row.split(',').map(|c| c.parse().unwrap()).collect();
+        assert_eq!(line["target"], serde_json::json!(t));
+    }
+}
+
+#[test]
+fn a_bad_row_in_an_rgb_file_names_the_line_and_prints_nothing() {
+    let path = tmp("bad.csv", "0.1,0.2,0.3\n0.1,nan,0.3\n");
+    assert_one_line_error(
+        &metamer(&["reconstruct", "--rgb-file", path.to_str().unwrap()]),
+        "line 2",
+    );
+    let path = tmp("short.csv", "0.1,0.2,0.3\n0.1,0.2\n");
+    assert_one_line_error(
+        &metamer(&["reconstruct", "--rgb-file", path.to_str().unwrap()]),
+        "line 2",
+    );
+    assert_one_line_error(
+        &metamer(&["reconstruct", "--rgb-file", "/no/such/file.csv"]),
+        "cannot read",
+    );
+}
+
+#[test]
+fn bad_arguments_get_one_line_each() {
+    for (args, needle) in [
+        (vec!["reconstruct", "--rgb", "nan,0.1,0.1"], "finite"),
+        (vec!["reconstruct", "--rgb", "inf,0.1,0.1"], "finite"),
+        (
+            vec!["reconstruct", "--rgb", "0.1,0.1"],
+            "expected 3, found 2",
+        ),
+        (vec!["reconstruct", "--rgb", "a,b,c"], "not a number"),
+        (
+            vec!["reconstruct", "--rgb", "0.1,0.1,0.1", "--eps", "0"],
+            "eps must be",
+        ),
+        (
+            vec!["reconstruct", "--rgb", "0.1,0.1,0.1", "--rel-eps", "-1"],
+            "rel-eps must be",
+        ),
+        (
+            vec!["reconstruct", "--rgb", "0.1,0.1,0.1", "--response", "nope"],
+            "valid: srgb",
+        ),
+        (
+            vec!["reconstruct", "--rgb", "0.1,0.1,0.1", "--basis", "nope"],
+            "valid: response",
+        ),
+        (
+            vec![
+                "reconstruct",
+                "--rgb",
+                "0.1,0.1,0.1",
+                "--constraint",
+                "box:1",
+            ],
+            "box:1",
+        ),
+        (
+            vec!["reconstruct", "--rgb", "0.1,0.1,0.1", "--solver", "nope"],
+            "valid: cycle",
+        ),
+        (
+            vec![
+                "reconstruct",
+                "--rgb",
+                "0.1,0.1,0.1",
+                "--basis",
+                "gaussian:600/30,550/30,550/30",
+            ],
+            "collinear",
+        ),
+        (
+            vec!["reconstruct", "--rgb", "0.1,0.1,0.1", "--grid", "380,781,5"],
+            "grid",
+        ),
+        (
+            vec![
+                "reconstruct",
+                "--rgb",
+                "0.1,0.1,0.1",
+                "--response",
+                "/no/such.csv",
+            ],
+            "cannot read",
+        ),
+        (vec!["reconstruct"], "--rgb"),
+        (
+            vec!["reconstruct", "--rgb", "1,1,1", "--format", "xml"],
+            "xml",
+        ),
+        (vec!["frobnicate"], "frobnicate"),
+    ] {
+        assert_one_line_error(&metamer(&args), needle);
+    }
+}
+
+#[test]
+fn csv_format_has_a_wavelength_column() {
+    let o = metamer(&["reconstruct", "--rgb", "0.2,0.2,0.2", "--format", "csv"]);
+    assert!(o.status.success());
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("wavelength_nm,value"));
+    assert_eq!(lines.clone().count(), 81);
+    assert!(lines.next().unwrap().starts_with("380,"));
+}
+
+#[test]
+fn a_step_cap_is_reported_not_hidden() {
+    let o = metamer(&[
+        "reconstruct",
+        "--rgb",
+        "0,0.1,0.9",
+        "--max-steps",
+        "10",
+        "--rel-eps",
+        "1e-14",
+    ]);
+    assert!(o.status.success());
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["status"], "step_cap");
+    assert_eq!(v["steps"], 10);
+}
+
+#[test]
+fn curves_lists_everything_nameable() {
+    let o = metamer(&["curves"]);
+    assert!(o.status.success());
+    let text = stdout(&o);
+    for name in [
+        "srgb",
+        "cie1931-rgb",
+        "cie1931-xyz",
+        "lms",
+        "sigma-sd-merrill",
+        "phosphors",
+        "glassner",
+        "gaussian:",
+        "nonneg",
+        "box:LO,HI",
+        "slope:D",
+        "smooth:SIGMA",
+        "band:LO,HI",
+        "d65",
+        "cycle",
+        "largest-residual",
+        "colorchecker",
+    ] {
+        assert!(text.contains(name), "missing {name}");
+    }
+}
+
+#[test]
+fn help_works() {
+    let o = metamer(&["--help"]);
+    assert!(o.status.success());
+    assert!(stdout(&o).contains("reconstruct"));
+}
