@@ -13,6 +13,7 @@ use metamer::core::grid::WavelengthGrid;
 use metamer::core::reconstruct::{reconstruct, Settings, Setup, SOLVERS};
 use metamer::core::solver::{ChannelOrder, Solution};
 use metamer::core::space::Target;
+use metamer::core::srgb::{EncodedSrgb, LinearSrgb};
 use rayon::prelude::*;
 use serde_json::json;
 use std::io::Write;
@@ -43,6 +44,17 @@ pub enum Format {
     Json,
     /// `wavelength_nm` then one column per colour.
     Csv,
+}
+
+/// What the numbers of `--rgb` / `--rgb-file` are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RgbSpace {
+    /// Already a target in the space of the response curves (one value per channel).
+    Target,
+    /// Linear sRGB, mapped into the response space by the stated matrix (see `src/core/space.rs`).
+    LinearSrgb,
+    /// sRGB-encoded (0–1, as in an 8-bit file divided by 255): decoded, then as linear-srgb.
+    Srgb,
 }
 
 /// The flags of `reconstruct`.
@@ -90,6 +102,9 @@ pub struct ReconstructArgs {
     /// The wavelength grid START,END,STEP in nm.
     #[arg(long, value_name = "START,END,STEP", default_value = "380,780,5")]
     pub grid: String,
+    /// What the --rgb numbers are: a target in the response space, or an sRGB pixel to map into it.
+    #[arg(long, value_enum, default_value_t = RgbSpace::Target)]
+    pub rgb_space: RgbSpace,
     /// The output format.
     #[arg(long, value_enum, default_value_t = Format::Json)]
     pub format: Format,
@@ -143,8 +158,8 @@ fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
     let settings = settings_from(args)?;
     let setup = settings.prepare()?;
     let targets: Vec<Target> = match (&args.rgb, &args.rgb_file) {
-        (Some(rgb), _) => vec![parse_target(rgb, setup.space.channels(), None)?],
-        (None, Some(path)) => read_targets(path, setup.space.channels())?,
+        (Some(rgb), _) => vec![parse_target(rgb, &setup, args.rgb_space, None)?],
+        (None, Some(path)) => read_targets(path, &setup, args.rgb_space)?,
         (None, None) => return Err(Error::BadArgument("give --rgb or --rgb-file".into())),
     };
     // All rows are solved before anything is printed, so a failure leaves no partial output.
@@ -200,8 +215,17 @@ fn parse_grid(spec: &str) -> Result<WavelengthGrid, Error> {
     }
 }
 
-/// A target from `a,b,c`: exactly `channels` finite numbers.
-fn parse_target(text: &str, channels: usize, line: Option<usize>) -> Result<Target, Error> {
+/// A target from `a,b,c`: finite numbers, one per channel (or three for an sRGB pixel, then mapped).
+fn parse_target(
+    text: &str,
+    setup: &Setup,
+    space: RgbSpace,
+    line: Option<usize>,
+) -> Result<Target, Error> {
+    let channels = match space {
+        RgbSpace::Target => setup.space.channels(),
+        RgbSpace::LinearSrgb | RgbSpace::Srgb => 3,
+    };
     let at = line.map_or(String::new(), |l| format!("line {l}: "));
     let values: Vec<f64> = text
         .split(',')
@@ -218,15 +242,24 @@ fn parse_target(text: &str, channels: usize, line: Option<usize>) -> Result<Targ
             found: values.len(),
         });
     }
-    let target = Target(values);
-    target
+    let given = Target(values);
+    given
         .validate()
         .map_err(|e| Error::BadArgument(format!("{at}{e}")))?;
-    Ok(target)
+    let rgb = |v: &[f64]| [v[0], v[1], v[2]];
+    Ok(match space {
+        RgbSpace::Target => given,
+        RgbSpace::LinearSrgb => setup
+            .space
+            .target_from_linear_srgb(LinearSrgb(rgb(&given.0))),
+        RgbSpace::Srgb => setup
+            .space
+            .target_from_linear_srgb(EncodedSrgb(rgb(&given.0)).to_linear()),
+    })
 }
 
 /// Every target of a CSV file, with the file and line named in any error.
-fn read_targets(path: &PathBuf, channels: usize) -> Result<Vec<Target>, Error> {
+fn read_targets(path: &PathBuf, setup: &Setup, space: RgbSpace) -> Result<Vec<Target>, Error> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| Error::BadArgument(format!("{}: cannot read: {e}", path.display())))?;
     let mut targets = Vec::new();
@@ -243,7 +276,7 @@ fn read_targets(path: &PathBuf, channels: usize) -> Result<Vec<Target>, Error> {
         if is_header {
             continue;
         }
-        let t = parse_target(trimmed, channels, Some(line_no))
+        let t = parse_target(trimmed, setup, space, Some(line_no))
             .map_err(|e| Error::BadArgument(format!("{}: {e}", path.display())))?;
         targets.push(t);
     }

@@ -282,3 +282,44 @@ fn help_works() {
     assert!(o.status.success());
     assert!(stdout(&o).contains("reconstruct"));
 }
+
+#[test]
+fn an_srgb_pixel_is_mapped_into_the_response_space() {
+    // sRGB-encoded white in reflectance mode is the perfect reflector: the spectrum is ≈ 1 on average.
+    let o = metamer(&[
+        "reconstruct",
+        "--rgb",
+        "1,1,1",
+        "--rgb-space",
+        "srgb",
+        "--mode",
+        "reflectance:d65",
+        "--response",
+        "cie1931-xyz",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let t: Vec<f64> = serde_json::from_value(v["target"].clone()).unwrap();
+    assert!((t[1] - 1.0).abs() < 1e-6, "Y of white is 1: {t:?}");
+    // Encoded 0.5 is linear 0.214: the same target as --rgb-space linear-srgb with that value.
+    let enc = metamer(&["reconstruct", "--rgb", "0.5,0.5,0.5", "--rgb-space", "srgb"]);
+    let lin = metamer(&[
+        "reconstruct",
+        "--rgb",
+        "0.21404114048223255,0.21404114048223255,0.21404114048223255",
+        "--rgb-space",
+        "linear-srgb",
+    ]);
+    let te: Value = serde_json::from_str(&stdout(&enc)).unwrap();
+    let tl: Value = serde_json::from_str(&stdout(&lin)).unwrap();
+    for c in 0..3 {
+        assert!(
+            (te["target"][c].as_f64().unwrap() - tl["target"][c].as_f64().unwrap()).abs() < 1e-12
+        );
+        assert!((te["target"][c].as_f64().unwrap() - 0.21404114048223255).abs() < 1e-9);
+    }
+    assert_one_line_error(
+        &metamer(&["reconstruct", "--rgb", "1,1", "--rgb-space", "srgb"]),
+        "expected 3",
+    );
+}
