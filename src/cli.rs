@@ -35,6 +35,12 @@ pub enum Command {
     Reconstruct(Box<ReconstructArgs>),
     /// List the built-in response curves, bases, constraints, illuminants and solvers.
     Curves,
+    /// Render the built-in scene from its spectra: writes spectra.csv, layout.csv and chart.exr to DIR.
+    Scene {
+        /// The folder to write into (assets/scene in a checkout).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
 }
 
 /// Output formats of `reconstruct`.
@@ -137,6 +143,7 @@ pub fn main(args: Vec<String>) -> ExitCode {
             Ok(())
         }
         Some(Command::Curves) => curves(),
+        Some(Command::Scene { out }) => write_scene(&out),
         Some(Command::Reconstruct(args)) => run_reconstruct(&args),
     };
     match result {
@@ -329,6 +336,40 @@ fn solutions_csv(solutions: &[Solution], grid: &WavelengthGrid) -> String {
         out.push('\n');
     }
     out
+}
+
+/// `metamer scene`: the built-in scene's spectra, layout and image, each written whole or not at all.
+fn write_scene(dir: &std::path::Path) -> Result<(), Error> {
+    use metamer::core::scene::{generate_patches, render, to_csv};
+    let patches = generate_patches();
+    let image = render(&patches)?;
+    let (spectra, layout) = to_csv(&patches);
+    let fail =
+        |what: &str, e: String| Error::BadArgument(format!("{}: {what}: {e}", dir.display()));
+    std::fs::create_dir_all(dir).map_err(|e| fail("cannot create", e.to_string()))?;
+    let flat: Vec<f32> = image.pixels.iter().flatten().copied().collect();
+    let buffer = image::Rgb32FImage::from_raw(image.width as u32, image.height as u32, flat)
+        .ok_or_else(|| fail("image", "size mismatch".into()))?;
+    // Each file goes to a temporary name first and is renamed into place once complete.
+    let tmp_exr = dir.join(".chart.tmp.exr");
+    buffer
+        .save(&tmp_exr)
+        .map_err(|e| fail("cannot write chart.exr", e.to_string()))?;
+    for (name, text) in [("spectra.csv", &spectra), ("layout.csv", &layout)] {
+        let tmp = dir.join(format!(".{name}.tmp"));
+        std::fs::write(&tmp, text).map_err(|e| fail(name, e.to_string()))?;
+        std::fs::rename(&tmp, dir.join(name)).map_err(|e| fail(name, e.to_string()))?;
+    }
+    std::fs::rename(&tmp_exr, dir.join("chart.exr"))
+        .map_err(|e| fail("chart.exr", e.to_string()))?;
+    eprintln!(
+        "wrote {} patches, {}×{} pixels, to {}",
+        patches.len(),
+        image.width,
+        image.height,
+        dir.display()
+    );
+    Ok(())
 }
 
 /// `metamer curves`: everything that can be named on the command line.

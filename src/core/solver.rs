@@ -25,6 +25,8 @@ use crate::core::grid::integrate;
 use crate::core::space::{Achieved, Target};
 use crate::core::system::System;
 use serde::{Deserialize, Serialize};
+use std::borrow::Borrow;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// When a colour counts as matched: ‖t − achieved‖ ≤ max(abs, rel·‖t‖), over the parts given.
@@ -220,9 +222,13 @@ pub struct Solution {
 }
 
 /// A run of the paper's cycle on one target (module doc).
+///
+/// `S` is how the run holds its [`System`]: borrowed (`&System`, from [`System::run`], for batch
+/// work) or shared (`Arc<System>`, from [`Run::shared`], for a run that outlives a stack frame,
+/// such as the explorer's live view).
 #[derive(Debug, Clone)]
-pub struct Run<'a> {
-    system: &'a System,
+pub struct Run<S: Borrow<System>> {
+    system: S,
     target: Target,
     settings: SolverSettings,
     threshold: f64,
@@ -240,23 +246,43 @@ pub struct Run<'a> {
 
 impl System {
     /// Starts a run toward `target` (errors: a non-finite target, a wrong channel count, bad settings).
-    pub fn run(&self, target: &Target, settings: &SolverSettings) -> Result<Run<'_>> {
+    pub fn run(&self, target: &Target, settings: &SolverSettings) -> Result<Run<&System>> {
+        Run::start(self, target, settings)
+    }
+
+    /// Runs the cycle toward `target` to its end.
+    pub fn solve(&self, target: &Target, settings: &SolverSettings) -> Result<Solution> {
+        Ok(self.run(target, settings)?.finish())
+    }
+}
+
+impl Run<Arc<System>> {
+    /// A run that shares ownership of its system.
+    pub fn shared(system: Arc<System>, target: &Target, settings: &SolverSettings) -> Result<Self> {
+        Run::start(system, target, settings)
+    }
+}
+
+impl<S: Borrow<System>> Run<S> {
+    fn start(system: S, target: &Target, settings: &SolverSettings) -> Result<Self> {
         target.validate()?;
         settings.validate()?;
-        if target.0.len() != self.channels() {
+        let channels = system.borrow().channels();
+        let samples = system.borrow().samples();
+        if target.0.len() != channels {
             return Err(Error::Mismatch {
                 what: "target components (one per response channel)".into(),
-                expected: self.channels(),
+                expected: channels,
                 found: target.0.len(),
             });
         }
         let threshold = settings.tolerance.threshold(target.norm());
         let mut run = Run {
-            system: self,
+            system,
             target: target.clone(),
             settings: *settings,
             threshold,
-            values: vec![0.0; self.samples()],
+            values: vec![0.0; samples],
             residual: target.0.clone(),
             norm: target.norm(),
             steps: 0,
@@ -273,19 +299,12 @@ impl System {
         Ok(run)
     }
 
-    /// Runs the cycle toward `target` to its end.
-    pub fn solve(&self, target: &Target, settings: &SolverSettings) -> Result<Solution> {
-        Ok(self.run(target, settings)?.finish())
-    }
-}
-
-impl Run<'_> {
     /// Performs one correction step; false (and nothing done) once the run has ended.
     pub fn advance(&mut self) -> bool {
         if self.status.is_some() {
             return false;
         }
-        let sys = self.system;
+        let sys: &System = self.system.borrow();
         let (n, l) = (sys.channels(), sys.samples());
         let step = sys.grid().step_nm();
         let c = match self.settings.order {
@@ -335,7 +354,7 @@ impl Run<'_> {
         if self.steps >= self.settings.max_steps {
             return Some(Status::StepCap);
         }
-        let n = self.system.channels();
+        let n = self.system.borrow().channels();
         if self.steps.is_multiple_of(n) {
             // Stall test at the end of each sweep: compare the best residual of the last window
             // with the best before it.
@@ -386,6 +405,26 @@ impl Run<'_> {
         self.status
     }
 
+    /// The target of the run.
+    pub fn target(&self) -> &Target {
+        &self.target
+    }
+
+    /// The bound on ‖t − achieved‖ that counts as converged.
+    pub fn threshold(&self) -> f64 {
+        self.threshold
+    }
+
+    /// Steps taken so far.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The system being solved.
+    pub fn system(&self) -> &System {
+        self.system.borrow()
+    }
+
     /// The smallest residual norm seen so far.
     pub fn best_residual(&self) -> f64 {
         self.best_norm
@@ -395,7 +434,7 @@ impl Run<'_> {
     pub fn finish(mut self) -> Solution {
         while self.advance() {}
         let status = self.status.unwrap_or(Status::StepCap);
-        let achieved = Achieved(self.system.response.response(&self.values));
+        let achieved = Achieved(self.system.borrow().response.response(&self.values));
         let residual = self
             .target
             .0
@@ -423,7 +462,7 @@ impl Run<'_> {
     }
 }
 
-impl Iterator for Run<'_> {
+impl<S: Borrow<System>> Iterator for Run<S> {
     type Item = StepReport;
 
     /// One step and its report; `None` once the run has ended.

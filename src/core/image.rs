@@ -1,0 +1,198 @@
+//! Images as linear RGB, whatever the file held.
+//!
+//! Integer files (PNG, JPEG, TIFF at 8 or 16 bits) are taken as sRGB-encoded and decoded with the
+//! sRGB transfer function; float files (OpenEXR, Radiance HDR) are taken as linear already, as
+//! those formats are by convention. Pixels are kept as linear sRGB in f32 (the image's own
+//! precision; the solver works in f64). Non-finite float pixels are kept, counted and reported:
+//! the solver refuses them per pixel rather than letting a NaN spread.
+
+use crate::core::srgb::{srgb_encode, LinearSrgb};
+use std::path::Path;
+
+/// How the file stored its values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Encoding {
+    /// sRGB-encoded integers of this many bits (8 or 16).
+    Srgb { bits: u8 },
+    /// Linear floating point (EXR, HDR).
+    LinearFloat,
+}
+
+/// A decoded image: linear-sRGB pixels, row by row from the top left.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearImage {
+    /// Where it came from (a path or a built-in name), for titles and messages.
+    pub name: String,
+    /// Width in pixels (≥ 1).
+    pub width: usize,
+    /// Height in pixels (≥ 1).
+    pub height: usize,
+    /// `pixels[y * width + x]`, linear sRGB.
+    pub pixels: Vec<[f32; 3]>,
+    /// How the file stored them.
+    pub encoding: Encoding,
+    /// How many pixels hold NaN or ±∞ (only possible in float files).
+    pub non_finite: usize,
+}
+
+/// Why an image could not be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ImageError {
+    /// The file could not be opened or decoded.
+    #[error("{file}: cannot read the image: {why}")]
+    Unreadable { file: String, why: String },
+    /// The image has no pixels.
+    #[error("{file}: the image is {width}×{height}: it has no pixels")]
+    Empty {
+        file: String,
+        width: u32,
+        height: u32,
+    },
+}
+
+impl LinearImage {
+    /// Reads and decodes an image file (PNG, JPEG, TIFF, OpenEXR, Radiance HDR).
+    pub fn load(path: &Path) -> Result<Self, ImageError> {
+        let file = path.display().to_string();
+        let unreadable = |why: String| ImageError::Unreadable {
+            file: file.clone(),
+            why,
+        };
+        let reader = image::ImageReader::open(path)
+            .map_err(|e| unreadable(e.to_string()))?
+            .with_guessed_format()
+            .map_err(|e| unreadable(e.to_string()))?;
+        let decoded = reader.decode().map_err(|e| unreadable(e.to_string()))?;
+        Self::from_dynamic(&file, &decoded)
+    }
+
+    /// Decodes an in-memory file (used for the built-in scene).
+    pub fn from_bytes(name: &str, bytes: &[u8]) -> Result<Self, ImageError> {
+        let decoded = image::load_from_memory(bytes).map_err(|e| ImageError::Unreadable {
+            file: name.into(),
+            why: e.to_string(),
+        })?;
+        Self::from_dynamic(name, &decoded)
+    }
+
+    /// Converts a decoded image, choosing the transfer function from its sample type.
+    pub fn from_dynamic(name: &str, img: &image::DynamicImage) -> Result<Self, ImageError> {
+        use image::DynamicImage as D;
+        let (w, h) = (img.width(), img.height());
+        if w == 0 || h == 0 {
+            return Err(ImageError::Empty {
+                file: name.into(),
+                width: w,
+                height: h,
+            });
+        }
+        let decode = |v: f32| crate::core::srgb::srgb_decode(v as f64) as f32;
+        let (pixels, encoding): (Vec<[f32; 3]>, Encoding) = match img {
+            D::ImageRgb32F(_) | D::ImageRgba32F(_) => (
+                img.to_rgb32f().pixels().map(|p| p.0).collect(),
+                Encoding::LinearFloat,
+            ),
+            D::ImageLuma8(_) | D::ImageLumaA8(_) | D::ImageRgb8(_) | D::ImageRgba8(_) => {
+                // A 256-entry table: decoding is the same for every pixel of a value.
+                let table: Vec<f32> = (0..256).map(|v| decode(v as f32 / 255.0)).collect();
+                (
+                    img.to_rgb8()
+                        .pixels()
+                        .map(|p| p.0.map(|v| table[v as usize]))
+                        .collect(),
+                    Encoding::Srgb { bits: 8 },
+                )
+            }
+            _ => (
+                img.to_rgb16()
+                    .pixels()
+                    .map(|p| p.0.map(|v| decode(v as f32 / 65535.0)))
+                    .collect(),
+                Encoding::Srgb { bits: 16 },
+            ),
+        };
+        let non_finite = pixels
+            .iter()
+            .filter(|p| p.iter().any(|v| !v.is_finite()))
+            .count();
+        Ok(Self {
+            name: name.into(),
+            width: w as usize,
+            height: h as usize,
+            pixels,
+            encoding,
+            non_finite,
+        })
+    }
+
+    /// The linear-sRGB pixel at (x, y), if inside the image.
+    pub fn pixel(&self, x: usize, y: usize) -> Option<LinearSrgb> {
+        (x < self.width && y < self.height).then(|| {
+            let p = self.pixels[y * self.width + x];
+            LinearSrgb(p.map(f64::from))
+        })
+    }
+
+    /// The pixel's value as the file stored it: 0–255 or 0–65535 for sRGB files, the float for linear ones.
+    pub fn file_value(&self, x: usize, y: usize) -> Option<[f64; 3]> {
+        let lin = self.pixel(x, y)?;
+        Some(match self.encoding {
+            Encoding::Srgb { bits } => {
+                let max = ((1u32 << bits) - 1) as f64;
+                lin.0.map(|v| (srgb_encode(v) * max).round())
+            }
+            Encoding::LinearFloat => lin.0,
+        })
+    }
+
+    /// 8-bit sRGB-encoded RGBA for display (clipped to the displayable range), row by row.
+    pub fn to_display_rgba8(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(self.pixels.len() * 4);
+        for p in &self.pixels {
+            for v in p {
+                let e = if v.is_finite() {
+                    srgb_encode(v.clamp(0.0, 1.0) as f64)
+                } else {
+                    0.0
+                };
+                out.push((e * 255.0).round() as u8);
+            }
+            out.push(255);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eight_bit_is_decoded_and_float_is_kept() {
+        let rgb8 = image::RgbImage::from_pixel(2, 1, image::Rgb([255, 128, 0]));
+        let img = LinearImage::from_dynamic("t", &image::DynamicImage::ImageRgb8(rgb8)).unwrap();
+        assert_eq!(img.encoding, Encoding::Srgb { bits: 8 });
+        let p = img.pixel(1, 0).unwrap().0;
+        assert!((p[0] - 1.0).abs() < 1e-6 && (p[1] - 0.2158605).abs() < 1e-6 && p[2] == 0.0);
+        assert_eq!(img.file_value(0, 0).unwrap(), [255.0, 128.0, 0.0]);
+
+        let mut f = image::Rgb32FImage::from_pixel(1, 1, image::Rgb([0.5, 2.0, -0.1]));
+        f.put_pixel(0, 0, image::Rgb([f32::NAN, 0.0, 0.0]));
+        let img = LinearImage::from_dynamic("f", &image::DynamicImage::ImageRgb32F(f)).unwrap();
+        assert_eq!(img.encoding, Encoding::LinearFloat);
+        assert_eq!(img.non_finite, 1);
+    }
+
+    #[test]
+    fn empty_and_unreadable_images_are_errors() {
+        let empty = image::DynamicImage::ImageRgb8(image::RgbImage::new(0, 0));
+        assert!(matches!(
+            LinearImage::from_dynamic("e", &empty),
+            Err(ImageError::Empty { .. })
+        ));
+        let e = LinearImage::from_bytes("junk.png", b"not an image").unwrap_err();
+        assert!(e.to_string().starts_with("junk.png: cannot read the image"));
+        let e = LinearImage::load(Path::new("/no/such/image.png")).unwrap_err();
+        assert!(matches!(e, ImageError::Unreadable { .. }));
+    }
+}
