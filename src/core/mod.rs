@@ -4,6 +4,7 @@
 //! and tests it alone.
 
 pub mod basis;
+pub mod batch;
 pub mod builtin;
 pub mod colorimetry;
 pub mod constraint;
@@ -13,7 +14,9 @@ pub mod error;
 pub mod grid;
 pub mod image;
 pub mod reconstruct;
+pub mod region;
 pub mod scene;
+pub mod slices;
 pub mod solver;
 pub mod space;
 pub mod srgb;

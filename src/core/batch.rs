@@ -1,0 +1,141 @@
+//! Solving many pixels at once: identical colours once, in parallel, with progress and cancel.
+//!
+//! An image has far fewer distinct colours than pixels (a chart has a few dozen, an 8-bit photo
+//! typically a few hundred thousand), so pixels are first reduced to their distinct values
+//! ([`UniqueColours`]); each is solved once on the rayon pool, in chunks, and between chunks the
+//! caller's [`Control`] is told the progress and asked whether to stop.
+
+use crate::core::reconstruct::{reconstruct, Setup};
+use crate::core::solver::{Solution, Status};
+use crate::core::space::ResponseSpace;
+use crate::core::srgb::LinearSrgb;
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// Work was stopped by the caller before it finished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("cancelled")]
+pub struct Cancelled;
+
+/// How a long computation reports progress and learns it should stop.
+pub struct Control<'a> {
+    /// Set to true (from any thread) to stop at the next chunk.
+    pub cancel: &'a AtomicBool,
+    /// Called with the fraction done, 0–1, from worker threads.
+    pub progress: &'a (dyn Fn(f32) + Sync),
+}
+
+impl Control<'_> {
+    /// True once the caller asked to stop.
+    pub fn cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+}
+
+/// The distinct colours of a set of pixels and, for each pixel, which one it is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UniqueColours {
+    /// Each distinct linear-sRGB value once, in order of first appearance.
+    pub colours: Vec<[f32; 3]>,
+    /// For pixel i, the index of its colour in `colours`.
+    pub index: Vec<u32>,
+}
+
+impl UniqueColours {
+    /// Groups `pixels` by exact value (bit pattern, so −0 and 0 differ, harmlessly).
+    pub fn of(pixels: impl Iterator<Item = [f32; 3]>) -> Self {
+        let mut seen: HashMap<[u32; 3], u32> = HashMap::new();
+        let mut colours = Vec::new();
+        let index = pixels
+            .map(|p| {
+                *seen.entry(p.map(f32::to_bits)).or_insert_with(|| {
+                    colours.push(p);
+                    (colours.len() - 1) as u32
+                })
+            })
+            .collect();
+        Self { colours, index }
+    }
+}
+
+/// The per-pixel outcome kept for maps and summaries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PixelOutcome {
+    /// How the solve ended; `None` when the pixel could not be a target (NaN or ±∞).
+    pub status: Option<Status>,
+    /// Steps taken.
+    pub steps: u32,
+    /// ‖t − achieved‖ / ‖t‖ (or ‖t − achieved‖ for black).
+    pub relative_residual: f32,
+}
+
+impl PixelOutcome {
+    fn of(s: &Solution) -> Self {
+        let norm = s.target.norm();
+        Self {
+            status: Some(s.status),
+            steps: s.steps as u32,
+            relative_residual: if norm > 0.0 {
+                (s.residual / norm) as f32
+            } else {
+                s.residual as f32
+            },
+        }
+    }
+
+    /// The outcome of a pixel that could not be solved.
+    pub const INVALID: Self = Self {
+        status: None,
+        steps: 0,
+        relative_residual: f32::NAN,
+    };
+
+    /// True unless it converged.
+    pub fn failed(&self) -> bool {
+        self.status != Some(Status::Converged)
+    }
+}
+
+/// The target of a linear-sRGB pixel in `space`.
+pub fn pixel_target(space: &ResponseSpace, p: [f32; 3]) -> crate::core::space::Target {
+    space.target_from_linear_srgb(LinearSrgb(p.map(f64::from)))
+}
+
+/// Solves every colour; `keep` extracts what the caller needs from each solution.
+///
+/// A colour that cannot be a target (non-finite) gives `None`, and does not stop the others.
+pub fn solve_colours<T: Send>(
+    setup: &Setup,
+    colours: &[[f32; 3]],
+    control: &Control,
+    keep: impl Fn(&Solution) -> T + Sync,
+) -> Result<Vec<Option<(PixelOutcome, T)>>, Cancelled> {
+    const CHUNK: usize = 256;
+    let done = AtomicUsize::new(0);
+    let total = colours.len().max(1);
+    let chunks: Vec<Option<Vec<_>>> = colours
+        .par_chunks(CHUNK)
+        .map(|chunk| {
+            if control.cancelled() {
+                return None;
+            }
+            let out: Vec<_> = chunk
+                .iter()
+                .map(|&p| {
+                    let target = pixel_target(&setup.space, p);
+                    reconstruct(&target, setup)
+                        .ok()
+                        .map(|s| (PixelOutcome::of(&s), keep(&s)))
+                })
+                .collect();
+            let d = done.fetch_add(chunk.len(), Ordering::Relaxed) + chunk.len();
+            (control.progress)(d as f32 / total as f32);
+            Some(out)
+        })
+        .collect();
+    if control.cancelled() {
+        return Err(Cancelled);
+    }
+    Ok(chunks.into_iter().flatten().flatten().collect())
+}

@@ -1,0 +1,158 @@
+//! A rectangular region of an image, solved pixel by pixel, summarised as statistics.
+//!
+//! Per wavelength it keeps the mean, the standard deviation σ and the min–max over the region's
+//! pixels (each distinct colour solved once and weighted by how many pixels have it), and per
+//! pixel the outcome, so that the ones that did not converge can be marked.
+
+use crate::core::batch::{solve_colours, Cancelled, Control, PixelOutcome, UniqueColours};
+use crate::core::image::LinearImage;
+use crate::core::reconstruct::Setup;
+use crate::core::solver::Status;
+
+/// A pixel rectangle: left, top, width, height (clipped to the image when used).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct PixelRect {
+    /// Left column.
+    pub x: usize,
+    /// Top row.
+    pub y: usize,
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+}
+
+impl PixelRect {
+    /// This rectangle clipped to an image of `width` × `height`; `None` if nothing is left.
+    pub fn clipped(&self, width: usize, height: usize) -> Option<Self> {
+        let x1 = (self.x + self.width).min(width);
+        let y1 = (self.y + self.height).min(height);
+        (self.x < x1 && self.y < y1).then_some(Self {
+            x: self.x,
+            y: self.y,
+            width: x1 - self.x,
+            height: y1 - self.y,
+        })
+    }
+
+    /// The number of pixels.
+    pub fn area(&self) -> usize {
+        self.width * self.height
+    }
+}
+
+/// The solved region.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegionResult {
+    /// The rectangle, clipped to the image.
+    pub rect: PixelRect,
+    /// Distinct colours solved.
+    pub unique: usize,
+    /// Mean spectrum over the solved pixels.
+    pub mean: Vec<f64>,
+    /// Standard deviation per wavelength.
+    pub std: Vec<f64>,
+    /// Minimum per wavelength.
+    pub min: Vec<f64>,
+    /// Maximum per wavelength.
+    pub max: Vec<f64>,
+    /// Per pixel of the rectangle, row by row.
+    pub outcomes: Vec<PixelOutcome>,
+    /// Pixels per status: converged, step cap, stalled, invalid (non-finite).
+    pub counts: [usize; 4],
+    /// The median of the steps over solved pixels.
+    pub steps_median: u32,
+    /// The most steps any pixel took.
+    pub steps_max: u32,
+    /// The largest relative residual.
+    pub residual_max: f32,
+}
+
+/// Solves every pixel of `rect` in `image` (errors only if cancelled).
+pub fn solve_region(
+    setup: &Setup,
+    image: &LinearImage,
+    rect: PixelRect,
+    control: &Control,
+) -> Result<RegionResult, Cancelled> {
+    let rect = rect
+        .clipped(image.width, image.height)
+        .unwrap_or(PixelRect {
+            x: 0,
+            y: 0,
+            width: 1,
+            height: 1,
+        });
+    let pixels = (rect.y..rect.y + rect.height).flat_map(|y| {
+        (rect.x..rect.x + rect.width).map(move |x| image.pixels[y * image.width + x])
+    });
+    let unique = UniqueColours::of(pixels);
+    let solved = solve_colours(setup, &unique.colours, control, |s| s.values.clone())?;
+    let l = setup.settings.grid.len();
+    let mut count = vec![0usize; unique.colours.len()];
+    for &i in &unique.index {
+        count[i as usize] += 1;
+    }
+    // Weighted moments over the distinct colours.
+    let (mut sum, mut sq) = (vec![0.0; l], vec![0.0; l]);
+    let (mut min, mut max) = (vec![f64::INFINITY; l], vec![f64::NEG_INFINITY; l]);
+    let mut n = 0usize;
+    for (sol, &c) in solved.iter().zip(&count) {
+        if let Some((_, values)) = sol {
+            n += c;
+            for i in 0..l {
+                let v = values[i];
+                sum[i] += v * c as f64;
+                sq[i] += v * v * c as f64;
+                min[i] = min[i].min(v);
+                max[i] = max[i].max(v);
+            }
+        }
+    }
+    let nf = n.max(1) as f64;
+    let mean: Vec<f64> = sum.iter().map(|s| s / nf).collect();
+    let std = sq
+        .iter()
+        .zip(&mean)
+        .map(|(q, m)| (q / nf - m * m).max(0.0).sqrt())
+        .collect();
+    if n == 0 {
+        min.fill(0.0);
+        max.fill(0.0);
+    }
+    let outcomes: Vec<PixelOutcome> = unique
+        .index
+        .iter()
+        .map(|&i| solved[i as usize].as_ref().map_or(PixelOutcome::INVALID, |(o, _)| *o))
+        .collect();
+    let mut counts = [0usize; 4];
+    let mut steps: Vec<u32> = Vec::with_capacity(outcomes.len());
+    let mut residual_max = 0.0f32;
+    for o in &outcomes {
+        let k = match o.status {
+            Some(Status::Converged) => 0,
+            Some(Status::StepCap) => 1,
+            Some(Status::Stalled) => 2,
+            None => 3,
+        };
+        counts[k] += 1;
+        if o.status.is_some() {
+            steps.push(o.steps);
+            residual_max = residual_max.max(o.relative_residual);
+        }
+    }
+    steps.sort_unstable();
+    Ok(RegionResult {
+        rect,
+        unique: unique.colours.len(),
+        mean,
+        std,
+        min,
+        max,
+        outcomes,
+        counts,
+        steps_median: steps.get(steps.len() / 2).copied().unwrap_or(0),
+        steps_max: steps.last().copied().unwrap_or(0),
+        residual_max,
+    })
+}
