@@ -22,10 +22,32 @@ use std::process::ExitCode;
 
 /// Reconstruct light spectra from RGB colours with the paper's iterative per-channel method.
 #[derive(Debug, Parser)]
-#[command(name = "metamer", version, about, long_about = None)]
+#[command(name = "metamer", version, about, long_about = None, args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
+    #[command(flatten)]
+    pub explorer: ExplorerArgs,
+}
+
+/// With no subcommand: open the explorer.
+#[derive(Debug, Args)]
+pub struct ExplorerArgs {
+    /// An image to open (PNG, JPEG, TIFF, OpenEXR, HDR) instead of the built-in scene.
+    #[arg(value_name = "IMAGE")]
+    pub image: Option<PathBuf>,
+    /// Render a few frames once everything is computed, save the window as this PNG, and quit.
+    #[arg(long, value_name = "FILE")]
+    pub screenshot: Option<PathBuf>,
+    /// Pick this pixel at start.
+    #[arg(long, value_name = "X,Y")]
+    pub pick: Option<String>,
+    /// Solve this region at start.
+    #[arg(long, value_name = "X,Y,W,H")]
+    pub region: Option<String>,
+    /// The view to start on: explore or slices.
+    #[arg(long, value_name = "VIEW")]
+    pub view: Option<String>,
 }
 
 /// The subcommands.
@@ -138,10 +160,7 @@ pub fn main(args: Vec<String>) -> ExitCode {
         }
     };
     let result = match cli.command {
-        None => {
-            print_help();
-            Ok(())
-        }
+        None => explorer(&cli.explorer),
         Some(Command::Curves) => curves(),
         Some(Command::Scene { out }) => write_scene(&out),
         Some(Command::Reconstruct(args)) => run_reconstruct(&args),
@@ -155,7 +174,81 @@ pub fn main(args: Vec<String>) -> ExitCode {
     }
 }
 
+/// Whole numbers separated by commas, exactly `n` of them.
+fn parse_numbers(flag: &str, text: &str, n: usize) -> Result<Vec<usize>, Error> {
+    let v: Vec<usize> = text
+        .split(',')
+        .map(|p| p.trim().parse::<usize>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| {
+            Error::BadArgument(format!(
+                "--{flag} `{text}`: expected {n} whole numbers separated by commas"
+            ))
+        })?;
+    if v.len() != n {
+        return Err(Error::BadArgument(format!(
+            "--{flag} `{text}`: expected {n} numbers, found {}",
+            v.len()
+        )));
+    }
+    Ok(v)
+}
+
+/// No subcommand: the explorer (or, built without it, the help).
+#[cfg(feature = "gui")]
+fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
+    use metamer::app::session::Tab;
+    let pick = args
+        .pick
+        .as_deref()
+        .map(|p| parse_numbers("pick", p, 2))
+        .transpose()?;
+    let region = args
+        .region
+        .as_deref()
+        .map(|r| parse_numbers("region", r, 4))
+        .transpose()?;
+    let tab = match args.view.as_deref() {
+        None => None,
+        Some("explore") => Some(Tab::Explore),
+        Some("slices") => Some(Tab::Slices),
+        Some(v) => {
+            return Err(Error::UnknownName {
+                kind: "view",
+                name: v.into(),
+                valid: "explore, slices".into(),
+            })
+        }
+    };
+    let start = metamer::app::StartOptions {
+        image: args.image.clone(),
+        pick: pick.map(|p| (p[0], p[1])),
+        region: region.map(|r| metamer::core::region::PixelRect {
+            x: r[0],
+            y: r[1],
+            width: r[2],
+            height: r[3],
+        }),
+        tab,
+        screenshot: args.screenshot.clone(),
+    };
+    metamer::app::run(start)
+        .map_err(|e| Error::BadArgument(format!("the explorer could not start: {e}")))
+}
+
+#[cfg(not(feature = "gui"))]
+fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
+    if args.image.is_some() || args.screenshot.is_some() {
+        return Err(Error::BadArgument(
+            "this build has no explorer (built without the `gui` feature)".into(),
+        ));
+    }
+    print_help();
+    Ok(())
+}
+
 /// Prints the top-level help.
+#[cfg(not(feature = "gui"))]
 pub fn print_help() {
     use clap::CommandFactory;
     let _ = Cli::command().print_help();

@@ -1,5 +1,5 @@
-//! `metamer`: with a subcommand, run it headless; with no arguments, print the help (the explorer
-//! will open here once it exists).
+//! `metamer`: with a subcommand, run it headless; with none, open the explorer on the built-in
+//! scene (or on the image given). Built without the `gui` feature, no subcommand prints the help.
 
 mod cli;
 

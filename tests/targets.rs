@@ -77,3 +77,22 @@ fn reflectance_curves_are_weighted_by_the_illuminant() {
     let (we, wa) = (e.target_of(&ones).0, a.target_of(&ones).0);
     assert!(wa[0] / wa[2] > 2.0 * we[0] / we[2]);
 }
+
+#[test]
+fn pixels_round_trip_through_targets() {
+    for (resp, mode) in [
+        ("srgb", "emission"),
+        ("cie1931-xyz", "reflectance:a"),
+        ("srgb", "reflectance:d65"),
+    ] {
+        let s = space(resp, mode);
+        let rgb = LinearSrgb([0.3, 0.6, 0.1]);
+        let back = s.linear_srgb_of(&s.target_from_linear_srgb(rgb).0);
+        for c in 0..3 {
+            assert!(
+                (back.0[c] - rgb.0[c]).abs() < 1e-9,
+                "{resp} {mode}: {back:?}"
+            );
+        }
+    }
+}

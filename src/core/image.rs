@@ -145,22 +145,28 @@ impl LinearImage {
         })
     }
 
-    /// 8-bit sRGB-encoded RGBA for display (clipped to the displayable range), row by row.
+    /// 8-bit sRGB-encoded RGBA for display, row by row; the stored values are not changed.
+    ///
+    /// A pixel brighter than the display (a component above 1, as in HDR files or saturated
+    /// lights) is scaled down as a whole, which keeps its hue; negative components (colours outside
+    /// the sRGB gamut) are then clipped to 0. Non-finite pixels are shown black.
     pub fn to_display_rgba8(&self) -> Vec<u8> {
         let mut out = Vec::with_capacity(self.pixels.len() * 4);
         for p in &self.pixels {
-            for v in p {
-                let e = if v.is_finite() {
-                    srgb_encode(v.clamp(0.0, 1.0) as f64)
-                } else {
-                    0.0
-                };
-                out.push((e * 255.0).round() as u8);
-            }
+            out.extend(display_srgb8(*p));
             out.push(255);
         }
         out
     }
+}
+
+/// The display form of one linear-sRGB pixel (see [`LinearImage::to_display_rgba8`]).
+pub fn display_srgb8(p: [f32; 3]) -> [u8; 3] {
+    if p.iter().any(|v| !v.is_finite()) {
+        return [0; 3];
+    }
+    let peak = p.iter().fold(1.0f32, |m, &v| m.max(v));
+    p.map(|v| (srgb_encode((v / peak).max(0.0) as f64) * 255.0).round() as u8)
 }
 
 #[cfg(test)]
@@ -181,6 +187,13 @@ mod tests {
         let img = LinearImage::from_dynamic("f", &image::DynamicImage::ImageRgb32F(f)).unwrap();
         assert_eq!(img.encoding, Encoding::LinearFloat);
         assert_eq!(img.non_finite, 1);
+    }
+
+    #[test]
+    fn display_keeps_the_hue_of_bright_pixels() {
+        assert_eq!(display_srgb8([0.5, 0.5, 0.5]), [188, 188, 188]);
+        assert_eq!(display_srgb8([4.0, 2.0, -1.0]), [255, 188, 0]);
+        assert_eq!(display_srgb8([f32::NAN, 0.0, 0.0]), [0, 0, 0]);
     }
 
     #[test]

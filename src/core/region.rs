@@ -48,6 +48,8 @@ pub struct RegionResult {
     pub rect: PixelRect,
     /// Distinct colours solved.
     pub unique: usize,
+    /// Mean target colour over the solved pixels.
+    pub mean_target: Vec<f64>,
     /// Mean spectrum over the solved pixels.
     pub mean: Vec<f64>,
     /// Standard deviation per wavelength.
@@ -87,7 +89,9 @@ pub fn solve_region(
         (rect.x..rect.x + rect.width).map(move |x| image.pixels[y * image.width + x])
     });
     let unique = UniqueColours::of(pixels);
-    let solved = solve_colours(setup, &unique.colours, control, |s| s.values.clone())?;
+    let solved = solve_colours(setup, &unique.colours, control, |s| {
+        (s.values.clone(), s.target.0.clone())
+    })?;
     let l = setup.settings.grid.len();
     let mut count = vec![0usize; unique.colours.len()];
     for &i in &unique.index {
@@ -97,9 +101,13 @@ pub fn solve_region(
     let (mut sum, mut sq) = (vec![0.0; l], vec![0.0; l]);
     let (mut min, mut max) = (vec![f64::INFINITY; l], vec![f64::NEG_INFINITY; l]);
     let mut n = 0usize;
+    let mut target_sum = vec![0.0; setup.space.channels()];
     for (sol, &c) in solved.iter().zip(&count) {
-        if let Some((_, values)) = sol {
+        if let Some((_, (values, target))) = sol {
             n += c;
+            for (s, t) in target_sum.iter_mut().zip(target) {
+                *s += t * c as f64;
+            }
             for i in 0..l {
                 let v = values[i];
                 sum[i] += v * c as f64;
@@ -123,7 +131,11 @@ pub fn solve_region(
     let outcomes: Vec<PixelOutcome> = unique
         .index
         .iter()
-        .map(|&i| solved[i as usize].as_ref().map_or(PixelOutcome::INVALID, |(o, _)| *o))
+        .map(|&i| {
+            solved[i as usize]
+                .as_ref()
+                .map_or(PixelOutcome::INVALID, |(o, _)| *o)
+        })
         .collect();
     let mut counts = [0usize; 4];
     let mut steps: Vec<u32> = Vec::with_capacity(outcomes.len());
@@ -145,6 +157,7 @@ pub fn solve_region(
     Ok(RegionResult {
         rect,
         unique: unique.colours.len(),
+        mean_target: target_sum.iter().map(|s| s / nf).collect(),
         mean,
         std,
         min,

@@ -49,12 +49,14 @@ pub fn compute_slices(
 ) -> Result<Slices, Cancelled> {
     let stride = stride.max(1);
     let (w, h) = (image.width.div_ceil(stride), image.height.div_ceil(stride));
-    let pixels = (0..h).flat_map(|y| {
-        (0..w).map(move |x| image.pixels[(y * stride) * image.width + x * stride])
-    });
+    let pixels = (0..h)
+        .flat_map(|y| (0..w).map(move |x| image.pixels[(y * stride) * image.width + x * stride]));
     let unique = UniqueColours::of(pixels);
     let grid = setup.settings.grid;
-    let at: Vec<(usize, f64)> = wavelengths_nm.iter().map(|&nm| position(&grid, nm)).collect();
+    let at: Vec<(usize, f64)> = wavelengths_nm
+        .iter()
+        .map(|&nm| position(&grid, nm))
+        .collect();
     let solved = solve_colours(setup, &unique.colours, control, |s| {
         at.iter()
             .map(|&(i, t)| ((1.0 - t) * s.values[i] + t * s.values[i + 1]) as f32)

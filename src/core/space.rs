@@ -236,6 +236,20 @@ impl ResponseSpace {
         Target((&self.mapping.from_xyz * adapted).iter().copied().collect())
     }
 
+    /// The linear-sRGB pixel of a colour of this space: the inverse of
+    /// [`ResponseSpace::target_from_linear_srgb`] (through M⁺, exact when the set is linear in XYZ).
+    pub fn linear_srgb_of(&self, colour: &[f64]) -> LinearSrgb {
+        let mut xyz = self.xyz_of(colour).0;
+        if matches!(self.mode, Mode::Reflectance { .. }) {
+            let d65 = xy_to_xyz_unit(SRGB_WHITE_XY);
+            for k in 0..3 {
+                xyz[k] *= d65[k] / self.white.0[k];
+            }
+        }
+        let rgb = crate::core::srgb::xyz_to_srgb_matrix() * nalgebra::Vector3::from(xyz);
+        LinearSrgb([rgb[0], rgb[1], rgb[2]])
+    }
+
     /// XYZ of a colour in this space, through M⁺ (exact when the set is linear in XYZ and N = 3).
     pub fn xyz_of(&self, colour: &[f64]) -> Xyz {
         let v = &self.mapping.to_xyz * DVector::from_column_slice(colour);

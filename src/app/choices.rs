@@ -1,0 +1,161 @@
+//! The explorer's editable settings, as the user chooses them, and their translation to core
+//! [`Settings`]. This is what persists between runs (serde).
+
+use crate::core::reconstruct::Settings;
+use serde::{Deserialize, Serialize};
+
+/// Which basis functions, as chosen in the settings panel.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum BasisChoice {
+    /// The response curves themselves (the paper's default).
+    Response,
+    /// CRT phosphor emission spectra.
+    Phosphors,
+    /// Constant, sine, cosine (Glassner 1989).
+    Glassner,
+    /// One Gaussian per channel: (centre nm, σ nm).
+    Gaussians(Vec<(f64, f64)>),
+    /// A CSV file.
+    Csv(String),
+}
+
+/// One link of the constraint chain, with its parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum ConstraintChoice {
+    /// S ≥ 0.
+    NonNegative,
+    /// lo ≤ S ≤ hi.
+    Box { lo: f64, hi: f64 },
+    /// |ΔS| ≤ d per grid step.
+    Slope { d: f64 },
+    /// Gaussian blur, σ nm.
+    Smooth { sigma_nm: f64 },
+    /// S = 0 outside [lo, hi] nm.
+    Band { lo_nm: f64, hi_nm: f64 },
+}
+
+impl ConstraintChoice {
+    /// Every kind with default parameters, for the "add" menu.
+    pub const KINDS: [ConstraintChoice; 5] = [
+        ConstraintChoice::NonNegative,
+        ConstraintChoice::Box { lo: 0.0, hi: 1.0 },
+        ConstraintChoice::Slope { d: 0.05 },
+        ConstraintChoice::Smooth { sigma_nm: 15.0 },
+        ConstraintChoice::Band {
+            lo_nm: 400.0,
+            hi_nm: 700.0,
+        },
+    ];
+
+    /// The core spelling, e.g. `box:0,1`.
+    pub fn spec(&self) -> String {
+        match *self {
+            Self::NonNegative => "nonneg".into(),
+            Self::Box { lo, hi } => format!("box:{lo},{hi}"),
+            Self::Slope { d } => format!("slope:{d}"),
+            Self::Smooth { sigma_nm } => format!("smooth:{sigma_nm}"),
+            Self::Band { lo_nm, hi_nm } => format!("band:{lo_nm},{hi_nm}"),
+        }
+    }
+
+    /// A short name for menus.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Self::NonNegative => "non-negative",
+            Self::Box { .. } => "box",
+            Self::Slope { .. } => "slope limit",
+            Self::Smooth { .. } => "smooth",
+            Self::Band { .. } => "band",
+        }
+    }
+
+    /// What it does, for tooltips.
+    pub fn help(&self) -> &'static str {
+        match self {
+            Self::NonNegative => "S(λ) ≥ 0: negative samples are set to 0 after every step (the paper's choice).",
+            Self::Box { .. } => "LO ≤ S(λ) ≤ HI: samples are clipped; [0, 1] is a physical reflectance.",
+            Self::Slope { .. } => "|S(λ[i+1]) − S(λ[i])| ≤ D per grid step: the mean of a forward and a backward clamping pass.",
+            Self::Smooth { .. } => "Gaussian blur of standard deviation σ nm. An operator, not a bound: the cycle usually settles slightly off the colour, and says so (stalled).",
+            Self::Band { .. } => "S(λ) = 0 outside LO–HI nm.",
+        }
+    }
+}
+
+/// Every choice the settings panel offers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Choices {
+    /// A built-in response set name, or a CSV path.
+    pub response: String,
+    /// The basis.
+    pub basis: BasisChoice,
+    /// The constraint chain, in order.
+    pub constraints: Vec<ConstraintChoice>,
+    /// Reflectance (true) or emission mode.
+    pub reflectance: bool,
+    /// The illuminant in reflectance mode (built-in name or CSV path).
+    pub illuminant: String,
+    /// Relative tolerance.
+    pub rel_eps: f64,
+    /// Absolute tolerance, when enabled.
+    pub abs_eps: Option<f64>,
+    /// Step cap.
+    pub max_steps: usize,
+    /// `cyclic` or `largest-residual`.
+    pub order: String,
+}
+
+impl Default for Choices {
+    /// The built-in scene's natural reading: ColorChecker reflectances under D65, linear sRGB,
+    /// the paper's basis and constraint.
+    fn default() -> Self {
+        Self {
+            response: "srgb".into(),
+            basis: BasisChoice::Response,
+            constraints: vec![ConstraintChoice::NonNegative],
+            reflectance: true,
+            illuminant: "d65".into(),
+            rel_eps: 1e-6,
+            abs_eps: None,
+            max_steps: 100_000,
+            order: "cyclic".into(),
+        }
+    }
+}
+
+impl Choices {
+    /// The core settings these choices name.
+    pub fn to_settings(&self) -> Settings {
+        let basis = match &self.basis {
+            BasisChoice::Response => "response".to_string(),
+            BasisChoice::Phosphors => "phosphors".into(),
+            BasisChoice::Glassner => "glassner".into(),
+            BasisChoice::Gaussians(b) => format!(
+                "gaussian:{}",
+                b.iter()
+                    .map(|(c, w)| format!("{c}/{w}"))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            ),
+            BasisChoice::Csv(path) => path.clone(),
+        };
+        let mut constraints: Vec<String> = self.constraints.iter().map(|c| c.spec()).collect();
+        if constraints.is_empty() {
+            constraints.push("none".into());
+        }
+        Settings {
+            response: self.response.clone(),
+            basis,
+            constraints,
+            mode: if self.reflectance {
+                format!("reflectance:{}", self.illuminant)
+            } else {
+                "emission".into()
+            },
+            eps: self.abs_eps,
+            rel_eps: Some(self.rel_eps),
+            max_steps: self.max_steps,
+            order: self.order.clone(),
+            ..Settings::default()
+        }
+    }
+}

@@ -1,0 +1,36 @@
+//! What the panels ask for. A panel never changes shared state in the middle of a frame: it emits a
+//! [`Command`], and [`super::explorer::Explorer`] applies all of them in one place between frames.
+
+use crate::core::region::PixelRect;
+use std::path::PathBuf;
+
+/// A request from the UI.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// Open the native file dialog to choose an image.
+    OpenDialog,
+    /// Load the image at this path (dialog, drag-and-drop or command line).
+    LoadImage(PathBuf),
+    /// Go back to the built-in scene.
+    LoadBuiltin,
+    /// Pick one pixel and watch its reconstruction converge.
+    Pick { x: usize, y: usize },
+    /// Solve every pixel of a rectangle.
+    SelectRegion(PixelRect),
+    /// A setting changed: rebuild the problem and re-run what is shown.
+    SettingsChanged,
+    /// Play the live run.
+    Play,
+    /// Pause it.
+    Pause,
+    /// One step of it.
+    Step,
+    /// Start it again from S = 0.
+    Reset,
+    /// The speed of play changed (steps per second; infinity for as fast as possible).
+    Speed(f64),
+    /// Stop solving the region.
+    CancelRegion,
+    /// Stop computing the slices.
+    CancelSlices,
+}

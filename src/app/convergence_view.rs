@@ -1,0 +1,228 @@
+//! The convergence view: play, pause, single step, reset and speed; the residual on a log scale
+//! against step or time; the final status and residual, plainly. For a region: its summary.
+
+use super::command::Command;
+use super::live_run::MAX_SPEED;
+use super::session::{Selection, Session};
+use crate::core::solver::Status;
+use egui::{Color32, RichText};
+use egui_plot::{HLine, Legend, Line, Plot, PlotPoints};
+
+/// How a status reads to a person.
+pub fn status_text(status: Option<Status>) -> (&'static str, Color32) {
+    match status {
+        None => ("running", Color32::LIGHT_BLUE),
+        Some(Status::Converged) => ("converged", Color32::from_rgb(90, 220, 120)),
+        Some(Status::StepCap) => ("step cap reached", Color32::from_rgb(255, 170, 60)),
+        Some(Status::Stalled) => ("stalled", Color32::from_rgb(255, 110, 110)),
+    }
+}
+
+/// The view.
+pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
+    if let Selection::Region(_) = session.selection {
+        region_ui(ui, session, out);
+        return;
+    }
+    ui.horizontal_wrapped(|ui| {
+        ui.strong("Convergence");
+        let playing = session.live.as_ref().is_some_and(|l| l.state.playing);
+        let finished = session
+            .live
+            .as_ref()
+            .is_none_or(|l| l.state.status.is_some());
+        if playing {
+            if ui
+                .button("⏸ Pause")
+                .on_hover_text("Pause the run")
+                .clicked()
+            {
+                out.push(Command::Pause);
+            }
+        } else if ui
+            .add_enabled(!finished, egui::Button::new("▶ Play"))
+            .on_hover_text("Run the cycle step by step at the chosen speed")
+            .clicked()
+        {
+            out.push(Command::Play);
+        }
+        if ui
+            .add_enabled(!finished, egui::Button::new("⏭ Step"))
+            .on_hover_text("One correction step (one channel)")
+            .clicked()
+        {
+            out.push(Command::Step);
+        }
+        if ui
+            .add_enabled(session.live.is_some(), egui::Button::new("⟲ Reset"))
+            .on_hover_text("Start again from S = 0, paused")
+            .clicked()
+        {
+            out.push(Command::Reset);
+        }
+        let mut speed = session.saved.view.speed;
+        let mut max = speed.is_infinite();
+        let mut finite = if max { 1000.0 } else { speed };
+        let slider = ui.add_enabled(
+            !max,
+            egui::Slider::new(&mut finite, 1.0..=10_000.0)
+                .logarithmic(true)
+                .suffix(" steps/s")
+                .text("speed"),
+        );
+        let toggle = ui.checkbox(&mut max, "max").on_hover_text(
+            "As fast as the machine goes (the view updates about 60 times a second)",
+        );
+        if slider.changed() || toggle.changed() {
+            speed = if max { MAX_SPEED } else { finite };
+            out.push(Command::Speed(speed));
+        }
+        ui.separator();
+        ui.selectable_value(&mut session.saved.view.time_axis, false, "vs step")
+            .on_hover_text("Residual against step number");
+        ui.selectable_value(&mut session.saved.view.time_axis, true, "vs time")
+            .on_hover_text("Residual against solver time (pauses excluded)");
+    });
+    let Some(live) = &session.live else {
+        ui.weak("No run: pick a pixel.");
+        return;
+    };
+    let s = &live.state;
+    let (text, colour) = status_text(s.status);
+    let rel = s.residual_norm() / s.target.norm().max(f64::MIN_POSITIVE);
+    ui.horizontal(|ui| {
+        ui.label(RichText::new(text).color(colour).strong().size(16.0));
+        ui.label(format!(
+            "after {} steps · residual {:.3e} (relative {:.2e}) · tolerance {:.1e}",
+            s.steps(),
+            s.residual_norm(),
+            rel,
+            s.threshold
+        ));
+    });
+    if s.status == Some(Status::Stalled) {
+        ui.colored_label(
+            Color32::from_rgb(255, 170, 120),
+            "The residual stopped falling: under this constraint the cycle settled off the target.",
+        );
+    }
+    let time_axis = session.saved.view.time_axis;
+    // Thin very long traces for drawing; the last point is always kept.
+    let every = (s.trace.len() / 4000).max(1);
+    let pts: PlotPoints = s
+        .trace
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i % every == 0 || *i + 1 == s.trace.len())
+        .filter(|(_, p)| p.residual > 0.0)
+        .map(|(_, p)| {
+            let x = if time_axis {
+                p.elapsed_s * 1e6
+            } else {
+                p.step as f64
+            };
+            [x, p.residual.log10()]
+        })
+        .collect();
+    Plot::new("convergence")
+        .legend(Legend::default())
+        .x_axis_label(if time_axis {
+            "solver time (µs)"
+        } else {
+            "step"
+        })
+        .y_axis_label("|t − achieved|")
+        .y_grid_spacer(egui_plot::log_grid_spacer(10))
+        .y_axis_formatter(|mark, _| format!("1e{:.0}", mark.value))
+        .label_formatter(move |pos| {
+            let p = match pos {
+                egui_plot::HoverPosition::NearDataPoint { position, .. } => position,
+                egui_plot::HoverPosition::Elsewhere { position } => position,
+            };
+            let x = if time_axis {
+                format!("{:.1} µs", p.x)
+            } else {
+                format!("step {:.0}", p.x)
+            };
+            Some(format!("{x}\nresidual {:.3e}", 10f64.powf(p.y)))
+        })
+        .show(ui, |plot| {
+            plot.line(
+                Line::new("residual", pts)
+                    .color(Color32::from_rgb(120, 190, 255))
+                    .width(2.0),
+            );
+            if s.threshold > 0.0 {
+                plot.hline(
+                    HLine::new("tolerance", s.threshold.log10())
+                        .color(Color32::from_rgb(90, 220, 120)),
+                );
+            }
+        });
+}
+
+fn region_ui(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {
+    ui.strong("Region");
+    if let Some(job) = &session.region_job {
+        ui.horizontal(|ui| {
+            ui.add(
+                egui::ProgressBar::new(job.progress())
+                    .show_percentage()
+                    .desired_width(260.0),
+            );
+            if ui
+                .button("Cancel")
+                .on_hover_text("Stop solving the region")
+                .clicked()
+            {
+                out.push(Command::CancelRegion);
+            }
+        });
+        return;
+    }
+    let Some(r) = &session.region else {
+        ui.weak("No result (cancelled, or the settings have an error).");
+        return;
+    };
+    let n = r.rect.area();
+    egui::Grid::new("region_summary")
+        .striped(true)
+        .show(ui, |ui| {
+            ui.label("pixels");
+            ui.label(format!(
+                "{n} ({}×{} at {}, {}), {} distinct colours",
+                r.rect.width, r.rect.height, r.rect.x, r.rect.y, r.unique
+            ));
+            ui.end_row();
+            for (i, name) in ["converged", "step cap", "stalled", "not a colour (NaN/∞)"]
+                .iter()
+                .enumerate()
+            {
+                let (_, colour) = status_text(match i {
+                    0 => Some(Status::Converged),
+                    1 => Some(Status::StepCap),
+                    2 => Some(Status::Stalled),
+                    _ => None,
+                });
+                ui.colored_label(colour, *name);
+                ui.label(format!(
+                    "{} ({:.1} %)",
+                    r.counts[i],
+                    100.0 * r.counts[i] as f64 / n as f64
+                ));
+                ui.end_row();
+            }
+            ui.label("steps");
+            ui.label(format!("median {}, max {}", r.steps_median, r.steps_max));
+            ui.end_row();
+            ui.label("relative residual");
+            ui.label(format!("max {:.2e}", r.residual_max));
+            ui.end_row();
+        });
+    if r.counts[1..].iter().any(|&c| c > 0) {
+        ui.colored_label(
+            Color32::from_rgb(255, 0, 255),
+            "Pixels that did not converge are marked in magenta on the image.",
+        );
+    }
+}

@@ -1,0 +1,468 @@
+//! The explorer: composes the panels, applies their commands between frames, and drains the
+//! background jobs. It draws nothing itself beyond the layout.
+
+use super::command::Command;
+use super::image_view::ImageView;
+use super::job::{Exec, Job};
+use super::live_run::LiveRun;
+use super::screenshot::Screenshot;
+use super::session::{Saved, Selection, Session, Tab};
+use super::{convergence_view, settings_panel, slices_view, spectrum_view, status_bar};
+use crate::core::image::LinearImage;
+use crate::core::region::solve_region;
+use crate::core::slices::compute_slices;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// How the explorer starts.
+#[derive(Debug, Clone, Default)]
+pub struct StartOptions {
+    /// An image to open instead of the built-in scene.
+    pub image: Option<PathBuf>,
+    /// A pixel to pick at start (default: a ColorChecker patch of the built-in scene).
+    pub pick: Option<(usize, usize)>,
+    /// A region to solve at start.
+    pub region: Option<crate::core::region::PixelRect>,
+    /// The view to start on.
+    pub tab: Option<Tab>,
+    /// Save a screenshot here once everything is computed, then quit.
+    pub screenshot: Option<PathBuf>,
+}
+
+/// The app.
+pub struct Explorer {
+    /// All the data.
+    pub session: Session,
+    /// Where jobs run (inline in tests).
+    pub exec: Exec,
+    commands: Vec<Command>,
+    image_view: ImageView,
+    slice_textures: slices_view::SliceTextures,
+    screenshot: Option<Screenshot>,
+    ctx: egui::Context,
+}
+
+impl Explorer {
+    /// An explorer on `ctx`, restoring `saved` settings.
+    pub fn new(ctx: &egui::Context, saved: Saved, exec: Exec, start: StartOptions) -> Self {
+        let mut app = Self {
+            session: Session::new(saved),
+            exec,
+            commands: Vec::new(),
+            image_view: ImageView::default(),
+            slice_textures: Default::default(),
+            screenshot: start.screenshot.map(Screenshot::new),
+            ctx: ctx.clone(),
+        };
+        if let Some(tab) = start.tab {
+            app.session.saved.view.tab = tab;
+        }
+        match (&start.image, start.pick, start.region) {
+            (Some(path), _, _) => app.commands.push(Command::LoadImage(path.clone())),
+            (None, _, Some(rect)) => app.commands.push(Command::SelectRegion(rect)),
+            (None, Some((x, y)), None) => app.commands.push(Command::Pick { x, y }),
+            (None, None, None) => {
+                // Start on a pick so the first view already shows a spectrum converging.
+                if let Some(p) = app.session.scene.as_ref().and_then(|s| s.patches.get(7)) {
+                    let [x, y, w, h] = p.rect;
+                    app.commands.push(Command::Pick {
+                        x: x + w / 2,
+                        y: y + h / 2,
+                    });
+                }
+            }
+        }
+        if start.image.is_some() {
+            if let Some(rect) = start.region {
+                app.commands.push(Command::SelectRegion(rect));
+            } else if let Some((x, y)) = start.pick {
+                app.commands.push(Command::Pick { x, y });
+            }
+        }
+        app.apply_commands();
+        app
+    }
+
+    /// Where the centre of image pixel (x, y) was drawn last frame, in UI points (for tests that
+    /// click on the image as a person would).
+    pub fn ui_pos_of_pixel(&self, x: usize, y: usize) -> Option<egui::Pos2> {
+        self.image_view
+            .last_transform
+            .map(|t| t.ui_from_image(egui::vec2(x as f32 + 0.5, y as f32 + 0.5)))
+    }
+
+    /// Queues a command, as a panel would (tests use this too).
+    pub fn command(&mut self, c: Command) {
+        self.commands.push(c);
+        self.ctx.request_repaint();
+    }
+
+    fn apply_commands(&mut self) {
+        let commands = std::mem::take(&mut self.commands);
+        for c in commands {
+            self.apply(c);
+        }
+    }
+
+    /// Applies one command to the session.
+    pub fn apply(&mut self, c: Command) {
+        let s = &mut self.session;
+        match c {
+            Command::OpenDialog => {
+                let picked = rfd::FileDialog::new()
+                    .add_filter(
+                        "images",
+                        &["png", "jpg", "jpeg", "tif", "tiff", "exr", "hdr"],
+                    )
+                    .pick_file();
+                if let Some(path) = picked {
+                    self.apply(Command::LoadImage(path));
+                }
+            }
+            Command::LoadImage(path) => {
+                s.info(format!("loading {}…", path.display()));
+                s.load_job = Some(Job::start("load-image", self.exec, &self.ctx, move |_| {
+                    LinearImage::load(&path)
+                }));
+                self.poll_load();
+            }
+            Command::LoadBuiltin => {
+                let scene = Arc::new(crate::core::scene::Scene::builtin());
+                let image = scene.image.clone();
+                s.scene = Some(scene);
+                self.replace_image(image);
+            }
+            Command::Pick { x, y } => {
+                if x < s.image.width && y < s.image.height {
+                    s.selection = Selection::Pixel { x, y };
+                    s.region = None;
+                    s.region_job = None;
+                    self.start_live(true);
+                }
+            }
+            Command::SelectRegion(rect) => {
+                let Some(rect) = rect.clipped(s.image.width, s.image.height) else {
+                    return;
+                };
+                s.selection = Selection::Region(rect);
+                s.live = None;
+                self.start_region();
+            }
+            Command::SettingsChanged => {
+                s.setup = s
+                    .saved
+                    .choices
+                    .to_settings()
+                    .prepare()
+                    .map(Arc::new)
+                    .map_err(|e| e.to_string());
+                s.settings_generation += 1;
+                match &s.setup {
+                    Ok(_) => s.notice = None,
+                    Err(e) => {
+                        let e = e.clone();
+                        s.error(format!("settings: {e}"));
+                    }
+                }
+                match s.selection {
+                    Selection::Pixel { .. } => self.start_live(true),
+                    Selection::Region(_) => self.start_region(),
+                    Selection::None => {}
+                }
+            }
+            Command::Play => {
+                if let Some(l) = &mut s.live {
+                    l.play();
+                }
+            }
+            Command::Pause => {
+                if let Some(l) = &mut s.live {
+                    l.pause();
+                }
+            }
+            Command::Step => {
+                if let Some(l) = &mut s.live {
+                    l.step();
+                }
+            }
+            Command::Reset => self.start_live(false),
+            Command::Speed(v) => {
+                s.saved.view.speed = v;
+                if let Some(l) = &mut s.live {
+                    l.set_speed(v);
+                }
+            }
+            Command::CancelRegion => {
+                if let Some(j) = &s.region_job {
+                    j.cancel();
+                }
+            }
+            Command::CancelSlices => {
+                for j in [&s.slices.job, &s.slice_single.job].into_iter().flatten() {
+                    j.cancel();
+                }
+            }
+        }
+    }
+
+    fn replace_image(&mut self, image: LinearImage) {
+        let s = &mut self.session;
+        if image.non_finite > 0 {
+            s.info(format!(
+                "{}: {} pixel(s) are NaN or infinite; they are not solved",
+                image.name, image.non_finite
+            ));
+        } else {
+            s.info(format!("{} ({}×{})", image.name, image.width, image.height));
+        }
+        s.image = Arc::new(image);
+        s.image_generation += 1;
+        s.selection = Selection::None;
+        s.live = None;
+        s.region = None;
+        s.region_job = None;
+        s.slices = Default::default();
+        s.slice_single = Default::default();
+        self.image_view.reset();
+    }
+
+    fn poll_load(&mut self) {
+        let Some(job) = &mut self.session.load_job else {
+            return;
+        };
+        let Some(result) = job.poll() else {
+            return;
+        };
+        self.session.load_job = None;
+        match result {
+            Ok(image) => {
+                self.session.scene = None;
+                self.replace_image(image);
+            }
+            // The current image stays.
+            Err(e) => self.session.error(e.to_string()),
+        }
+    }
+
+    /// (Re)starts the live run of the picked pixel; it plays at once if `play`.
+    fn start_live(&mut self, play: bool) {
+        let s = &mut self.session;
+        s.live = None;
+        let Selection::Pixel { x, y } = s.selection else {
+            return;
+        };
+        let Ok(setup) = &s.setup else {
+            return;
+        };
+        let Some(pixel) = s.image.pixel(x, y) else {
+            return;
+        };
+        let target = setup.space.target_from_linear_srgb(pixel);
+        let system = Arc::new(setup.system.clone());
+        match LiveRun::start(
+            system,
+            &target,
+            &setup.solver,
+            self.exec,
+            play,
+            s.saved.view.speed,
+            &self.ctx,
+        ) {
+            Ok(live) => s.live = Some(live),
+            Err(e) => s.error(format!("pixel ({x}, {y}): {e}")),
+        }
+    }
+
+    fn start_region(&mut self) {
+        let s = &mut self.session;
+        s.region = None;
+        let (Selection::Region(rect), Ok(setup)) = (s.selection, &s.setup) else {
+            return;
+        };
+        let (setup, image) = (setup.clone(), s.image.clone());
+        s.region_job = Some(Job::start("region", self.exec, &self.ctx, move |p| {
+            p.with_control(|c| solve_region(&setup, &image, rect, c))
+        }));
+        self.poll_jobs();
+    }
+
+    /// Starts the slices that the view shows if they are missing or stale.
+    fn ensure_slices(&mut self) {
+        let s = &mut self.session;
+        let Ok(setup) = &s.setup else {
+            return;
+        };
+        let setup = setup.clone();
+        let (settings, image) = (s.settings_generation, s.image.clone());
+        let grid_wl = s.saved.view.slice_wavelengths.clone();
+        let single_wl = vec![s.saved.view.slice_wavelength];
+        for (cache, wl) in [(&mut s.slices, grid_wl), (&mut s.slice_single, single_wl)] {
+            let key = (settings, s.image_generation, wl.clone());
+            if cache.key.as_ref() != Some(&key) {
+                cache.key = Some(key);
+                cache.slices = None;
+                cache.generation += 1;
+                cache.job = None;
+                // The preview reads about 256 pixels along the longer side.
+                let stride = (image.width.max(image.height) / 256).max(1);
+                start_slices(
+                    cache,
+                    setup.clone(),
+                    image.clone(),
+                    wl,
+                    stride,
+                    self.exec,
+                    &self.ctx,
+                );
+            }
+        }
+    }
+
+    fn poll_jobs(&mut self) {
+        self.poll_load();
+        let s = &mut self.session;
+        if let Some(live) = &mut s.live {
+            live.poll();
+        }
+        if let Some(job) = &mut s.region_job {
+            if let Some(result) = job.poll() {
+                s.region_job = None;
+                match result {
+                    Ok(r) => {
+                        s.region = Some(Arc::new(r));
+                        s.region_generation += 1;
+                    }
+                    Err(_) => s.info("region cancelled"),
+                }
+            }
+        }
+        let image = s.image.clone();
+        let setup = s.setup.clone();
+        for cache in [&mut s.slices, &mut s.slice_single] {
+            poll_slices(cache, &setup, &image, self.exec, &self.ctx, &mut s.notice);
+        }
+    }
+}
+
+/// Takes a finished slice job; after a preview, starts the full resolution.
+fn poll_slices(
+    cache: &mut super::session::SliceCache,
+    setup: &Result<Arc<crate::core::reconstruct::Setup>, String>,
+    image: &Arc<LinearImage>,
+    exec: Exec,
+    ctx: &egui::Context,
+    notice: &mut Option<super::session::Notice>,
+) {
+    let Some(result) = cache.job.as_mut().and_then(|j| j.poll()) else {
+        return;
+    };
+    let stride = cache.job_stride;
+    cache.job = None;
+    match result {
+        Ok(slices) => {
+            cache.slices = Some(Arc::new(slices));
+            cache.generation += 1;
+            if let (true, Ok(setup), Some(key)) = (stride > 1, setup, &cache.key) {
+                let wl = key.2.clone();
+                start_slices(cache, setup.clone(), image.clone(), wl, 1, exec, ctx);
+                // Inline jobs have finished already: take the full-size result now.
+                poll_slices(cache, &Ok(setup.clone()), image, exec, ctx, notice);
+            }
+        }
+        Err(_) => {
+            *notice = Some(super::session::Notice {
+                text: "slices cancelled".into(),
+                error: false,
+            });
+        }
+    }
+}
+
+fn start_slices(
+    cache: &mut super::session::SliceCache,
+    setup: Arc<crate::core::reconstruct::Setup>,
+    image: Arc<LinearImage>,
+    wavelengths: Vec<f64>,
+    stride: usize,
+    exec: Exec,
+    ctx: &egui::Context,
+) {
+    cache.job_stride = stride;
+    let label = if stride > 1 {
+        "slices-preview"
+    } else {
+        "slices"
+    };
+    cache.job = Some(Job::start(label, exec, ctx, move |p| {
+        p.with_control(|c| compute_slices(&setup, &image, &wavelengths, stride, c))
+    }));
+}
+
+impl eframe::App for Explorer {
+    fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .collect()
+        });
+        if let Some(path) = dropped.into_iter().next() {
+            self.commands.push(Command::LoadImage(path));
+        }
+        self.apply_commands();
+        if self.session.saved.view.tab == Tab::Slices {
+            self.ensure_slices();
+        }
+        self.poll_jobs();
+        if let Some(shot) = &mut self.screenshot {
+            shot.logic(ctx, self.session.busy());
+        }
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let mut out = Vec::new();
+        egui::Panel::top("top_bar").show(ui, |ui| {
+            status_bar::ui(ui, &mut self.session, &mut out);
+        });
+        egui::Panel::left("settings")
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
+                settings_panel::ui(ui, &mut self.session, &mut out);
+            });
+        egui::CentralPanel::default_margins().show(ui, |ui| match self.session.saved.view.tab {
+            Tab::Explore => {
+                let h = ui.available_height();
+                ui.columns(2, |cols| {
+                    self.image_view.ui(&mut cols[0], &self.session, &mut out);
+                    let spectrum_h = (h * 0.55).max(200.0);
+                    cols[1].allocate_ui(egui::vec2(cols[1].available_width(), spectrum_h), |ui| {
+                        spectrum_view::ui(ui, &mut self.session);
+                    });
+                    convergence_view::ui(&mut cols[1], &mut self.session, &mut out);
+                });
+            }
+            Tab::Slices => {
+                slices_view::ui(
+                    ui,
+                    &mut self.session,
+                    &mut self.image_view,
+                    &mut self.slice_textures,
+                    &mut out,
+                );
+            }
+        });
+        if !out.is_empty() {
+            self.commands.extend(out);
+            ui.ctx().request_repaint();
+        }
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        // A screenshot run starts from defaults and must not overwrite the user's settings.
+        if self.screenshot.is_none() {
+            eframe::set_value(storage, eframe::APP_KEY, &self.session.saved);
+        }
+    }
+}

@@ -1,0 +1,207 @@
+//! The one owner of the explorer's data: image, truth, settings, selection, results and jobs.
+//! Panels borrow from it; only [`super::explorer::Explorer::apply`] changes it, between frames.
+
+use super::choices::Choices;
+use super::job::Job;
+use super::live_run::LiveRun;
+use crate::core::batch::Cancelled;
+use crate::core::image::{ImageError, LinearImage};
+use crate::core::reconstruct::Setup;
+use crate::core::region::{PixelRect, RegionResult};
+use crate::core::scene::Scene;
+use crate::core::slices::Slices;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// The views of the central area.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Tab {
+    /// Image, pick, spectrum and convergence.
+    Explore,
+    /// Monochromatic slices (the paper's Fig. 2).
+    Slices,
+}
+
+/// How the region's spread is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Spread {
+    /// Minimum to maximum per wavelength.
+    MinMax,
+    /// Mean ± one standard deviation.
+    Sigma,
+}
+
+/// View options that persist between runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ViewOptions {
+    /// The central view.
+    pub tab: Tab,
+    /// Live-run speed in steps per second (infinity: as fast as possible).
+    pub speed: f64,
+    /// Overlay the response curves on the spectrum plot.
+    pub show_response: bool,
+    /// Overlay the true spectrum where the scene has one.
+    pub show_truth: bool,
+    /// Overlay the last correction k·Base_c.
+    pub show_correction: bool,
+    /// The convergence plot's x axis: time (true) or step.
+    pub time_axis: bool,
+    /// The region's band.
+    pub spread: Spread,
+    /// The wavelengths of the slice grid, nm.
+    pub slice_wavelengths: Vec<f64>,
+    /// The wavelength of the large slice, nm.
+    pub slice_wavelength: f64,
+    /// Tint slices with the wavelength's colour (else grey).
+    pub slice_tint: bool,
+}
+
+impl Default for ViewOptions {
+    fn default() -> Self {
+        Self {
+            tab: Tab::Explore,
+            speed: 30.0,
+            show_response: false,
+            show_truth: true,
+            show_correction: true,
+            time_axis: false,
+            spread: Spread::MinMax,
+            slice_wavelengths: (0..7).map(|i| 400.0 + 50.0 * i as f64).collect(),
+            slice_wavelength: 550.0,
+            slice_tint: true,
+        }
+    }
+}
+
+/// What is saved between runs (eframe persistence).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Saved {
+    /// The settings.
+    pub choices: Choices,
+    /// The view options.
+    pub view: ViewOptions,
+}
+
+/// What is selected on the image.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Selection {
+    /// Nothing.
+    None,
+    /// One pixel.
+    Pixel { x: usize, y: usize },
+    /// A rectangle.
+    Region(PixelRect),
+}
+
+/// Slices for one (settings, image, wavelengths) key: a preview, then full resolution.
+#[derive(Default)]
+pub struct SliceCache {
+    /// What the slices were computed for: (settings generation, image generation, wavelengths).
+    pub key: Option<(u64, u64, Vec<f64>)>,
+    /// The best slices so far (a preview until the full resolution arrives).
+    pub slices: Option<Arc<Slices>>,
+    /// Bumped whenever `slices` changes (for texture caching).
+    pub generation: u64,
+    /// The computation under way.
+    pub job: Option<Job<Result<Slices, Cancelled>>>,
+    /// The stride of the job under way.
+    pub job_stride: usize,
+}
+
+/// A message in the status bar.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Notice {
+    /// The text.
+    pub text: String,
+    /// True for errors.
+    pub error: bool,
+}
+
+/// Everything the explorer shows.
+pub struct Session {
+    /// Settings and view options (saved).
+    pub saved: Saved,
+    /// The image.
+    pub image: Arc<LinearImage>,
+    /// Bumped whenever `image` changes.
+    pub image_generation: u64,
+    /// The truth behind the image, when it is the built-in scene.
+    pub scene: Option<Arc<Scene>>,
+    /// The problem the settings build, or why they build none.
+    pub setup: Result<Arc<Setup>, String>,
+    /// Bumped whenever `setup` changes.
+    pub settings_generation: u64,
+    /// The selection.
+    pub selection: Selection,
+    /// The live run of the picked pixel.
+    pub live: Option<LiveRun>,
+    /// The solved region.
+    pub region: Option<Arc<RegionResult>>,
+    /// Bumped whenever `region` changes.
+    pub region_generation: u64,
+    /// The region being solved.
+    pub region_job: Option<Job<Result<RegionResult, Cancelled>>>,
+    /// The grid of slices at the chosen wavelengths.
+    pub slices: SliceCache,
+    /// The large slice at the slider's wavelength.
+    pub slice_single: SliceCache,
+    /// An image being loaded.
+    pub load_job: Option<Job<Result<LinearImage, ImageError>>>,
+    /// The latest message.
+    pub notice: Option<Notice>,
+}
+
+impl Session {
+    /// A session on the built-in scene with `saved` settings.
+    pub fn new(saved: Saved) -> Self {
+        let scene = Arc::new(Scene::builtin());
+        let setup = saved
+            .choices
+            .to_settings()
+            .prepare()
+            .map(Arc::new)
+            .map_err(|e| e.to_string());
+        Self {
+            saved,
+            image: Arc::new(scene.image.clone()),
+            image_generation: 1,
+            scene: Some(scene),
+            setup,
+            settings_generation: 1,
+            selection: Selection::None,
+            live: None,
+            region: None,
+            region_generation: 0,
+            region_job: None,
+            slices: SliceCache::default(),
+            slice_single: SliceCache::default(),
+            load_job: None,
+            notice: None,
+        }
+    }
+
+    /// Shows an error in the status bar.
+    pub fn error(&mut self, text: impl Into<String>) {
+        self.notice = Some(Notice {
+            text: text.into(),
+            error: true,
+        });
+    }
+
+    /// Shows a message in the status bar.
+    pub fn info(&mut self, text: impl Into<String>) {
+        self.notice = Some(Notice {
+            text: text.into(),
+            error: false,
+        });
+    }
+
+    /// True while any background work is under way.
+    pub fn busy(&self) -> bool {
+        self.region_job.is_some()
+            || self.slices.job.is_some()
+            || self.slice_single.job.is_some()
+            || self.load_job.is_some()
+            || self.live.as_ref().is_some_and(|l| l.state.playing)
+    }
+}

@@ -1,0 +1,357 @@
+//! The settings panel: every choice the core offers, each with a tooltip, and plots of the current
+//! response curves and basis functions. Edits change [`Choices`] in place and emit
+//! [`Command::SettingsChanged`], which re-solves what is shown.
+
+use super::choices::{BasisChoice, Choices, ConstraintChoice};
+use super::command::Command;
+use super::session::Session;
+use super::spectrum_view::channel_colour;
+use crate::core::builtin::{ILLUMINANTS, RESPONSES};
+use egui::{Color32, DragValue};
+use egui_plot::{Legend, Line, Plot};
+
+/// The panel.
+pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
+    egui::ScrollArea::vertical().show(ui, |ui| {
+        let before = session.saved.choices.clone();
+        choices_ui(ui, &mut session.saved.choices);
+        if session.saved.choices != before {
+            out.push(Command::SettingsChanged);
+        }
+        if let Err(e) = &session.setup {
+            ui.colored_label(Color32::LIGHT_RED, format!("⚠ {e}"));
+        }
+        ui.separator();
+        curves_ui(ui, session);
+    });
+}
+
+fn choices_ui(ui: &mut egui::Ui, c: &mut Choices) {
+    ui.heading("Settings");
+    egui::Grid::new("settings_grid").num_columns(2).show(ui, |ui| {
+        ui.label("Response").on_hover_text("The curves that turn a spectrum into the colour to match (one per channel)");
+        egui::ComboBox::from_id_salt("response")
+            .selected_text(c.response.clone())
+            .show_ui(ui, |ui| {
+                for (name, what) in RESPONSES {
+                    ui.selectable_value(&mut c.response, name.to_string(), *name).on_hover_text(*what);
+                }
+            });
+        ui.end_row();
+        ui.label("");
+        path_ui(ui, "response_csv", &mut c.response, "or a CSV file of curves: wavelength_nm, then one column per channel");
+        ui.end_row();
+
+        ui.label("Mode").on_hover_text("Emission: the spectrum is light. Reflectance: it is a surface lit by the illuminant, and the curves are weighted by it so that ρ ≡ 1 is white.");
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut c.reflectance, false, "emission");
+            ui.radio_value(&mut c.reflectance, true, "reflectance");
+        });
+        ui.end_row();
+        if c.reflectance {
+            ui.label("Illuminant").on_hover_text("The light the reflectance is seen under");
+            egui::ComboBox::from_id_salt("illuminant")
+                .selected_text(c.illuminant.clone())
+                .show_ui(ui, |ui| {
+                    for (name, what) in ILLUMINANTS {
+                        ui.selectable_value(&mut c.illuminant, name.to_string(), *name).on_hover_text(*what);
+                    }
+                });
+            ui.end_row();
+        }
+
+        ui.label("Basis").on_hover_text("Base_c: the direction each correction step moves along for channel c");
+        let kind = match c.basis {
+            BasisChoice::Response => "response curves",
+            BasisChoice::Phosphors => "CRT phosphors",
+            BasisChoice::Glassner => "Glassner (1, sin, cos)",
+            BasisChoice::Gaussians(_) => "Gaussians",
+            BasisChoice::Csv(_) => "CSV file",
+        };
+        egui::ComboBox::from_id_salt("basis").selected_text(kind).show_ui(ui, |ui| {
+            ui.selectable_value(&mut c.basis, BasisChoice::Response, "response curves")
+                .on_hover_text("Base_c = the response curve of channel c (the paper's default)");
+            ui.selectable_value(&mut c.basis, BasisChoice::Phosphors, "CRT phosphors")
+                .on_hover_text("Emission spectra of CRT phosphors, Brainard 1997 (the paper's ref. [1])");
+            ui.selectable_value(&mut c.basis, BasisChoice::Glassner, "Glassner (1, sin, cos)")
+                .on_hover_text("Constant, sine and cosine over the grid (Glassner 1989, the paper's ref. [2])");
+            if ui
+                .selectable_label(matches!(c.basis, BasisChoice::Gaussians(_)), "Gaussians")
+                .on_hover_text("One Gaussian bump per channel, with editable centre and width")
+                .clicked()
+                && !matches!(c.basis, BasisChoice::Gaussians(_))
+            {
+                c.basis = BasisChoice::Gaussians(vec![(600.0, 40.0), (545.0, 40.0), (450.0, 30.0)]);
+            }
+            if ui
+                .selectable_label(matches!(c.basis, BasisChoice::Csv(_)), "CSV file")
+                .on_hover_text("One column per channel from a CSV file")
+                .clicked()
+                && !matches!(c.basis, BasisChoice::Csv(_))
+            {
+                c.basis = BasisChoice::Csv(String::new());
+            }
+        });
+        ui.end_row();
+    });
+    match &mut c.basis {
+        BasisChoice::Gaussians(bumps) => {
+            egui::Grid::new("gaussians").show(ui, |ui| {
+                ui.weak("channel");
+                ui.weak("centre nm");
+                ui.weak("σ nm");
+                ui.end_row();
+                for (i, (centre, width)) in bumps.iter_mut().enumerate() {
+                    ui.label(format!("{i}"));
+                    ui.add(DragValue::new(centre).range(300.0..=900.0).speed(1.0))
+                        .on_hover_text("Centre of the bump, nm");
+                    ui.add(DragValue::new(width).range(1.0..=300.0).speed(0.5))
+                        .on_hover_text("Standard deviation of the bump, nm");
+                    ui.end_row();
+                }
+            });
+        }
+        BasisChoice::Csv(path) => {
+            path_ui(
+                ui,
+                "basis_csv",
+                path,
+                "CSV of basis functions: wavelength_nm, then one column per channel",
+            );
+        }
+        _ => {}
+    }
+
+    ui.separator();
+    ui.label("Constraints, applied in order after every step")
+        .on_hover_text(
+        "Constrain(S): moves the spectrum toward what is allowed. Several are chained in order.",
+    );
+    let mut remove = None;
+    let mut swap = None;
+    let n = c.constraints.len();
+    for (i, k) in c.constraints.iter_mut().enumerate() {
+        ui.horizontal(|ui| {
+            ui.label(format!("{}.", i + 1));
+            ui.label(k.kind_name()).on_hover_text(k.help());
+            match k {
+                ConstraintChoice::NonNegative => {}
+                ConstraintChoice::Box { lo, hi } => {
+                    ui.add(DragValue::new(lo).speed(0.01).prefix("lo "))
+                        .on_hover_text("Lower bound");
+                    ui.add(DragValue::new(hi).speed(0.01).prefix("hi "))
+                        .on_hover_text("Upper bound (must exceed lo)");
+                }
+                ConstraintChoice::Slope { d } => {
+                    ui.add(
+                        DragValue::new(d)
+                            .speed(0.001)
+                            .range(1e-6..=1e6)
+                            .prefix("D "),
+                    )
+                    .on_hover_text("Largest change between neighbouring samples");
+                }
+                ConstraintChoice::Smooth { sigma_nm } => {
+                    ui.add(
+                        DragValue::new(sigma_nm)
+                            .speed(0.5)
+                            .range(0.5..=200.0)
+                            .prefix("σ ")
+                            .suffix(" nm"),
+                    )
+                    .on_hover_text("Standard deviation of the blur");
+                }
+                ConstraintChoice::Band { lo_nm, hi_nm } => {
+                    ui.add(DragValue::new(lo_nm).speed(1.0).suffix(" nm"))
+                        .on_hover_text("Lower edge of the band");
+                    ui.add(DragValue::new(hi_nm).speed(1.0).suffix(" nm"))
+                        .on_hover_text("Upper edge of the band");
+                }
+            }
+            if i > 0
+                && ui
+                    .small_button("⬆")
+                    .on_hover_text("Apply earlier")
+                    .clicked()
+            {
+                swap = Some(i - 1);
+            }
+            if i + 1 < n && ui.small_button("⬇").on_hover_text("Apply later").clicked() {
+                swap = Some(i);
+            }
+            if ui
+                .small_button("✖")
+                .on_hover_text("Remove this constraint")
+                .clicked()
+            {
+                remove = Some(i);
+            }
+        });
+    }
+    if let Some(i) = swap {
+        c.constraints.swap(i, i + 1);
+    }
+    if let Some(i) = remove {
+        c.constraints.remove(i);
+    }
+    if c.constraints.is_empty() {
+        ui.weak("none: the unconstrained cycle (minimum-norm solution)");
+    }
+    ui.menu_button("➕ add constraint", |ui| {
+        for k in ConstraintChoice::KINDS {
+            if ui.button(k.kind_name()).on_hover_text(k.help()).clicked() {
+                c.constraints.push(k);
+                ui.close();
+            }
+        }
+    });
+
+    ui.separator();
+    egui::Grid::new("solver_grid")
+        .num_columns(2)
+        .show(ui, |ui| {
+            ui.label("ε (relative)")
+                .on_hover_text("Converged when |target − achieved| ≤ ε·|target|");
+            ui.add(
+                DragValue::new(&mut c.rel_eps)
+                    .range(1e-15..=0.5)
+                    .speed(0.0)
+                    .custom_formatter(|v, _| format!("{v:.0e}"))
+                    .custom_parser(|s| s.parse().ok()),
+            )
+            .on_hover_text("Type a value such as 1e-6");
+            ui.end_row();
+            ui.label("ε (absolute)")
+                .on_hover_text("Also converged when |target − achieved| ≤ this, in target units");
+            ui.horizontal(|ui| {
+                let mut on = c.abs_eps.is_some();
+                ui.checkbox(&mut on, "");
+                if on {
+                    let mut v = c.abs_eps.unwrap_or(1e-6);
+                    ui.add(
+                        DragValue::new(&mut v)
+                            .range(1e-15..=1.0)
+                            .speed(0.0)
+                            .custom_formatter(|v, _| format!("{v:.0e}"))
+                            .custom_parser(|s| s.parse().ok()),
+                    );
+                    c.abs_eps = Some(v);
+                } else {
+                    c.abs_eps = None;
+                }
+            });
+            ui.end_row();
+            ui.label("Step cap")
+                .on_hover_text("The most correction steps (one step corrects one channel)");
+            ui.add(
+                DragValue::new(&mut c.max_steps)
+                    .range(1..=10_000_000)
+                    .speed(100.0),
+            );
+            ui.end_row();
+            ui.label("Channel order")
+                .on_hover_text("Which channel each step corrects");
+            egui::ComboBox::from_id_salt("order")
+                .selected_text(c.order.clone())
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut c.order, "cyclic".to_string(), "cyclic")
+                        .on_hover_text("R, G, B, R, G, B, … (the paper's)");
+                    ui.selectable_value(
+                        &mut c.order,
+                        "largest-residual".to_string(),
+                        "largest-residual",
+                    )
+                    .on_hover_text("The channel with the largest error first");
+                });
+            ui.end_row();
+        });
+    if ui
+        .button("Restore defaults")
+        .on_hover_text("The paper's settings on linear sRGB under D65")
+        .clicked()
+    {
+        *c = Choices::default();
+    }
+}
+
+/// A path field with a browse button. What is typed is kept as the field's own state and becomes
+/// `value` on Enter or when the field loses focus, so a half-typed path is never solved with.
+fn path_ui(ui: &mut egui::Ui, id: &str, value: &mut String, tip: &str) {
+    let id = ui.make_persistent_id(id);
+    let is_path = value.to_ascii_lowercase().ends_with(".csv");
+    let mut text = ui
+        .data_mut(|d| d.get_temp::<String>(id))
+        .unwrap_or_else(|| {
+            if is_path {
+                value.clone()
+            } else {
+                String::new()
+            }
+        });
+    ui.horizontal(|ui| {
+        let edit = ui
+            .add(
+                egui::TextEdit::singleline(&mut text)
+                    .hint_text("path/to/curves.csv")
+                    .desired_width(170.0),
+            )
+            .on_hover_text(tip);
+        if edit.lost_focus() && !text.trim().is_empty() && text != *value {
+            *value = text.trim().to_string();
+        }
+        if ui.button("…").on_hover_text("Choose a CSV file").clicked() {
+            if let Some(p) = rfd::FileDialog::new()
+                .add_filter("CSV", &["csv"])
+                .pick_file()
+            {
+                *value = p.display().to_string();
+                text = value.clone();
+            }
+        }
+    });
+    ui.data_mut(|d| d.insert_temp(id, text));
+}
+
+fn curves_ui(ui: &mut egui::Ui, session: &Session) {
+    let Ok(setup) = &session.setup else { return };
+    let wl = setup.settings.grid.wavelengths_nm();
+    for (title, curves, id) in [
+        (
+            "Response curves (as the solver sees them)",
+            &setup.space.effective,
+            "response_plot",
+        ),
+        ("Basis functions", &setup.system.basis, "basis_plot"),
+    ] {
+        ui.label(title);
+        Plot::new(id)
+            .height(140.0)
+            .legend(Legend::default())
+            .x_axis_label("nm")
+            .allow_scroll(false)
+            .show(ui, |plot| {
+                for (c, v) in curves.values.iter().enumerate() {
+                    plot.line(
+                        Line::new(
+                            curves.labels[c].clone(),
+                            wl.iter()
+                                .zip(v)
+                                .map(|(x, y)| [*x, *y])
+                                .collect::<egui_plot::PlotPoints>(),
+                        )
+                        .color(channel_colour(c)),
+                    );
+                }
+            });
+    }
+    if setup.space.raw.resampled {
+        ui.weak("The response curves were resampled onto the 5 nm grid.");
+    }
+    let m = &setup.space.mapping;
+    ui.weak(format!(
+        "Pixels to targets: linear sRGB, XYZ, then M ({}, fit residual {:.1e})",
+        if m.is_exact() { "exact" } else { "least squares" },
+        m.fit_residual
+    ))
+    .on_hover_text("M is the least-squares fit of the response curves by x̄ȳz̄; exact when they are a linear transform of XYZ");
+}

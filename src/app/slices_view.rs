@@ -1,0 +1,220 @@
+//! Monochromatic slices, as in the paper's Fig. 2: the original image beside a grid of slices at
+//! the chosen wavelengths, and a large slice at the slider's wavelength. Each is drawn as grey
+//! intensity or tinted with the wavelength's colour, on a scale shared by all slices.
+//! The slices come from the session's caches; this view only draws them and shows progress.
+
+use super::command::Command;
+use super::image_view::{CachedTexture, ImageView};
+use super::session::{Session, SliceCache};
+use crate::core::slices::{wavelength_colour, Slices};
+use crate::core::srgb::srgb_encode;
+use egui::{Color32, ColorImage, Pos2, Rect, Vec2};
+
+/// Textures of the slices, remade only when the slices or the tint change.
+#[derive(Default)]
+pub struct SliceTextures {
+    grid: Vec<CachedTexture>,
+    single: CachedTexture,
+}
+
+/// The display image of plane `k`, scaled so that `peak` is full intensity.
+fn plane_image(s: &Slices, k: usize, peak: f32, tint: bool) -> ColorImage {
+    let colour = if tint {
+        wavelength_colour(s.wavelengths_nm[k])
+    } else {
+        [1.0; 3]
+    };
+    let px = s.planes[k]
+        .iter()
+        .map(|&v| {
+            if !v.is_finite() {
+                return Color32::from_rgb(120, 0, 60);
+            }
+            let i = (v / peak.max(f32::MIN_POSITIVE)).clamp(0.0, 1.0) as f64;
+            let e = colour.map(|c| (srgb_encode(i * c as f64) * 255.0).round() as u8);
+            Color32::from_rgb(e[0], e[1], e[2])
+        })
+        .collect();
+    ColorImage::new([s.width, s.height], px)
+}
+
+fn paint_plane(ui: &egui::Ui, rect: Rect, tex: &egui::TextureHandle, w: usize, h: usize) {
+    let scale = (rect.width() / w as f32).min(rect.height() / h as f32);
+    let r = Rect::from_center_size(rect.center(), Vec2::new(w as f32, h as f32) * scale);
+    ui.painter().image(
+        tex.id(),
+        r,
+        Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
+        Color32::WHITE,
+    );
+}
+
+fn progress_ui(ui: &mut egui::Ui, cache: &SliceCache, what: &str, out: &mut Vec<Command>) {
+    if let Some(job) = &cache.job {
+        ui.horizontal(|ui| {
+            let stage = if cache.job_stride > 1 {
+                "preview"
+            } else {
+                "full resolution"
+            };
+            ui.add(
+                egui::ProgressBar::new(job.progress())
+                    .desired_width(180.0)
+                    .text(format!("{what}: {stage} {:.0} %", 100.0 * job.progress())),
+            );
+            if ui
+                .button("Cancel")
+                .on_hover_text("Stop computing the slices")
+                .clicked()
+            {
+                out.push(Command::CancelSlices);
+            }
+        });
+    }
+}
+
+/// The view.
+pub fn ui(
+    ui: &mut egui::Ui,
+    session: &mut Session,
+    image_view: &mut ImageView,
+    textures: &mut SliceTextures,
+    out: &mut Vec<Command>,
+) {
+    let view = &mut session.saved.view;
+    ui.horizontal_wrapped(|ui| {
+        ui.strong("Monochromatic slices");
+        ui.radio_value(&mut view.slice_tint, false, "grey")
+            .on_hover_text("Each slice as grey intensity S(x, y, λ)");
+        ui.radio_value(&mut view.slice_tint, true, "tinted")
+            .on_hover_text("Each slice tinted with the colour of its wavelength");
+        ui.separator();
+        ui.label("wavelengths")
+            .on_hover_text("The grid's wavelengths, nm, separated by commas");
+        let id = ui.make_persistent_id("slice_wavelengths");
+        let mut text = ui
+            .data_mut(|d| d.get_temp::<String>(id))
+            .unwrap_or_else(|| {
+                view.slice_wavelengths
+                    .iter()
+                    .map(|w| format!("{w}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            });
+        let edit = ui.add(egui::TextEdit::singleline(&mut text).desired_width(220.0));
+        if edit.lost_focus() {
+            let parsed: Result<Vec<f64>, _> = text
+                .split(',')
+                .filter(|p| !p.trim().is_empty())
+                .map(|p| p.trim().parse::<f64>())
+                .collect();
+            match parsed {
+                Ok(v) if !v.is_empty() && v.iter().all(|w| (300.0..=900.0).contains(w)) => {
+                    view.slice_wavelengths = v;
+                }
+                _ => {
+                    text = view
+                        .slice_wavelengths
+                        .iter()
+                        .map(|w| format!("{w}"))
+                        .collect::<Vec<_>>()
+                        .join(", ");
+                }
+            }
+        }
+        ui.data_mut(|d| d.insert_temp(id, text));
+    });
+    let grid = session
+        .setup
+        .as_ref()
+        .map(|s| s.settings.grid)
+        .unwrap_or_default();
+    ui.horizontal(|ui| {
+        ui.label("λ")
+            .on_hover_text("The wavelength of the large slice");
+        ui.add(
+            egui::Slider::new(
+                &mut session.saved.view.slice_wavelength,
+                grid.start_nm()..=grid.end_nm(),
+            )
+            .step_by(grid.step_nm())
+            .suffix(" nm"),
+        );
+        progress_ui(ui, &session.slices, "grid", out);
+        progress_ui(ui, &session.slice_single, "λ", out);
+    });
+    if let Err(e) = &session.setup {
+        ui.colored_label(Color32::LIGHT_RED, format!("No slices: {e}"));
+        return;
+    }
+    let tint = session.saved.view.slice_tint;
+    // Textures depend on both caches (they share the scale) and the tint.
+    let key =
+        (session.slices.generation << 32) ^ (session.slice_single.generation << 1) ^ tint as u64;
+    let peak = [&session.slices, &session.slice_single]
+        .iter()
+        .filter_map(|c| c.slices.as_ref().map(|s| s.peak))
+        .fold(0.0f32, f32::max);
+    ui.weak(format!(
+        "Shared scale: white = {peak:.4}{}",
+        match session.slices.slices.as_ref().map(|s| s.stride) {
+            Some(s) if s > 1 => format!(" · preview at 1/{s} resolution, refining…"),
+            _ => String::new(),
+        }
+    ));
+
+    let avail = ui.available_size();
+    let left_w = (avail.x * 0.38).max(200.0);
+    ui.horizontal_top(|ui| {
+        ui.vertical(|ui| {
+            ui.label("original");
+            let (rect, _) =
+                ui.allocate_exact_size(Vec2::new(left_w, avail.y * 0.45), egui::Sense::hover());
+            image_view.paint_fitted(ui, session, rect);
+            ui.label(format!("{:.0} nm", session.saved.view.slice_wavelength));
+            let (rect, resp) =
+                ui.allocate_exact_size(Vec2::new(left_w, avail.y * 0.45), egui::Sense::hover());
+            resp.widget_info(|| {
+                egui::WidgetInfo::labeled(egui::WidgetType::Image, true, "large slice")
+            });
+            if let Some(s) = &session.slice_single.slices {
+                let tex = textures
+                    .single
+                    .get(ui.ctx(), "slice", key, || plane_image(s, 0, peak, tint));
+                paint_plane(ui, rect, tex, s.width, s.height);
+            }
+        });
+        ui.vertical(|ui| {
+            let Some(s) = session.slices.slices.clone() else {
+                ui.spinner();
+                return;
+            };
+            let n = s.planes.len();
+            let cols = ((n as f32).sqrt().ceil() as usize).max(1);
+            let rows = n.div_ceil(cols);
+            let w = ui.available_width();
+            let cell = Vec2::new(w / cols as f32 - 8.0, (avail.y - 40.0) / rows as f32 - 24.0);
+            textures.grid.resize_with(n, Default::default);
+            egui::Grid::new("slice_grid")
+                .spacing([8.0, 4.0])
+                .show(ui, |ui| {
+                    for k in 0..n {
+                        ui.vertical(|ui| {
+                            ui.label(format!("{:.0} nm", s.wavelengths_nm[k]));
+                            let (rect, resp) = ui.allocate_exact_size(cell, egui::Sense::hover());
+                            let label = format!("slice {:.0} nm", s.wavelengths_nm[k]);
+                            resp.widget_info(|| {
+                                egui::WidgetInfo::labeled(egui::WidgetType::Image, true, &label)
+                            });
+                            let tex = textures.grid[k]
+                                .get(ui.ctx(), "slice", key, || plane_image(&s, k, peak, tint));
+                            paint_plane(ui, rect, tex, s.width, s.height);
+                        });
+                        if (k + 1) % cols == 0 {
+                            ui.end_row();
+                        }
+                    }
+                });
+        });
+    });
+}

@@ -1,0 +1,47 @@
+//! The top bar: open an image, switch views, and the one place errors and notices are shown.
+
+use super::command::Command;
+use super::session::{Session, Tab};
+use egui::Color32;
+
+/// The bar.
+pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
+    ui.horizontal(|ui| {
+        ui.heading("Metamer");
+        if ui
+            .button("📂 Open image…")
+            .on_hover_text(
+                "PNG, JPEG, TIFF (8/16-bit), OpenEXR, Radiance HDR; or drop a file on the window",
+            )
+            .clicked()
+        {
+            out.push(Command::OpenDialog);
+        }
+        if session.scene.is_none()
+            && ui
+                .button("Built-in chart")
+                .on_hover_text("Back to the built-in scene, with its true spectra")
+                .clicked()
+        {
+            out.push(Command::LoadBuiltin);
+        }
+        ui.separator();
+        ui.selectable_value(&mut session.saved.view.tab, Tab::Explore, "Explore")
+            .on_hover_text("Pick a pixel or a region and watch the reconstruction converge");
+        ui.selectable_value(&mut session.saved.view.tab, Tab::Slices, "Slices")
+            .on_hover_text("The image decomposed into monochromatic slices (the paper's Fig. 2)");
+        ui.separator();
+        if let Some(job) = &session.load_job {
+            ui.spinner();
+            ui.label(job.label.clone());
+        }
+        if let Some(n) = &session.notice {
+            let colour = if n.error {
+                Color32::from_rgb(255, 120, 120)
+            } else {
+                ui.visuals().text_color()
+            };
+            ui.colored_label(colour, &n.text);
+        }
+    });
+}

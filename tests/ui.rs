@@ -1,0 +1,324 @@
+//! The explorer driven as a person would, through egui_kittest: clicks and drags on the real app.
+//! Jobs run inline (synchronously) unless a test needs real background threads.
+#![cfg(feature = "gui")]
+
+use egui::{Event, Modifiers, PointerButton, Pos2};
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use metamer::app::job::Exec;
+use metamer::app::session::{Saved, Selection, Tab};
+use metamer::app::{Explorer, StartOptions};
+use metamer::core::solver::Status;
+
+fn harness_with(exec: Exec, start: StartOptions) -> Harness<'static, Explorer> {
+    let mut h = Harness::builder()
+        .with_size([1440.0, 900.0])
+        .build_eframe(move |cc| Explorer::new(&cc.egui_ctx, Saved::default(), exec, start));
+    h.run();
+    h
+}
+
+fn harness() -> Harness<'static, Explorer> {
+    harness_with(Exec::Inline, StartOptions::default())
+}
+
+/// The centre pixel of the scene patch called `name`.
+fn patch_centre(h: &Harness<'_, Explorer>, name: &str) -> (usize, usize) {
+    let scene = h.state().session.scene.clone().expect("built-in scene");
+    let p = scene
+        .patches
+        .iter()
+        .find(|p| p.name == name)
+        .expect("patch");
+    let [x, y, w, hh] = p.rect;
+    (x + w / 2, y + hh / 2)
+}
+
+fn press(h: &mut Harness<'_, Explorer>, pos: Pos2, pressed: bool) {
+    h.event(Event::PointerButton {
+        pos,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers: Modifiers::NONE,
+    });
+}
+
+/// A click on image pixel (x, y), as a mouse would make it.
+fn click_pixel(h: &mut Harness<'_, Explorer>, x: usize, y: usize) {
+    let pos = h
+        .state()
+        .ui_pos_of_pixel(x, y)
+        .expect("the image was drawn");
+    h.event(Event::PointerMoved(pos));
+    h.step();
+    press(h, pos, true);
+    h.step();
+    press(h, pos, false);
+    h.run();
+}
+
+/// A drag from pixel a to pixel b.
+fn drag_pixels(h: &mut Harness<'_, Explorer>, a: (usize, usize), b: (usize, usize)) {
+    let pa = h.state().ui_pos_of_pixel(a.0, a.1).unwrap();
+    let pb = h.state().ui_pos_of_pixel(b.0, b.1).unwrap();
+    h.event(Event::PointerMoved(pa));
+    h.step();
+    press(h, pa, true);
+    h.step();
+    for i in 1..=5 {
+        h.event(Event::PointerMoved(pa + (pb - pa) * (i as f32 / 5.0)));
+        h.step();
+    }
+    press(h, pb, false);
+    h.run();
+}
+
+#[test]
+fn picking_a_pixel_shows_its_spectrum() {
+    let mut h = harness();
+    let (x, y) = patch_centre(&h, "blue sky");
+    click_pixel(&mut h, x, y);
+    let s = &h.state().session;
+    assert_eq!(s.selection, Selection::Pixel { x, y });
+    let live = &s.live.as_ref().expect("a live run").state;
+    assert_eq!(live.status, Some(Status::Converged));
+    assert!(
+        live.values.iter().any(|&v| v > 0.01),
+        "a non-trivial spectrum"
+    );
+    // The spectrum and the truth are in the plot's legend; the swatches show ΔE.
+    h.get_by_label_contains("S after step");
+    h.get_by_label("truth: blue sky");
+    h.get_by_label_contains("ΔE₀₀");
+    h.get_by_label("converged");
+}
+
+#[test]
+fn changing_a_constraint_re_solves() {
+    let mut h = harness();
+    let before = h.state().session.settings_generation;
+    h.get_by_label("➕ add constraint").click();
+    h.run();
+    h.get_by_label("box").click();
+    h.run();
+    let s = &h.state().session;
+    assert_eq!(s.settings_generation, before + 1);
+    let setup = s.setup.as_ref().expect("valid settings");
+    assert_eq!(setup.system.constraint.specs(), ["nonneg", "box:0,1"]);
+    let live = &s.live.as_ref().expect("re-run").state;
+    assert!(
+        live.values.iter().all(|&v| (0.0..=1.0).contains(&v)),
+        "the new chain holds"
+    );
+    assert!(live.status.is_some());
+    // Removing it goes back to the paper's chain.
+    h.get_all_by_label("✖").last().unwrap().click();
+    h.run();
+    let specs = h
+        .state()
+        .session
+        .setup
+        .as_ref()
+        .unwrap()
+        .system
+        .constraint
+        .specs();
+    assert_eq!(specs, ["nonneg"]);
+}
+
+#[test]
+fn reset_step_and_play_drive_the_run() {
+    let mut h = harness();
+    h.get_by_label("⟲ Reset").click();
+    h.run();
+    let steps = |h: &Harness<'_, Explorer>| h.state().session.live.as_ref().unwrap().state.steps();
+    assert_eq!(steps(&h), 0);
+    h.get_by_label("⏭ Step").click();
+    h.run();
+    assert_eq!(steps(&h), 1);
+    h.get_by_label("⏭ Step").click();
+    h.run();
+    assert_eq!(steps(&h), 2);
+    let live = &h.state().session.live.as_ref().unwrap().state;
+    assert_eq!(
+        live.correction.map(|c| c.0),
+        Some(1),
+        "the second step corrects channel 1 (G)"
+    );
+    h.get_by_label_contains("last correction k·Base_g");
+    h.get_by_label("▶ Play").click();
+    h.run();
+    let live = &h.state().session.live.as_ref().unwrap().state;
+    assert_eq!(live.status, Some(Status::Converged));
+    assert!(live.steps() > 2);
+    assert_eq!(
+        live.trace.len(),
+        live.steps() + 1,
+        "one trace point per step, plus the start"
+    );
+}
+
+#[test]
+fn a_region_is_solved_and_summarised() {
+    let mut h = harness();
+    let (x, y) = patch_centre(&h, "red");
+    drag_pixels(&mut h, (x - 30, y - 10), (x + 30, y + 10));
+    let s = &h.state().session;
+    let Selection::Region(rect) = s.selection else {
+        panic!("no region: {:?}", s.selection)
+    };
+    assert!(rect.width >= 55 && rect.height >= 18, "{rect:?}");
+    let r = s.region.as_ref().expect("the region was solved");
+    assert_eq!(r.outcomes.len(), rect.area());
+    assert_eq!(r.counts.iter().sum::<usize>(), rect.area());
+    h.get_by_label("region mean");
+    h.get_by_label("region min–max");
+    h.get_by_label_contains("distinct colours");
+}
+
+#[test]
+fn a_large_region_shows_progress_and_can_be_cancelled() {
+    // A noisy 384×384 image: ~147 000 distinct colours, several seconds of work in a debug build.
+    let dir = std::env::temp_dir().join(format!("metamer-ui-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("noise.png");
+    let mut seed = 12345u32;
+    let img = image::RgbImage::from_fn(384, 384, |_, _| {
+        let mut next = || {
+            seed = seed.wrapping_mul(1664525).wrapping_add(1013904223);
+            (seed >> 24) as u8
+        };
+        image::Rgb([next(), next(), next()])
+    });
+    img.save(&path).unwrap();
+    let mut h = harness_with(
+        Exec::Threads,
+        StartOptions {
+            image: Some(path),
+            ..Default::default()
+        },
+    );
+    for _ in 0..500 {
+        if h.state().session.load_job.is_none() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        h.step();
+    }
+    assert_eq!(h.state().session.image.width, 384);
+    drag_pixels(&mut h, (0, 0), (383, 383));
+    assert!(
+        h.state().session.region_job.is_some(),
+        "solving in the background"
+    );
+    h.get_by_label("Cancel").click();
+    for _ in 0..500 {
+        h.step();
+        if h.state().session.region_job.is_none() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let s = &h.state().session;
+    assert!(s.region_job.is_none(), "the job stopped");
+    assert!(s.region.is_none());
+    assert_eq!(
+        s.notice.as_ref().map(|n| n.text.as_str()),
+        Some("region cancelled")
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_slices_are_shown() {
+    let mut h = harness();
+    h.get_by_label("Slices").click();
+    h.run();
+    let s = &h.state().session;
+    assert_eq!(s.saved.view.tab, Tab::Slices);
+    let slices = s.slices.slices.as_ref().expect("slices computed");
+    assert_eq!(slices.stride, 1, "refined to full resolution");
+    assert_eq!(
+        slices.wavelengths_nm,
+        [400.0, 450.0, 500.0, 550.0, 600.0, 650.0, 700.0]
+    );
+    for nm in [400, 450, 500, 550, 600, 650, 700] {
+        h.get_by_label(&format!("slice {nm} nm"));
+    }
+    h.get_by_label("large slice");
+    assert!(s.slice_single.slices.is_some());
+    // The grey rendering is a click away, and the cache is not recomputed for it.
+    let generation = h.state().session.slices.generation;
+    h.get_by_label("grey").click();
+    h.run();
+    assert!(!h.state().session.saved.view.slice_tint);
+    assert_eq!(h.state().session.slices.generation, generation);
+}
+
+#[derive(Debug)]
+struct Dropped(std::path::PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn a_bad_file_gives_a_message_and_the_image_stays() {
+    let mut h = harness();
+    let dir = std::env::temp_dir().join(format!("metamer-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("broken.png");
+    std::fs::write(&path, b"this is not a PNG").unwrap();
+    let generation = h.state().session.image_generation;
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(path)));
+    h.run();
+    let s = &h.state().session;
+    assert_eq!(s.image_generation, generation, "the current image stays");
+    assert!(s.scene.is_some());
+    let notice = s.notice.as_ref().expect("a message");
+    assert!(
+        notice.error && notice.text.contains("broken.png: cannot read the image"),
+        "{notice:?}"
+    );
+    h.get_by_label_contains("cannot read the image");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_bad_setting_is_shown_and_nothing_panics() {
+    let mut h = harness();
+    h.state_mut().session.saved.choices.basis =
+        metamer::app::choices::BasisChoice::Gaussians(vec![
+            (600.0, 30.0),
+            (550.0, 30.0),
+            (550.0, 30.0),
+        ]);
+    h.state_mut()
+        .command(metamer::app::command::Command::SettingsChanged);
+    h.run();
+    let s = &h.state().session;
+    assert!(s.setup.is_err());
+    assert!(s.live.is_none());
+    // Shown in the settings panel and in the status bar.
+    assert!(h.get_all_by_label_contains("collinear").count() >= 1);
+}
+
+#[test]
+fn settings_persist_as_json() {
+    let mut saved = Saved::default();
+    saved
+        .choices
+        .constraints
+        .push(metamer::app::choices::ConstraintChoice::Smooth { sigma_nm: 12.0 });
+    saved.view.slice_wavelengths = vec![450.0, 550.0];
+    let text = serde_json::to_string(&saved).unwrap();
+    let back: Saved = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, saved);
+}
