@@ -48,6 +48,9 @@ pub struct ExplorerArgs {
     /// The view to start on: explore or slices.
     #[arg(long, value_name = "VIEW")]
     pub view: Option<String>,
+    /// Print how long the UI thread spent per frame (median, p95, max) when the window closes.
+    #[arg(long)]
+    pub frame_stats: bool,
 }
 
 /// The subcommands.
@@ -160,7 +163,14 @@ pub fn main(args: Vec<String>) -> ExitCode {
         }
     };
     let result = match cli.command {
-        None => explorer(&cli.explorer),
+        None => match &cli.explorer.image {
+            // A word that is neither a subcommand nor a file is most likely a mistyped subcommand.
+            Some(path) if !path.exists() => Err(Error::BadArgument(format!(
+                "`{}` is neither a subcommand (reconstruct, curves, scene) nor an image file",
+                path.display()
+            ))),
+            _ => explorer(&cli.explorer),
+        },
         Some(Command::Curves) => curves(),
         Some(Command::Scene { out }) => write_scene(&out),
         Some(Command::Reconstruct(args)) => run_reconstruct(&args),
@@ -175,6 +185,7 @@ pub fn main(args: Vec<String>) -> ExitCode {
 }
 
 /// Whole numbers separated by commas, exactly `n` of them.
+#[cfg(feature = "gui")]
 fn parse_numbers(flag: &str, text: &str, n: usize) -> Result<Vec<usize>, Error> {
     let v: Vec<usize> = text
         .split(',')
@@ -231,6 +242,7 @@ fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
         }),
         tab,
         screenshot: args.screenshot.clone(),
+        frame_stats: args.frame_stats,
     };
     metamer::app::run(start)
         .map_err(|e| Error::BadArgument(format!("the explorer could not start: {e}")))

@@ -81,3 +81,26 @@ fn each_patch_pixel_is_the_colour_of_its_truth_and_is_reconstructed() {
         }
     }
 }
+
+#[test]
+fn a_rectangle_has_a_patch_only_when_one_covers_it() {
+    let scene = Scene::builtin();
+    let orange = scene.patches.iter().find(|p| p.name == "orange").unwrap();
+    let [x, y, w, h] = orange.rect;
+    assert_eq!(
+        scene
+            .patch_covering([x + 5, y + 5, w - 10, h - 10])
+            .unwrap()
+            .name,
+        "orange"
+    );
+    // Corners in the background, but patches inside: no single truth.
+    assert!(scene.patch_covering([0, 0, 300, 300]).is_none());
+    // Only background: the background.
+    assert_eq!(
+        scene.patch_covering([0, 0, 15, 15]).unwrap().name,
+        "background"
+    );
+    // Half on a patch, half on the gap.
+    assert!(scene.patch_covering([x + w - 5, y, 10, 10]).is_none());
+}

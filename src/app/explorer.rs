@@ -27,6 +27,46 @@ pub struct StartOptions {
     pub tab: Option<Tab>,
     /// Save a screenshot here once everything is computed, then quit.
     pub screenshot: Option<PathBuf>,
+    /// Record how long the UI thread spends on each frame and print a summary on exit.
+    pub frame_stats: bool,
+}
+
+/// Durations of the UI thread's work per frame (logic + ui), for `--frame-stats`.
+#[derive(Default)]
+struct FrameStats {
+    started: Option<std::time::Instant>,
+    /// Milliseconds per frame, and whether background work was running during it.
+    frames: Vec<(f64, bool)>,
+}
+
+impl FrameStats {
+    fn summary(&self) -> String {
+        let line = |busy: bool| {
+            let mut v: Vec<f64> = self
+                .frames
+                .iter()
+                .filter(|f| f.1 == busy)
+                .map(|f| f.0)
+                .collect();
+            if v.is_empty() {
+                return "no frames".to_string();
+            }
+            v.sort_by(f64::total_cmp);
+            let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+            format!(
+                "{} frames, median {:.2} ms, p95 {:.2} ms, max {:.2} ms",
+                v.len(),
+                q(0.5),
+                q(0.95),
+                v[v.len() - 1]
+            )
+        };
+        format!(
+            "UI-thread time per frame while background work ran: {}; while idle: {}",
+            line(true),
+            line(false)
+        )
+    }
 }
 
 /// The app.
@@ -36,9 +76,12 @@ pub struct Explorer {
     /// Where jobs run (inline in tests).
     pub exec: Exec,
     commands: Vec<Command>,
+    /// Commands to apply once the image being loaded has arrived.
+    after_load: Vec<Command>,
     image_view: ImageView,
     slice_textures: slices_view::SliceTextures,
     screenshot: Option<Screenshot>,
+    frame_stats: Option<FrameStats>,
     ctx: egui::Context,
 }
 
@@ -49,9 +92,11 @@ impl Explorer {
             session: Session::new(saved),
             exec,
             commands: Vec::new(),
+            after_load: Vec::new(),
             image_view: ImageView::default(),
             slice_textures: Default::default(),
             screenshot: start.screenshot.map(Screenshot::new),
+            frame_stats: start.frame_stats.then(FrameStats::default),
             ctx: ctx.clone(),
         };
         if let Some(tab) = start.tab {
@@ -73,10 +118,11 @@ impl Explorer {
             }
         }
         if start.image.is_some() {
+            // A pick or region given with an image applies to that image, once it has loaded.
             if let Some(rect) = start.region {
-                app.commands.push(Command::SelectRegion(rect));
+                app.after_load.push(Command::SelectRegion(rect));
             } else if let Some((x, y)) = start.pick {
-                app.commands.push(Command::Pick { x, y });
+                app.after_load.push(Command::Pick { x, y });
             }
         }
         app.apply_commands();
@@ -121,16 +167,21 @@ impl Explorer {
             }
             Command::LoadImage(path) => {
                 s.info(format!("loading {}…", path.display()));
+                let ctx = self.ctx.clone();
                 s.load_job = Some(Job::start("load-image", self.exec, &self.ctx, move |_| {
-                    LinearImage::load(&path)
+                    let image = LinearImage::load(&path)?;
+                    let max_side = ctx.input(|i| i.max_texture_side);
+                    let display = super::image_view::display_image(&image, max_side);
+                    Ok((image, display))
                 }));
                 self.poll_load();
             }
             Command::LoadBuiltin => {
                 let scene = Arc::new(crate::core::scene::Scene::builtin());
                 let image = scene.image.clone();
+                let display = super::image_view::display_image(&image, 2048);
                 s.scene = Some(scene);
-                self.replace_image(image);
+                self.replace_image(image, display);
             }
             Command::Pick { x, y } => {
                 if x < s.image.width && y < s.image.height {
@@ -205,7 +256,7 @@ impl Explorer {
         }
     }
 
-    fn replace_image(&mut self, image: LinearImage) {
+    fn replace_image(&mut self, image: LinearImage, display: egui::ColorImage) {
         let s = &mut self.session;
         if image.non_finite > 0 {
             s.info(format!(
@@ -216,6 +267,7 @@ impl Explorer {
             s.info(format!("{} ({}×{})", image.name, image.width, image.height));
         }
         s.image = Arc::new(image);
+        s.display = Arc::new(display);
         s.image_generation += 1;
         s.selection = Selection::None;
         s.live = None;
@@ -235,9 +287,12 @@ impl Explorer {
         };
         self.session.load_job = None;
         match result {
-            Ok(image) => {
+            Ok((image, display)) => {
                 self.session.scene = None;
-                self.replace_image(image);
+                self.replace_image(image, display);
+                for c in std::mem::take(&mut self.after_load) {
+                    self.apply(c);
+                }
             }
             // The current image stays.
             Err(e) => self.session.error(e.to_string()),
@@ -400,6 +455,9 @@ fn start_slices(
 
 impl eframe::App for Explorer {
     fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+        if let Some(stats) = &mut self.frame_stats {
+            stats.started = Some(std::time::Instant::now());
+        }
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw
                 .dropped_files
@@ -416,7 +474,16 @@ impl eframe::App for Explorer {
         }
         self.poll_jobs();
         if let Some(shot) = &mut self.screenshot {
+            let before = shot.done();
             shot.logic(ctx, self.session.busy());
+            if shot.done() && !before {
+                if let Some(stats) = &self.frame_stats {
+                    eprintln!("metamer: {}", stats.summary());
+                    if std::env::var_os("METAMER_FRAMES").is_some() {
+                        eprintln!("{:?}", stats.frames);
+                    }
+                }
+            }
         }
     }
 
@@ -456,6 +523,18 @@ impl eframe::App for Explorer {
         if !out.is_empty() {
             self.commands.extend(out);
             ui.ctx().request_repaint();
+        }
+        let busy = self.session.busy();
+        if let Some(stats) = &mut self.frame_stats {
+            if let Some(t0) = stats.started.take() {
+                stats.frames.push((t0.elapsed().as_secs_f64() * 1e3, busy));
+            }
+        }
+    }
+
+    fn on_exit(&mut self) {
+        if let (Some(stats), None) = (&self.frame_stats, &self.screenshot) {
+            eprintln!("metamer: {}", stats.summary());
         }
     }
 

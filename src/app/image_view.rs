@@ -114,11 +114,11 @@ impl ImageView {
     }
 
     fn texture_for(&mut self, ctx: &egui::Context, session: &Session) -> TextureHandle {
-        let max_side = ctx.input(|i| i.max_texture_side);
-        let image = session.image.clone();
+        // The display image was made off the UI thread; here it is only uploaded, once.
+        let display = session.display.clone();
         self.texture
             .get(ctx, "image", session.image_generation, || {
-                display_image(&image, max_side)
+                (*display).clone()
             })
             .clone()
     }
@@ -235,7 +235,7 @@ impl ImageView {
                             .iter()
                             .map(|o| {
                                 if o.failed() {
-                                    Color32::from_rgba_unmultiplied(255, 0, 255, 200)
+                                    Color32::from_rgba_unmultiplied(255, 0, 255, 150)
                                 } else {
                                     Color32::TRANSPARENT
                                 }

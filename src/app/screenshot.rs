@@ -9,6 +9,7 @@ pub struct Screenshot {
     frames: u32,
     idle_frames: u32,
     requested: bool,
+    done: bool,
     started: std::time::Instant,
 }
 
@@ -20,8 +21,14 @@ impl Screenshot {
             frames: 0,
             idle_frames: 0,
             requested: false,
+            done: false,
             started: std::time::Instant::now(),
         }
+    }
+
+    /// True once the screenshot has been saved (or failed) and the window asked to close.
+    pub fn done(&self) -> bool {
+        self.done
     }
 
     /// Called every frame: requests the screenshot once work is done, saves it when it arrives.
@@ -58,6 +65,7 @@ impl Screenshot {
                 ),
             }
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            self.done = true;
         }
         // Keep frames coming until the shot is taken (only in this mode).
         ctx.request_repaint();

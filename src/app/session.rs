@@ -123,6 +123,8 @@ pub struct Session {
     pub saved: Saved,
     /// The image.
     pub image: Arc<LinearImage>,
+    /// Its display form (8-bit sRGB, downsampled if larger than a texture may be), made off the UI thread.
+    pub display: Arc<egui::ColorImage>,
     /// Bumped whenever `image` changes.
     pub image_generation: u64,
     /// The truth behind the image, when it is the built-in scene.
@@ -145,8 +147,8 @@ pub struct Session {
     pub slices: SliceCache,
     /// The large slice at the slider's wavelength.
     pub slice_single: SliceCache,
-    /// An image being loaded.
-    pub load_job: Option<Job<Result<LinearImage, ImageError>>>,
+    /// An image being loaded, with its display form.
+    pub load_job: Option<Job<Result<(LinearImage, egui::ColorImage), ImageError>>>,
     /// The latest message.
     pub notice: Option<Notice>,
 }
@@ -161,8 +163,10 @@ impl Session {
             .prepare()
             .map(Arc::new)
             .map_err(|e| e.to_string());
+        let display = Arc::new(super::image_view::display_image(&scene.image, 2048));
         Self {
             saved,
+            display,
             image: Arc::new(scene.image.clone()),
             image_generation: 1,
             scene: Some(scene),

@@ -153,10 +153,14 @@ pub fn ui(
         (session.slices.generation << 32) ^ (session.slice_single.generation << 1) ^ tint as u64;
     let peak = [&session.slices, &session.slice_single]
         .iter()
+        .filter_map(|c| c.slices.as_ref().map(|s| s.white))
+        .fold(0.0f32, f32::max);
+    let top = [&session.slices, &session.slice_single]
+        .iter()
         .filter_map(|c| c.slices.as_ref().map(|s| s.peak))
         .fold(0.0f32, f32::max);
     ui.weak(format!(
-        "Shared scale: white = {peak:.4}{}",
+        "Shared scale: white = {peak:.4} (99th percentile; the highest value, {top:.4}, clips){}",
         match session.slices.slices.as_ref().map(|s| s.stride) {
             Some(s) if s > 1 => format!(" · preview at 1/{s} resolution, refining…"),
             _ => String::new(),

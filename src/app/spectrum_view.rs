@@ -34,12 +34,8 @@ fn truth(session: &Session) -> Option<(String, Vec<f64>)> {
     let setup = session.setup.as_ref().ok()?;
     let patch = match session.selection {
         Selection::Pixel { x, y } => scene.patch_at(x, y)?,
-        Selection::Region(r) => {
-            let a = scene.patch_at(r.x, r.y)?;
-            let b = scene.patch_at(r.x + r.width - 1, r.y + r.height - 1)?;
-            // Only when the region lies within one patch (patches are rectangles).
-            (a.name == b.name).then_some(a)?
-        }
+        // Only when one patch covers the whole region.
+        Selection::Region(r) => scene.patch_covering([r.x, r.y, r.width, r.height])?,
         Selection::None => return None,
     };
     let mode = Mode::parse(&setup.settings.mode).ok()?;

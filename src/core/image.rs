@@ -166,7 +166,25 @@ pub fn display_srgb8(p: [f32; 3]) -> [u8; 3] {
         return [0; 3];
     }
     let peak = p.iter().fold(1.0f32, |m, &v| m.max(v));
-    p.map(|v| (srgb_encode((v / peak).max(0.0) as f64) * 255.0).round() as u8)
+    p.map(|v| encode8((v / peak).max(0.0)))
+}
+
+/// Linear [0, 1] → 8-bit sRGB through a 4096-entry table of the encoding function (the display
+/// of a large image would otherwise spend most of its time in `powf`). Linear interpolation between
+/// entries is within 0.5 of a code value of the exact encoding.
+fn encode8(v: f32) -> u8 {
+    use std::sync::OnceLock;
+    const N: usize = 4096;
+    static TABLE: OnceLock<Vec<f32>> = OnceLock::new();
+    let table = TABLE.get_or_init(|| {
+        (0..=N)
+            .map(|i| (srgb_encode(i as f64 / N as f64) * 255.0) as f32)
+            .collect()
+    });
+    let x = v.clamp(0.0, 1.0) * N as f32;
+    let i = (x as usize).min(N - 1);
+    let t = x - i as f32;
+    (table[i] + t * (table[i + 1] - table[i])).round() as u8
 }
 
 #[cfg(test)]
@@ -187,6 +205,15 @@ mod tests {
         let img = LinearImage::from_dynamic("f", &image::DynamicImage::ImageRgb32F(f)).unwrap();
         assert_eq!(img.encoding, Encoding::LinearFloat);
         assert_eq!(img.non_finite, 1);
+    }
+
+    #[test]
+    fn the_display_table_matches_the_encoding() {
+        for i in 0..=10_000 {
+            let v = i as f32 / 10_000.0;
+            let exact = (srgb_encode(v as f64) * 255.0).round() as i32;
+            assert!((encode8(v) as i32 - exact).abs() <= 1, "{v}");
+        }
     }
 
     #[test]

@@ -301,6 +301,21 @@ impl Scene {
         Self { image, patches }
     }
 
+    /// The one patch that covers every pixel of the rectangle `[x, y, w, h]`, if there is one:
+    /// the rectangle lies inside that patch and no patch drawn over it touches the rectangle.
+    pub fn patch_covering(&self, rect: [usize; 4]) -> Option<&Patch> {
+        let [x, y, w, h] = rect;
+        let overlaps = |p: &Patch| {
+            let [px, py, pw, ph] = p.rect;
+            x < px + pw && px < x + w && y < py + ph && py < y + h
+        };
+        let i = self.patches.iter().rposition(|p| {
+            let [px, py, pw, ph] = p.rect;
+            x >= px && y >= py && x + w <= px + pw && y + h <= py + ph
+        })?;
+        (!self.patches[i + 1..].iter().any(overlaps)).then_some(&self.patches[i])
+    }
+
     /// The patch under pixel (x, y): the last one whose rectangle holds it.
     pub fn patch_at(&self, x: usize, y: usize) -> Option<&Patch> {
         self.patches.iter().rev().find(|p| {

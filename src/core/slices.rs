@@ -28,8 +28,11 @@ pub struct Slices {
     pub stride: usize,
     /// `planes[k][y * width + x]` = S(λₖ) at that pixel; NaN where the pixel could not be solved.
     pub planes: Vec<Vec<f32>>,
-    /// The largest finite value over all planes (for a shared display scale).
+    /// The largest finite value over all planes.
     pub peak: f32,
+    /// The 99th percentile of the finite values over all planes: a display scale that a few
+    /// extreme pixels (saturated lights) do not darken for everyone else.
+    pub white: f32,
 }
 
 /// Where `nm` falls on `grid`: the lower sample and the weight of the upper one.
@@ -74,6 +77,7 @@ pub fn compute_slices(
             }
         }
     }
+    let white = percentile(&planes, 0.99).unwrap_or(peak);
     Ok(Slices {
         wavelengths_nm: wavelengths_nm.to_vec(),
         width: w,
@@ -81,7 +85,27 @@ pub fn compute_slices(
         stride,
         planes,
         peak,
+        white,
     })
+}
+
+/// The `q`-quantile of the finite values of `planes` (over at most ~100 000 evenly spaced samples).
+fn percentile(planes: &[Vec<f32>], q: f64) -> Option<f32> {
+    let total: usize = planes.iter().map(Vec::len).sum();
+    let every = (total / 100_000).max(1);
+    let mut v: Vec<f32> = planes
+        .iter()
+        .flatten()
+        .step_by(every)
+        .copied()
+        .filter(|x| x.is_finite())
+        .collect();
+    if v.is_empty() {
+        return None;
+    }
+    let k = ((v.len() - 1) as f64 * q).round() as usize;
+    let (_, x, _) = v.select_nth_unstable_by(k, f32::total_cmp);
+    Some(*x)
 }
 
 /// The displayable colour of monochromatic light at `nm`, linear sRGB with its largest component 1.
