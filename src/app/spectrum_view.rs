@@ -6,7 +6,7 @@ use super::session::{Selection, Session, Spread};
 use crate::core::scene::truth_in_mode;
 use crate::core::space::Mode;
 use egui::Color32;
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Polygon};
+use egui_plot::{FilledArea, Legend, Line, LineStyle, Plot, PlotPoints};
 
 /// Colours of the plotted series.
 pub const SPECTRUM: Color32 = Color32::from_rgb(250, 250, 250);
@@ -119,16 +119,13 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session) {
                     ),
                 };
                 peak = peak.max(hi.iter().cloned().fold(0.0, f64::max));
-                let mut outline: Vec<[f64; 2]> =
-                    wl.iter().zip(&hi).map(|(x, y)| [*x, *y]).collect();
-                outline.extend(wl.iter().zip(&lo).rev().map(|(x, y)| [*x, *y]));
                 let name = match view.spread {
                     Spread::MinMax => "region min–max",
                     Spread::Sigma => "region ±σ",
                 };
-                plot.polygon(
-                    Polygon::new(name, PlotPoints::from(outline))
-                        .fill_color(Color32::from_rgba_unmultiplied(200, 200, 255, 40)),
+                plot.add(
+                    FilledArea::new(name, &wl, &lo, &hi)
+                        .fill_color(Color32::from_rgba_unmultiplied(200, 200, 255, 50)),
                 );
                 plot.line(
                     Line::new("region mean", points(&wl, &r.mean))

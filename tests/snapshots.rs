@@ -1,0 +1,34 @@
+//! Rendered snapshots of the explorer (feature `snapshots`: needs a GL/Vulkan driver; Mesa's
+//! software rasteriser works headless). `UPDATE_SNAPSHOTS=1 cargo test --features snapshots`
+//! rewrites the reference images in `tests/snapshots/`.
+#![cfg(feature = "snapshots")]
+
+use egui_kittest::Harness;
+use metamer::app::job::Exec;
+use metamer::app::session::{Saved, Tab};
+use metamer::app::{Explorer, StartOptions};
+
+fn render(start: StartOptions, name: &str) {
+    let mut h = Harness::builder()
+        .with_size([1440.0, 900.0])
+        .wgpu()
+        .build_eframe(move |cc| Explorer::new(&cc.egui_ctx, Saved::default(), Exec::Inline, start));
+    h.run();
+    h.snapshot(name);
+}
+
+#[test]
+fn main_view_with_a_pick() {
+    render(StartOptions::default(), "main_view");
+}
+
+#[test]
+fn slices_view() {
+    render(
+        StartOptions {
+            tab: Some(Tab::Slices),
+            ..Default::default()
+        },
+        "slices_view",
+    );
+}
