@@ -1,6 +1,7 @@
 //! The explorer's editable settings, as the user chooses them, and their translation to core
 //! [`Settings`]. This is what persists between runs (serde).
 
+use crate::core::basis::BasisSpec;
 use crate::core::reconstruct::Settings;
 use serde::{Deserialize, Serialize};
 
@@ -125,19 +126,15 @@ impl Default for Choices {
 impl Choices {
     /// The core settings these choices name.
     pub fn to_settings(&self) -> Settings {
+        // The core's own spelling, so the app and the CLI name a basis the same way.
         let basis = match &self.basis {
-            BasisChoice::Response => "response".to_string(),
-            BasisChoice::Phosphors => "phosphors".into(),
-            BasisChoice::Glassner => "glassner".into(),
-            BasisChoice::Gaussians(b) => format!(
-                "gaussian:{}",
-                b.iter()
-                    .map(|(c, w)| format!("{c}/{w}"))
-                    .collect::<Vec<_>>()
-                    .join(",")
-            ),
-            BasisChoice::Csv(path) => path.clone(),
-        };
+            BasisChoice::Response => BasisSpec::Response,
+            BasisChoice::Phosphors => BasisSpec::Phosphors,
+            BasisChoice::Glassner => BasisSpec::Glassner,
+            BasisChoice::Gaussians(b) => BasisSpec::Gaussians(b.clone()),
+            BasisChoice::Csv(path) => BasisSpec::Csv(path.into()),
+        }
+        .spec();
         let mut constraints: Vec<String> = self.constraints.iter().map(|c| c.spec()).collect();
         if constraints.is_empty() {
             constraints.push("none".into());
