@@ -15,6 +15,7 @@ pub fn status_text(status: Option<Status>) -> (&'static str, Color32) {
         Some(Status::Converged) => ("converged", Color32::from_rgb(90, 220, 120)),
         Some(Status::StepCap) => ("step cap reached", Color32::from_rgb(255, 170, 60)),
         Some(Status::Stalled) => ("stalled", Color32::from_rgb(255, 110, 110)),
+        Some(Status::Infeasible) => ("infeasible", Color32::from_rgb(255, 80, 200)),
     }
 }
 
@@ -194,16 +195,15 @@ fn region_ui(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {
                 r.rect.width, r.rect.height, r.rect.x, r.rect.y, r.unique
             ));
             ui.end_row();
-            for (i, name) in ["converged", "step cap", "stalled", "not a colour (NaN/∞)"]
-                .iter()
-                .enumerate()
-            {
-                let (_, colour) = status_text(match i {
-                    0 => Some(Status::Converged),
-                    1 => Some(Status::StepCap),
-                    2 => Some(Status::Stalled),
-                    _ => None,
-                });
+            let rows = [
+                ("converged", Some(Status::Converged)),
+                ("step cap", Some(Status::StepCap)),
+                ("stalled", Some(Status::Stalled)),
+                ("infeasible", Some(Status::Infeasible)),
+                ("not a colour (NaN/∞)", None),
+            ];
+            for (i, (name, status)) in rows.iter().enumerate() {
+                let (_, colour) = status_text(*status);
                 ui.colored_label(colour, *name);
                 ui.label(format!(
                     "{} ({:.1} %)",

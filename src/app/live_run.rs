@@ -101,8 +101,27 @@ fn update_of(run: &Run<Arc<System>>, points: Vec<TracePoint>, playing: bool) -> 
         values: run.values().to_vec(),
         correction: run.last_correction(),
         residual: run.report().residual,
-        status: run.status(),
+        status: final_status(run),
         playing,
+    }
+}
+
+/// The run's status, with a run that ended short of the target checked for reachability (as
+/// [`Run::finish`] does), so that an unreachable target reads `infeasible`, not `stalled`.
+fn final_status(run: &Run<Arc<System>>) -> Option<Status> {
+    match run.status() {
+        Some(Status::Stalled) | Some(Status::StepCap) => {
+            let unreachable = run
+                .system()
+                .reachability(run.target())
+                .is_some_and(|r| r.distance_lower_bound > run.threshold());
+            if unreachable {
+                Some(Status::Infeasible)
+            } else {
+                run.status()
+            }
+        }
+        s => s,
     }
 }
 

@@ -6,10 +6,12 @@
 pub mod basis;
 pub mod batch;
 pub mod builtin;
+pub mod bvls;
 pub mod colorimetry;
 pub mod constraint;
 pub mod csv_curves;
 pub mod curve_set;
+pub mod dual_newton;
 pub mod error;
 pub mod grid;
 pub mod image;
@@ -20,4 +22,5 @@ pub mod slices;
 pub mod solver;
 pub mod space;
 pub mod srgb;
+pub mod stress;
 pub mod system;

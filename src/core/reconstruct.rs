@@ -3,10 +3,14 @@
 //! through here, so the same settings give the same spectrum in both.
 
 use crate::core::basis::BasisSpec;
+use crate::core::bvls::{bvls, distance_lower_bound};
 use crate::core::constraint::Chain;
+use crate::core::dual_newton::dual_newton;
 use crate::core::error::{Error, Result};
 use crate::core::grid::WavelengthGrid;
-use crate::core::solver::{ChannelOrder, Solution, SolverSettings, Tolerance};
+use crate::core::solver::{
+    ChannelOrder, Reachability, Solution, SolverSettings, Status, Tolerance,
+};
 use crate::core::space::{load_response, Mode, ResponseSpace, Target};
 use crate::core::system::System;
 use serde::{Deserialize, Serialize};
@@ -18,19 +22,39 @@ pub enum SolverKind {
     /// The paper's per-channel cycle, exactly as published (the default).
     #[default]
     Cycle,
+    /// The same cycle over-relaxed: each step adds ω·k·Base_c with ω = [`SOR_OMEGA`].
+    CycleSor,
+    /// The minimum-norm spectrum under bounds by semismooth Newton on the dual, with bounded
+    /// least squares as the fallback (none, nonneg and box constraints only).
+    Newton,
 }
 
+/// The relaxation factor of `cycle-sor`.
+pub const SOR_OMEGA: f64 = 1.5;
+
 /// The built-in solvers, with a one-line description each.
-pub const SOLVERS: &[(&str, &str)] = &[(
-    "cycle",
-    "the paper's cycle: S += k·Base_c per channel, then Constrain(S)",
-)];
+pub const SOLVERS: &[(&str, &str)] = &[
+    (
+        "cycle",
+        "the paper's cycle: S += k·Base_c per channel, then Constrain(S) (default)",
+    ),
+    (
+        "cycle-sor",
+        "the cycle over-relaxed: S += 1.5·k·Base_c (any constraint)",
+    ),
+    (
+        "newton",
+        "exact minimum-norm spectrum under bounds: dual semismooth Newton, then bounded least squares (none, nonneg, box)",
+    ),
+];
 
 impl SolverKind {
     /// A solver by name; an unknown name lists the valid ones.
     pub fn parse(name: &str) -> Result<Self> {
         match name {
             "cycle" => Ok(Self::Cycle),
+            "cycle-sor" => Ok(Self::CycleSor),
+            "newton" => Ok(Self::Newton),
             _ => Err(Error::UnknownName {
                 kind: "solver",
                 name: name.into(),
@@ -47,6 +71,8 @@ impl SolverKind {
     pub fn name(&self) -> &'static str {
         match self {
             Self::Cycle => "cycle",
+            Self::CycleSor => "cycle-sor",
+            Self::Newton => "newton",
         }
     }
 }
@@ -124,9 +150,20 @@ impl Settings {
             tolerance: Tolerance::new(self.eps, self.rel_eps)?,
             max_steps: self.max_steps,
             order: ChannelOrder::parse(&self.order)?,
+            relaxation: if kind == SolverKind::CycleSor {
+                SOR_OMEGA
+            } else {
+                1.0
+            },
             ..SolverSettings::default()
         };
         solver.validate()?;
+        if kind == SolverKind::Newton && system.constraint.bounds().is_none() {
+            return Err(Error::BadArgument(format!(
+                "solver `newton` handles the constraints none, nonneg and box:LO,HI; got {}",
+                system.constraint.specs().join(" ")
+            )));
+        }
         Ok(Setup {
             settings: self.clone(),
             space,
@@ -140,6 +177,72 @@ impl Settings {
 /// Reconstructs a spectrum for `target` with the solver `setup` names.
 pub fn reconstruct(target: &Target, setup: &Setup) -> Result<Solution> {
     match setup.kind {
-        SolverKind::Cycle => setup.system.solve(target, &setup.solver),
+        SolverKind::Cycle | SolverKind::CycleSor => setup.system.solve(target, &setup.solver),
+        SolverKind::Newton => solve_newton(target, setup),
     }
+}
+
+/// The exact path: dual Newton for the minimum-norm spectrum; where it does not finish, bounded
+/// least squares, which either reaches the target exactly (a sparser spectrum) or shows it is
+/// unreachable and gives the nearest reachable colour.
+fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
+    target.validate()?;
+    let system = &setup.system;
+    if target.0.len() != system.channels() {
+        return Err(Error::Mismatch {
+            what: "target components (one per response channel)".into(),
+            expected: system.channels(),
+            found: target.0.len(),
+        });
+    }
+    let started = std::time::Instant::now();
+    let (lo, hi) = system
+        .constraint
+        .bounds()
+        .unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+    let threshold = setup.solver.tolerance.threshold(target.norm());
+    let a = system.response_matrix();
+    // Aim a little below the threshold so the recomputed residual holds it too.
+    let newton = dual_newton(&a, &target.0, lo, hi, 0.5 * threshold, 100);
+    let (values, steps, reachability) = if newton.converged {
+        (newton.values, newton.iterations, None)
+    } else {
+        let r = bvls(&a, &target.0, lo, hi);
+        let reach = Reachability {
+            distance_lower_bound: distance_lower_bound(&a, &target.0, &r.nearest, lo, hi),
+            nearest: r.nearest.clone(),
+            distance: r.distance,
+            spectrum: r.x.clone(),
+        };
+        (r.x, newton.iterations + r.iterations, Some(reach))
+    };
+    let achieved = setup.space.achieved(&values);
+    let residual = target
+        .0
+        .iter()
+        .zip(&achieved.0)
+        .map(|(t, a)| (t - a) * (t - a))
+        .sum::<f64>()
+        .sqrt();
+    let status = if residual <= threshold {
+        Status::Converged
+    } else if reachability
+        .as_ref()
+        .is_some_and(|r| r.distance_lower_bound > threshold)
+    {
+        Status::Infeasible
+    } else {
+        Status::Stalled
+    };
+    Ok(Solution {
+        values,
+        target: target.clone(),
+        achieved,
+        residual,
+        threshold,
+        steps,
+        status,
+        elapsed: started.elapsed(),
+        reachability,
+    })
 }

@@ -60,8 +60,8 @@ pub struct RegionResult {
     pub max: Vec<f64>,
     /// Per pixel of the rectangle, row by row.
     pub outcomes: Vec<PixelOutcome>,
-    /// Pixels per status: converged, step cap, stalled, invalid (non-finite).
-    pub counts: [usize; 4],
+    /// Pixels per status: converged, step cap, stalled, infeasible, invalid (non-finite).
+    pub counts: [usize; 5],
     /// The median of the steps over solved pixels.
     pub steps_median: u32,
     /// The most steps any pixel took.
@@ -137,7 +137,7 @@ pub fn solve_region(
                 .map_or(PixelOutcome::INVALID, |(o, _)| *o)
         })
         .collect();
-    let mut counts = [0usize; 4];
+    let mut counts = [0usize; 5];
     let mut steps: Vec<u32> = Vec::with_capacity(outcomes.len());
     let mut residual_max = 0.0f32;
     for o in &outcomes {
@@ -145,7 +145,8 @@ pub fn solve_region(
             Some(Status::Converged) => 0,
             Some(Status::StepCap) => 1,
             Some(Status::Stalled) => 2,
-            None => 3,
+            Some(Status::Infeasible) => 3,
+            None => 4,
         };
         counts[k] += 1;
         if o.status.is_some() {

@@ -125,6 +125,9 @@ pub struct SolverSettings {
     pub stall_window_sweeps: usize,
     /// The least relative decrease of the best residual over a window that counts as progress.
     pub stall_min_progress: f64,
+    /// ω, the relaxation factor: each step adds ω·k·Base_c. 1 is the paper's method; 1 < ω < 2
+    /// over-relaxes (successive over-relaxation), which often needs fewer steps.
+    pub relaxation: f64,
 }
 
 impl Default for SolverSettings {
@@ -135,6 +138,7 @@ impl Default for SolverSettings {
             order: ChannelOrder::Cyclic,
             stall_window_sweeps: 20,
             stall_min_progress: 1e-3,
+            relaxation: 1.0,
         }
     }
 }
@@ -149,6 +153,12 @@ impl SolverSettings {
             return Err(Error::BadArgument(
                 "the stall window must be at least 1 sweep".into(),
             ));
+        }
+        if !(self.relaxation > 0.0 && self.relaxation < 2.0) {
+            return Err(Error::BadArgument(format!(
+                "the relaxation factor ω = {} must be in (0, 2)",
+                self.relaxation
+            )));
         }
         if !(0.0..1.0).contains(&self.stall_min_progress) {
             return Err(Error::BadArgument(format!(
@@ -168,8 +178,12 @@ pub enum Status {
     Converged,
     /// The step cap was reached while still making progress.
     StepCap,
-    /// The best residual did not improve by the required fraction over the stall window.
+    /// Progress stopped: the best residual did not improve by the required fraction over the stall
+    /// window, or at its observed rate it could not reach the tolerance within the step cap.
     Stalled,
+    /// The constraint cannot reach the target: its distance to the reachable colours exceeds the
+    /// tolerance (decided exactly for bound constraints; see [`Reachability`]).
+    Infeasible,
 }
 
 impl Status {
@@ -179,6 +193,7 @@ impl Status {
             Self::Converged => "converged",
             Self::StepCap => "step_cap",
             Self::Stalled => "stalled",
+            Self::Infeasible => "infeasible",
         }
     }
 }
@@ -219,6 +234,23 @@ pub struct Solution {
     pub status: Status,
     /// Wall time of the run.
     pub elapsed: Duration,
+    /// Where it was decided: the reachable colour nearest the target and the distance to it.
+    pub reachability: Option<Reachability>,
+}
+
+/// The reachable colour nearest to a target, for bound constraints (by [`crate::core::bvls`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reachability {
+    /// The nearest colour the constraint allows.
+    pub nearest: Vec<f64>,
+    /// ‖target − nearest‖: 0 (to rounding) when the target is reachable.
+    pub distance: f64,
+    /// A proven lower bound on the distance (a separating-plane certificate,
+    /// [`crate::core::bvls::distance_lower_bound`]); a target is `infeasible` only when this
+    /// exceeds the tolerance.
+    pub distance_lower_bound: f64,
+    /// A spectrum within the constraint that gives `nearest`.
+    pub spectrum: Vec<f64>,
 }
 
 /// A run of the paper's cycle on one target (module doc).
@@ -318,8 +350,8 @@ impl<S: Borrow<System>> Run<S> {
                 })
                 .unwrap_or(0),
         };
-        // k = diff / ∫Base_c·c dλ; S := Constrain(S + k·Base_c).
-        let k = self.residual[c] / sys.denominators[c];
+        // k = diff / ∫Base_c·c dλ (times ω, 1 in the paper); S := Constrain(S + k·Base_c).
+        let k = self.settings.relaxation * self.residual[c] / sys.denominators[c];
         for (s, b) in self
             .values
             .iter_mut()
@@ -371,6 +403,17 @@ impl<S: Borrow<System>> Run<S> {
                     .fold(f64::INFINITY, |m, &v| m.min(v));
                 if recent > self.best_before_window * (1.0 - self.settings.stall_min_progress) {
                     return Some(Status::Stalled);
+                }
+                // Progress, but how much is left? At the window's geometric rate ρ per sweep the
+                // tolerance needs log(threshold/‖r‖)/log ρ more sweeps; more than the cap allows
+                // means the cap would be reached with the target still missed: stop now.
+                let rate = (recent / self.best_before_window).powf(1.0 / w as f64);
+                if self.threshold > 0.0 && rate < 1.0 {
+                    let sweeps_needed = (self.threshold / recent).ln() / rate.ln();
+                    let sweeps_left = (self.settings.max_steps - self.steps) as f64 / n as f64;
+                    if sweeps_needed > sweeps_left {
+                        return Some(Status::Stalled);
+                    }
                 }
             }
         }
@@ -444,11 +487,22 @@ impl<S: Borrow<System>> Run<S> {
             .sum::<f64>()
             .sqrt();
         // The status rests on the recomputed residual: never claim a match the spectrum lacks.
-        let status = match status {
+        let mut status = match status {
             // (`is_nan` too: a NaN residual is no match.)
             Status::Converged if residual > self.threshold || residual.is_nan() => Status::Stalled,
             s => s,
         };
+        // A run that did not converge under bounds: was the target reachable at all?
+        let reachability = if status != Status::Converged {
+            self.system.borrow().reachability(&self.target)
+        } else {
+            None
+        };
+        if let Some(r) = &reachability {
+            if r.distance_lower_bound > self.threshold {
+                status = Status::Infeasible;
+            }
+        }
         Solution {
             values: self.values,
             target: self.target,
@@ -458,6 +512,7 @@ impl<S: Borrow<System>> Run<S> {
             steps: self.steps,
             status,
             elapsed: self.started.elapsed(),
+            reachability,
         }
     }
 }

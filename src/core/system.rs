@@ -4,10 +4,13 @@
 //! [`System`]; only the target changes. Everything that can be wrong with the settings is found
 //! here, before any solve starts, so the hot loop needs no checks.
 
+use crate::core::bvls::{bvls, distance_lower_bound};
 use crate::core::constraint::Chain;
 use crate::core::curve_set::Curves;
 use crate::core::error::{Error, Result};
 use crate::core::grid::WavelengthGrid;
+use crate::core::solver::Reachability;
+use crate::core::space::Target;
 use nalgebra::DMatrix;
 
 /// A basis function whose ⟨Base_c, c⟩ is below this fraction of ‖Base_c‖·‖c‖ counts as orthogonal.
@@ -102,6 +105,35 @@ impl System {
             response_flat: response.values.concat(),
             basis_flat: basis.values.concat(),
             denominators,
+        })
+    }
+
+    /// The response as the matrix A of A·S = colour: `A[c][i]` = c(λᵢ)·Δλ.
+    pub fn response_matrix(&self) -> Vec<Vec<f64>> {
+        let step = self.grid().step_nm();
+        self.response
+            .values
+            .iter()
+            .map(|row| row.iter().map(|v| v * step).collect())
+            .collect()
+    }
+
+    /// For a chain of bounds only (none, S ≥ 0, boxes): the reachable colour nearest `target`
+    /// and the distance to it, by bounded least squares. `None` for other constraints, where
+    /// reachability is not decided.
+    pub fn reachability(&self, target: &Target) -> Option<Reachability> {
+        let (lo, hi) = self.constraint.bounds()?;
+        if lo == f64::NEG_INFINITY && hi == f64::INFINITY {
+            // No bound: every colour is reachable when the coupling is regular, which new() checked.
+            return None;
+        }
+        let a = self.response_matrix();
+        let r = bvls(&a, &target.0, lo, hi);
+        Some(Reachability {
+            distance_lower_bound: distance_lower_bound(&a, &target.0, &r.nearest, lo, hi),
+            nearest: r.nearest,
+            distance: r.distance,
+            spectrum: r.x,
         })
     }
 

@@ -49,4 +49,8 @@ impl Constraint for BoxBound {
             .iter()
             .fold(0.0, |m, &v| m.max(self.lo - v).max(v - self.hi))
     }
+
+    fn bounds(&self) -> Option<(f64, f64)> {
+        Some((self.lo, self.hi))
+    }
 }

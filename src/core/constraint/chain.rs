@@ -81,6 +81,17 @@ impl Chain {
         }
     }
 
+    /// When every link is a plain bound, their intersection [lo, hi] (unbounded for no constraint);
+    /// `None` when any link is something else (slope, smoothing, band) or the bounds do not meet.
+    pub fn bounds(&self) -> Option<(f64, f64)> {
+        let mut b = (f64::NEG_INFINITY, f64::INFINITY);
+        for link in &self.links {
+            let (lo, hi) = link.bounds()?;
+            b = (b.0.max(lo), b.1.min(hi));
+        }
+        (b.0 <= b.1).then_some(b)
+    }
+
     /// The largest violation of any constraint in the chain.
     pub fn violation(&self, values: &[f64], grid: &WavelengthGrid) -> f64 {
         self.links

@@ -34,6 +34,11 @@ pub trait Constraint: Debug + Send + Sync {
     fn apply(&self, values: &mut [f64], grid: &WavelengthGrid);
     /// How far `values` is outside the constraint (0 inside); always 0 for operators such as smoothing.
     fn violation(&self, values: &[f64], grid: &WavelengthGrid) -> f64;
+    /// For a constraint that is a plain bound lo ≤ S(λ) ≤ hi at every sample, those bounds; the
+    /// exact solvers and the reachability test handle exactly these. `None` for anything else.
+    fn bounds(&self) -> Option<(f64, f64)> {
+        None
+    }
 }
 
 /// The spellings [`parse_constraint`] accepts, with what each does.

@@ -21,4 +21,8 @@ impl Constraint for NonNegative {
     fn violation(&self, values: &[f64], _grid: &WavelengthGrid) -> f64 {
         values.iter().fold(0.0, |m, &v| m.max(-v))
     }
+
+    fn bounds(&self) -> Option<(f64, f64)> {
+        Some((0.0, f64::INFINITY))
+    }
 }

@@ -1,0 +1,305 @@
+//! Bounded-variable least squares: the nearest colour a constraint can reach.
+//!
+//! Solves   min ½‖A·x − b‖²   subject to   lo ≤ xᵢ ≤ hi   (hi may be +∞: non-negative least squares)
+//! by the active-set method of Stark & Parker, "Bounded-variable least-squares: an algorithm and
+//! applications", Computational Statistics 10, 1995 — Lawson & Hanson's NNLS (1974, ch. 23) with
+//! two bounds. Each variable is at its lower bound, at its upper bound, or free. At the optimum the
+//! KKT conditions hold: with w = Aᵀ(b − A·x) (the negative gradient), wᵢ ≤ 0 where xᵢ = lo,
+//! wᵢ ≥ 0 where xᵢ = hi, and wᵢ = 0 where xᵢ is free. The method frees the variable that most
+//! violates them, solves the least-squares problem over the free variables (minimum-norm, by SVD,
+//! since with N channels and L ≫ N samples it is underdetermined), and steps back to the feasible
+//! box when that solution leaves it, fixing the variables that hit a bound.
+//!
+//! Here A is the N×L matrix of the effective response curves (times Δλ), b the target: A·x* is the
+//! reachable colour nearest to the target, and ‖A·x* − b‖ is the distance from the target to the
+//! set of colours the constraint allows (the cone of non-negative spectra, or the object-colour
+//! solid for [0, 1]). The set is closed and convex, so that distance decides reachability.
+
+use nalgebra::{DMatrix, DVector};
+
+/// Where a variable is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Bound {
+    Lower,
+    Upper,
+    Free,
+}
+
+/// The result: the minimiser and how the method ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bvls {
+    /// The minimiser x* (within the bounds).
+    pub x: Vec<f64>,
+    /// A·x*, the nearest reachable colour.
+    pub nearest: Vec<f64>,
+    /// ‖A·x* − b‖.
+    pub distance: f64,
+    /// Outer iterations (variables freed).
+    pub iterations: usize,
+    /// True when the KKT conditions hold to the tolerance; false when it stopped without proving
+    /// that (the iteration cap, or a degenerate step), and then `distance` is only an upper bound.
+    pub optimal: bool,
+}
+
+/// Solves the bounded least-squares problem (module doc). `a` is N×L row-major (`a[c][i]`).
+///
+/// The columns are first scaled to unit length (x̂ᵢ = ‖Aᵢ‖·xᵢ, with the bounds scaled alike), so
+/// that the optimality test weighs every wavelength alike: at the ends of the spectrum the columns
+/// are tiny and nearly parallel, and unscaled they would pass the test while the colour is still off.
+pub fn bvls(a: &[Vec<f64>], b: &[f64], lo: f64, hi: f64) -> Bvls {
+    let n = a.len();
+    let l = a.first().map_or(0, Vec::len);
+    let norms: Vec<f64> = (0..l)
+        .map(|i| (0..n).map(|c| a[c][i] * a[c][i]).sum::<f64>().sqrt())
+        .collect();
+    // A zero column adds no colour: fix its variable at the bound nearest 0.
+    let scaled: Vec<Vec<f64>> = a
+        .iter()
+        .map(|row| {
+            row.iter()
+                .zip(&norms)
+                .map(|(v, n)| if *n > 0.0 { v / n } else { 0.0 })
+                .collect()
+        })
+        .collect();
+    let los: Vec<f64> = norms
+        .iter()
+        .map(|n| {
+            if *n > 0.0 {
+                lo * n
+            } else {
+                0.0f64.clamp(lo, hi)
+            }
+        })
+        .collect();
+    let his: Vec<f64> = norms
+        .iter()
+        .map(|n| {
+            if *n > 0.0 {
+                hi * n
+            } else {
+                0.0f64.clamp(lo, hi)
+            }
+        })
+        .collect();
+    let mut r = bvls_bounds(&scaled, b, &los, &his);
+    for (x, n) in r.x.iter_mut().zip(&norms) {
+        if *n > 0.0 {
+            *x /= n;
+        } else {
+            *x = 0.0f64.clamp(lo, hi);
+        }
+    }
+    r
+}
+
+/// The active-set method with a bound pair per variable (`lo[i] ≤ x[i] ≤ hi[i]`).
+fn bvls_bounds(a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> Bvls {
+    let n = a.len();
+    let l = a.first().map_or(0, Vec::len);
+    let am = DMatrix::from_fn(n, l, |c, i| a[c][i]);
+    let bv = DVector::from_column_slice(b);
+    // w = Aᵀ(b − A·x) is computed with rounding of about ε·‖A‖·‖b‖; a KKT violation must stand
+    // out of that. (A looser test stops early when the solution needs large amplitudes.)
+    let tol = 1e-14 * am.norm() * bv.norm().max(f64::MIN_POSITIVE);
+    // Start at the bound nearest 0 (or 0 itself where it lies inside).
+    let mut x = DVector::from_fn(l, |i, _| 0.0f64.clamp(lo[i], hi[i]));
+    let mut state: Vec<Bound> = (0..l)
+        .map(|i| {
+            if x[i] == lo[i] {
+                Bound::Lower
+            } else if x[i] == hi[i] {
+                Bound::Upper
+            } else {
+                Bound::Free
+            }
+        })
+        .collect();
+    let max_outer = 3 * l + 10;
+    let mut iterations = 0;
+    let mut optimal = false;
+    // A variable freed and at once sent back to its bound must not be picked again in the same
+    // round, or the method cycles (Stark & Parker's safeguard).
+    let mut just_failed: Option<usize> = None;
+    while iterations < max_outer {
+        let w = am.transpose() * (&bv - &am * &x);
+        let violation = |i: usize| -> Option<f64> {
+            match state[i] {
+                Bound::Lower if w[i] > tol => Some(w[i]),
+                Bound::Upper if w[i] < -tol => Some(-w[i]),
+                _ => None,
+            }
+        };
+        let candidate = (0..l)
+            .filter(|&i| Some(i) != just_failed)
+            .filter_map(|i| violation(i).map(|v| (i, v)))
+            .max_by(|p, q| p.1.total_cmp(&q.1));
+        let Some((j, _)) = candidate else {
+            // Optimal only if nothing violates the KKT conditions — not even the variable that
+            // was just sent back (then the method is stuck, and says so).
+            optimal = just_failed.and_then(violation).is_none();
+            break;
+        };
+        iterations += 1;
+        state[j] = Bound::Free;
+        just_failed = None;
+        // Inner loop: least squares over the free variables, stepping back into the box.
+        for _ in 0..=l {
+            let free: Vec<usize> = (0..l).filter(|&i| state[i] == Bound::Free).collect();
+            if free.is_empty() {
+                break;
+            }
+            let fixed_part =
+                &am * x.map_with_location(|i, _, v| if state[i] == Bound::Free { 0.0 } else { v });
+            let rhs = &bv - fixed_part;
+            let af = DMatrix::from_fn(n, free.len(), |c, k| am[(c, free[k])]);
+            let z = match af
+                .clone()
+                .svd(true, true)
+                .solve(&rhs, 1e-15 * af.norm().max(f64::MIN_POSITIVE))
+            {
+                Ok(z) => z,
+                Err(_) => break,
+            };
+            if free
+                .iter()
+                .enumerate()
+                .all(|(k, &i)| z[k] > lo[i] && z[k] < hi[i])
+            {
+                for (k, &i) in free.iter().enumerate() {
+                    x[i] = z[k];
+                }
+                break;
+            }
+            // Step from x toward z as far as the box allows.
+            let mut alpha = 1.0f64;
+            for (k, &i) in free.iter().enumerate() {
+                let (xi, zi, lo, hi) = (x[i], z[k], lo[i], hi[i]);
+                if zi <= lo && xi > lo {
+                    alpha = alpha.min((xi - lo) / (xi - zi));
+                } else if zi >= hi && xi < hi {
+                    alpha = alpha.min((hi - xi) / (zi - xi));
+                } else if (zi <= lo && xi <= lo) || (zi >= hi && xi >= hi) {
+                    alpha = 0.0;
+                }
+            }
+            let alpha = alpha.clamp(0.0, 1.0);
+            for (k, &i) in free.iter().enumerate() {
+                x[i] += alpha * (z[k] - x[i]);
+            }
+            // Fix the variables that reached a bound.
+            let mut moved = false;
+            for (k, &i) in free.iter().enumerate() {
+                let (lo, hi) = (lo[i], hi[i]);
+                let span = (hi - lo).abs().min(1.0).max(1e-300);
+                if x[i] <= lo + 1e-14 * span || (z[k] <= lo && alpha == 0.0) {
+                    x[i] = lo;
+                    state[i] = Bound::Lower;
+                    moved = true;
+                } else if x[i] >= hi - 1e-14 * span || (z[k] >= hi && alpha == 0.0) {
+                    x[i] = hi;
+                    state[i] = Bound::Upper;
+                    moved = true;
+                }
+            }
+            if state[j] != Bound::Free {
+                just_failed = Some(j);
+            }
+            if !moved {
+                break;
+            }
+        }
+    }
+    let nearest = &am * &x;
+    let distance = (&nearest - &bv).norm();
+    Bvls {
+        x: x.iter().copied().collect(),
+        nearest: nearest.iter().copied().collect(),
+        distance,
+        iterations,
+        optimal,
+    }
+}
+
+/// A proven lower bound on the distance from `b` to the reachable set R = {A·x : lo ≤ x ≤ hi},
+/// from the nearest point `p` found: with the outward normal y = b − p,
+///
+/// ```text
+///     d(b, R) ≥ (yᵀb − h_R(y)) / ‖y‖,   h_R(y) = max over x in the box of yᵀA·x = Σᵢ max(lo·sᵢ, hi·sᵢ),  sᵢ = yᵀAᵢ
+/// ```
+///
+/// (the supporting half-space {z : yᵀz ≤ h_R(y)} contains R). A positive bound is a certificate
+/// that b cannot be reached, independent of whether the search for `p` finished. For an unbounded
+/// side (hi = ∞) a column with sᵢ > 0 makes h infinite, except that sᵢ up to 1e-12·‖y‖·‖Aᵢ‖ is
+/// taken as rounding of 0. Returns 0 when there is no certificate.
+pub fn distance_lower_bound(a: &[Vec<f64>], b: &[f64], p: &[f64], lo: f64, hi: f64) -> f64 {
+    let y: Vec<f64> = b.iter().zip(p).map(|(b, p)| b - p).collect();
+    let ny = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if ny == 0.0 {
+        return 0.0;
+    }
+    let l = a.first().map_or(0, Vec::len);
+    let mut h = 0.0;
+    for i in 0..l {
+        let s: f64 = (0..a.len()).map(|c| y[c] * a[c][i]).sum();
+        let na = (0..a.len()).map(|c| a[c][i] * a[c][i]).sum::<f64>().sqrt();
+        let s = if s.abs() <= 1e-12 * ny * na { 0.0 } else { s };
+        let term = if s > 0.0 {
+            hi * s
+        } else if s < 0.0 {
+            lo * s
+        } else {
+            0.0
+        };
+        if !term.is_finite() {
+            return 0.0;
+        }
+        h += term;
+    }
+    let yb: f64 = y.iter().zip(b).map(|(y, b)| y * b).sum();
+    ((yb - h) / ny).max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_interior_target_is_reached_exactly() {
+        let a = vec![vec![1.0, 0.0, 1.0], vec![0.0, 1.0, 1.0]];
+        let r = bvls(&a, &[0.5, 0.25], 0.0, f64::INFINITY);
+        assert!(r.optimal && r.distance < 1e-12, "{r:?}");
+        assert!(r.x.iter().all(|&v| v >= 0.0));
+    }
+
+    #[test]
+    fn outside_the_cone_the_nearest_point_is_on_its_edge() {
+        // Columns (1, 0) and (1, 1): the cone is 0 ≤ y ≤ x. The target (0, 1) projects onto the
+        // ray through (1, 1) at (0.5, 0.5), at distance √0.5.
+        let a = vec![vec![1.0, 1.0], vec![0.0, 1.0]];
+        let r = bvls(&a, &[0.0, 1.0], 0.0, f64::INFINITY);
+        assert!(r.optimal);
+        assert!(
+            (r.nearest[0] - 0.5).abs() < 1e-12 && (r.nearest[1] - 0.5).abs() < 1e-12,
+            "{r:?}"
+        );
+        assert!((r.distance - 0.5f64.sqrt()).abs() < 1e-12);
+        let bound = distance_lower_bound(&a, &[0.0, 1.0], &r.nearest, 0.0, f64::INFINITY);
+        assert!((bound - 0.5f64.sqrt()).abs() < 1e-12, "{bound}");
+        // A point that is not the nearest proves nothing about an interior target.
+        assert_eq!(
+            distance_lower_bound(&a, &[1.0, 0.5], &[0.0, 0.0], 0.0, f64::INFINITY),
+            0.0
+        );
+    }
+
+    #[test]
+    fn an_upper_bound_caps_the_colour() {
+        // One channel summing two samples in [0, 1]: at most 2 is reachable.
+        let a = vec![vec![1.0, 1.0]];
+        let r = bvls(&a, &[3.0], 0.0, 1.0);
+        assert!(r.optimal);
+        assert_eq!(r.x, vec![1.0, 1.0]);
+        assert!((r.distance - 1.0).abs() < 1e-12);
+    }
+}
