@@ -60,6 +60,12 @@ pub enum Command {
     Reconstruct(Box<ReconstructArgs>),
     /// List the built-in response curves, bases, constraints, illuminants and solvers.
     Curves,
+    /// Run the stress suite with every solver: writes stress.csv (every run) and stress.md (summary) to DIR.
+    Report {
+        /// The folder to write into.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
     /// Render the built-in scene from its spectra: writes spectra.csv, layout.csv and chart.exr to DIR.
     Scene {
         /// The folder to write into (assets/scene in a checkout).
@@ -173,6 +179,7 @@ pub fn main(args: Vec<String>) -> ExitCode {
         },
         Some(Command::Curves) => curves(),
         Some(Command::Scene { out }) => write_scene(&out),
+        Some(Command::Report { out }) => write_report(&out),
         Some(Command::Reconstruct(args)) => run_reconstruct(&args),
     };
     match result {
@@ -416,6 +423,9 @@ fn solution_json(s: &Solution, setup: &Setup) -> serde_json::Value {
         "de2000": de,
         "steps": s.steps,
         "status": s.status.name(),
+        "nearest_reachable": s.reachability.as_ref().map(|r| r.nearest.clone()),
+        "distance_to_reachable": s.reachability.as_ref().map(|r| r.distance),
+        "distance_lower_bound": s.reachability.as_ref().map(|r| r.distance_lower_bound),
         "elapsed_s": s.elapsed.as_secs_f64(),
         "settings": setup.settings,
     })
@@ -441,6 +451,32 @@ fn solutions_csv(solutions: &[Solution], grid: &WavelengthGrid) -> String {
         out.push('\n');
     }
     out
+}
+
+/// `metamer report`: the stress suite's tables, with a progress line on stderr.
+fn write_report(dir: &std::path::Path) -> Result<(), Error> {
+    use metamer::core::stress_report::{run_suite, summary_markdown, to_csv};
+    let fail =
+        |what: &str, e: String| Error::BadArgument(format!("{}: {what}: {e}", dir.display()));
+    std::fs::create_dir_all(dir).map_err(|e| fail("cannot create", e.to_string()))?;
+    let progress = |done: usize, total: usize| {
+        eprint!("\rstress suite: {done}/{total} cases");
+        if done == total {
+            eprintln!();
+        }
+    };
+    let runs = run_suite(&progress)?;
+    let summary = summary_markdown(&runs);
+    let md = format!(
+        "# Stress suite\n\nMade by `metamer report --out DIR`; one row per case and solver in stress.csv.\n\n{summary}"
+    );
+    for (name, text) in [("stress.csv", to_csv(&runs)), ("stress.md", md)] {
+        let tmp = dir.join(format!(".{name}.tmp"));
+        std::fs::write(&tmp, text).map_err(|e| fail(name, e.to_string()))?;
+        std::fs::rename(&tmp, dir.join(name)).map_err(|e| fail(name, e.to_string()))?;
+    }
+    print!("{summary}");
+    Ok(())
 }
 
 /// `metamer scene`: the built-in scene's spectra, layout and image, each written whole or not at all.

@@ -191,7 +191,7 @@ fn bvls_bounds(a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> Bvls {
             let mut moved = false;
             for (k, &i) in free.iter().enumerate() {
                 let (lo, hi) = (lo[i], hi[i]);
-                let span = (hi - lo).abs().min(1.0).max(1e-300);
+                let span = (hi - lo).abs().clamp(1e-300, 1.0);
                 if x[i] <= lo + 1e-14 * span || (z[k] <= lo && alpha == 0.0) {
                     x[i] = lo;
                     state[i] = Bound::Lower;

@@ -64,7 +64,7 @@ pub fn dual_newton(
         for i in 0..l {
             if z[i] > lo && z[i] < hi {
                 let col = am.column(i);
-                j += &col * col.transpose();
+                j += col * col.transpose();
             }
         }
         let mu = 1e-12 * gram.trace().max(f64::MIN_POSITIVE);

@@ -23,4 +23,5 @@ pub mod solver;
 pub mod space;
 pub mod srgb;
 pub mod stress;
+pub mod stress_report;
 pub mod system;

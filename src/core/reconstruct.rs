@@ -30,7 +30,9 @@ pub enum SolverKind {
 }
 
 /// The relaxation factor of `cycle-sor`.
-pub const SOR_OMEGA: f64 = 1.5;
+/// (1.1: on the monochromatic sweep it needs the fewest steps of 0.8–1.7; under the S ≥ 0 clamp
+/// over-relaxation is no faster on the ColorChecker, which `metamer report` shows.)
+pub const SOR_OMEGA: f64 = 1.1;
 
 /// The built-in solvers, with a one-line description each.
 pub const SOLVERS: &[(&str, &str)] = &[
@@ -40,7 +42,7 @@ pub const SOLVERS: &[(&str, &str)] = &[
     ),
     (
         "cycle-sor",
-        "the cycle over-relaxed: S += 1.5·k·Base_c (any constraint)",
+        "the cycle over-relaxed: S += 1.1·k·Base_c (any constraint)",
     ),
     (
         "newton",

@@ -45,8 +45,11 @@ pub struct StressRun {
     pub solution: Solution,
 }
 
-/// The standard RGB spaces whose gamut corners are tried: name, primaries' xy, white's xy.
-const SPACES: &[(&str, [[f64; 2]; 3], [f64; 2])] = &[
+/// An RGB space: its name, the xy of its primaries, the xy of its white.
+type RgbSpaceDef = (&'static str, [[f64; 2]; 3], [f64; 2]);
+
+/// The standard RGB spaces whose gamut corners are tried.
+const SPACES: &[RgbSpaceDef] = &[
     (
         "sRGB",
         [[0.64, 0.33], [0.30, 0.60], [0.15, 0.06]],

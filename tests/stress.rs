@@ -1,0 +1,175 @@
+//! The stress suite (`src/core/stress.rs`): stiff and extreme targets, every solver, and the
+//! promises of issue 4 — no NaN, honest statuses, bounded work, and the exact path reaching every
+//! monochromatic colour.
+
+use metamer::core::reconstruct::{reconstruct, Settings, SolverKind};
+use metamer::core::solver::Status;
+use metamer::core::space::Target;
+use metamer::core::stress::{cases, check, run, solvers_for};
+
+#[test]
+fn every_run_keeps_the_promises() {
+    let cases = cases().unwrap();
+    assert!(cases.len() > 400);
+    for case in &cases {
+        for solver in solvers_for(case) {
+            let r = run(case, solver).unwrap();
+            assert_eq!(check(&r), None, "{} {} {}", case.group, case.name, r.solver);
+            // The residual is the one of the returned spectrum, recomputed here.
+            let setup = case.settings.prepare().unwrap();
+            let achieved = setup.space.achieved(&r.solution.values).0;
+            let residual = case
+                .target
+                .0
+                .iter()
+                .zip(&achieved)
+                .map(|(t, a)| (t - a).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            assert!((residual - r.solution.residual).abs() <= 1e-12 * (1.0 + case.target.norm()));
+            // The paper's cycle never spins to the cap: it stops as stalled first.
+            if solver == SolverKind::Cycle {
+                assert_ne!(
+                    r.solution.status,
+                    Status::StepCap,
+                    "{} {}",
+                    case.group,
+                    case.name
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_exact_path_reaches_every_monochromatic_colour() {
+    let cases: Vec<_> = cases()
+        .unwrap()
+        .into_iter()
+        .filter(|c| c.group == "monochromatic")
+        .collect();
+    assert!(cases.len() > 350);
+    for case in &cases {
+        let r = run(case, SolverKind::Newton).unwrap();
+        assert_eq!(
+            r.solution.status,
+            Status::Converged,
+            "{}: {:?}",
+            case.name,
+            r.solution.residual
+        );
+        assert!(r.solution.residual <= 1e-6 * case.target.norm());
+        assert!(r.solution.values.iter().all(|&v| v >= 0.0));
+    }
+}
+
+#[test]
+fn where_the_cycle_stalls_it_says_so_early_with_its_true_residual() {
+    let case = cases()
+        .unwrap()
+        .into_iter()
+        .find(|c| c.name == "cie1931-xyz 520 nm")
+        .unwrap();
+    let r = run(&case, SolverKind::Cycle).unwrap();
+    assert_eq!(r.solution.status, Status::Stalled);
+    assert!(r.solution.residual > r.solution.threshold);
+    assert!(
+        r.solution.steps < case.settings.max_steps / 2,
+        "{} steps",
+        r.solution.steps
+    );
+    // And the target was reachable (a spike at 520 nm), which the reachability test confirms.
+    let reach = r.solution.reachability.expect("decided for S ≥ 0");
+    assert!(reach.distance_lower_bound <= r.solution.threshold);
+}
+
+#[test]
+fn unreachable_targets_are_infeasible_with_the_nearest_colour() {
+    let all = cases().unwrap();
+    let case = all
+        .iter()
+        .find(|c| c.group == "gamut-reflectance" && c.name == "Rec.2020 G")
+        .unwrap();
+    for solver in [SolverKind::Cycle, SolverKind::CycleSor, SolverKind::Newton] {
+        let r = run(case, solver).unwrap();
+        assert_eq!(r.solution.status, Status::Infeasible, "{}", r.solver);
+        let reach = r.solution.reachability.unwrap();
+        assert!(reach.distance_lower_bound > r.solution.threshold);
+        assert!(reach.distance >= reach.distance_lower_bound - 1e-12);
+        // The nearest colour is the colour of a spectrum within [0, 1].
+        assert!(reach
+            .spectrum
+            .iter()
+            .all(|&v| (-1e-12..=1.0 + 1e-12).contains(&v)));
+        let setup = case.settings.prepare().unwrap();
+        let colour = setup.space.achieved(&reach.spectrum).0;
+        for (a, b) in colour.iter().zip(&reach.nearest) {
+            assert!((a - b).abs() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn over_relaxation_converges_on_the_colorchecker_too() {
+    let chart = metamer::core::builtin::reflectances("colorchecker").unwrap();
+    let steps = |solver: &str| -> usize {
+        let setup = Settings {
+            mode: "reflectance:d65".into(),
+            solver: solver.into(),
+            ..Settings::default()
+        }
+        .prepare()
+        .unwrap();
+        let patches = chart.on_grid(&setup.settings.grid);
+        patches
+            .values
+            .iter()
+            .map(|rho| {
+                let s = reconstruct(&setup.space.target_of(rho), &setup).unwrap();
+                assert_eq!(s.status, Status::Converged, "{solver}");
+                s.steps
+            })
+            .sum()
+    };
+    // Both converge on every patch (asserted above). Under the S ≥ 0 clamp over-relaxation does
+    // not save steps here (measured: 547 plain, 640 at ω = 1.1, 1425 at ω = 1.5); the report says so.
+    let (plain, sor) = (steps("cycle"), steps("cycle-sor"));
+    assert!(plain > 0 && sor > 0);
+}
+
+#[test]
+fn degenerate_tolerances_and_targets_are_errors() {
+    for (eps, rel) in [(Some(0.0), None), (None, Some(0.0))] {
+        assert!(Settings {
+            eps,
+            rel_eps: rel,
+            ..Settings::default()
+        }
+        .prepare()
+        .is_err());
+    }
+    for solver in ["cycle", "cycle-sor", "newton"] {
+        let setup = Settings {
+            solver: solver.into(),
+            ..Settings::default()
+        }
+        .prepare()
+        .unwrap();
+        for bad in [f64::NAN, f64::INFINITY] {
+            assert!(
+                reconstruct(&Target(vec![bad, 0.1, 0.1]), &setup).is_err(),
+                "{solver}"
+            );
+        }
+    }
+    // The exact path refuses constraints it cannot handle, by name.
+    let e = Settings {
+        solver: "newton".into(),
+        constraints: vec!["smooth:10".into()],
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("newton") && e.contains("smooth:10"), "{e}");
+}
