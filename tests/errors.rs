@@ -212,7 +212,7 @@ fn unknown_names_list_the_valid_ones() {
         ),
         (
             Settings {
-                solver: "newton".into(),
+                solver: "simplex".into(),
                 ..Settings::default()
             },
             "cycle",
