@@ -322,3 +322,29 @@ fn settings_persist_as_json() {
     let back: Saved = serde_json::from_str(&text).unwrap();
     assert_eq!(back, saved);
 }
+
+#[test]
+fn the_exact_solver_can_be_chosen_and_agrees_with_the_core() {
+    let mut h = harness();
+    // The solver's combo box shows its current value.
+    h.get_by_value("cycle").click();
+    h.run();
+    h.get_by_label("newton").click();
+    h.run();
+    let s = &h.state().session;
+    assert_eq!(s.saved.choices.solver, "newton");
+    let live = &s.live.as_ref().expect("the pick re-solved").state;
+    assert!(live.exact);
+    assert_eq!(live.status, Some(Status::Converged));
+    // The same spectrum the core (and so the CLI) gives for these settings.
+    let setup = s.setup.as_ref().unwrap();
+    let Selection::Pixel { x, y } = s.selection else {
+        panic!()
+    };
+    let target = setup
+        .space
+        .target_from_linear_srgb(s.image.pixel(x, y).unwrap());
+    let direct = metamer::core::reconstruct::reconstruct(&target, setup).unwrap();
+    assert_eq!(direct.values, live.values);
+    h.get_by_label_contains("solved in one go");
+}

@@ -103,6 +103,13 @@ pub struct Choices {
     pub max_steps: usize,
     /// `cyclic` or `largest-residual`.
     pub order: String,
+    /// The solver's name (`cycle`, `cycle-sor`, `newton`).
+    #[serde(default = "default_solver")]
+    pub solver: String,
+}
+
+fn default_solver() -> String {
+    "cycle".into()
 }
 
 impl Default for Choices {
@@ -119,6 +126,7 @@ impl Default for Choices {
             abs_eps: None,
             max_steps: 100_000,
             order: "cyclic".into(),
+            solver: default_solver(),
         }
     }
 }
@@ -152,6 +160,7 @@ impl Choices {
             rel_eps: Some(self.rel_eps),
             max_steps: self.max_steps,
             order: self.order.clone(),
+            solver: self.solver.clone(),
             ..Settings::default()
         }
     }

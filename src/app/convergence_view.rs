@@ -89,6 +89,9 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
         return;
     };
     let s = &live.state;
+    if s.exact {
+        ui.weak("This solver is not the per-channel cycle: it is solved in one go; the plot shows its start and end.");
+    }
     let (text, colour) = status_text(s.status);
     let rel = s.residual_norm() / s.target.norm().max(f64::MIN_POSITIVE);
     ui.horizontal(|ui| {

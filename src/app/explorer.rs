@@ -313,6 +313,13 @@ impl Explorer {
             return;
         };
         let target = setup.space.target_from_linear_srgb(pixel);
+        if setup.kind == crate::core::reconstruct::SolverKind::Newton {
+            match LiveRun::exact(setup.clone(), &target, self.exec, &self.ctx) {
+                Ok(live) => s.live = Some(live),
+                Err(e) => s.error(format!("pixel ({x}, {y}): {e}")),
+            }
+            return;
+        }
         let system = Arc::new(setup.system.clone());
         match LiveRun::start(
             system,

@@ -8,6 +8,7 @@
 //! `Play` runs to the end, which makes tests deterministic.
 
 use super::job::Exec;
+use crate::core::reconstruct::{reconstruct, Setup};
 use crate::core::solver::{Run, SolverSettings, Status};
 use crate::core::space::Target;
 use crate::core::system::System;
@@ -46,6 +47,9 @@ pub struct LiveState {
     pub status: Option<Status>,
     /// Whether it is playing.
     pub playing: bool,
+    /// True for a solver that is not the per-channel cycle (`newton`): it is solved in one go and
+    /// only its start and end are shown.
+    pub exact: bool,
 }
 
 impl LiveState {
@@ -162,6 +166,7 @@ impl LiveRun {
             residual: run.report().residual,
             status: run.status(),
             playing: play && run.status().is_none(),
+            exact: false,
         };
         let backend = match exec {
             Exec::Inline => Backend::Inline(Box::new(run), Duration::ZERO),
@@ -188,6 +193,84 @@ impl LiveRun {
         if play {
             live.play();
         }
+        Ok(live)
+    }
+
+    /// The pick solved in one go by a solver that is not the per-channel cycle, in the background
+    /// (inline in tests); the trace is its start (S = 0) and its end.
+    pub fn exact(
+        setup: Arc<Setup>,
+        target: &Target,
+        exec: Exec,
+        ctx: &egui::Context,
+    ) -> crate::core::error::Result<Self> {
+        target.validate()?;
+        let norm = target.norm();
+        let state = LiveState {
+            target: target.clone(),
+            threshold: setup.solver.tolerance.threshold(norm),
+            values: vec![0.0; setup.settings.grid.len()],
+            correction: None,
+            trace: vec![TracePoint {
+                step: 0,
+                residual: norm,
+                elapsed_s: 0.0,
+            }],
+            residual: target.0.clone(),
+            status: None,
+            playing: true,
+            exact: true,
+        };
+        let (control, _unused) = channel();
+        let (update_tx, updates) = channel();
+        let stop = Arc::new(AtomicBool::new(false));
+        let target = target.clone();
+        let ctx2 = ctx.clone();
+        let work = move || {
+            // Settings were validated when the setup was built and the target just now.
+            if let Ok(s) = reconstruct(&target, &setup) {
+                let residual: Vec<f64> = s
+                    .target
+                    .0
+                    .iter()
+                    .zip(&s.achieved.0)
+                    .map(|(t, a)| t - a)
+                    .collect();
+                let _ = update_tx.send(Update {
+                    points: vec![TracePoint {
+                        step: s.steps,
+                        residual: s.residual,
+                        elapsed_s: s.elapsed.as_secs_f64(),
+                    }],
+                    values: s.values,
+                    correction: None,
+                    residual,
+                    status: Some(s.status),
+                    playing: false,
+                });
+            }
+            ctx2.request_repaint();
+        };
+        match exec {
+            Exec::Inline => work(),
+            Exec::Threads => {
+                if let Err(e) = std::thread::Builder::new()
+                    .name("metamer-exact".into())
+                    .spawn(work)
+                {
+                    eprintln!("metamer: cannot start the solver thread: {e}");
+                }
+            }
+        }
+        let mut live = Self {
+            state,
+            backend: Backend::Thread {
+                control,
+                updates,
+                stop,
+            },
+        };
+        live.poll();
         Ok(live)
     }
 

@@ -249,6 +249,18 @@ fn choices_ui(ui: &mut egui::Ui, c: &mut Choices) {
                     .speed(100.0),
             );
             ui.end_row();
+            ui.label("Solver").on_hover_text(
+                "The paper's cycle, the cycle over-relaxed, or the exact minimum-norm solution under bounds",
+            );
+            egui::ComboBox::from_id_salt("solver")
+                .selected_text(c.solver.clone())
+                .show_ui(ui, |ui| {
+                    for (name, what) in crate::core::reconstruct::SOLVERS {
+                        ui.selectable_value(&mut c.solver, name.to_string(), *name)
+                            .on_hover_text(*what);
+                    }
+                });
+            ui.end_row();
             ui.label("Channel order")
                 .on_hover_text("Which channel each step corrects");
             egui::ComboBox::from_id_salt("order")
