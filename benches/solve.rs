@@ -1,6 +1,7 @@
 //! `cargo bench --bench solve`: the paper's cycle on the 24 ColorChecker colours (D65, linear
 //! sRGB, Base = response curves, S ≥ 0, relative ε = 1e-6), the setting of METHOD.md's measurements.
-//! Criterion reports the time for all 24; divide by 24 for the time per colour.
+//! Criterion reports the time for all 24; divide by 24 for the time per colour. Also: the exact
+//! solver on the 379 colours of the monochromatic stress sweep.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use metamer::core::builtin::reflectances;
@@ -44,5 +45,31 @@ fn colorchecker(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, colorchecker);
+/// The monochromatic sweep of the stress suite (379 colours, every built-in response set, S ≥ 0)
+/// with the exact solver: criterion reports the time for all of them.
+fn monochromatic(c: &mut Criterion) {
+    use metamer::core::stress::cases;
+    // One prepared setup per case (the settings are built once, as for an image), then solves only.
+    let sweep: Vec<_> = cases()
+        .unwrap()
+        .into_iter()
+        .filter(|c| c.group == "monochromatic")
+        .map(|c| {
+            let settings = Settings {
+                solver: "newton".into(),
+                ..c.settings.clone()
+            };
+            (settings.prepare().unwrap(), c.target)
+        })
+        .collect();
+    c.bench_function("newton_monochromatic_379", |b| {
+        b.iter(|| {
+            for (setup, target) in &sweep {
+                black_box(reconstruct(black_box(target), setup).unwrap());
+            }
+        })
+    });
+}
+
+criterion_group!(benches, colorchecker, monochromatic);
 criterion_main!(benches);

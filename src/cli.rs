@@ -468,7 +468,8 @@ fn write_report(dir: &std::path::Path) -> Result<(), Error> {
     let runs = run_suite(&progress)?;
     let summary = summary_markdown(&runs);
     let md = format!(
-        "# Stress suite\n\nMade by `metamer report --out DIR`; one row per case and solver in stress.csv.\n\n{summary}"
+        "# Stress suite\n\nMade by `metamer report --out DIR`; one row per case and solver in stress.csv.\n\n{summary}\n## Refused inputs\n\n{}",
+        metamer::core::stress_report::refused_markdown()
     );
     for (name, text) in [("stress.csv", to_csv(&runs)), ("stress.md", md)] {
         let tmp = dir.join(format!(".{name}.tmp"));

@@ -113,6 +113,63 @@ pub fn summary_markdown(runs: &[StressRun]) -> String {
     s
 }
 
+/// The inputs the suite must refuse (ε = 0, ε < 0, NaN and ∞ targets), each with the error the
+/// core gives, as a Markdown table. A refused input that was accepted is listed as such.
+pub fn refused_markdown() -> String {
+    use crate::core::reconstruct::{reconstruct, Settings};
+    use crate::core::space::Target;
+    let mut s = String::from("| input | outcome |\n| --- | --- |\n");
+    let settings_cases = [
+        (
+            "absolute ε = 0",
+            Settings {
+                eps: Some(0.0),
+                ..Settings::default()
+            },
+        ),
+        (
+            "relative ε = 0",
+            Settings {
+                rel_eps: Some(0.0),
+                ..Settings::default()
+            },
+        ),
+        (
+            "relative ε = −1e-6",
+            Settings {
+                rel_eps: Some(-1e-6),
+                ..Settings::default()
+            },
+        ),
+    ];
+    for (name, settings) in settings_cases {
+        let outcome = match settings.prepare() {
+            Err(e) => format!("refused: {e}"),
+            Ok(_) => "ACCEPTED (should be refused)".into(),
+        };
+        s.push_str(&format!("| {name} | {outcome} |\n"));
+    }
+    for solver in ["cycle", "newton"] {
+        let Ok(setup) = (Settings {
+            solver: solver.into(),
+            ..Settings::default()
+        })
+        .prepare() else {
+            continue;
+        };
+        for (name, bad) in [("NaN", f64::NAN), ("+∞", f64::INFINITY)] {
+            let outcome = match reconstruct(&Target(vec![0.2, bad, 0.1]), &setup) {
+                Err(e) => format!("refused: {e}"),
+                Ok(_) => "ACCEPTED (should be refused)".into(),
+            };
+            s.push_str(&format!(
+                "| {name} target component, {solver} | {outcome} |\n"
+            ));
+        }
+    }
+    s
+}
+
 fn human_time(s: f64) -> String {
     if s < 1e-3 {
         format!("{:.0} µs", s * 1e6)
