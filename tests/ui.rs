@@ -348,3 +348,22 @@ fn the_exact_solver_can_be_chosen_and_agrees_with_the_core() {
     assert_eq!(direct.values, live.values);
     h.get_by_label_contains("solved in one go");
 }
+
+#[test]
+fn an_unreachable_pick_says_infeasible_and_shows_the_nearest_colour() {
+    let mut h = harness();
+    // A [0, 1] reflectance cannot send back the light of a narrow 450 nm band at this luminance.
+    h.state_mut().session.saved.choices.constraints =
+        vec![metamer::app::choices::ConstraintChoice::Box { lo: 0.0, hi: 1.0 }];
+    h.state_mut()
+        .command(metamer::app::command::Command::SettingsChanged);
+    h.run();
+    let (x, y) = patch_centre(&h, "narrow 450 nm");
+    click_pixel(&mut h, x, y);
+    let live = &h.state().session.live.as_ref().unwrap().state;
+    assert_eq!(live.status, Some(Status::Infeasible));
+    let nearest = live.nearest.as_ref().expect("the nearest reachable colour");
+    assert!(nearest.distance_lower_bound > live.threshold);
+    h.get_by_label("infeasible");
+    h.get_by_label_contains("unreachable under this constraint");
+}

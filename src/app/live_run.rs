@@ -50,6 +50,8 @@ pub struct LiveState {
     /// True for a solver that is not the per-channel cycle (`newton`): it is solved in one go and
     /// only its start and end are shown.
     pub exact: bool,
+    /// For an unreachable target: the nearest colour the constraint allows.
+    pub nearest: Option<Nearest>,
 }
 
 impl LiveState {
@@ -74,7 +76,17 @@ enum Control {
     Speed(f64),
 }
 
+/// The reachable colour nearest an unreachable target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Nearest {
+    /// The colour, in the response space.
+    pub colour: Vec<f64>,
+    /// A proven lower bound on the distance from the target to any reachable colour.
+    pub distance_lower_bound: f64,
+}
+
 struct Update {
+    nearest: Option<Nearest>,
     points: Vec<TracePoint>,
     values: Vec<f64>,
     correction: Option<(usize, f64)>,
@@ -100,32 +112,36 @@ pub struct LiveRun {
 }
 
 fn update_of(run: &Run<Arc<System>>, points: Vec<TracePoint>, playing: bool) -> Update {
+    let end = final_status(run);
     Update {
         points,
         values: run.values().to_vec(),
         correction: run.last_correction(),
         residual: run.report().residual,
-        status: final_status(run),
+        status: end.0,
+        nearest: end.1,
         playing,
     }
 }
 
 /// The run's status, with a run that ended short of the target checked for reachability (as
-/// [`Run::finish`] does), so that an unreachable target reads `infeasible`, not `stalled`.
-fn final_status(run: &Run<Arc<System>>) -> Option<Status> {
+/// [`Run::finish`] does), so that an unreachable target reads `infeasible`, not `stalled`; for
+/// those, the nearest reachable colour and the proven lower bound on the distance to it.
+fn final_status(run: &Run<Arc<System>>) -> (Option<Status>, Option<Nearest>) {
     match run.status() {
         Some(Status::Stalled) | Some(Status::StepCap) => {
-            let unreachable = run
-                .system()
-                .reachability(run.target())
-                .is_some_and(|r| r.distance_lower_bound > run.threshold());
-            if unreachable {
-                Some(Status::Infeasible)
-            } else {
-                run.status()
+            match run.system().reachability(run.target()) {
+                Some(r) if r.distance_lower_bound > run.threshold() => (
+                    Some(Status::Infeasible),
+                    Some(Nearest {
+                        colour: r.nearest,
+                        distance_lower_bound: r.distance_lower_bound,
+                    }),
+                ),
+                _ => (run.status(), None),
             }
         }
-        s => s,
+        s => (s, None),
     }
 }
 
@@ -167,6 +183,7 @@ impl LiveRun {
             status: run.status(),
             playing: play && run.status().is_none(),
             exact: false,
+            nearest: None,
         };
         let backend = match exec {
             Exec::Inline => Backend::Inline(Box::new(run), Duration::ZERO),
@@ -220,6 +237,7 @@ impl LiveRun {
             status: None,
             playing: true,
             exact: true,
+            nearest: None,
         };
         let (control, _unused) = channel();
         let (update_tx, updates) = channel();
@@ -236,7 +254,16 @@ impl LiveRun {
                     .zip(&s.achieved.0)
                     .map(|(t, a)| t - a)
                     .collect();
+                let nearest = s
+                    .reachability
+                    .as_ref()
+                    .filter(|_| s.status == Status::Infeasible)
+                    .map(|r| Nearest {
+                        colour: r.nearest.clone(),
+                        distance_lower_bound: r.distance_lower_bound,
+                    });
                 let _ = update_tx.send(Update {
+                    nearest,
                     points: vec![TracePoint {
                         step: s.steps,
                         residual: s.residual,
@@ -286,6 +313,7 @@ impl LiveRun {
         self.state.correction = u.correction;
         self.state.residual = u.residual;
         self.state.status = u.status;
+        self.state.nearest = u.nearest;
         self.state.playing = u.playing;
     }
 

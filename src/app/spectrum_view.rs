@@ -244,4 +244,22 @@ fn swatches_ui(ui: &mut egui::Ui, session: &Session) {
             );
         }
     });
+    if let (Selection::Pixel { .. }, Some(n)) = (
+        session.selection,
+        session.live.as_ref().and_then(|l| l.state.nearest.as_ref()),
+    ) {
+        ui.horizontal(|ui| {
+            let colour = if space.channels() == 3 {
+                display_colour(space.linear_srgb_of(&n.colour).0)
+            } else {
+                Color32::GRAY
+            };
+            swatch(ui, colour, "The reachable colour nearest the target");
+            ui.label(format!(
+                "unreachable under this constraint: nearest reachable {} (distance ≥ {:.3e})",
+                numbers(&n.colour),
+                n.distance_lower_bound
+            ));
+        });
+    }
 }
