@@ -173,3 +173,50 @@ fn degenerate_tolerances_and_targets_are_errors() {
     .to_string();
     assert!(e.contains("newton") && e.contains("smooth:10"), "{e}");
 }
+
+#[test]
+fn a_box_around_zero_is_searched_not_assumed_optimal() {
+    // With LO < 0 < HI every sample starts inside the box; the nearest-colour search must still move.
+    let setup = Settings {
+        constraints: vec!["box:-1,1".into()],
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let target = Target(vec![0.02, 0.03, 0.01]);
+    let reach = setup.system.reachability(&target).unwrap();
+    assert!(reach.distance < 1e-9, "{}", reach.distance);
+    assert!(reach.spectrum.iter().all(|&v| (-1.0..=1.0).contains(&v)));
+}
+
+#[test]
+fn a_box_without_zero_holds_from_the_first_step() {
+    // S₀ = 0 is outside box:0.1,1, so it is constrained before anything else; black is then
+    // unreachable (every allowed reflectance reflects at least 10 %), which is proven.
+    let setup = Settings {
+        constraints: vec!["box:0.1,1".into()],
+        mode: "reflectance:d65".into(),
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let sol = reconstruct(&Target(vec![0.0; 3]), &setup).unwrap();
+    assert!(
+        sol.values.iter().all(|&v| (0.1..=1.0).contains(&v)),
+        "{:?}",
+        sol.values
+    );
+    assert_eq!(sol.status, Status::Infeasible);
+}
+
+#[test]
+fn a_huge_smoothing_width_is_handled() {
+    let setup = Settings {
+        constraints: vec!["smooth:1e300".into()],
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let sol = reconstruct(&Target(vec![0.2, 0.2, 0.2]), &setup).unwrap();
+    assert!(sol.values.iter().all(|v| v.is_finite()));
+}

@@ -84,11 +84,12 @@ pub fn bvls(a: &[Vec<f64>], b: &[f64], lo: f64, hi: f64) -> Bvls {
         .collect();
     let mut r = bvls_bounds(&scaled, b, &los, &his);
     for (x, n) in r.x.iter_mut().zip(&norms) {
-        if *n > 0.0 {
-            *x /= n;
+        // Unscaling may land an ulp outside the box: clamp it back.
+        *x = if *n > 0.0 {
+            (*x / n).clamp(lo, hi)
         } else {
-            *x = 0.0f64.clamp(lo, hi);
-        }
+            0.0f64.clamp(lo, hi)
+        };
     }
     r
 }
@@ -102,18 +103,30 @@ fn bvls_bounds(a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> Bvls {
     // w = Aᵀ(b − A·x) is computed with rounding of about ε·‖A‖·‖b‖; a KKT violation must stand
     // out of that. (A looser test stops early when the solution needs large amplitudes.)
     let tol = 1e-14 * am.norm() * bv.norm().max(f64::MIN_POSITIVE);
-    // Start at the bound nearest 0 (or 0 itself where it lies inside).
-    let mut x = DVector::from_fn(l, |i, _| 0.0f64.clamp(lo[i], hi[i]));
+    // Every variable starts at a bound (the lower one where it is finite), so that the KKT test
+    // below sees all of them; a variable with neither bound finite has no bound to start at and
+    // is never limited, so it is fixed at 0 and then freed by the test like any other.
+    let mut x = DVector::from_fn(l, |i, _| {
+        if lo[i].is_finite() {
+            lo[i]
+        } else if hi[i].is_finite() {
+            hi[i]
+        } else {
+            0.0
+        }
+    });
     let mut state: Vec<Bound> = (0..l)
         .map(|i| {
-            if x[i] == lo[i] {
-                Bound::Lower
-            } else if x[i] == hi[i] {
+            if hi[i].is_finite() && !lo[i].is_finite() {
                 Bound::Upper
             } else {
-                Bound::Free
+                Bound::Lower
             }
         })
+        .collect();
+    // For an unbounded variable "Lower" means "at 0, free to move either way".
+    let unbounded: Vec<bool> = (0..l)
+        .map(|i| !lo[i].is_finite() && !hi[i].is_finite())
         .collect();
     let max_outer = 3 * l + 10;
     let mut iterations = 0;
@@ -125,6 +138,7 @@ fn bvls_bounds(a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> Bvls {
         let w = am.transpose() * (&bv - &am * &x);
         let violation = |i: usize| -> Option<f64> {
             match state[i] {
+                Bound::Lower if unbounded[i] && w[i].abs() > tol => Some(w[i].abs()),
                 Bound::Lower if w[i] > tol => Some(w[i]),
                 Bound::Upper if w[i] < -tol => Some(-w[i]),
                 _ => None,
@@ -171,35 +185,61 @@ fn bvls_bounds(a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> Bvls {
                 }
                 break;
             }
-            // Step from x toward z as far as the box allows.
+            // Step from x toward z as far as the box allows; the variable that limits the step
+            // (the blocking one) is fixed at its bound exactly, whatever rounding left.
             let mut alpha = 1.0f64;
+            let mut blocking: Option<(usize, Bound)> = None;
             for (k, &i) in free.iter().enumerate() {
                 let (xi, zi, lo, hi) = (x[i], z[k], lo[i], hi[i]);
-                if zi <= lo && xi > lo {
-                    alpha = alpha.min((xi - lo) / (xi - zi));
-                } else if zi >= hi && xi < hi {
-                    alpha = alpha.min((hi - xi) / (zi - xi));
-                } else if (zi <= lo && xi <= lo) || (zi >= hi && xi >= hi) {
-                    alpha = 0.0;
+                let limit = if zi <= lo {
+                    Some((
+                        (xi - lo).max(0.0) / (xi - zi).max(f64::MIN_POSITIVE),
+                        Bound::Lower,
+                    ))
+                } else if zi >= hi {
+                    Some((
+                        (hi - xi).max(0.0) / (zi - xi).max(f64::MIN_POSITIVE),
+                        Bound::Upper,
+                    ))
+                } else {
+                    None
+                };
+                if let Some((a, side)) = limit {
+                    if a < alpha || blocking.is_none() {
+                        alpha = alpha.min(a);
+                        blocking = Some((i, side));
+                    }
                 }
             }
             let alpha = alpha.clamp(0.0, 1.0);
             for (k, &i) in free.iter().enumerate() {
                 x[i] += alpha * (z[k] - x[i]);
             }
-            // Fix the variables that reached a bound.
+            // Fix the blocking variable, and any other that is at a bound to rounding.
             let mut moved = false;
-            for (k, &i) in free.iter().enumerate() {
+            for &i in &free {
                 let (lo, hi) = (lo[i], hi[i]);
-                let span = (hi - lo).abs().clamp(1e-300, 1.0);
-                if x[i] <= lo + 1e-14 * span || (z[k] <= lo && alpha == 0.0) {
-                    x[i] = lo;
-                    state[i] = Bound::Lower;
-                    moved = true;
-                } else if x[i] >= hi - 1e-14 * span || (z[k] >= hi && alpha == 0.0) {
-                    x[i] = hi;
-                    state[i] = Bound::Upper;
-                    moved = true;
+                let near = |b: f64| {
+                    (x[i] - b).abs() <= 4.0 * f64::EPSILON * b.abs().max(x[i].abs()).max(1.0)
+                };
+                let side = match blocking {
+                    Some((b, side)) if b == i => Some(side),
+                    _ if lo.is_finite() && near(lo) => Some(Bound::Lower),
+                    _ if hi.is_finite() && near(hi) => Some(Bound::Upper),
+                    _ => None,
+                };
+                match side {
+                    Some(Bound::Lower) => {
+                        x[i] = lo;
+                        state[i] = Bound::Lower;
+                        moved = true;
+                    }
+                    Some(Bound::Upper) => {
+                        x[i] = hi;
+                        state[i] = Bound::Upper;
+                        moved = true;
+                    }
+                    _ => {}
                 }
             }
             if state[j] != Bound::Free {
@@ -231,7 +271,9 @@ fn bvls_bounds(a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> Bvls {
 /// (the supporting half-space {z : yᵀz ≤ h_R(y)} contains R). A positive bound is a certificate
 /// that b cannot be reached, independent of whether the search for `p` finished. For an unbounded
 /// side (hi = ∞) a column with sᵢ > 0 makes h infinite, except that sᵢ up to 1e-12·‖y‖·‖Aᵢ‖ is
-/// taken as rounding of 0. Returns 0 when there is no certificate.
+/// taken as rounding of 0 — so the bound is proven to that rounding, not exactly; against the
+/// tolerances in use (≥ 1e-15 relative, 1e-6 by default) the difference does not decide a case.
+/// Returns 0 when there is no certificate.
 pub fn distance_lower_bound(a: &[Vec<f64>], b: &[f64], p: &[f64], lo: f64, hi: f64) -> f64 {
     let y: Vec<f64> = b.iter().zip(p).map(|(b, p)| b - p).collect();
     let ny = y.iter().map(|v| v * v).sum::<f64>().sqrt();

@@ -6,7 +6,7 @@
 //! S(y) = clip(Aᵀy, lo, hi), and the dual g(y) = ½‖S(y)‖² − yᵀ(A·S(y) − t) is concave with gradient
 //! ∇g(y) = t − A·S(y), the colour error. A zero of F(y) = A·S(y) − t is a solution. F is piecewise
 //! smooth; its generalised Jacobian is J = A·D·Aᵀ with D = diag(1 where lo < (Aᵀy)ᵢ < hi, else 0).
-//! Each iteration solves (J + μI)·Δ = −F (μ = 1e-12·trace J guards a singular J when few samples
+//! Each iteration solves (J + μI)·Δ = −F (μ = 1e-12·trace(AAᵀ) guards a singular J when few samples
 //! are free) and backtracks on g (Armijo) — Qi & Sun, "A nonsmooth version of Newton's method",
 //! Math. Programming 58, 1993; the dual view is Malick's, SIAM J. Matrix Anal. Appl. 26, 2004.
 //!

@@ -198,15 +198,29 @@ fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
         });
     }
     let started = std::time::Instant::now();
-    let (lo, hi) = system
-        .constraint
-        .bounds()
-        .unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+    // (`prepare` refuses other constraints; this guards a `Setup` assembled by hand.)
+    let (lo, hi) = system.constraint.bounds().ok_or_else(|| {
+        Error::BadArgument(format!(
+            "solver `newton` handles the constraints none, nonneg and box:LO,HI; got {}",
+            system.constraint.specs().join(" ")
+        ))
+    })?;
     let threshold = setup.solver.tolerance.threshold(target.norm());
     let a = system.response_matrix();
-    // Aim a little below the threshold so the recomputed residual holds it too.
-    let newton = dual_newton(&a, &target.0, lo, hi, 0.5 * threshold, 100);
-    let (values, steps, reachability) = if newton.converged {
+    let residual_of = |v: &[f64]| -> f64 {
+        let achieved = setup.space.achieved(v);
+        target
+            .0
+            .iter()
+            .zip(&achieved.0)
+            .map(|(t, a)| (t - a) * (t - a))
+            .sum::<f64>()
+            .sqrt()
+    };
+    // Aim a little below the threshold; accept whatever the recomputed residual says holds.
+    let iterations = setup.solver.max_steps.min(100);
+    let newton = dual_newton(&a, &target.0, lo, hi, 0.5 * threshold, iterations);
+    let (values, steps, reachability) = if residual_of(&newton.values) <= threshold {
         (newton.values, newton.iterations, None)
     } else {
         let r = bvls(&a, &target.0, lo, hi);
@@ -216,7 +230,13 @@ fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
             distance: r.distance,
             spectrum: r.x.clone(),
         };
-        (r.x, newton.iterations + r.iterations, Some(reach))
+        // Keep whichever is nearer the target.
+        let values = if residual_of(&r.x) <= residual_of(&newton.values) {
+            r.x
+        } else {
+            newton.values
+        };
+        (values, newton.iterations + r.iterations, Some(reach))
     };
     let achieved = setup.space.achieved(&values);
     let residual = target

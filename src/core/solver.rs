@@ -187,7 +187,7 @@ pub enum Status {
 }
 
 impl Status {
-    /// The name used in outputs: `converged`, `step_cap`, `stalled`.
+    /// The name used in outputs: `converged`, `step_cap`, `stalled`, `infeasible`.
     pub fn name(&self) -> &'static str {
         match self {
             Self::Converged => "converged",
@@ -325,6 +325,19 @@ impl<S: Borrow<System>> Run<S> {
             status: None,
             started: Instant::now(),
         };
+        // S₀ = 0 passes through the constraint too (a box with LO > 0 does not contain 0), so
+        // that even a run that is converged at the start returns an allowed spectrum.
+        let sys: &System = run.system.borrow();
+        if !sys.constraint.is_empty() {
+            sys.constraint.apply(&mut run.values, sys.grid());
+            let achieved = sys.response.response(&run.values);
+            for (r, (t, a)) in run.residual.iter_mut().zip(target.0.iter().zip(&achieved)) {
+                *r = t - a;
+            }
+            run.norm = run.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
+            run.sweep_norms = vec![run.norm];
+            run.best_norm = run.norm;
+        }
         if run.norm <= threshold {
             run.status = Some(Status::Converged);
         }

@@ -210,9 +210,10 @@ pub fn run(case: &StressCase, solver: SolverKind) -> Result<StressRun> {
     })
 }
 
-/// Whether a run kept the suite's promises: no NaN or ∞ anywhere, a status that matches the
-/// recomputed residual, no step beyond the cap, and never `converged` or `stalled` for a target
-/// proven unreachable. Returns what is wrong, if anything.
+/// Whether a run kept the suite's promises: no NaN or ∞ anywhere (spectrum, colour, residual,
+/// reachability), no step beyond the cap, a spectrum within its constraint, `converged` exactly
+/// when the recomputed residual is within the tolerance, `infeasible` whenever the target is proven
+/// unreachable and never for one reachable by construction. Returns what is wrong, if anything.
 pub fn check(run: &StressRun) -> Option<String> {
     let s = &run.solution;
     if s.values.iter().chain(&s.achieved.0).any(|v| !v.is_finite()) || !s.residual.is_finite() {
@@ -222,6 +223,39 @@ pub fn check(run: &StressRun) -> Option<String> {
         return Some(format!("{} steps beyond the cap", s.steps));
     }
     let holds = s.residual <= s.threshold;
+    if let Some(r) = &s.reachability {
+        if r.nearest.iter().chain(&r.spectrum).any(|v| !v.is_finite())
+            || !r.distance.is_finite()
+            || !r.distance_lower_bound.is_finite()
+        {
+            return Some("a non-finite value in the reachability".into());
+        }
+        if r.distance_lower_bound > s.threshold && s.status != Status::Infeasible {
+            return Some(format!(
+                "proven unreachable but reported {}",
+                s.status.name()
+            ));
+        }
+    }
+    if holds && s.status != Status::Converged {
+        return Some(format!(
+            "within the tolerance but reported {}",
+            s.status.name()
+        ));
+    }
+    // The spectrum is within the constraint (checked through the settings' own chain).
+    if let Ok(setup) = run.case.settings.prepare() {
+        let violation = setup
+            .system
+            .constraint
+            .violation(&s.values, setup.system.grid());
+        let scale = 1.0 + s.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if violation > 1e-9 * scale {
+            return Some(format!(
+                "the spectrum breaks its constraint by {violation:e}"
+            ));
+        }
+    }
     match s.status {
         Status::Converged if !holds => Some("converged claimed above the tolerance".into()),
         Status::Infeasible if run.case.reachable_by_construction => {

@@ -34,7 +34,9 @@ impl Constraint for Smooth {
     fn apply(&self, values: &mut [f64], grid: &WavelengthGrid) {
         let n = values.len();
         let sigma_samples = self.sigma_nm / grid.step_nm();
-        let radius = (3.0 * sigma_samples).ceil() as usize;
+        // Beyond the spectrum's own length a wider kernel changes nothing (and a huge σ would
+        // overflow the index arithmetic).
+        let radius = ((3.0 * sigma_samples).ceil().min(n as f64) as usize).min(n.saturating_sub(1));
         if radius == 0 {
             return;
         }
