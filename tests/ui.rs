@@ -14,8 +14,18 @@ fn harness_with(exec: Exec, start: StartOptions) -> Harness<'static, Explorer> {
     let mut h = Harness::builder()
         .with_size([1440.0, 900.0])
         .build_eframe(move |cc| Explorer::new(&cc.egui_ctx, Saved::default(), exec, start));
-    h.run();
+    settle(&mut h);
     h
+}
+
+/// Runs frames until the UI is idle. Inline, that must happen (a repaint loop is a bug); with real
+/// threads a worker may still be busy (a spinner, a progress bar), so a few frames are enough.
+fn settle(h: &mut Harness<'_, Explorer>) {
+    if h.state().exec == Exec::Inline {
+        h.run();
+    } else {
+        let _ = h.run_ok();
+    }
 }
 
 fn harness() -> Harness<'static, Explorer> {
@@ -54,7 +64,7 @@ fn click_pixel(h: &mut Harness<'_, Explorer>, x: usize, y: usize) {
     press(h, pos, true);
     h.step();
     press(h, pos, false);
-    h.run();
+    settle(h);
 }
 
 /// A drag from pixel a to pixel b.
@@ -70,7 +80,7 @@ fn drag_pixels(h: &mut Harness<'_, Explorer>, a: (usize, usize), b: (usize, usiz
         h.step();
     }
     press(h, pb, false);
-    h.run();
+    settle(h);
 }
 
 #[test]
