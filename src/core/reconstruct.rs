@@ -207,16 +207,7 @@ fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
     })?;
     let threshold = setup.solver.tolerance.threshold(target.norm());
     let a = system.response_matrix();
-    let residual_of = |v: &[f64]| -> f64 {
-        let achieved = setup.space.achieved(v);
-        target
-            .0
-            .iter()
-            .zip(&achieved.0)
-            .map(|(t, a)| (t - a) * (t - a))
-            .sum::<f64>()
-            .sqrt()
-    };
+    let residual_of = |v: &[f64]| target.distance(&setup.space.achieved(v));
     // Aim a little below the threshold; accept whatever the recomputed residual says holds.
     let iterations = setup.solver.max_steps.min(100);
     let newton = dual_newton(&a, &target.0, lo, hi, 0.5 * threshold, iterations);
@@ -239,13 +230,7 @@ fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
         (values, newton.iterations + r.iterations, Some(reach))
     };
     let achieved = setup.space.achieved(&values);
-    let residual = target
-        .0
-        .iter()
-        .zip(&achieved.0)
-        .map(|(t, a)| (t - a) * (t - a))
-        .sum::<f64>()
-        .sqrt();
+    let residual = target.distance(&achieved);
     let status = if residual <= threshold {
         Status::Converged
     } else if reachability

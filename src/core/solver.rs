@@ -491,14 +491,7 @@ impl<S: Borrow<System>> Run<S> {
         while self.advance() {}
         let status = self.status.unwrap_or(Status::StepCap);
         let achieved = Achieved(self.system.borrow().response.response(&self.values));
-        let residual = self
-            .target
-            .0
-            .iter()
-            .zip(&achieved.0)
-            .map(|(t, a)| (t - a) * (t - a))
-            .sum::<f64>()
-            .sqrt();
+        let residual = self.target.distance(&achieved);
         // The status rests on the recomputed residual: never claim a match the spectrum lacks.
         let mut status = match status {
             // (`is_nan` too: a NaN residual is no match.)

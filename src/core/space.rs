@@ -92,6 +92,16 @@ impl Target {
     pub fn norm(&self) -> f64 {
         self.0.iter().map(|v| v * v).sum::<f64>().sqrt()
     }
+
+    /// ‖t − achieved‖, the residual every solver reports.
+    pub fn distance(&self, achieved: &Achieved) -> f64 {
+        self.0
+            .iter()
+            .zip(&achieved.0)
+            .map(|(t, a)| (t - a) * (t - a))
+            .sum::<f64>()
+            .sqrt()
+    }
 }
 
 /// The stated map from XYZ into a response space (module doc).
