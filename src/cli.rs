@@ -428,7 +428,35 @@ fn solution_json(s: &Solution, setup: &Setup) -> serde_json::Value {
         "distance_lower_bound": s.reachability.as_ref().map(|r| r.distance_lower_bound),
         "elapsed_s": s.elapsed.as_secs_f64(),
         "settings": setup.settings,
+        "notes": notes(setup),
     })
+}
+
+/// What the user should know about how the settings were read (e.g. curves resampled).
+fn notes(setup: &Setup) -> Vec<String> {
+    let grid = &setup.settings.grid;
+    let mut notes = Vec::new();
+    for (what, curves) in [
+        ("response curves", &setup.space.raw),
+        ("basis", &setup.system.basis),
+    ] {
+        if curves.resampled {
+            notes.push(format!(
+                "{what} `{}` resampled onto {}–{} nm at {} nm (linear, zero outside their range)",
+                curves.name,
+                grid.start_nm(),
+                grid.end_nm(),
+                grid.step_nm()
+            ));
+        }
+    }
+    if !setup.space.mapping.is_exact() {
+        notes.push(format!(
+            "pixels map into `{}` by least squares (fit residual {:.1e})",
+            setup.settings.response, setup.space.mapping.fit_residual
+        ));
+    }
+    notes
 }
 
 /// `wavelength_nm` then one column per solution.

@@ -323,3 +323,63 @@ fn an_srgb_pixel_is_mapped_into_the_response_space() {
         "expected 3",
     );
 }
+
+#[test]
+fn resampling_is_noted_and_the_exact_solver_reports_the_nearest_colour() {
+    let o = metamer(&["reconstruct", "--rgb", "0.2,0.3,0.1", "--grid", "400,700,2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let notes = v["notes"].as_array().unwrap();
+    assert!(
+        notes.iter().any(|n| n
+            .as_str()
+            .unwrap()
+            .contains("resampled onto 400–700 nm at 2 nm")),
+        "{notes:?}"
+    );
+    // Rec.2020 green is outside what a [0, 1] reflectance can reflect under D65.
+    let o = metamer(&[
+        "reconstruct",
+        "--rgb",
+        "-0.5,1.18,-0.1",
+        "--mode",
+        "reflectance:d65",
+        "--constraint",
+        "box:0,1",
+        "--solver",
+        "newton",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["status"], "infeasible");
+    assert_eq!(v["nearest_reachable"].as_array().unwrap().len(), 3);
+    assert!(v["distance_lower_bound"].as_f64().unwrap() > 0.0);
+    assert!(
+        v["distance_to_reachable"].as_f64().unwrap()
+            >= v["distance_lower_bound"].as_f64().unwrap() - 1e-12
+    );
+}
+
+#[test]
+fn report_writes_the_stress_tables() {
+    let dir = std::env::temp_dir().join(format!("metamer-report-{}", std::process::id()));
+    let o = metamer(&["report", "--out", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.join("stress.csv")).unwrap();
+    let md = std::fs::read_to_string(dir.join("stress.md")).unwrap();
+    assert!(csv.starts_with("group,case,solver,status,steps,relative_residual"));
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert!(rows.len() > 1000, "{} rows", rows.len());
+    // The last column names a broken promise; there must be none.
+    assert!(
+        rows.iter().all(|r| r.ends_with(',')),
+        "a broken promise: {:?}",
+        rows.iter().find(|r| !r.ends_with(','))
+    );
+    assert!(
+        md.contains("| monochromatic | newton | 379 | 379 |"),
+        "{md}"
+    );
+    assert!(md.contains("## Refused inputs") && !md.contains("ACCEPTED"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
