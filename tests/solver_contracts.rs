@@ -1,5 +1,6 @@
 //! Contracts of the solver loop: how it stops, what each step reports, the channel count.
 
+use metamer::core::basis::gaussian;
 use metamer::core::constraint::Chain;
 use metamer::core::curve_set::Curves;
 use metamer::core::grid::WavelengthGrid;
@@ -13,15 +14,7 @@ fn gaussians(grid: &WavelengthGrid, bumps: &[(f64, f64)]) -> Curves {
         name: "g".into(),
         grid: *grid,
         labels: (0..bumps.len()).map(|i| format!("g{i}")).collect(),
-        values: bumps
-            .iter()
-            .map(|&(c, w)| {
-                grid.wavelengths_nm()
-                    .iter()
-                    .map(|l| (-(l - c).powi(2) / (2.0 * w * w)).exp())
-                    .collect()
-            })
-            .collect(),
+        values: bumps.iter().map(|&(c, w)| gaussian(grid, c, w)).collect(),
         resampled: false,
     }
 }

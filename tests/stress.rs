@@ -131,8 +131,8 @@ fn over_relaxation_converges_on_the_colorchecker_too() {
             })
             .sum()
     };
-    // Both converge on every patch (asserted above). Under the S ≥ 0 clamp over-relaxation does
-    // not save steps here (measured: 547 plain, 640 at ω = 1.1, 1425 at ω = 1.5); the report says so.
+    // Both converge on every patch (asserted above). Under the S ≥ 0 clamp over-relaxation saves
+    // little or nothing; `metamer report` shows the step counts side by side.
     let (plain, sor) = (steps("cycle"), steps("cycle-sor"));
     assert!(plain > 0 && sor > 0);
 }

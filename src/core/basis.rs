@@ -15,6 +15,7 @@ use crate::core::builtin;
 use crate::core::csv_curves::load_csv_path;
 use crate::core::curve_set::Curves;
 use crate::core::error::{Error, Result};
+use crate::core::grid::WavelengthGrid;
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
@@ -155,12 +156,7 @@ impl BasisSpec {
                 labels: bumps.iter().map(|(c, w)| format!("{c}/{w} nm")).collect(),
                 values: bumps
                     .iter()
-                    .map(|&(centre, width)| {
-                        grid.wavelengths_nm()
-                            .into_iter()
-                            .map(|l| (-(l - centre).powi(2) / (2.0 * width * width)).exp())
-                            .collect()
-                    })
+                    .map(|&(centre, width)| gaussian(&grid, centre, width))
                     .collect(),
                 resampled: false,
             },
@@ -178,6 +174,14 @@ impl BasisSpec {
         }
         Ok(curves)
     }
+}
+
+/// exp(−(λ − centre)²/(2σ²)) at every grid wavelength: a Gaussian bump of peak 1.
+pub fn gaussian(grid: &WavelengthGrid, centre_nm: f64, sigma_nm: f64) -> Vec<f64> {
+    grid.wavelengths_nm()
+        .into_iter()
+        .map(|l| (-(l - centre_nm).powi(2) / (2.0 * sigma_nm * sigma_nm)).exp())
+        .collect()
 }
 
 /// Glassner's c-th function of x ∈ [0, 2π]: 1, sin x, cos x, sin 2x, cos 2x, …

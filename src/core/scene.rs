@@ -18,6 +18,7 @@
 //! [`crate::core::space::ResponseSpace::target_from_linear_srgb`] applies, so that each patch maps
 //! back exactly to its own colour in its own mode.
 
+use crate::core::basis::gaussian;
 use crate::core::builtin;
 use crate::core::csv_curves::parse_csv;
 use crate::core::curve_set::CurveSet;
@@ -74,18 +75,10 @@ const SPECTRA_CSV: &str = include_str!("../../assets/scene/spectra.csv");
 const LAYOUT_CSV: &str = include_str!("../../assets/scene/layout.csv");
 const CHART_EXR: &[u8] = include_bytes!("../../assets/scene/chart.exr");
 
-/// A Gaussian line of standard deviation `sigma` nm at `centre` nm, on `grid`.
-fn line(grid: &WavelengthGrid, centre: f64, sigma: f64) -> Vec<f64> {
-    grid.wavelengths_nm()
-        .iter()
-        .map(|l| (-(l - centre).powi(2) / (2.0 * sigma * sigma)).exp())
-        .collect()
-}
-
 fn weighted_sum(grid: &WavelengthGrid, parts: &[(f64, f64, f64)]) -> Vec<f64> {
     let mut s = vec![0.0; grid.len()];
     for &(weight, centre, sigma) in parts {
-        for (v, l) in s.iter_mut().zip(line(grid, centre, sigma)) {
+        for (v, l) in s.iter_mut().zip(gaussian(grid, centre, sigma)) {
             *v += weight * l;
         }
     }
@@ -96,10 +89,10 @@ fn weighted_sum(grid: &WavelengthGrid, parts: &[(f64, f64, f64)]) -> Vec<f64> {
 fn lights(grid: &WavelengthGrid) -> Vec<(String, Vec<f64>)> {
     let xyz = builtin::cie1931_xyz().on_grid(grid);
     let raw = vec![
-        ("narrow 450 nm".to_string(), line(grid, 450.0, 5.0)),
-        ("narrow 530 nm".to_string(), line(grid, 530.0, 5.0)),
-        ("narrow 590 nm".to_string(), line(grid, 590.0, 5.0)),
-        ("narrow 630 nm".to_string(), line(grid, 630.0, 5.0)),
+        ("narrow 450 nm".to_string(), gaussian(grid, 450.0, 5.0)),
+        ("narrow 530 nm".to_string(), gaussian(grid, 530.0, 5.0)),
+        ("narrow 590 nm".to_string(), gaussian(grid, 590.0, 5.0)),
+        ("narrow 630 nm".to_string(), gaussian(grid, 630.0, 5.0)),
         (
             // Mercury lines over two broad phosphor bands, like a cool-white tube.
             "fluorescent cool white".to_string(),

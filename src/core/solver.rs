@@ -271,7 +271,6 @@ pub struct Run<S: Borrow<System>> {
     last: Option<(usize, f64)>,
     sweep_norms: Vec<f64>,
     best_before_window: f64,
-    best_norm: f64,
     status: Option<Status>,
     started: Instant,
 }
@@ -321,7 +320,6 @@ impl<S: Borrow<System>> Run<S> {
             last: None,
             sweep_norms: vec![target.norm()],
             best_before_window: f64::INFINITY,
-            best_norm: target.norm(),
             status: None,
             started: Instant::now(),
         };
@@ -336,7 +334,6 @@ impl<S: Borrow<System>> Run<S> {
             }
             run.norm = run.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
             run.sweep_norms = vec![run.norm];
-            run.best_norm = run.norm;
         }
         if run.norm <= threshold {
             run.status = Some(Status::Converged);
@@ -387,7 +384,6 @@ impl<S: Borrow<System>> Run<S> {
 
     /// Why the run should stop after the current step, if it should.
     fn stop_reason(&mut self) -> Option<Status> {
-        self.best_norm = self.best_norm.min(self.norm);
         if !self.norm.is_finite() {
             // Only reachable through a constraint that produced non-finite values; the spectrum is
             // then no answer, and progress has certainly stopped.
@@ -479,11 +475,6 @@ impl<S: Borrow<System>> Run<S> {
     /// The system being solved.
     pub fn system(&self) -> &System {
         self.system.borrow()
-    }
-
-    /// The smallest residual norm seen so far.
-    pub fn best_residual(&self) -> f64 {
-        self.best_norm
     }
 
     /// Runs to the end and returns the solution, its colour and residual recomputed from the spectrum.
