@@ -756,7 +756,7 @@ fn write_scene(dir: &std::path::Path) -> Result<(), Error> {
     let fail =
         |what: &str, e: String| Error::BadArgument(format!("{}: {what}: {e}", dir.display()));
     std::fs::create_dir_all(dir).map_err(|e| fail("cannot create", e.to_string()))?;
-    let flat: Vec<f32> = image.pixels.iter().flatten().copied().collect();
+    let flat: Vec<f32> = image.linear_pixels().flatten().collect();
     let buffer = image::Rgb32FImage::from_raw(image.width as u32, image.height as u32, flat)
         .ok_or_else(|| fail("image", "size mismatch".into()))?;
     // Each file goes to a temporary name first and is renamed into place once complete.

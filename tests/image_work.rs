@@ -41,7 +41,7 @@ fn a_region_over_two_patches_has_their_statistics() {
     let a = reconstruct(
         &pixel_target(
             &setup.space,
-            scene.image.pixels[30 * scene.image.width + 60],
+            scene.image.linear(30 * scene.image.width + 60),
         ),
         &setup,
     )
@@ -49,7 +49,7 @@ fn a_region_over_two_patches_has_their_statistics() {
     let b = reconstruct(
         &pixel_target(
             &setup.space,
-            scene.image.pixels[30 * scene.image.width + 110],
+            scene.image.linear(30 * scene.image.width + 110),
         ),
         &setup,
     )
@@ -108,7 +108,7 @@ fn slices_read_the_solved_spectra_at_their_wavelengths() {
     assert_eq!((full.width, full.height, full.planes.len()), (620, 520, 3));
     let (x, y) = (60, 60);
     let sol = reconstruct(
-        &pixel_target(&setup.space, scene.image.pixels[y * 620 + x]),
+        &pixel_target(&setup.space, scene.image.linear(y * 620 + x)),
         &setup,
     )
     .unwrap();

@@ -14,7 +14,7 @@ fn the_shipped_image_is_the_rendering_of_the_shipped_spectra() {
         (scene.image.width, scene.image.height),
         (rendered.width, rendered.height)
     );
-    for (a, b) in scene.image.pixels.iter().zip(&rendered.pixels) {
+    for (a, b) in scene.image.linear_pixels().zip(rendered.linear_pixels()) {
         for c in 0..3 {
             assert!(
                 (a[c] - b[c]).abs() <= 1e-6 * (1.0 + b[c].abs()),

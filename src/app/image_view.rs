@@ -313,7 +313,7 @@ fn readout_ui(ui: &mut egui::Ui, session: &Session, hovered: Option<(usize, usiz
         Some((x, y)) => {
             let image = &session.image;
             let file = image.file_value(x, y).unwrap_or([f64::NAN; 3]);
-            let file = match image.encoding {
+            let file = match image.encoding() {
                 crate::core::image::Encoding::Srgb { .. } => {
                     format!("file RGB {:.0}, {:.0}, {:.0}", file[0], file[1], file[2])
                 }

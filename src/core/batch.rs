@@ -71,7 +71,7 @@ pub struct PixelOutcome {
 }
 
 impl PixelOutcome {
-    fn of(s: &Solution) -> Self {
+    pub fn of(s: &Solution) -> Self {
         let norm = s.target.norm();
         Self {
             status: Some(s.status),

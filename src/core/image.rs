@@ -5,6 +5,10 @@
 //! those formats are by convention. Pixels are kept as linear sRGB in f32 (the image's own
 //! precision; the solver works in f64). Non-finite float pixels are kept, counted and reported:
 //! the solver refuses them per pixel rather than letting a NaN spread.
+//!
+//! The samples are kept at the file's own precision ([`PixelData`]): an 8-bit photo stays three
+//! bytes a pixel, not twelve, and is decoded through a 256-entry table when a pixel is read. That
+//! is what keeps browsing a 4096×2048 photo within a few times its decoded size.
 
 use crate::core::srgb::{srgb_encode, LinearSrgb};
 use std::path::Path;
@@ -27,12 +31,61 @@ pub struct LinearImage {
     pub width: usize,
     /// Height in pixels (≥ 1).
     pub height: usize,
-    /// `pixels[y * width + x]`, linear sRGB.
-    pub pixels: Vec<[f32; 3]>,
-    /// How the file stored them.
-    pub encoding: Encoding,
+    /// The samples, row by row, three per pixel; read them as linear sRGB with [`LinearImage::linear`].
+    pub data: PixelData,
     /// How many pixels hold NaN or ±∞ (only possible in float files).
     pub non_finite: usize,
+}
+
+/// The samples of an image at the precision the file had, r, g, b per pixel.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PixelData {
+    /// sRGB-encoded 8-bit codes.
+    Srgb8(Vec<u8>),
+    /// sRGB-encoded 16-bit codes.
+    Srgb16(Vec<u16>),
+    /// Linear values (float files, rendered scenes).
+    Linear(Vec<f32>),
+}
+
+impl PixelData {
+    /// How these samples were stored.
+    pub fn encoding(&self) -> Encoding {
+        match self {
+            PixelData::Srgb8(_) => Encoding::Srgb { bits: 8 },
+            PixelData::Srgb16(_) => Encoding::Srgb { bits: 16 },
+            PixelData::Linear(_) => Encoding::LinearFloat,
+        }
+    }
+
+    /// Bytes held: the decoded image's size, against which memory use is judged.
+    pub fn bytes(&self) -> usize {
+        match self {
+            PixelData::Srgb8(v) => v.len(),
+            PixelData::Srgb16(v) => v.len() * 2,
+            PixelData::Linear(v) => v.len() * 4,
+        }
+    }
+}
+
+/// The linear value of each 8-bit sRGB code.
+pub fn srgb8_table() -> &'static [f32; 256] {
+    use std::sync::OnceLock;
+    static TABLE: OnceLock<[f32; 256]> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        std::array::from_fn(|v| crate::core::srgb::srgb_decode(v as f64 / 255.0) as f32)
+    })
+}
+
+/// The linear value of each 16-bit sRGB code.
+fn srgb16_table() -> &'static [f32] {
+    use std::sync::OnceLock;
+    static TABLE: OnceLock<Vec<f32>> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        (0..65536)
+            .map(|v| crate::core::srgb::srgb_decode(v as f64 / 65535.0) as f32)
+            .collect()
+    })
 }
 
 /// Why an image could not be used.
@@ -86,57 +139,94 @@ impl LinearImage {
                 height: h,
             });
         }
-        let decode = |v: f32| crate::core::srgb::srgb_decode(v as f64) as f32;
-        let (pixels, encoding): (Vec<[f32; 3]>, Encoding) = match img {
-            D::ImageRgb32F(_) | D::ImageRgba32F(_) => (
-                img.to_rgb32f().pixels().map(|p| p.0).collect(),
-                Encoding::LinearFloat,
-            ),
+        let data = match img {
+            D::ImageRgb32F(_) | D::ImageRgba32F(_) => PixelData::Linear(img.to_rgb32f().into_raw()),
             D::ImageLuma8(_) | D::ImageLumaA8(_) | D::ImageRgb8(_) | D::ImageRgba8(_) => {
-                // A 256-entry table: decoding is the same for every pixel of a value.
-                let table: Vec<f32> = (0..256).map(|v| decode(v as f32 / 255.0)).collect();
-                (
-                    img.to_rgb8()
-                        .pixels()
-                        .map(|p| p.0.map(|v| table[v as usize]))
-                        .collect(),
-                    Encoding::Srgb { bits: 8 },
-                )
+                PixelData::Srgb8(img.to_rgb8().into_raw())
             }
-            _ => (
-                img.to_rgb16()
-                    .pixels()
-                    .map(|p| p.0.map(|v| decode(v as f32 / 65535.0)))
-                    .collect(),
-                Encoding::Srgb { bits: 16 },
-            ),
+            _ => PixelData::Srgb16(img.to_rgb16().into_raw()),
         };
-        let non_finite = pixels
-            .iter()
-            .filter(|p| p.iter().any(|v| !v.is_finite()))
-            .count();
-        Ok(Self {
+        Ok(Self::from_data(name, w as usize, h as usize, data))
+    }
+
+    /// An image from its samples (`data` holds 3 × width × height of them).
+    pub fn from_data(name: &str, width: usize, height: usize, data: PixelData) -> Self {
+        let mut image = Self {
             name: name.into(),
-            width: w as usize,
-            height: h as usize,
-            pixels,
-            encoding,
-            non_finite,
-        })
+            width,
+            height,
+            data,
+            non_finite: 0,
+        };
+        if let PixelData::Linear(v) = &image.data {
+            image.non_finite = v
+                .chunks_exact(3)
+                .filter(|p| p.iter().any(|x| !x.is_finite()))
+                .count();
+        }
+        image
+    }
+
+    /// An image of linear-sRGB pixels (a rendered scene, a test).
+    pub fn from_linear(name: &str, width: usize, height: usize, pixels: &[[f32; 3]]) -> Self {
+        let flat = pixels.iter().flatten().copied().collect();
+        Self::from_data(name, width, height, PixelData::Linear(flat))
+    }
+
+    /// How the file stored the samples.
+    pub fn encoding(&self) -> Encoding {
+        self.data.encoding()
+    }
+
+    /// The number of pixels.
+    pub fn len(&self) -> usize {
+        self.width * self.height
+    }
+
+    /// True for an image without pixels (never, for one that loaded).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Pixel `i` (= y · width + x) as linear sRGB.
+    #[inline]
+    pub fn linear(&self, i: usize) -> [f32; 3] {
+        match &self.data {
+            PixelData::Srgb8(v) => {
+                let t = srgb8_table();
+                [
+                    t[v[3 * i] as usize],
+                    t[v[3 * i + 1] as usize],
+                    t[v[3 * i + 2] as usize],
+                ]
+            }
+            PixelData::Srgb16(v) => {
+                let t = srgb16_table();
+                [
+                    t[v[3 * i] as usize],
+                    t[v[3 * i + 1] as usize],
+                    t[v[3 * i + 2] as usize],
+                ]
+            }
+            PixelData::Linear(v) => [v[3 * i], v[3 * i + 1], v[3 * i + 2]],
+        }
+    }
+
+    /// Every pixel as linear sRGB, row by row.
+    pub fn linear_pixels(&self) -> impl Iterator<Item = [f32; 3]> + '_ {
+        (0..self.len()).map(|i| self.linear(i))
     }
 
     /// The linear-sRGB pixel at (x, y), if inside the image.
     pub fn pixel(&self, x: usize, y: usize) -> Option<LinearSrgb> {
-        (x < self.width && y < self.height).then(|| {
-            let p = self.pixels[y * self.width + x];
-            LinearSrgb(p.map(f64::from))
-        })
+        (x < self.width && y < self.height)
+            .then(|| LinearSrgb(self.linear(y * self.width + x).map(f64::from)))
     }
 
     /// The pixel's value as the file stored it: 0–255 or 0–65535 for sRGB files, the float for linear ones.
     pub fn file_value(&self, x: usize, y: usize) -> Option<[f64; 3]> {
         let lin = self.pixel(x, y)?;
-        Some(match self.encoding {
+        Some(match self.encoding() {
             Encoding::Srgb { bits } => {
                 let max = ((1u32 << bits) - 1) as f64;
                 lin.0.map(|v| (srgb_encode(v) * max).round())
@@ -151,9 +241,9 @@ impl LinearImage {
     /// lights) is scaled down as a whole, which keeps its hue; negative components (colours outside
     /// the sRGB gamut) are then clipped to 0. Non-finite pixels are shown black.
     pub fn to_display_rgba8(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(self.pixels.len() * 4);
-        for p in &self.pixels {
-            out.extend(display_srgb8(*p));
+        let mut out = Vec::with_capacity(self.len() * 4);
+        for p in self.linear_pixels() {
+            out.extend(display_srgb8(p));
             out.push(255);
         }
         out
@@ -195,7 +285,7 @@ mod tests {
     fn eight_bit_is_decoded_and_float_is_kept() {
         let rgb8 = image::RgbImage::from_pixel(2, 1, image::Rgb([255, 128, 0]));
         let img = LinearImage::from_dynamic("t", &image::DynamicImage::ImageRgb8(rgb8)).unwrap();
-        assert_eq!(img.encoding, Encoding::Srgb { bits: 8 });
+        assert_eq!(img.encoding(), Encoding::Srgb { bits: 8 });
         let p = img.pixel(1, 0).unwrap().0;
         assert!((p[0] - 1.0).abs() < 1e-6 && (p[1] - 0.2158605).abs() < 1e-6 && p[2] == 0.0);
         assert_eq!(img.file_value(0, 0).unwrap(), [255.0, 128.0, 0.0]);
@@ -203,7 +293,7 @@ mod tests {
         let mut f = image::Rgb32FImage::from_pixel(1, 1, image::Rgb([0.5, 2.0, -0.1]));
         f.put_pixel(0, 0, image::Rgb([f32::NAN, 0.0, 0.0]));
         let img = LinearImage::from_dynamic("f", &image::DynamicImage::ImageRgb32F(f)).unwrap();
-        assert_eq!(img.encoding, Encoding::LinearFloat);
+        assert_eq!(img.encoding(), Encoding::LinearFloat);
         assert_eq!(img.non_finite, 1);
     }
 

@@ -60,9 +60,7 @@ impl TestSet {
     /// The set of the distinct colours of an image (at most `max`, evenly spaced; non-finite skipped).
     pub fn of_image(name: &str, frame: &Frame, image: &LinearImage, max: usize) -> Self {
         let finite = image
-            .pixels
-            .iter()
-            .copied()
+            .linear_pixels()
             .filter(|p| p.iter().all(|v| v.is_finite()));
         let unique = UniqueColours::of(finite).colours;
         let stride = unique.len().div_ceil(max.max(1)).max(1);
@@ -483,14 +481,7 @@ mod tests {
     #[test]
     fn an_image_without_finite_pixels_is_refused() {
         let f = Frame::new().unwrap();
-        let img = LinearImage {
-            name: "nan.exr".into(),
-            width: 1,
-            height: 1,
-            pixels: vec![[f32::NAN; 3]],
-            encoding: crate::core::image::Encoding::LinearFloat,
-            non_finite: 1,
-        };
+        let img = LinearImage::from_linear("nan.exr", 1, 1, &[[f32::NAN; 3]]);
         let e = test_sets(&f, Some(&img)).unwrap_err().to_string();
         assert!(
             e.contains("nan.exr") && e.contains("no finite pixel"),

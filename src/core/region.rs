@@ -86,7 +86,7 @@ pub fn solve_region(
             height: 1,
         });
     let pixels = (rect.y..rect.y + rect.height).flat_map(|y| {
-        (rect.x..rect.x + rect.width).map(move |x| image.pixels[y * image.width + x])
+        (rect.x..rect.x + rect.width).map(move |x| image.linear(y * image.width + x))
     });
     let unique = UniqueColours::of(pixels);
     let solved = solve_colours(setup, &unique.colours, control, |s| {

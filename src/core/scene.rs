@@ -208,14 +208,12 @@ pub fn render(patches: &[Patch]) -> Result<LinearImage> {
             }
         }
     }
-    Ok(LinearImage {
-        name: "built-in chart".into(),
-        width: WIDTH,
-        height: HEIGHT,
-        pixels,
-        encoding: crate::core::image::Encoding::LinearFloat,
-        non_finite: 0,
-    })
+    Ok(LinearImage::from_linear(
+        "built-in chart",
+        WIDTH,
+        HEIGHT,
+        &pixels,
+    ))
 }
 
 /// `spectra.csv` and `layout.csv` for `patches`.

@@ -7,10 +7,11 @@
 //! samples is read by linear interpolation between the two neighbours; one outside the grid is
 //! read at the nearest end.
 
-use crate::core::batch::{solve_colours, Cancelled, Control, UniqueColours};
+use crate::core::batch::{Cancelled, Control};
 use crate::core::builtin;
-use crate::core::grid::WavelengthGrid;
 use crate::core::image::LinearImage;
+use crate::core::image_solve::{solve_view, Reading};
+use crate::core::palette::View;
 use crate::core::reconstruct::Setup;
 use crate::core::srgb::xyz_to_srgb_matrix;
 use nalgebra::Vector3;
@@ -33,16 +34,14 @@ pub struct Slices {
     /// The 99th percentile of the finite values over all planes: a display scale that a few
     /// extreme pixels (saturated lights) do not darken for everyone else.
     pub white: f32,
+    /// Distinct colours solved.
+    pub colours: usize,
 }
 
-/// Where `nm` falls on `grid`: the lower sample and the weight of the upper one.
-fn position(grid: &WavelengthGrid, nm: f64) -> (usize, f64) {
-    let x = ((nm - grid.start_nm()) / grid.step_nm()).clamp(0.0, (grid.len() - 1) as f64);
-    let i = (x.floor() as usize).min(grid.len() - 2);
-    (i, x - i as f64)
-}
-
-/// Computes the slices of `image` at `wavelengths_nm`, reading every `stride`-th pixel.
+/// Computes the slices of `image` at `wavelengths_nm`, reading every `stride`-th pixel, through the
+/// image engine ([`crate::core::image_solve`]): each distinct colour solved once, only these
+/// wavelengths kept. The planes are `width × height` of the strided view, which is what the
+/// explorer shows; an export at full resolution streams instead ([`crate::core::slice_png`]).
 pub fn compute_slices(
     setup: &Setup,
     image: &LinearImage,
@@ -50,27 +49,21 @@ pub fn compute_slices(
     stride: usize,
     control: &Control,
 ) -> Result<Slices, Cancelled> {
-    let stride = stride.max(1);
-    let (w, h) = (image.width.div_ceil(stride), image.height.div_ceil(stride));
-    let pixels = (0..h)
-        .flat_map(|y| (0..w).map(move |x| image.pixels[(y * stride) * image.width + x * stride]));
-    let unique = UniqueColours::of(pixels);
-    let grid = setup.settings.grid;
-    let at: Vec<(usize, f64)> = wavelengths_nm
-        .iter()
-        .map(|&nm| position(&grid, nm))
-        .collect();
-    let solved = solve_colours(setup, &unique.colours, control, |s| {
-        at.iter()
-            .map(|&(i, t)| ((1.0 - t) * s.values[i] + t * s.values[i + 1]) as f32)
-            .collect::<Vec<f32>>()
-    })?;
-    let mut planes = vec![vec![f32::NAN; w * h]; wavelengths_nm.len()];
+    let view = View::strided(image, stride);
+    let reading = Reading::at_wavelengths(&setup.settings.grid, wavelengths_nm);
+    let solved = solve_view(setup, image, view, reading, false, control)?;
+    let k = wavelengths_nm.len();
+    let mut planes = vec![vec![f32::NAN; view.len()]; k];
+    let mut values = vec![0.0f32; k];
     let mut peak = 0.0f32;
-    for (p, &u) in unique.index.iter().enumerate() {
-        if let Some((_, values)) = &solved[u as usize] {
-            for (k, v) in values.iter().enumerate() {
-                planes[k][p] = *v;
+    for j in 0..view.len() {
+        if solved
+            .read_pixel(setup, image, j, &mut values)
+            .status
+            .is_some()
+        {
+            for (plane, v) in planes.iter_mut().zip(&values) {
+                plane[j] = *v;
                 if v.is_finite() {
                     peak = peak.max(*v);
                 }
@@ -80,12 +73,13 @@ pub fn compute_slices(
     let white = percentile(&planes, 0.99).unwrap_or(peak);
     Ok(Slices {
         wavelengths_nm: wavelengths_nm.to_vec(),
-        width: w,
-        height: h,
-        stride,
+        width: view.width,
+        height: view.height,
+        stride: view.stride,
         planes,
         peak,
         white,
+        colours: solved.colours(),
     })
 }
 
@@ -148,6 +142,8 @@ mod tests {
 
     #[test]
     fn positions_interpolate_and_clamp() {
+        use crate::core::grid::WavelengthGrid;
+        use crate::core::image_solve::position;
         let g = WavelengthGrid::default();
         assert_eq!(position(&g, 380.0), (0, 0.0));
         assert_eq!(position(&g, 552.5), (34, 0.5));

@@ -1,0 +1,319 @@
+//! Monochromatic slices of a whole image written as greyscale PNGs, one per wavelength, streamed
+//! row by row: no plane of the image is ever held, only the solved palette (a few values per
+//! distinct colour) and one block of rows.
+//!
+//! A sample is the slice value divided by a common `white`, clipped to [0, 1] and quantised to 8
+//! or 16 bits: code = round(min(max(S(λ) / white, 0), 1) · (2ᵇ − 1)). The scale is linear (the PNG
+//! carries gAMA = 1.0, so a viewer that honours it shows the light as it is) and the same for every
+//! wavelength, so slices compare with each other; by default `white` is the 99th percentile of the
+//! slice values, so that a few saturated lights do not darken everything else. Each PNG also carries
+//! `wavelength_nm` and `white` in tEXt chunks, which make the codes values again.
+//!
+//! Nothing is half-written: every file goes to a hidden temporary name beside its target and is
+//! renamed only when all of them are complete; on any error or cancel the temporaries are removed.
+
+use crate::core::batch::{Cancelled, Control};
+use crate::core::error::{Error, Result};
+use crate::core::image::LinearImage;
+use crate::core::image_solve::{solve_view, Reading, Solved};
+use crate::core::palette::View;
+use crate::core::reconstruct::Setup;
+use rayon::prelude::*;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// 8- or 16-bit samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Depth {
+    /// 0–255.
+    Eight,
+    /// 0–65535.
+    Sixteen,
+}
+
+impl Depth {
+    /// Reads `8` or `16`.
+    pub fn parse(bits: u32) -> Result<Self> {
+        match bits {
+            8 => Ok(Self::Eight),
+            16 => Ok(Self::Sixteen),
+            _ => Err(Error::BadArgument(format!(
+                "--bits must be 8 or 16, got {bits}"
+            ))),
+        }
+    }
+
+    fn max(self) -> f32 {
+        match self {
+            Self::Eight => 255.0,
+            Self::Sixteen => 65535.0,
+        }
+    }
+}
+
+/// What an export wrote and found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SliceExport {
+    /// The files, one per wavelength, in the order asked.
+    pub files: Vec<PathBuf>,
+    /// The value written as full scale.
+    pub white: f32,
+    /// Distinct colours solved.
+    pub colours: usize,
+    /// Pixels per status: converged, step cap, stalled, infeasible, invalid (written as 0).
+    pub counts: [usize; 5],
+    /// The first few invalid pixels (x, y), for the message.
+    pub invalid_pixels: Vec<(usize, usize)>,
+}
+
+/// The file name of the slice at `nm`: `slice_550nm.png`, `slice_552.5nm.png`.
+pub fn slice_file_name(nm: f64) -> String {
+    format!("slice_{nm}nm.png")
+}
+
+/// A write failure, as one line naming the file.
+pub fn write_error(path: &Path, why: impl std::fmt::Display) -> Error {
+    Error::BadArgument(format!("{}: cannot write: {why}", path.display()))
+}
+
+/// Checks that every wavelength is finite and inside the grid.
+pub fn check_wavelengths(setup: &Setup, wavelengths_nm: &[f64]) -> Result<()> {
+    let grid = &setup.settings.grid;
+    if wavelengths_nm.is_empty() {
+        return Err(Error::BadArgument("no wavelength given".into()));
+    }
+    for &nm in wavelengths_nm {
+        if !(nm.is_finite() && nm >= grid.start_nm() && nm <= grid.end_nm()) {
+            return Err(Error::BadArgument(format!(
+                "wavelength {nm} nm is outside the grid {}–{} nm",
+                grid.start_nm(),
+                grid.end_nm()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Temporary files that are removed unless [`Staged::commit`] renames them into place.
+pub struct Staged {
+    pairs: Vec<(PathBuf, PathBuf)>,
+    committed: bool,
+}
+
+impl Staged {
+    /// Stages `targets`: each gets a hidden temporary name in its own directory.
+    pub fn new(targets: &[PathBuf]) -> Self {
+        let pairs = targets
+            .iter()
+            .map(|t| {
+                let name = t
+                    .file_name()
+                    .map(|n| n.to_string_lossy())
+                    .unwrap_or_default();
+                (t.with_file_name(format!(".{name}.partial")), t.clone())
+            })
+            .collect();
+        Self {
+            pairs,
+            committed: false,
+        }
+    }
+
+    /// The temporary path of target `i`.
+    pub fn temp(&self, i: usize) -> &Path {
+        &self.pairs[i].0
+    }
+
+    /// Renames every temporary onto its target.
+    pub fn commit(mut self) -> Result<()> {
+        for (tmp, target) in &self.pairs {
+            std::fs::rename(tmp, target).map_err(|e| write_error(target, e))?;
+        }
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if !self.committed {
+            for (tmp, _) in &self.pairs {
+                let _ = std::fs::remove_file(tmp);
+            }
+        }
+    }
+}
+
+/// The 99th percentile of the slice values over at most ~100 000 evenly spaced pixels.
+fn sampled_white(setup: &Setup, image: &LinearImage, solved: &Solved) -> f32 {
+    let n = solved.palette.view.len();
+    let every = (n / 100_000).max(1);
+    let mut out = vec![0.0f32; solved.reading.len()];
+    let mut v = Vec::new();
+    for j in (0..n).step_by(every) {
+        if solved
+            .read_pixel(setup, image, j, &mut out)
+            .status
+            .is_some()
+        {
+            v.extend(out.iter().copied().filter(|x| x.is_finite()));
+        }
+    }
+    if v.is_empty() {
+        return 1.0;
+    }
+    let k = ((v.len() - 1) as f64 * 0.99).round() as usize;
+    let (_, x, _) = v.select_nth_unstable_by(k, f32::total_cmp);
+    if *x > 0.0 {
+        *x
+    } else {
+        1.0
+    }
+}
+
+/// Writes one PNG per wavelength of the whole `image` into `dir`; `white` fixes the full scale
+/// (else the 99th percentile). Progress: solving to 90 %, writing the rest.
+pub fn write_slice_pngs(
+    setup: &Setup,
+    image: &LinearImage,
+    wavelengths_nm: &[f64],
+    dir: &Path,
+    depth: Depth,
+    white: Option<f32>,
+    control: &Control,
+) -> Result<SliceExport> {
+    check_wavelengths(setup, wavelengths_nm)?;
+    if let Some(w) = white {
+        if !(w.is_finite() && w > 0.0) {
+            return Err(Error::BadTolerance {
+                name: "white",
+                value: w as f64,
+            });
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
+    let files: Vec<PathBuf> = wavelengths_nm
+        .iter()
+        .map(|&nm| dir.join(slice_file_name(nm)))
+        .collect();
+    let staged = Staged::new(&files);
+    // Open every temporary first: an unwritable folder fails before any solving.
+    let mut sinks = Vec::with_capacity(files.len());
+    for i in 0..files.len() {
+        let f = File::create(staged.temp(i)).map_err(|e| write_error(&files[i], e))?;
+        sinks.push(Some(BufWriter::new(f)));
+    }
+    let solve_control = Control {
+        cancel: control.cancel,
+        progress: &|p| (control.progress)(0.9 * p),
+    };
+    let view = View::whole(image);
+    let reading = Reading::at_wavelengths(&setup.settings.grid, wavelengths_nm);
+    let solved =
+        solve_view(setup, image, view, reading, false, &solve_control).map_err(cancelled)?;
+    let white = white.unwrap_or_else(|| sampled_white(setup, image, &solved));
+
+    let mut writers = Vec::with_capacity(files.len());
+    for (i, sink) in sinks.iter_mut().enumerate() {
+        let mut enc = png::Encoder::new(
+            sink.take().unwrap(),
+            image.width as u32,
+            image.height as u32,
+        );
+        enc.set_color(png::ColorType::Grayscale);
+        enc.set_depth(match depth {
+            Depth::Eight => png::BitDepth::Eight,
+            Depth::Sixteen => png::BitDepth::Sixteen,
+        });
+        enc.set_compression(png::Compression::Fast);
+        enc.set_source_gamma(png::ScaledFloat::new(1.0));
+        let err = |e: png::EncodingError| write_error(&files[i], e);
+        enc.add_text_chunk("wavelength_nm".into(), wavelengths_nm[i].to_string())
+            .map_err(err)?;
+        enc.add_text_chunk("white".into(), white.to_string())
+            .map_err(err)?;
+        enc.add_text_chunk(
+            "Software".into(),
+            format!(
+                "metamer {}: S(λ) / white, linear",
+                env!("CARGO_PKG_VERSION")
+            ),
+        )
+        .map_err(err)?;
+        let w = enc.write_header().map_err(err)?;
+        writers.push(w.into_stream_writer().map_err(err)?);
+    }
+
+    let (w, h, k) = (image.width, image.height, wavelengths_nm.len());
+    let bytes_per = if depth == Depth::Eight { 1 } else { 2 };
+    let full = depth.max();
+    const ROWS: usize = 32;
+    let mut counts = [0usize; 5];
+    let mut invalid_pixels = Vec::new();
+    for y0 in (0..h).step_by(ROWS) {
+        if control.cancelled() {
+            return Err(Error::Cancelled);
+        }
+        let rows = ROWS.min(h - y0);
+        // Rows in parallel: each gives its bytes per wavelength and its status counts.
+        let block: Vec<(Vec<Vec<u8>>, [usize; 5], Vec<usize>)> = (y0..y0 + rows)
+            .into_par_iter()
+            .map(|y| {
+                let mut out = vec![Vec::with_capacity(w * bytes_per); k];
+                let mut values = vec![0.0f32; k];
+                let mut counts = [0usize; 5];
+                let mut invalid = Vec::new();
+                for x in 0..w {
+                    let o = solved.read_pixel(setup, image, y * w + x, &mut values);
+                    counts[crate::core::image_solve::status_slot(o.status)] += 1;
+                    if o.status.is_none() && invalid.len() < 10 {
+                        invalid.push(x);
+                    }
+                    for (plane, v) in out.iter_mut().zip(&values) {
+                        let code = ((v / white).clamp(0.0, 1.0) * full).round();
+                        let code = if code.is_finite() { code } else { 0.0 };
+                        if depth == Depth::Eight {
+                            plane.push(code as u8);
+                        } else {
+                            plane.extend((code as u16).to_be_bytes());
+                        }
+                    }
+                }
+                (out, counts, invalid)
+            })
+            .collect();
+        for (r, (planes, c, invalid)) in block.into_iter().enumerate() {
+            for (s, n) in counts.iter_mut().zip(c) {
+                *s += n;
+            }
+            for x in invalid {
+                if invalid_pixels.len() < 10 {
+                    invalid_pixels.push((x, y0 + r));
+                }
+            }
+            for (i, (writer, row)) in writers.iter_mut().zip(planes).enumerate() {
+                writer
+                    .write_all(&row)
+                    .map_err(|e| write_error(&files[i], e))?;
+            }
+        }
+        (control.progress)(0.9 + 0.1 * (y0 + rows) as f32 / h as f32);
+    }
+    for (i, writer) in writers.into_iter().enumerate() {
+        writer.finish().map_err(|e| write_error(&files[i], e))?;
+    }
+    staged.commit()?;
+    Ok(SliceExport {
+        files,
+        white,
+        colours: solved.colours(),
+        counts,
+        invalid_pixels,
+    })
+}
+
+/// A cancelled solve as the core's error.
+pub fn cancelled(_: Cancelled) -> Error {
+    Error::Cancelled
+}
