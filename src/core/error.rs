@@ -150,6 +150,10 @@ pub enum Error {
     /// Long work stopped because its caller cancelled it.
     #[error("cancelled")]
     Cancelled,
+    /// An output file could not be created, written or put in place (the OS error text, or what
+    /// the file's encoder refused); `file` is the path the user asked for, not a temporary.
+    #[error("{file}: cannot write: {why}")]
+    Write { file: String, why: String },
 }
 
 /// The core's result type.

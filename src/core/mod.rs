@@ -10,6 +10,7 @@ pub mod bvls;
 pub mod colorimetry;
 pub mod constraint;
 pub mod csv_curves;
+pub mod cube_file;
 pub mod curve_set;
 pub mod dual_newton;
 pub mod error;
