@@ -6,6 +6,7 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use metamer::core::basis::BASES;
+use metamer::core::batch::Control;
 use metamer::core::builtin::{ILLUMINANTS, REFLECTANCES, RESPONSES};
 use metamer::core::constraint::CONSTRAINT_FORMS;
 use metamer::core::error::Error;
@@ -78,12 +79,67 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Suite::All)]
         suite: Suite,
     },
+    /// Monochromatic slices of a whole image, one greyscale PNG per wavelength (slice_<λ>nm.png).
+    Slices(Box<SlicesArgs>),
+    /// The spectral cube of a whole image (.exr: spectral OpenEXR, .hdr: ENVI with .raw), or the
+    /// spectra of a pixel or region (.csv, with --pixel or --region).
+    Cube(Box<CubeArgs>),
     /// Render the built-in scene from its spectra: writes spectra.csv, layout.csv and chart.exr to DIR.
     Scene {
         /// The folder to write into (assets/scene in a checkout).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
     },
+}
+
+/// The flags of `slices`.
+#[derive(Debug, Args)]
+pub struct SlicesArgs {
+    /// The image (PNG, JPEG, TIFF: sRGB-encoded; EXR, HDR: linear).
+    #[arg(long, value_name = "FILE")]
+    pub image: PathBuf,
+    /// The wavelengths, nm, comma-separated.
+    #[arg(long, value_name = "NM,NM,...", value_delimiter = ',', default_values_t = vec![450.0, 550.0, 650.0])]
+    pub wavelengths: Vec<f64>,
+    /// The folder to write into (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Bits per sample of the PNGs: 8 or 16.
+    #[arg(long, value_name = "BITS", default_value_t = 16)]
+    pub bits: u32,
+    /// The value written as full scale (default: the 99th percentile of the slice values).
+    #[arg(long, value_name = "W")]
+    pub white: Option<f32>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// The problem and the solver.
+    #[command(flatten)]
+    pub solve: SolverFlags,
+}
+
+/// The flags of `cube`.
+#[derive(Debug, Args)]
+pub struct CubeArgs {
+    /// The image (PNG, JPEG, TIFF: sRGB-encoded; EXR, HDR: linear).
+    #[arg(long, value_name = "FILE")]
+    pub image: PathBuf,
+    /// The output: FILE.exr (spectral OpenEXR), FILE.hdr (ENVI, data in FILE.raw) or FILE.csv
+    /// (with --pixel or --region).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Only this pixel, to a CSV.
+    #[arg(long, value_name = "X,Y", conflicts_with = "region")]
+    pub pixel: Option<String>,
+    /// Only this rectangle, to a CSV with one column per pixel.
+    #[arg(long, value_name = "X,Y,W,H")]
+    pub region: Option<String>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// The problem and the solver.
+    #[command(flatten)]
+    pub solve: SolverFlags,
 }
 
 /// Output formats of `reconstruct`.
@@ -106,21 +162,9 @@ pub enum RgbSpace {
     Srgb,
 }
 
-/// The flags of `reconstruct`.
+/// The flags that choose the problem and the solver, shared by `reconstruct`, `slices`, `cube`.
 #[derive(Debug, Args)]
-pub struct ReconstructArgs {
-    /// The target, one comma-separated value per channel, in the response space (e.g. 0.2,0.4,0.1).
-    #[arg(
-        long,
-        value_name = "R,G,B",
-        allow_hyphen_values = true,
-        required_unless_present = "rgb_file",
-        conflicts_with = "rgb_file"
-    )]
-    pub rgb: Option<String>,
-    /// A CSV of targets, one `r,g,b` row each (optional header line, `#` comments); solved in parallel.
-    #[arg(long, value_name = "FILE")]
-    pub rgb_file: Option<PathBuf>,
+pub struct SolverFlags {
     /// Response curves: a built-in name (see `metamer curves`) or a CSV file.
     #[arg(long, value_name = "NAME|FILE.csv", default_value = "srgb")]
     pub response: String,
@@ -151,6 +195,26 @@ pub struct ReconstructArgs {
     /// The wavelength grid START,END,STEP in nm.
     #[arg(long, value_name = "START,END,STEP", default_value = "380,780,5")]
     pub grid: String,
+}
+
+/// The flags of `reconstruct`.
+#[derive(Debug, Args)]
+pub struct ReconstructArgs {
+    /// The target, one comma-separated value per channel, in the response space (e.g. 0.2,0.4,0.1).
+    #[arg(
+        long,
+        value_name = "R,G,B",
+        allow_hyphen_values = true,
+        required_unless_present = "rgb_file",
+        conflicts_with = "rgb_file"
+    )]
+    pub rgb: Option<String>,
+    /// A CSV of targets, one `r,g,b` row each (optional header line, `#` comments); solved in parallel.
+    #[arg(long, value_name = "FILE")]
+    pub rgb_file: Option<PathBuf>,
+    /// The problem and the solver.
+    #[command(flatten)]
+    pub solve: SolverFlags,
     /// What the --rgb numbers are: a target in the response space, or an sRGB pixel to map into it.
     #[arg(long, value_enum, default_value_t = RgbSpace::Target)]
     pub rgb_space: RgbSpace,
@@ -194,7 +258,7 @@ pub fn main(args: Vec<String>) -> ExitCode {
         None => match &cli.explorer.image {
             // A word that is neither a subcommand nor a file is most likely a mistyped subcommand.
             Some(path) if !path.exists() => Err(Error::BadArgument(format!(
-                "`{}` is neither a subcommand (reconstruct, curves, scene, report) nor an image file",
+                "`{}` is neither a subcommand (reconstruct, slices, cube, curves, scene, report) nor an image file",
                 path.display()
             ))),
             _ => explorer(&cli.explorer),
@@ -214,6 +278,8 @@ pub fn main(args: Vec<String>) -> ExitCode {
             &command_line(&args),
         ),
         Some(Command::Reconstruct(args)) => run_reconstruct(&args),
+        Some(Command::Slices(args)) => run_slices(&args),
+        Some(Command::Cube(args)) => run_cube(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -225,7 +291,6 @@ pub fn main(args: Vec<String>) -> ExitCode {
 }
 
 /// Whole numbers separated by commas, exactly `n` of them.
-#[cfg(feature = "gui")]
 fn parse_numbers(flag: &str, text: &str, n: usize) -> Result<Vec<usize>, Error> {
     let v: Vec<usize> = text
         .split(',')
@@ -311,7 +376,7 @@ fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
     if let Some(name) = &args.method {
         return run_method(args, name);
     }
-    let settings = settings_from(args)?;
+    let settings = settings_from(&args.solve)?;
     let setup = settings.prepare()?;
     let targets: Vec<Target> = match (&args.rgb, &args.rgb_file) {
         (Some(rgb), _) => vec![parse_target(rgb, &setup, args.rgb_space, None)?],
@@ -347,7 +412,7 @@ fn write_stdout(text: &str) -> Result<(), Error> {
 fn run_method(args: &ReconstructArgs, name: &str) -> Result<(), Error> {
     use metamer::core::methods::frame::{MODE, RESPONSE};
     let mut method = Method::parse(name)?;
-    if let (Some(rel), Some(acc)) = (args.rel_eps, method.accuracy()) {
+    if let (Some(rel), Some(acc)) = (args.solve.rel_eps, method.accuracy()) {
         method = method.with_accuracy(metamer::core::methods::Accuracy::new(
             rel,
             acc.max_iterations,
@@ -418,8 +483,176 @@ fn run_method(args: &ReconstructArgs, name: &str) -> Result<(), Error> {
     write_stdout(&text)
 }
 
+/// A progress bar on stderr (hidden with `quiet` or when stderr is not a terminal), driven by a
+/// fraction 0–1.
+fn fraction_bar(quiet: bool, what: &str) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    indicatif::ProgressBar::new(1000)
+        .with_style(
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:30}] {percent:>3} % {msg}",
+            )
+            .expect("a valid template")
+            .progress_chars("=> "),
+        )
+        .with_message(what.to_string())
+}
+
+/// Loads an image for a headless command, as one-line errors.
+fn load_image(path: &std::path::Path) -> Result<LinearImage, Error> {
+    LinearImage::load(path).map_err(|e| Error::BadArgument(e.to_string()))
+}
+
+/// The line about pixels that could not be targets, if any.
+fn invalid_note(counts: &[usize; 5], first: &[(usize, usize)]) -> Option<String> {
+    (counts[4] > 0).then(|| {
+        let at: Vec<String> = first.iter().map(|(x, y)| format!("({x}, {y})")).collect();
+        format!(
+            "{} pixel(s) hold NaN or ±∞ and were written as 0; first at {}",
+            counts[4],
+            at.join(", ")
+        )
+    })
+}
+
+/// The one-line summary of a whole-image run on stderr.
+fn summary(counts: &[usize; 5], colours: usize, elapsed: std::time::Duration) -> String {
+    format!(
+        "{} pixels, {colours} colours solved in {:.2} s: {} converged, {} step cap, {} stalled, {} infeasible, {} invalid",
+        counts.iter().sum::<usize>(),
+        elapsed.as_secs_f64(),
+        counts[0],
+        counts[1],
+        counts[2],
+        counts[3],
+        counts[4]
+    )
+}
+
+/// `metamer slices`.
+fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
+    use metamer::core::slice_png::{check_wavelengths, write_slice_pngs, Depth};
+    let setup = settings_from(&args.solve)?.prepare()?;
+    let depth = Depth::parse(args.bits)?;
+    check_wavelengths(&setup, &args.wavelengths)?;
+    let started = std::time::Instant::now();
+    let image = load_image(&args.image)?;
+    let bar = fraction_bar(args.quiet, "slices");
+    let cancel = std::sync::atomic::AtomicBool::new(false);
+    let progress = |f: f32| bar.set_position((f * 1000.0) as u64);
+    let control = Control {
+        cancel: &cancel,
+        progress: &progress,
+    };
+    let done = write_slice_pngs(
+        &setup,
+        &image,
+        &args.wavelengths,
+        &args.out,
+        depth,
+        args.white,
+        &control,
+    )?;
+    bar.finish_and_clear();
+    if !args.quiet {
+        eprintln!("{}", summary(&done.counts, done.colours, started.elapsed()));
+        eprintln!("white (full scale) = {}", done.white);
+    }
+    if let Some(note) = invalid_note(&done.counts, &done.invalid_pixels) {
+        eprintln!("metamer: {note}");
+    }
+    for f in &done.files {
+        println!("{}", f.display());
+    }
+    Ok(())
+}
+
+/// `metamer cube`.
+fn run_cube(args: &CubeArgs) -> Result<(), Error> {
+    use metamer::core::cube_export::{export_cube, region_spectra, write_spectra_csv};
+    use metamer::core::cube_file::CubeFormat;
+    use metamer::core::region::PixelRect;
+    let setup = settings_from(&args.solve)?.prepare()?;
+    let rect = match (&args.pixel, &args.region) {
+        (Some(p), _) => {
+            let v = parse_numbers("--pixel", p, 2)?;
+            Some(PixelRect {
+                x: v[0],
+                y: v[1],
+                width: 1,
+                height: 1,
+            })
+        }
+        (None, Some(r)) => {
+            let v = parse_numbers("--region", r, 4)?;
+            Some(PixelRect {
+                x: v[0],
+                y: v[1],
+                width: v[2],
+                height: v[3],
+            })
+        }
+        (None, None) => None,
+    };
+    let is_csv = args
+        .out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+    match (rect.is_some(), is_csv) {
+        (true, false) => {
+            return Err(Error::BadArgument(format!(
+                "{}: --pixel and --region write a .csv",
+                args.out.display()
+            )))
+        }
+        (false, true) => {
+            return Err(Error::BadArgument(format!(
+                "{}: a .csv holds the spectra of --pixel X,Y or --region X,Y,W,H",
+                args.out.display()
+            )))
+        }
+        (false, false) => {
+            CubeFormat::from_path(&args.out)?;
+        }
+        (true, true) => {}
+    }
+    let started = std::time::Instant::now();
+    let image = load_image(&args.image)?;
+    let bar = fraction_bar(args.quiet, "cube");
+    let cancel = std::sync::atomic::AtomicBool::new(false);
+    let progress = |f: f32| bar.set_position((f * 1000.0) as u64);
+    let control = Control {
+        cancel: &cancel,
+        progress: &progress,
+    };
+    if let Some(rect) = rect {
+        let (columns, invalid) = region_spectra(&setup, &image, rect, &control)?;
+        bar.finish_and_clear();
+        if invalid > 0 {
+            eprintln!("metamer: {invalid} pixel(s) hold NaN or ±∞ and were left out");
+        }
+        write_spectra_csv(&args.out, &setup.settings.grid.wavelengths_nm(), &columns)?;
+    } else {
+        let done = export_cube(&setup, &image, &args.out, &control)?;
+        bar.finish_and_clear();
+        if !args.quiet {
+            eprintln!(
+                "{}",
+                summary(&done.counts, done.colours_solved, started.elapsed())
+            );
+        }
+        if let Some(note) = invalid_note(&done.counts, &done.invalid_pixels) {
+            eprintln!("metamer: {note}");
+        }
+    }
+    println!("{}", args.out.display());
+    Ok(())
+}
+
 /// The core settings named by the flags.
-fn settings_from(args: &ReconstructArgs) -> Result<Settings, Error> {
+fn settings_from(args: &SolverFlags) -> Result<Settings, Error> {
     let rel_eps = match (args.eps, args.rel_eps) {
         (None, None) => Settings::default().rel_eps,
         (_, rel) => rel,

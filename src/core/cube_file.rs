@@ -504,22 +504,39 @@ fn write_exr(
     // fill's own error, carried out of the exr closure (which can only return exr errors).
     let mut fill_error: Option<Error> = None;
 
+    // Blocks are filled in order, then compressed a group at a time on the rayon pool (ZIP of
+    // a float cube is otherwise the slowest part of an export, on one core), then written in
+    // order. A group holds a few blocks, so memory stays a few blocks of spectra.
+    let group = rayon::current_num_threads().max(1);
     let written = exr::block::write(&mut out, headers, true, |meta, chunks| {
         use exr::block::writer::ChunksWriter;
-        for (index, block_index) in
-            exr::block::enumerate_ordered_header_block_indices(&meta.headers)
-        {
-            block.reset(block_index.pixel_position.y(), block_index.pixel_size.y());
-            if let Err(e) = fill(&mut block).and_then(|()| block.check_sizes()) {
-                fill_error = Some(e);
-                return Err(exr::error::Error::Aborted);
+        use rayon::prelude::*;
+        let order: Vec<_> =
+            exr::block::enumerate_ordered_header_block_indices(&meta.headers).collect();
+        for batch in order.chunks(group) {
+            let mut pending = Vec::with_capacity(batch.len());
+            for (index, block_index) in batch {
+                block.reset(block_index.pixel_position.y(), block_index.pixel_size.y());
+                if let Err(e) = fill(&mut block).and_then(|()| block.check_sizes()) {
+                    fill_error = Some(e);
+                    return Err(exr::error::Error::Aborted);
+                }
+                pending.push((
+                    *index,
+                    exr::block::UncompressedBlock {
+                        index: *block_index,
+                        data: exr_block_bytes(&block, &channels),
+                    },
+                ));
             }
-            let chunk = exr::block::UncompressedBlock {
-                index: block_index,
-                data: exr_block_bytes(&block, &channels),
+            let compressed: Vec<_> = pending
+                .into_par_iter()
+                .map(|(index, b)| b.compress_to_chunk(&meta.headers).map(|c| (index, c)))
+                .collect();
+            for c in compressed {
+                let (index, chunk) = c?;
+                chunks.write_chunk(index, chunk)?;
             }
-            .compress_to_chunk(&meta.headers)?;
-            chunks.write_chunk(index, chunk)?;
         }
         Ok(())
     });

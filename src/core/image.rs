@@ -116,7 +116,7 @@ impl LinearImage {
             .with_guessed_format()
             .map_err(|e| unreadable(e.to_string()))?;
         let decoded = reader.decode().map_err(|e| unreadable(e.to_string()))?;
-        Self::from_dynamic(&file, &decoded)
+        Self::from_owned(&file, decoded)
     }
 
     /// Decodes an in-memory file (used for the built-in scene).
@@ -125,11 +125,17 @@ impl LinearImage {
             file: name.into(),
             why: e.to_string(),
         })?;
-        Self::from_dynamic(name, &decoded)
+        Self::from_owned(name, decoded)
     }
 
     /// Converts a decoded image, choosing the transfer function from its sample type.
     pub fn from_dynamic(name: &str, img: &image::DynamicImage) -> Result<Self, ImageError> {
+        Self::from_owned(name, img.clone())
+    }
+
+    /// [`LinearImage::from_dynamic`] without a copy when the samples are already RGB at their
+    /// precision (an 8-bit RGB PNG is moved, not duplicated: at 4096×2048 that is 24 MiB saved).
+    pub fn from_owned(name: &str, img: image::DynamicImage) -> Result<Self, ImageError> {
         use image::DynamicImage as D;
         let (w, h) = (img.width(), img.height());
         if w == 0 || h == 0 {

@@ -130,7 +130,10 @@ pub fn solve_view(
     let channels = setup.space.channels();
     let mut values = vec![0.0f32; n * k];
     let done = AtomicUsize::new(0);
-    let chunks: Vec<Option<(Vec<PixelOutcome>, Vec<f32>)>> = values
+    // Each chunk gives its outcomes (full, or the status alone: 1 byte instead of 12 per colour,
+    // which matters at millions of colours) and, when grouping by direction, achieved colours.
+    type Chunk = (Vec<PixelOutcome>, Vec<Option<Status>>, Vec<f32>);
+    let chunks: Vec<Option<Chunk>> = values
         .par_chunks_mut(CHUNK * k)
         .enumerate()
         .map(|(c, vals)| {
@@ -140,50 +143,53 @@ pub fn solve_view(
             let count = vals.len() / k;
             let mut colours = Vec::with_capacity(count);
             palette.colours_from(c * CHUNK, count, &mut colours);
-            let mut outcomes = Vec::with_capacity(count);
+            let mut full = Vec::with_capacity(if full_outcomes { count } else { 0 });
+            let mut status = Vec::with_capacity(if full_outcomes { 0 } else { count });
             let mut achieved = Vec::with_capacity(if by_direction { count * channels } else { 0 });
             for (i, &colour) in colours.iter().enumerate() {
-                match reconstruct(&pixel_target(&setup.space, colour), setup) {
+                let outcome = match reconstruct(&pixel_target(&setup.space, colour), setup) {
                     Ok(s) => {
                         if !reading.is_empty() {
                             reading.read(&s.values, &mut vals[i * k..(i + 1) * k]);
                         }
-                        outcomes.push(PixelOutcome::of(&s));
                         if by_direction {
                             achieved.extend(s.achieved.0.iter().map(|&v| v as f32));
                         }
+                        PixelOutcome::of(&s)
                     }
                     Err(_) => {
-                        outcomes.push(PixelOutcome::INVALID);
                         if by_direction {
                             achieved.extend(std::iter::repeat_n(f32::NAN, channels));
                         }
+                        PixelOutcome::INVALID
                     }
+                };
+                if full_outcomes {
+                    full.push(outcome);
+                } else {
+                    status.push(outcome.status);
                 }
             }
             let d = done.fetch_add(count, Ordering::Relaxed) + count;
             (control.progress)(d as f32 / n.max(1) as f32);
-            Some((outcomes, achieved))
+            Some((full, status, achieved))
         })
         .collect();
     if control.cancelled() || chunks.iter().any(Option::is_none) {
         return Err(Cancelled);
     }
     let mut achieved = Vec::new();
+    let mut full = Vec::with_capacity(if full_outcomes { n } else { 0 });
+    let mut status = Vec::with_capacity(if full_outcomes { 0 } else { n });
+    for (f, s, a) in chunks.into_iter().flatten() {
+        full.extend(f);
+        status.extend(s);
+        achieved.extend(a);
+    }
     let outcomes = if full_outcomes {
-        let mut all = Vec::with_capacity(n);
-        for (o, a) in chunks.into_iter().flatten() {
-            all.extend(o);
-            achieved.extend(a);
-        }
-        Outcomes::Full(all)
+        Outcomes::Full(full)
     } else {
-        let mut all = Vec::with_capacity(n);
-        for (o, a) in chunks.into_iter().flatten() {
-            all.extend(o.iter().map(|o| o.status));
-            achieved.extend(a);
-        }
-        Outcomes::Status(all)
+        Outcomes::Status(status)
     };
     Ok(Solved {
         palette,

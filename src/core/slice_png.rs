@@ -74,7 +74,10 @@ pub fn slice_file_name(nm: f64) -> String {
 
 /// A write failure, as one line naming the file.
 pub fn write_error(path: &Path, why: impl std::fmt::Display) -> Error {
-    Error::BadArgument(format!("{}: cannot write: {why}", path.display()))
+    Error::Write {
+        file: path.display().to_string(),
+        why: why.to_string(),
+    }
 }
 
 /// Checks that every wavelength is finite and inside the grid.
@@ -236,7 +239,7 @@ pub fn write_slice_pngs(
         enc.add_text_chunk(
             "Software".into(),
             format!(
-                "metamer {}: S(λ) / white, linear",
+                "metamer {}: S(lambda) / white, linear",
                 env!("CARGO_PKG_VERSION")
             ),
         )
