@@ -1,17 +1,12 @@
-//! Solving many pixels at once: identical colours once, in parallel, with progress and cancel.
-//!
-//! An image has far fewer distinct colours than pixels (a chart has a few dozen, an 8-bit photo
-//! typically a few hundred thousand), so pixels are first reduced to their distinct values
-//! ([`UniqueColours`]); each is solved once on the rayon pool, in chunks, and between chunks the
-//! caller's [`Control`] is told the progress and asked whether to stop.
+//! What solving many colours shares: progress and cancel ([`Control`]), the per-pixel outcome, the
+//! target of a pixel, and a plain list of distinct colours ([`UniqueColours`], for the report's
+//! test sets). The image engine itself is [`crate::core::image_solve`].
 
-use crate::core::reconstruct::{reconstruct, Setup};
 use crate::core::solver::{Solution, Status};
 use crate::core::space::ResponseSpace;
 use crate::core::srgb::LinearSrgb;
-use rayon::prelude::*;
 use std::collections::HashMap;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Work was stopped by the caller before it finished.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
@@ -100,42 +95,4 @@ impl PixelOutcome {
 /// The target of a linear-sRGB pixel in `space`.
 pub fn pixel_target(space: &ResponseSpace, p: [f32; 3]) -> crate::core::space::Target {
     space.target_from_linear_srgb(LinearSrgb(p.map(f64::from)))
-}
-
-/// Solves every colour; `keep` extracts what the caller needs from each solution.
-///
-/// A colour that cannot be a target (non-finite) gives `None`, and does not stop the others.
-pub fn solve_colours<T: Send>(
-    setup: &Setup,
-    colours: &[[f32; 3]],
-    control: &Control,
-    keep: impl Fn(&Solution) -> T + Sync,
-) -> Result<Vec<Option<(PixelOutcome, T)>>, Cancelled> {
-    const CHUNK: usize = 256;
-    let done = AtomicUsize::new(0);
-    let total = colours.len().max(1);
-    let chunks: Vec<Option<Vec<_>>> = colours
-        .par_chunks(CHUNK)
-        .map(|chunk| {
-            if control.cancelled() {
-                return None;
-            }
-            let out: Vec<_> = chunk
-                .iter()
-                .map(|&p| {
-                    let target = pixel_target(&setup.space, p);
-                    reconstruct(&target, setup)
-                        .ok()
-                        .map(|s| (PixelOutcome::of(&s), keep(&s)))
-                })
-                .collect();
-            let d = done.fetch_add(chunk.len(), Ordering::Relaxed) + chunk.len();
-            (control.progress)(d as f32 / total as f32);
-            Some(out)
-        })
-        .collect();
-    if control.cancelled() {
-        return Err(Cancelled);
-    }
-    Ok(chunks.into_iter().flatten().flatten().collect())
 }

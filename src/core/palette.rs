@@ -321,9 +321,12 @@ mod tests {
     use super::*;
 
     fn image8(w: usize, h: usize, f: impl Fn(usize, usize) -> [u8; 3]) -> LinearImage {
-        let data = (0..h)
-            .flat_map(|y| (0..w).flat_map(move |x| f(x, y)))
-            .collect::<Vec<u8>>();
+        let mut data = Vec::with_capacity(w * h * 3);
+        for y in 0..h {
+            for x in 0..w {
+                data.extend(f(x, y));
+            }
+        }
         LinearImage::from_data("t", w, h, PixelData::Srgb8(data))
     }
 

@@ -1,11 +1,13 @@
 //! A rectangular region of an image, solved pixel by pixel, summarised as statistics.
 //!
 //! Per wavelength it keeps the mean, the standard deviation σ and the min–max over the region's
-//! pixels (each distinct colour solved once and weighted by how many pixels have it), and per
-//! pixel the outcome, so that the ones that did not converge can be marked.
+//! pixels (through the image engine, [`crate::core::image_solve`]: each distinct colour solved
+//! once), and per pixel the outcome, so that the ones that did not converge can be marked.
 
-use crate::core::batch::{solve_colours, Cancelled, Control, PixelOutcome, UniqueColours};
+use crate::core::batch::{pixel_target, Cancelled, Control, PixelOutcome};
 use crate::core::image::LinearImage;
+use crate::core::image_solve::{solve_view, Reading};
+use crate::core::palette::View;
 use crate::core::reconstruct::Setup;
 use crate::core::solver::Status;
 
@@ -27,7 +29,8 @@ impl PixelRect {
     pub fn clipped(&self, width: usize, height: usize) -> Option<Self> {
         let x1 = (self.x + self.width).min(width);
         let y1 = (self.y + self.height).min(height);
-        (self.x < x1 && self.y < y1).then_some(Self {
+        // (`then`, not `then_some`: the widths must not be computed when the rectangle is outside.)
+        (self.x < x1 && self.y < y1).then(|| Self {
             x: self.x,
             y: self.y,
             width: x1 - self.x,
@@ -85,36 +88,36 @@ pub fn solve_region(
             width: 1,
             height: 1,
         });
-    let pixels = (rect.y..rect.y + rect.height).flat_map(|y| {
-        (rect.x..rect.x + rect.width).map(move |x| image.linear(y * image.width + x))
-    });
-    let unique = UniqueColours::of(pixels);
-    let solved = solve_colours(setup, &unique.colours, control, |s| {
-        (s.values.clone(), s.target.0.clone())
-    })?;
+    // The image engine: each distinct colour solved once (colours on one ray once, under a
+    // homogeneous constraint), every band kept, full outcomes for the status map.
+    let view = View::rect(rect.x, rect.y, rect.width, rect.height);
+    let reading = Reading::all_bands(&setup.settings.grid);
+    let solved = solve_view(setup, image, view, reading, true, control)?;
     let l = setup.settings.grid.len();
-    let mut count = vec![0usize; unique.colours.len()];
-    for &i in &unique.index {
-        count[i as usize] += 1;
-    }
-    // Weighted moments over the distinct colours.
+    // Moments over the solved pixels.
     let (mut sum, mut sq) = (vec![0.0; l], vec![0.0; l]);
     let (mut min, mut max) = (vec![f64::INFINITY; l], vec![f64::NEG_INFINITY; l]);
     let mut n = 0usize;
     let mut target_sum = vec![0.0; setup.space.channels()];
-    for (sol, &c) in solved.iter().zip(&count) {
-        if let Some((_, (values, target))) = sol {
-            n += c;
-            for (s, t) in target_sum.iter_mut().zip(target) {
-                *s += t * c as f64;
-            }
-            for i in 0..l {
-                let v = values[i];
-                sum[i] += v * c as f64;
-                sq[i] += v * v * c as f64;
-                min[i] = min[i].min(v);
-                max[i] = max[i].max(v);
-            }
+    let mut values = vec![0.0f32; l];
+    let mut outcomes = Vec::with_capacity(view.len());
+    for j in 0..view.len() {
+        let o = solved.read_pixel(setup, image, j, &mut values);
+        outcomes.push(o);
+        if o.status.is_none() {
+            continue;
+        }
+        n += 1;
+        let target = pixel_target(&setup.space, image.linear(view.image_index(image.width, j)));
+        for (s, t) in target_sum.iter_mut().zip(&target.0) {
+            *s += t;
+        }
+        for i in 0..l {
+            let v = values[i] as f64;
+            sum[i] += v;
+            sq[i] += v * v;
+            min[i] = min[i].min(v);
+            max[i] = max[i].max(v);
         }
     }
     let nf = n.max(1) as f64;
@@ -128,15 +131,6 @@ pub fn solve_region(
         min.fill(0.0);
         max.fill(0.0);
     }
-    let outcomes: Vec<PixelOutcome> = unique
-        .index
-        .iter()
-        .map(|&i| {
-            solved[i as usize]
-                .as_ref()
-                .map_or(PixelOutcome::INVALID, |(o, _)| *o)
-        })
-        .collect();
     let mut counts = [0usize; 5];
     let mut steps: Vec<u32> = Vec::with_capacity(outcomes.len());
     let mut residual_max = 0.0f32;
@@ -157,7 +151,7 @@ pub fn solve_region(
     steps.sort_unstable();
     Ok(RegionResult {
         rect,
-        unique: unique.colours.len(),
+        unique: solved.colours(),
         mean_target: target_sum.iter().map(|s| s / nf).collect(),
         mean,
         std,

@@ -1,0 +1,539 @@
+//! The image engine and its exports, against the per-pixel solve they stand for: palettes (8-bit
+//! codes, float rays), slices, streamed PNGs, spectral EXR (read back with the exr crate and with
+//! colour-science), ENVI, region CSV, cancel, NaN pixels and unwritable paths.
+
+use metamer::core::batch::{pixel_target, Control};
+use metamer::core::cube_export::{export_cube, region_spectra, write_spectra_csv};
+use metamer::core::error::Error;
+use metamer::core::image::{LinearImage, PixelData};
+use metamer::core::image_solve::{solve_view, Reading};
+use metamer::core::palette::View;
+use metamer::core::reconstruct::{reconstruct, Settings, Setup};
+use metamer::core::region::PixelRect;
+use metamer::core::slice_png::{write_slice_pngs, Depth};
+use metamer::core::solver::Status;
+use metamer::core::synthetic::{photo_like, photo_like_float};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+fn no_cancel() -> &'static AtomicBool {
+    static NO: AtomicBool = AtomicBool::new(false);
+    &NO
+}
+
+fn control() -> Control<'static> {
+    Control {
+        cancel: no_cancel(),
+        progress: &|_| {},
+    }
+}
+
+fn setup_with(constraints: &[&str], eps: Option<f64>) -> Setup {
+    Settings {
+        constraints: constraints.iter().map(|s| s.to_string()).collect(),
+        eps,
+        rel_eps: if eps.is_some() { None } else { Some(1e-6) },
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap()
+}
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("metamer-export-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The spectrum one pixel gets when solved on its own.
+fn alone(setup: &Setup, image: &LinearImage, i: usize) -> Vec<f64> {
+    reconstruct(&pixel_target(&setup.space, image.linear(i)), setup)
+        .unwrap()
+        .values
+}
+
+#[test]
+fn every_pixel_of_an_8_bit_image_reads_its_own_solution() {
+    let image = photo_like(48, 24, 6, 7);
+    let setup = setup_with(&["nonneg"], None);
+    let wl = [452.5, 550.0, 700.0];
+    let reading = Reading::at_wavelengths(&setup.settings.grid, &wl);
+    let solved = solve_view(
+        &setup,
+        &image,
+        View::whole(&image),
+        reading,
+        true,
+        &control(),
+    )
+    .unwrap();
+    assert!(
+        solved.colours() < image.len(),
+        "repeats exist in a noisy 8-bit image"
+    );
+    let mut out = [0.0f32; 3];
+    for i in (0..image.len()).step_by(7) {
+        let o = solved.read_pixel(&setup, &image, i, &mut out);
+        assert_eq!(o.status, Some(Status::Converged));
+        assert!(o.steps > 0);
+        let s = alone(&setup, &image, i);
+        // 452.5 nm is halfway between two samples; 550 and 700 are samples.
+        let want = [0.5 * (s[14] + s[15]), s[34], s[64]];
+        for k in 0..3 {
+            assert!(
+                (out[k] as f64 - want[k]).abs() <= 1e-6 * want[k].abs().max(1e-12),
+                "pixel {i} band {k}: {} vs {}",
+                out[k],
+                want[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn colours_on_one_ray_are_solved_once_and_scaled_only_when_that_is_exact() {
+    // A float image of a few chromaticities at many intensities (shading), plus black.
+    let bases = [[0.2f32, 0.05, 0.7], [0.6, 0.5, 0.1], [0.3, 0.3, 0.3]];
+    let mut px = Vec::new();
+    for y in 0..8 {
+        for x in 0..12 {
+            let b = bases[x % 3];
+            let k = 0.05 + 0.11 * (y * 12 + x) as f32;
+            px.push(b.map(|v| v * k));
+        }
+    }
+    px[5] = [0.0; 3];
+    let image = LinearImage::from_linear("rays", 12, 8, &px);
+    for (constraints, eps, grouped) in [
+        (&["nonneg"][..], None, true),
+        (&["nonneg"][..], Some(1e-7), true),
+        (&["none"][..], None, true),
+        (&["box:0,1"][..], None, false),
+    ] {
+        let setup = setup_with(constraints, eps);
+        let reading = Reading::all_bands(&setup.settings.grid);
+        let solved = solve_view(
+            &setup,
+            &image,
+            View::whole(&image),
+            reading,
+            true,
+            &control(),
+        )
+        .unwrap();
+        assert_eq!(solved.palette.by_direction(), grouped, "{constraints:?}");
+        if grouped {
+            assert!(
+                solved.colours() < image.len() / 4,
+                "{constraints:?}: {} colours",
+                solved.colours()
+            );
+        } else {
+            assert_eq!(solved.colours(), image.len());
+        }
+        let mut out = vec![0.0f32; setup.settings.grid.len()];
+        for i in 0..image.len() {
+            let o = solved.read_pixel(&setup, &image, i, &mut out);
+            let target = pixel_target(&setup.space, image.linear(i));
+            let achieved = setup
+                .space
+                .achieved(&out.iter().map(|&v| v as f64).collect::<Vec<_>>());
+            // The pixel's own colour is matched to its own tolerance (f32 storage aside)...
+            let threshold = setup.solver.tolerance.threshold(target.norm());
+            assert_eq!(
+                o.status,
+                Some(Status::Converged),
+                "{constraints:?} pixel {i}"
+            );
+            assert!(
+                target.distance(&achieved) <= threshold + 1e-6 * target.norm() + 1e-12,
+                "{constraints:?} pixel {i}"
+            );
+            // ...and the spectrum is the one the pixel gets alone, to the tolerance's order.
+            let s = alone(&setup, &image, i);
+            let peak = s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (a, b) in out.iter().zip(&s) {
+                assert!(
+                    (*a as f64 - b).abs() <= 1e-4 * peak + 1e-9,
+                    "{constraints:?} pixel {i}: {a} vs {b}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn nan_pixels_are_invalid_and_touch_no_other_pixel() {
+    let clean = photo_like_float(16, 8, 3);
+    let mut flat: Vec<f32> = clean.linear_pixels().flatten().collect();
+    for i in [0usize, 37, 100] {
+        flat[3 * i + 1] = f32::NAN;
+    }
+    flat[3 * 50] = f32::INFINITY;
+    let dirty = LinearImage::from_data("nan", 16, 8, PixelData::Linear(flat));
+    assert_eq!(dirty.non_finite, 4);
+    let setup = setup_with(&["nonneg"], None);
+    let read = |img: &LinearImage| {
+        let reading = Reading::at_wavelengths(&setup.settings.grid, &[550.0]);
+        let solved = solve_view(&setup, img, View::whole(img), reading, false, &control()).unwrap();
+        (0..img.len())
+            .map(|i| {
+                let mut v = [0.0f32];
+                let o = solved.read_pixel(&setup, img, i, &mut v);
+                (o.status, v[0])
+            })
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = (read(&clean), read(&dirty));
+    for i in 0..a.len() {
+        if [0, 37, 50, 100].contains(&i) {
+            assert_eq!(b[i], (None, 0.0), "pixel {i}");
+        } else {
+            assert_eq!(a[i], b[i], "pixel {i}");
+        }
+    }
+}
+
+/// Reads a greyscale PNG with its tEXt chunks.
+fn read_png(path: &Path) -> (u32, u32, png::BitDepth, Vec<u8>, Vec<(String, String)>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let texts = reader
+        .info()
+        .uncompressed_latin1_text
+        .iter()
+        .map(|t| (t.keyword.clone(), t.text.clone()))
+        .collect();
+    (info.width, info.height, info.bit_depth, buf, texts)
+}
+
+#[test]
+fn slice_pngs_hold_the_slice_values_at_8_and_16_bits() {
+    let image = photo_like(40, 20, 6, 11);
+    let setup = setup_with(&["nonneg"], None);
+    let wl = [450.0, 600.0];
+    for (depth, max) in [(Depth::Eight, 255.0f64), (Depth::Sixteen, 65535.0)] {
+        let dir = fresh_dir(&format!("png{max}"));
+        let done = write_slice_pngs(&setup, &image, &wl, &dir, depth, None, &control()).unwrap();
+        assert_eq!(done.counts[0], image.len());
+        assert!(done.white > 0.0);
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        assert_eq!(names.len(), 2, "{names:?}");
+        for (k, file) in done.files.iter().enumerate() {
+            let (w, h, bits, buf, texts) = read_png(file);
+            assert_eq!((w, h), (40, 20));
+            assert_eq!(
+                bits,
+                if max == 255.0 {
+                    png::BitDepth::Eight
+                } else {
+                    png::BitDepth::Sixteen
+                }
+            );
+            assert!(
+                texts.contains(&("wavelength_nm".into(), wl[k].to_string())),
+                "{texts:?}"
+            );
+            assert!(texts.contains(&("white".into(), done.white.to_string())));
+            let mut clipped = 0;
+            for i in (0..image.len()).step_by(13) {
+                let s = alone(&setup, &image, i);
+                let v = s[((wl[k] - 380.0) / 5.0) as usize];
+                let code = if max == 255.0 {
+                    buf[i] as f64
+                } else {
+                    u16::from_be_bytes([buf[2 * i], buf[2 * i + 1]]) as f64
+                };
+                let want = (v / done.white as f64).clamp(0.0, 1.0) * max;
+                clipped += (want >= max) as usize;
+                assert!(
+                    (code - want).abs() <= 0.5 + 1e-3 * max,
+                    "{file:?} pixel {i}: {code} vs {want}"
+                );
+            }
+            assert!(
+                clipped < image.len() / 13 / 2,
+                "most pixels are below the 99th-percentile white"
+            );
+        }
+    }
+}
+
+#[test]
+fn cancel_and_unwritable_folders_leave_nothing() {
+    let image = photo_like(32, 16, 6, 5);
+    let setup = setup_with(&["nonneg"], None);
+    let dir = fresh_dir("cancel");
+    let cancel = AtomicBool::new(true);
+    let c = Control {
+        cancel: &cancel,
+        progress: &|_| {},
+    };
+    let e = write_slice_pngs(&setup, &image, &[550.0], &dir, Depth::Eight, None, &c).unwrap_err();
+    assert_eq!(e, Error::Cancelled);
+    let e = export_cube(&setup, &image, &dir.join("c.exr"), &c).unwrap_err();
+    assert_eq!(e, Error::Cancelled);
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "nothing left behind"
+    );
+    // A folder that cannot be made: below a plain file.
+    let file = dir.join("plain");
+    std::fs::write(&file, "x").unwrap();
+    let e = write_slice_pngs(
+        &setup,
+        &image,
+        &[550.0],
+        &file.join("sub"),
+        Depth::Eight,
+        None,
+        &control(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, Error::Write { .. }) && e.to_string().contains("plain/sub"),
+        "{e}"
+    );
+    let e = export_cube(&setup, &image, &file.join("c.exr"), &control()).unwrap_err();
+    assert!(matches!(e, Error::Write { .. }), "{e}");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+}
+
+/// The spectral channels of an EXR by wavelength, and its R, G, B channels.
+fn read_exr(path: &Path) -> (Vec<(f64, Vec<f32>)>, [Vec<f32>; 3], Vec<(String, String)>) {
+    use exr::prelude::*;
+    let image = read_all_flat_layers_from_file(path).unwrap();
+    let layer = &image.layer_data[0];
+    let mut bands = Vec::new();
+    let mut rgb: [Vec<f32>; 3] = Default::default();
+    for ch in &layer.channel_data.list {
+        let name = ch.name.to_string();
+        let FlatSamples::F32(v) = &ch.sample_data else {
+            panic!("{name} not float")
+        };
+        match name.as_str() {
+            "R" => rgb[0] = v.clone(),
+            "G" => rgb[1] = v.clone(),
+            "B" => rgb[2] = v.clone(),
+            _ => {
+                let nm = name
+                    .split_once('.')
+                    .unwrap()
+                    .1
+                    .trim_end_matches("nm")
+                    .replace(',', ".");
+                bands.push((nm.parse::<f64>().unwrap(), v.clone()));
+            }
+        }
+    }
+    bands.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let attrs = image
+        .attributes
+        .other
+        .iter()
+        .chain(&layer.attributes.other)
+        .map(|(k, v)| (k.to_string(), format!("{v:?}")))
+        .collect();
+    (bands, rgb, attrs)
+}
+
+#[test]
+fn the_exr_cube_integrates_back_to_the_image_colours() {
+    let image = photo_like(24, 40, 6, 9);
+    let setup = setup_with(&["nonneg"], None);
+    let dir = fresh_dir("exr");
+    let path = dir.join("cube.exr");
+    let done = export_cube(&setup, &image, &path, &control()).unwrap();
+    assert_eq!(done.counts[0], image.len());
+    let (bands, rgb, attrs) = read_exr(&path);
+    assert_eq!(bands.len(), 81);
+    assert_eq!(bands[0].0, 380.0);
+    assert!(
+        attrs
+            .iter()
+            .any(|(k, v)| k == "spectralLayoutVersion" && v.contains("1.0")),
+        "{attrs:?}"
+    );
+    assert!(attrs.iter().any(|(k, _)| k == "emissiveUnits"));
+    let mut worst = 0.0f64;
+    for i in 0..image.len() {
+        let s: Vec<f64> = bands.iter().map(|(_, v)| v[i] as f64).collect();
+        let colour = image.linear(i);
+        let target = pixel_target(&setup.space, colour);
+        let de = setup.space.delta_e(&target.0, &setup.space.achieved(&s).0);
+        worst = worst.max(de);
+        for c in 0..3 {
+            assert_eq!(rgb[c][i], colour[c]);
+        }
+    }
+    assert!(worst < 0.01, "ΔE2000 up to {worst}");
+}
+
+#[test]
+fn reflectance_cubes_use_t_channels_and_envi_matches_the_exr() {
+    let image = photo_like(20, 18, 6, 4);
+    let setup = Settings {
+        mode: "reflectance:d65".into(),
+        constraints: vec!["box:0,1".into()],
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let dir = fresh_dir("envi");
+    export_cube(&setup, &image, &dir.join("c.exr"), &control()).unwrap();
+    export_cube(&setup, &image, &dir.join("c.hdr"), &control()).unwrap();
+    let (bands, _, attrs) = read_exr(&dir.join("c.exr"));
+    assert!(!attrs.iter().any(|(k, _)| k == "emissiveUnits"));
+    let names: Vec<String> = exr::prelude::read_all_flat_layers_from_file(dir.join("c.exr"))
+        .unwrap()
+        .layer_data[0]
+        .channel_data
+        .list
+        .iter()
+        .map(|c| c.name.to_string())
+        .collect();
+    assert!(names.contains(&"T.550,000000nm".to_string()), "{names:?}");
+    let header = std::fs::read_to_string(dir.join("c.hdr")).unwrap();
+    assert!(
+        header.contains("interleave = bsq")
+            && header.contains("bands = 81")
+            && header.contains("samples = 20")
+            && header.contains("lines = 18"),
+        "{header}"
+    );
+    let raw = std::fs::read(dir.join("c.raw")).unwrap();
+    assert_eq!(raw.len(), 20 * 18 * 81 * 4);
+    for (b, (_, v)) in bands.iter().enumerate() {
+        for i in 0..image.len() {
+            let o = (b * image.len() + i) * 4;
+            let x = f32::from_le_bytes(raw[o..o + 4].try_into().unwrap());
+            assert_eq!(x, v[i], "band {b} pixel {i}");
+            assert!((0.0..=1.0).contains(&x));
+        }
+    }
+}
+
+#[test]
+fn region_csv_has_a_column_per_pixel() {
+    let image = photo_like(30, 10, 6, 2);
+    let setup = setup_with(&["nonneg"], None);
+    let (cols, invalid) = region_spectra(
+        &setup,
+        &image,
+        PixelRect {
+            x: 28,
+            y: 8,
+            width: 5,
+            height: 5,
+        },
+        &control(),
+    )
+    .unwrap();
+    assert_eq!(invalid, 0);
+    assert_eq!(cols.len(), 2 * 2, "clipped to the image");
+    assert_eq!(cols[1].0, "x29_y8");
+    let want = alone(&setup, &image, 8 * 30 + 29);
+    for (a, b) in cols[1].1.iter().zip(&want) {
+        assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-9));
+    }
+    let dir = fresh_dir("csv");
+    let path = dir.join("region.csv");
+    write_spectra_csv(&path, &setup.settings.grid.wavelengths_nm(), &cols).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "wavelength_nm,x28_y8,x29_y8,x28_y9,x29_y9"
+    );
+    assert_eq!(lines.count(), 81);
+    let e = region_spectra(
+        &setup,
+        &image,
+        PixelRect {
+            x: 40,
+            y: 0,
+            width: 2,
+            height: 2,
+        },
+        &control(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("outside the 30×10 image"), "{e}");
+}
+
+/// colour-science's reader (through OpenImageIO) sees the values we wrote. `.ci/run` installs it
+/// and sets METAMER_REQUIRE_COLOUR=1, which makes a missing reader a failure rather than a skip.
+#[test]
+fn colour_science_reads_the_exr_back() {
+    let have = std::process::Command::new("python3")
+        .args(["-c", "import colour, OpenImageIO"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !have {
+        assert!(
+            std::env::var_os("METAMER_REQUIRE_COLOUR").is_none(),
+            "colour-science and OpenImageIO are required (METAMER_REQUIRE_COLOUR is set)"
+        );
+        eprintln!("skipped: python3 with colour-science and OpenImageIO is not installed");
+        return;
+    }
+    let image = photo_like_float(9, 5, 1);
+    for (mode, constraint, component) in [
+        ("emission", "nonneg", "S0"),
+        ("reflectance:d65", "box:0,1", "T"),
+    ] {
+        let setup = Settings {
+            mode: mode.into(),
+            constraints: vec![constraint.into()],
+            ..Settings::default()
+        }
+        .prepare()
+        .unwrap();
+        let dir = fresh_dir(&format!("colour-{component}"));
+        let path = dir.join("cube.exr");
+        export_cube(&setup, &image, &path, &control()).unwrap();
+        let json = dir.join("cube.json");
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/read_exr_colour.py");
+        let o = std::process::Command::new("python3")
+            .arg(script)
+            .arg(&path)
+            .arg(&json)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        assert_eq!(v["component"], component);
+        assert_eq!(
+            (v["width"].as_u64(), v["height"].as_u64()),
+            (Some(9), Some(5))
+        );
+        let wl: Vec<f64> = v["wavelengths_nm"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert_eq!(wl, setup.settings.grid.wavelengths_nm());
+        let (bands, _, _) = read_exr(&path);
+        for y in 0..5 {
+            for x in 0..9 {
+                for (b, (_, plane)) in bands.iter().enumerate() {
+                    let theirs = v["values"][y][x][b].as_f64().unwrap();
+                    assert_eq!(
+                        theirs as f32,
+                        plane[y * 9 + x],
+                        "{component} ({x}, {y}) band {b}"
+                    );
+                }
+            }
+        }
+    }
+}
