@@ -108,7 +108,7 @@ pub struct SlicesArgs {
     #[arg(long, value_name = "BITS", default_value_t = 16)]
     pub bits: u32,
     /// The value written as full scale (default: the 99th percentile of the slice values).
-    #[arg(long, value_name = "W")]
+    #[arg(long, value_name = "W", allow_hyphen_values = true)]
     pub white: Option<f32>,
     /// No progress bar.
     #[arg(long)]

@@ -54,11 +54,13 @@ fn a_region_over_two_patches_has_their_statistics() {
         &setup,
     )
     .unwrap();
+    // The engine keeps the spectra as f32 (DESIGN.md: stored results may be f32).
+    let f32_of = |v: f64| v as f32 as f64;
     for i in 0..81 {
-        let mean = (40.0 * a.values[i] + 20.0 * b.values[i]) / 60.0;
-        assert!((r.mean[i] - mean).abs() < 1e-12);
-        assert_eq!(r.min[i], a.values[i].min(b.values[i]));
-        assert_eq!(r.max[i], a.values[i].max(b.values[i]));
+        let mean = (40.0 * f32_of(a.values[i]) + 20.0 * f32_of(b.values[i])) / 60.0;
+        assert!((r.mean[i] - mean).abs() < 1e-12 * (1.0 + mean.abs()), "{i}: {} vs {mean}", r.mean[i]);
+        assert_eq!(r.min[i], f32_of(a.values[i].min(b.values[i])));
+        assert_eq!(r.max[i], f32_of(a.values[i].max(b.values[i])));
         assert!(r.std[i] <= (r.max[i] - r.min[i]) / 2.0 + 1e-12);
     }
     assert_eq!(r.steps_max as usize, a.steps.max(b.steps));
