@@ -19,7 +19,11 @@ fn stderr(o: &Output) -> String {
 fn assert_one_line_error(o: &Output, needle: &str) {
     let err = stderr(o);
     assert!(!o.status.success(), "exit 0 with stderr {err:?}");
-    assert!(o.stdout.is_empty(), "stdout: {}", String::from_utf8_lossy(&o.stdout));
+    assert!(
+        o.stdout.is_empty(),
+        "stdout: {}",
+        String::from_utf8_lossy(&o.stdout)
+    );
     assert_eq!(err.lines().count(), 1, "stderr: {err:?}");
     assert!(!err.contains("panicked"), "{err}");
     assert!(err.contains(needle), "{err:?} lacks {needle:?}");
@@ -40,7 +44,10 @@ fn s(p: &Path) -> &str {
 fn png(d: &Path) -> PathBuf {
     let p = d.join("in.png");
     let codes = metamer::core::synthetic::photo_like_codes(24, 12, 6, 3);
-    image::RgbImage::from_raw(24, 12, codes).unwrap().save(&p).unwrap();
+    image::RgbImage::from_raw(24, 12, codes)
+        .unwrap()
+        .save(&p)
+        .unwrap();
     p
 }
 
@@ -49,11 +56,32 @@ fn slices_writes_one_png_per_wavelength_and_lists_them() {
     let d = dir("slices");
     let input = png(&d);
     let out = d.join("out");
-    let o = metamer(&["slices", "--image", s(&input), "--wavelengths", "450,552.5", "--out", s(&out), "--bits", "8", "--quiet"]);
+    let o = metamer(&[
+        "slices",
+        "--image",
+        s(&input),
+        "--wavelengths",
+        "450,552.5",
+        "--out",
+        s(&out),
+        "--bits",
+        "8",
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(o.stderr.is_empty(), "--quiet: {}", stderr(&o));
-    let listed: Vec<String> = String::from_utf8(o.stdout).unwrap().lines().map(String::from).collect();
-    assert_eq!(listed, [s(&out.join("slice_450nm.png")), s(&out.join("slice_552.5nm.png"))]);
+    let listed: Vec<String> = String::from_utf8(o.stdout)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
+    assert_eq!(
+        listed,
+        [
+            s(&out.join("slice_450nm.png")),
+            s(&out.join("slice_552.5nm.png"))
+        ]
+    );
     let img = image::open(&listed[1]).unwrap();
     assert_eq!((img.width(), img.height()), (24, 12));
     assert!(matches!(img, image::DynamicImage::ImageLuma8(_)));
@@ -61,7 +89,13 @@ fn slices_writes_one_png_per_wavelength_and_lists_them() {
     let o = metamer(&["slices", "--image", s(&input), "--out", s(&out)]);
     assert!(o.status.success());
     assert!(stderr(&o).contains("288 pixels"), "{}", stderr(&o));
-    assert!(image::open(out.join("slice_650nm.png")).unwrap().as_luma16().is_some(), "16-bit by default");
+    assert!(
+        image::open(out.join("slice_650nm.png"))
+            .unwrap()
+            .as_luma16()
+            .is_some(),
+        "16-bit by default"
+    );
 }
 
 #[test]
@@ -69,18 +103,42 @@ fn cube_writes_exr_envi_and_csv() {
     let d = dir("cube");
     let input = png(&d);
     for name in ["c.exr", "c.hdr"] {
-        let o = metamer(&["cube", "--image", s(&input), "--out", s(&d.join(name)), "--quiet"]);
+        let o = metamer(&[
+            "cube",
+            "--image",
+            s(&input),
+            "--out",
+            s(&d.join(name)),
+            "--quiet",
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
     }
-    assert_eq!(std::fs::metadata(d.join("c.raw")).unwrap().len(), 24 * 12 * 81 * 4);
-    let o = metamer(&["cube", "--image", s(&input), "--out", s(&d.join("p.csv")), "--pixel", "3,4", "--quiet"]);
+    assert_eq!(
+        std::fs::metadata(d.join("c.raw")).unwrap().len(),
+        24 * 12 * 81 * 4
+    );
+    let o = metamer(&[
+        "cube",
+        "--image",
+        s(&input),
+        "--out",
+        s(&d.join("p.csv")),
+        "--pixel",
+        "3,4",
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(d.join("p.csv")).unwrap();
     assert_eq!(text.lines().next().unwrap(), "wavelength_nm,x3_y4");
     assert_eq!(text.lines().count(), 82);
     // The CSV's spectrum is what `reconstruct` gives that pixel.
     let code = image::open(&input).unwrap().to_rgb8().get_pixel(3, 4).0;
-    let rgb = format!("{},{},{}", code[0] as f64 / 255.0, code[1] as f64 / 255.0, code[2] as f64 / 255.0);
+    let rgb = format!(
+        "{},{},{}",
+        code[0] as f64 / 255.0,
+        code[1] as f64 / 255.0,
+        code[2] as f64 / 255.0
+    );
     let o = metamer(&["reconstruct", "--rgb", &rgb, "--rgb-space", "srgb"]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let want = v["values"].as_array().unwrap();
@@ -103,9 +161,16 @@ fn nan_pixels_of_an_exr_are_reported_per_pixel_and_written_as_zero() {
     let o = metamer(&["cube", "--image", s(&input), "--out", s(&out), "--quiet"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let err = stderr(&o);
-    assert!(err.contains("2 pixel(s) hold NaN or ±∞") && err.contains("(2, 1)") && err.contains("(5, 3)"), "{err}");
+    assert!(
+        err.contains("2 pixel(s) hold NaN or ±∞")
+            && err.contains("(2, 1)")
+            && err.contains("(5, 3)"),
+        "{err}"
+    );
     let raw = std::fs::read(d.join("c.raw")).unwrap();
-    let at = |b: usize, x: usize, y: usize| f32::from_le_bytes(raw[((b * 4 + y) * 6 + x) * 4..][..4].try_into().unwrap());
+    let at = |b: usize, x: usize, y: usize| {
+        f32::from_le_bytes(raw[((b * 4 + y) * 6 + x) * 4..][..4].try_into().unwrap())
+    };
     for b in 0..81 {
         assert_eq!(at(b, 2, 1), 0.0);
         assert_eq!(at(b, 5, 3), 0.0);
@@ -125,24 +190,161 @@ fn bad_inputs_get_one_line_and_leave_nothing() {
     let plain = d.join("plain");
     std::fs::write(&plain, "x").unwrap();
     let cases: Vec<(Vec<String>, &str)> = vec![
-        (vec!["slices".into(), "--image".into(), s(&junk).into(), "--out".into(), s(&out).into()], "cannot read the image"),
-        (vec!["cube".into(), "--image".into(), s(&junk).into(), "--out".into(), s(&out.join("c.exr")).into()], "cannot read the image"),
-        (vec!["slices".into(), "--image".into(), s(&d.join("missing.png")).into(), "--out".into(), s(&out).into()], "cannot read the image"),
-        (vec!["slices".into(), "--image".into(), s(&input).into(), "--out".into(), s(&plain.join("sub")).into()], "cannot write"),
-        (vec!["cube".into(), "--image".into(), s(&input).into(), "--out".into(), s(&plain.join("c.exr")).into()], "cannot write"),
-        (vec!["cube".into(), "--image".into(), s(&input).into(), "--out".into(), s(&out.join("c.tif")).into()], "unknown spectral cube extension"),
-        (vec!["cube".into(), "--image".into(), s(&input).into(), "--out".into(), s(&out.join("c.exr")).into(), "--region".into(), "0,0,2,2".into()], "write a .csv"),
-        (vec!["cube".into(), "--image".into(), s(&input).into(), "--out".into(), s(&out.join("c.csv")).into()], "--pixel X,Y or --region"),
-        (vec!["cube".into(), "--image".into(), s(&input).into(), "--out".into(), s(&out.join("c.csv")).into(), "--pixel".into(), "99,0".into()], "outside the 24×12 image"),
-        (vec!["slices".into(), "--image".into(), s(&input).into(), "--out".into(), s(&out).into(), "--wavelengths".into(), "300".into()], "outside the grid"),
-        (vec!["slices".into(), "--image".into(), s(&input).into(), "--out".into(), s(&out).into(), "--bits".into(), "12".into()], "--bits must be 8 or 16"),
-        (vec!["slices".into(), "--image".into(), s(&input).into(), "--out".into(), s(&out).into(), "--rel-eps".into(), "0".into()], "rel-eps must be a finite number > 0"),
-        (vec!["slices".into(), "--image".into(), s(&input).into(), "--out".into(), s(&out).into(), "--white".into(), "-1".into()], "white must be a finite number > 0"),
+        (
+            vec![
+                "slices".into(),
+                "--image".into(),
+                s(&junk).into(),
+                "--out".into(),
+                s(&out).into(),
+            ],
+            "cannot read the image",
+        ),
+        (
+            vec![
+                "cube".into(),
+                "--image".into(),
+                s(&junk).into(),
+                "--out".into(),
+                s(&out.join("c.exr")).into(),
+            ],
+            "cannot read the image",
+        ),
+        (
+            vec![
+                "slices".into(),
+                "--image".into(),
+                s(&d.join("missing.png")).into(),
+                "--out".into(),
+                s(&out).into(),
+            ],
+            "cannot read the image",
+        ),
+        (
+            vec![
+                "slices".into(),
+                "--image".into(),
+                s(&input).into(),
+                "--out".into(),
+                s(&plain.join("sub")).into(),
+            ],
+            "cannot write",
+        ),
+        (
+            vec![
+                "cube".into(),
+                "--image".into(),
+                s(&input).into(),
+                "--out".into(),
+                s(&plain.join("c.exr")).into(),
+            ],
+            "cannot write",
+        ),
+        (
+            vec![
+                "cube".into(),
+                "--image".into(),
+                s(&input).into(),
+                "--out".into(),
+                s(&out.join("c.tif")).into(),
+            ],
+            "unknown spectral cube extension",
+        ),
+        (
+            vec![
+                "cube".into(),
+                "--image".into(),
+                s(&input).into(),
+                "--out".into(),
+                s(&out.join("c.exr")).into(),
+                "--region".into(),
+                "0,0,2,2".into(),
+            ],
+            "write a .csv",
+        ),
+        (
+            vec![
+                "cube".into(),
+                "--image".into(),
+                s(&input).into(),
+                "--out".into(),
+                s(&out.join("c.csv")).into(),
+            ],
+            "--pixel X,Y or --region",
+        ),
+        (
+            vec![
+                "cube".into(),
+                "--image".into(),
+                s(&input).into(),
+                "--out".into(),
+                s(&out.join("c.csv")).into(),
+                "--pixel".into(),
+                "99,0".into(),
+            ],
+            "outside the 24×12 image",
+        ),
+        (
+            vec![
+                "slices".into(),
+                "--image".into(),
+                s(&input).into(),
+                "--out".into(),
+                s(&out).into(),
+                "--wavelengths".into(),
+                "300".into(),
+            ],
+            "outside the grid",
+        ),
+        (
+            vec![
+                "slices".into(),
+                "--image".into(),
+                s(&input).into(),
+                "--out".into(),
+                s(&out).into(),
+                "--bits".into(),
+                "12".into(),
+            ],
+            "--bits must be 8 or 16",
+        ),
+        (
+            vec![
+                "slices".into(),
+                "--image".into(),
+                s(&input).into(),
+                "--out".into(),
+                s(&out).into(),
+                "--rel-eps".into(),
+                "0".into(),
+            ],
+            "rel-eps must be a finite number > 0",
+        ),
+        (
+            vec![
+                "slices".into(),
+                "--image".into(),
+                s(&input).into(),
+                "--out".into(),
+                s(&out).into(),
+                "--white".into(),
+                "-1".into(),
+            ],
+            "white must be a finite number > 0",
+        ),
     ];
     for (args, needle) in cases {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         assert_one_line_error(&metamer(&args), needle);
     }
-    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0, "nothing written or left half-written");
-    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 4, "no temporaries beside the inputs");
+    assert_eq!(
+        std::fs::read_dir(&out).unwrap().count(),
+        0,
+        "nothing written or left half-written"
+    );
+    assert_eq!(
+        std::fs::read_dir(&d).unwrap().count(),
+        4,
+        "no temporaries beside the inputs"
+    );
 }

@@ -10,7 +10,7 @@ use metamer::core::image_solve::{solve_view, Reading};
 use metamer::core::palette::View;
 use metamer::core::reconstruct::{reconstruct, Settings, Setup};
 use metamer::core::region::PixelRect;
-use metamer::core::slice_png::{write_slice_pngs, Depth};
+use metamer::core::slice_png::{write_slice_pngs, write_slice_pngs_within, Depth};
 use metamer::core::solver::Status;
 use metamer::core::synthetic::{photo_like, photo_like_float};
 use std::path::{Path, PathBuf};
@@ -536,4 +536,54 @@ fn colour_science_reads_the_exr_back() {
             }
         }
     }
+}
+
+#[test]
+fn slices_solved_by_blocks_are_the_slices_solved_at_once() {
+    // 70 rows: two full blocks of 32 and a short one.
+    let image = photo_like(20, 70, 6, 8);
+    let setup = setup_with(&["nonneg"], None);
+    let wl = [420.0, 500.0, 640.0];
+    let (a, b) = (fresh_dir("whole"), fresh_dir("blocks"));
+    let whole = write_slice_pngs_within(
+        &setup,
+        &image,
+        &wl,
+        &a,
+        Depth::Sixteen,
+        None,
+        usize::MAX,
+        &control(),
+    )
+    .unwrap();
+    let blocks = write_slice_pngs_within(
+        &setup,
+        &image,
+        &wl,
+        &b,
+        Depth::Sixteen,
+        Some(whole.white),
+        0,
+        &control(),
+    )
+    .unwrap();
+    assert!(!whole.by_blocks && blocks.by_blocks);
+    assert!(
+        blocks.colours >= whole.colours,
+        "a colour in several blocks is solved in each"
+    );
+    assert_eq!(whole.counts, blocks.counts);
+    for (fa, fb) in whole.files.iter().zip(&blocks.files) {
+        assert_eq!(read_png(fa).3, read_png(fb).3, "{fa:?}");
+    }
+    // Without a given white, the block path estimates it from a strided preview.
+    let c = fresh_dir("blocks-white");
+    let est = write_slice_pngs_within(&setup, &image, &wl, &c, Depth::Eight, None, 0, &control())
+        .unwrap();
+    assert!(
+        (est.white / whole.white - 1.0).abs() < 0.2,
+        "{} vs {}",
+        est.white,
+        whole.white
+    );
 }

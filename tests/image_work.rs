@@ -58,7 +58,11 @@ fn a_region_over_two_patches_has_their_statistics() {
     let f32_of = |v: f64| v as f32 as f64;
     for i in 0..81 {
         let mean = (40.0 * f32_of(a.values[i]) + 20.0 * f32_of(b.values[i])) / 60.0;
-        assert!((r.mean[i] - mean).abs() < 1e-12 * (1.0 + mean.abs()), "{i}: {} vs {mean}", r.mean[i]);
+        assert!(
+            (r.mean[i] - mean).abs() < 1e-12 * (1.0 + mean.abs()),
+            "{i}: {} vs {mean}",
+            r.mean[i]
+        );
         assert_eq!(r.min[i], f32_of(a.values[i].min(b.values[i])));
         assert_eq!(r.max[i], f32_of(a.values[i].max(b.values[i])));
         assert!(r.std[i] <= (r.max[i] - r.min[i]) / 2.0 + 1e-12);

@@ -123,6 +123,17 @@ pub fn solve_view(
     control: &Control,
 ) -> Result<Solved, Cancelled> {
     let palette = Palette::of(image, view, scale_invariant(setup));
+    solve_palette(setup, palette, reading, full_outcomes, control)
+}
+
+/// [`solve_view`] on a palette already built (a caller that first looks at its size).
+pub fn solve_palette(
+    setup: &Setup,
+    palette: Palette,
+    reading: Reading,
+    full_outcomes: bool,
+    control: &Control,
+) -> Result<Solved, Cancelled> {
     let by_direction = palette.by_direction();
     let n = palette.len();
     // (A chunk needs a non-zero length: with nothing to read, one dummy value per entry.)

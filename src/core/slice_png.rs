@@ -2,6 +2,13 @@
 //! row by row: no plane of the image is ever held, only the solved palette (a few values per
 //! distinct colour) and one block of rows.
 //!
+//! **Two ways to solve**, chosen by what the palette would cost. With few wavelengths the whole
+//! image's palette is solved once and kept, one value per colour and wavelength. When that would
+//! exceed [`palette_budget`] (1.5 × the decoded image, at least 16 MiB; e.g. all 81 slices of a
+//! 2.5 M-colour photo would keep 0.8 GB), the slices are solved block of rows by block of rows
+//! instead, like a cube, so memory does not grow with the number of wavelengths; a colour seen in
+//! several blocks is then solved once per block.
+//!
 //! A sample is the slice value divided by a common `white`, clipped to [0, 1] and quantised to 8
 //! or 16 bits: code = round(min(max(S(λ) / white, 0), 1) · (2ᵇ − 1)). The scale is linear (the PNG
 //! carries gAMA = 1.0, so a viewer that honours it shows the light as it is) and the same for every
@@ -15,8 +22,8 @@
 use crate::core::batch::{Cancelled, Control};
 use crate::core::error::{Error, Result};
 use crate::core::image::LinearImage;
-use crate::core::image_solve::{solve_view, Reading, Solved};
-use crate::core::palette::View;
+use crate::core::image_solve::{scale_invariant, solve_palette, solve_view, Reading, Solved};
+use crate::core::palette::{Palette, View};
 use crate::core::reconstruct::Setup;
 use rayon::prelude::*;
 use std::fs::File;
@@ -59,8 +66,10 @@ pub struct SliceExport {
     pub files: Vec<PathBuf>,
     /// The value written as full scale.
     pub white: f32,
-    /// Distinct colours solved.
+    /// Distinct colours solved (summed over blocks when solved by blocks).
     pub colours: usize,
+    /// True when the palette would have exceeded [`palette_budget`] and rows were solved by blocks.
+    pub by_blocks: bool,
     /// Pixels per status: converged, step cap, stalled, infeasible, invalid (written as 0).
     pub counts: [usize; 5],
     /// The first few invalid pixels (x, y), for the message.
@@ -148,6 +157,11 @@ impl Drop for Staged {
     }
 }
 
+/// The most bytes of kept values for which the whole image's palette is solved at once.
+pub fn palette_budget(image: &LinearImage) -> usize {
+    (image.data.bytes() * 3 / 2).max(16 << 20)
+}
+
 /// The 99th percentile of the slice values over at most ~100 000 evenly spaced pixels.
 fn sampled_white(setup: &Setup, image: &LinearImage, solved: &Solved) -> f32 {
     let n = solved.palette.view.len();
@@ -186,6 +200,32 @@ pub fn write_slice_pngs(
     white: Option<f32>,
     control: &Control,
 ) -> Result<SliceExport> {
+    let budget = palette_budget(image);
+    write_slice_pngs_within(
+        setup,
+        image,
+        wavelengths_nm,
+        dir,
+        depth,
+        white,
+        budget,
+        control,
+    )
+}
+
+/// [`write_slice_pngs`] with the palette budget given (bytes of kept values; 0 always solves by
+/// blocks of rows).
+#[allow(clippy::too_many_arguments)]
+pub fn write_slice_pngs_within(
+    setup: &Setup,
+    image: &LinearImage,
+    wavelengths_nm: &[f64],
+    dir: &Path,
+    depth: Depth,
+    white: Option<f32>,
+    budget: usize,
+    control: &Control,
+) -> Result<SliceExport> {
     check_wavelengths(setup, wavelengths_nm)?;
     if let Some(w) = white {
         if !(w.is_finite() && w > 0.0) {
@@ -211,11 +251,40 @@ pub fn write_slice_pngs(
         cancel: control.cancel,
         progress: &|p| (control.progress)(0.9 * p),
     };
-    let view = View::whole(image);
     let reading = Reading::at_wavelengths(&setup.settings.grid, wavelengths_nm);
-    let solved =
-        solve_view(setup, image, view, reading, false, &solve_control).map_err(cancelled)?;
-    let white = white.unwrap_or_else(|| sampled_white(setup, image, &solved));
+    let palette = Palette::of(image, View::whole(image), scale_invariant(setup));
+    let whole = if palette.len() * reading.len() * 4 <= budget {
+        Some(
+            solve_palette(setup, palette, reading.clone(), false, &solve_control)
+                .map_err(cancelled)?,
+        )
+    } else {
+        drop(palette);
+        None
+    };
+    let white = match (white, &whole) {
+        (Some(w), _) => w,
+        (None, Some(solved)) => sampled_white(setup, image, solved),
+        (None, None) => {
+            // A strided preview of about 100 000 pixels gives the percentile before any row is written.
+            let stride = ((image.len() as f64 / 1e5).sqrt().ceil() as usize).max(1);
+            let quiet = |_: f32| {};
+            let c = Control {
+                cancel: control.cancel,
+                progress: &quiet,
+            };
+            let preview = solve_view(
+                setup,
+                image,
+                View::strided(image, stride),
+                reading.clone(),
+                false,
+                &c,
+            )
+            .map_err(cancelled)?;
+            sampled_white(setup, image, &preview)
+        }
+    };
 
     let mut writers = Vec::with_capacity(files.len());
     for (i, sink) in sinks.iter_mut().enumerate() {
@@ -252,6 +321,8 @@ pub fn write_slice_pngs(
     let bytes_per = if depth == Depth::Eight { 1 } else { 2 };
     let full = depth.max();
     const ROWS: usize = 32;
+    let whole_colours = whole.as_ref().map(Solved::colours);
+    let mut block_colours = 0usize;
     let mut counts = [0usize; 5];
     let mut invalid_pixels = Vec::new();
     for y0 in (0..h).step_by(ROWS) {
@@ -259,6 +330,32 @@ pub fn write_slice_pngs(
             return Err(Error::Cancelled);
         }
         let rows = ROWS.min(h - y0);
+        let block_solved;
+        let solved = match &whole {
+            Some(s) => s,
+            None => {
+                let quiet = |_: f32| {};
+                let c = Control {
+                    cancel: control.cancel,
+                    progress: &quiet,
+                };
+                block_solved = solve_view(
+                    setup,
+                    image,
+                    View::rows(image, y0, rows),
+                    reading.clone(),
+                    false,
+                    &c,
+                )
+                .map_err(cancelled)?;
+                &block_solved
+            }
+        };
+        if whole.is_none() {
+            block_colours += solved.colours();
+        }
+        // View pixel of image pixel (x, y): the whole image's, or the block's.
+        let first_row = solved.palette.view.y0;
         // Rows in parallel: each gives its bytes per wavelength and its status counts.
         let block: Vec<(Vec<Vec<u8>>, [usize; 5], Vec<usize>)> = (y0..y0 + rows)
             .into_par_iter()
@@ -268,7 +365,7 @@ pub fn write_slice_pngs(
                 let mut counts = [0usize; 5];
                 let mut invalid = Vec::new();
                 for x in 0..w {
-                    let o = solved.read_pixel(setup, image, y * w + x, &mut values);
+                    let o = solved.read_pixel(setup, image, (y - first_row) * w + x, &mut values);
                     counts[crate::core::image_solve::status_slot(o.status)] += 1;
                     if o.status.is_none() && invalid.len() < 10 {
                         invalid.push(x);
@@ -301,7 +398,12 @@ pub fn write_slice_pngs(
                     .map_err(|e| write_error(&files[i], e))?;
             }
         }
-        (control.progress)(0.9 + 0.1 * (y0 + rows) as f32 / h as f32);
+        let done = (y0 + rows) as f32 / h as f32;
+        (control.progress)(if whole.is_some() {
+            0.9 + 0.1 * done
+        } else {
+            done
+        });
     }
     for (i, writer) in writers.into_iter().enumerate() {
         writer.finish().map_err(|e| write_error(&files[i], e))?;
@@ -310,7 +412,8 @@ pub fn write_slice_pngs(
     Ok(SliceExport {
         files,
         white,
-        colours: solved.colours(),
+        colours: whole_colours.unwrap_or(block_colours),
+        by_blocks: whole_colours.is_none(),
         counts,
         invalid_pixels,
     })
