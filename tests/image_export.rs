@@ -307,7 +307,10 @@ fn cancel_and_unwritable_folders_leave_nothing() {
 }
 
 /// The spectral channels of an EXR by wavelength, and its R, G, B channels.
-fn read_exr(path: &Path) -> (Vec<(f64, Vec<f32>)>, [Vec<f32>; 3], Vec<(String, String)>) {
+/// An EXR read back: bands by wavelength, the R, G, B planes, and the attributes as text.
+type ExrParts = (Vec<(f64, Vec<f32>)>, [Vec<f32>; 3], Vec<(String, String)>);
+
+fn read_exr(path: &Path) -> ExrParts {
     use exr::prelude::*;
     let image = read_all_flat_layers_from_file(path).unwrap();
     let layer = &image.layer_data[0];
@@ -411,10 +414,10 @@ fn reflectance_cubes_use_t_channels_and_envi_matches_the_exr() {
     let raw = std::fs::read(dir.join("c.raw")).unwrap();
     assert_eq!(raw.len(), 20 * 18 * 81 * 4);
     for (b, (_, v)) in bands.iter().enumerate() {
-        for i in 0..image.len() {
+        for (i, want) in v.iter().enumerate() {
             let o = (b * image.len() + i) * 4;
             let x = f32::from_le_bytes(raw[o..o + 4].try_into().unwrap());
-            assert_eq!(x, v[i], "band {b} pixel {i}");
+            assert_eq!(x, *want, "band {b} pixel {i}");
             assert!((0.0..=1.0).contains(&x));
         }
     }

@@ -35,4 +35,10 @@ pub enum Command {
     CancelSlices,
     /// Stop the method comparison.
     CancelCompare,
+    /// Ask for a path (native dialog), then export there.
+    Export(super::export_jobs::ExportKind),
+    /// Export to this path.
+    ExportTo(super::export_jobs::ExportKind, PathBuf),
+    /// Stop the export (nothing is left half-written).
+    CancelExport,
 }

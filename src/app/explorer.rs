@@ -259,6 +259,19 @@ impl Explorer {
                 }
             }
             Command::CancelCompare => s.compare.cancel(),
+            Command::Export(kind) => {
+                if let Some(path) = super::export_jobs::ask_path(kind) {
+                    self.apply(Command::ExportTo(kind, path));
+                }
+            }
+            Command::ExportTo(kind, path) => {
+                super::export_jobs::start(s, kind, path, self.exec, &self.ctx);
+            }
+            Command::CancelExport => {
+                if let Some(job) = &s.export.job {
+                    job.cancel();
+                }
+            }
         }
     }
 
@@ -406,6 +419,7 @@ impl Explorer {
             }
         }
         super::compare_jobs::poll(s, &self.ctx);
+        super::export_jobs::poll(s);
         let image = s.image.clone();
         let setup = s.setup.clone();
         for cache in [&mut s.slices, &mut s.slice_single] {
@@ -414,7 +428,17 @@ impl Explorer {
     }
 }
 
-/// Takes a finished slice job; after a preview, starts the full resolution.
+/// The slices view's resolution: every n-th pixel so that the longer side is at most
+/// [`SLICE_VIEW_SIDE`] pixels. The view shows slices as tiles a fraction of the window wide, so more
+/// would be computed and never seen; exports write full resolution.
+pub fn view_stride(width: usize, height: usize) -> usize {
+    width.max(height).div_ceil(SLICE_VIEW_SIDE).max(1)
+}
+
+/// The longest side of a slice as the view computes it.
+pub const SLICE_VIEW_SIDE: usize = 1024;
+
+/// Takes a finished slice job; after a preview, starts the view resolution.
 fn poll_slices(
     cache: &mut super::session::SliceCache,
     setup: &Result<Arc<crate::core::reconstruct::Setup>, String>,
@@ -432,9 +456,10 @@ fn poll_slices(
         Ok(slices) => {
             cache.slices = Some(Arc::new(slices));
             cache.generation += 1;
-            if let (true, Ok(setup), Some(key)) = (stride > 1, setup, &cache.key) {
+            let view = view_stride(image.width, image.height);
+            if let (true, Ok(setup), Some(key)) = (stride > view, setup, &cache.key) {
                 let wl = key.2.clone();
-                start_slices(cache, setup.clone(), image.clone(), wl, 1, exec, ctx);
+                start_slices(cache, setup.clone(), image.clone(), wl, view, exec, ctx);
                 // Inline jobs have finished already: take the full-size result now.
                 poll_slices(cache, &Ok(setup.clone()), image, exec, ctx, notice);
             }

@@ -6,6 +6,7 @@
 //! - [`image_view`], [`spectrum_view`], [`convergence_view`], [`slices_view`], [`settings_panel`],
 //!   [`status_bar`]: the panels;
 //! - [`live_run`]: the step-by-step run in the background; [`job`]: other background work;
+//!   [`compare_jobs`], [`export_jobs`]: the comparison and the file exports as jobs;
 //! - [`screenshot`]: `--screenshot FILE`.
 
 pub mod choices;
@@ -14,6 +15,7 @@ pub mod compare_jobs;
 pub mod compare_view;
 pub mod convergence_view;
 pub mod explorer;
+pub mod export_jobs;
 pub mod image_view;
 pub mod job;
 pub mod live_run;

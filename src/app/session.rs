@@ -152,6 +152,8 @@ pub struct Session {
     pub slice_single: SliceCache,
     /// The "Compare" view's methods and result.
     pub compare: CompareState,
+    /// The export under way.
+    pub export: super::export_jobs::ExportState,
     /// An image being loaded, with its display form.
     pub load_job: Option<Job<Result<(LinearImage, egui::ColorImage), ImageError>>>,
     /// The latest message.
@@ -185,6 +187,7 @@ impl Session {
             slices: SliceCache::default(),
             slice_single: SliceCache::default(),
             compare: CompareState::default(),
+            export: Default::default(),
             load_job: None,
             notice: None,
         }
@@ -213,6 +216,7 @@ impl Session {
             || self.slice_single.job.is_some()
             || self.load_job.is_some()
             || self.compare.busy()
+            || self.export.busy()
             || self.live.as_ref().is_some_and(|l| l.state.playing)
     }
 }

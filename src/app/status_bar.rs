@@ -33,6 +33,8 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
         ui.selectable_value(&mut session.saved.view.tab, Tab::Compare, "Compare")
             .on_hover_text("The picked pixel's spectrum from every reference method, with ΔE00, RMSE against the truth and time");
         ui.separator();
+        super::export_jobs::ui(ui, session, out);
+        ui.separator();
         if let Some(job) = &session.load_job {
             ui.spinner();
             ui.label(job.label.clone());

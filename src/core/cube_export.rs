@@ -102,6 +102,9 @@ pub fn export_cube(
     Ok(report)
 }
 
+/// Named spectra: a column name and its values, one per grid wavelength.
+pub type NamedSpectra = Vec<(String, Vec<f64>)>;
+
 /// The spectra of the pixels of `rect` (clipped to the image), each column named `x<X>_y<Y>`, row
 /// by row; invalid pixels are left out and counted.
 pub fn region_spectra(
@@ -109,7 +112,7 @@ pub fn region_spectra(
     image: &LinearImage,
     rect: PixelRect,
     control: &Control,
-) -> Result<(Vec<(String, Vec<f64>)>, usize)> {
+) -> Result<(NamedSpectra, usize)> {
     let rect = rect.clipped(image.width, image.height).ok_or_else(|| {
         Error::BadArgument(format!(
             "the region {}×{} at ({}, {}) is outside the {}×{} image",

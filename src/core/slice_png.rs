@@ -243,8 +243,8 @@ pub fn write_slice_pngs_within(
     let staged = Staged::new(&files);
     // Open every temporary first: an unwritable folder fails before any solving.
     let mut sinks = Vec::with_capacity(files.len());
-    for i in 0..files.len() {
-        let f = File::create(staged.temp(i)).map_err(|e| write_error(&files[i], e))?;
+    for (i, file) in files.iter().enumerate() {
+        let f = File::create(staged.temp(i)).map_err(|e| write_error(file, e))?;
         sinks.push(Some(BufWriter::new(f)));
     }
     let solve_control = Control {
@@ -357,7 +357,9 @@ pub fn write_slice_pngs_within(
         // View pixel of image pixel (x, y): the whole image's, or the block's.
         let first_row = solved.palette.view.y0;
         // Rows in parallel: each gives its bytes per wavelength and its status counts.
-        let block: Vec<(Vec<Vec<u8>>, [usize; 5], Vec<usize>)> = (y0..y0 + rows)
+        // Per row: its bytes per wavelength, its status counts, the x of its first invalid pixels.
+        type Row = (Vec<Vec<u8>>, [usize; 5], Vec<usize>);
+        let block: Vec<Row> = (y0..y0 + rows)
             .into_par_iter()
             .map(|y| {
                 let mut out = vec![Vec::with_capacity(w * bytes_per); k];
