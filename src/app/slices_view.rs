@@ -55,7 +55,7 @@ fn progress_ui(ui: &mut egui::Ui, cache: &SliceCache, what: &str, out: &mut Vec<
             let stage = if cache.job_stride > 1 {
                 "preview"
             } else {
-                "full resolution"
+                "view resolution"
             };
             ui.add(
                 egui::ProgressBar::new(job.progress())
@@ -162,7 +162,12 @@ pub fn ui(
     ui.weak(format!(
         "Shared scale: white = {peak:.4} (99th percentile; the highest value, {top:.4}, clips){}",
         match session.slices.slices.as_ref().map(|s| s.stride) {
-            Some(s) if s > 1 => format!(" · preview at 1/{s} resolution, refining…"),
+            Some(s)
+                if s > super::explorer::view_stride(session.image.width, session.image.height) =>
+            {
+                format!(" · preview at 1/{s} resolution, refining…")
+            }
+            Some(s) if s > 1 => format!(" · shown at 1/{s} resolution (exports write it whole)"),
             _ => String::new(),
         }
     ));
