@@ -146,8 +146,62 @@ pub fn integrate(a: &[f64], b: &[f64], step_nm: f64) -> f64 {
     ((acc[0] + acc[1]) + (acc[2] + acc[3]) + tail) * step_nm
 }
 
+/// The most rows [`integrate_rows`] takes (its partial sums live on the stack).
+pub const MAX_FUSED_CHANNELS: usize = 4;
+
+/// `out[i]` = [`integrate`]`(a, rows[i·L .. (i+1)·L], step_nm)` for every row, in one pass over `a`.
+///
+/// Each row's partial sums are formed in exactly the order `integrate` forms them (four
+/// interleaved sums over the chunks of four, the tail summed on its own, then
+/// ((s₀ + s₁) + (s₂ + s₃) + tail)·Δλ), so the results are identical to it, bit for bit; only `a`
+/// is read once instead of once per row. At most [`MAX_FUSED_CHANNELS`] rows.
+#[inline]
+pub fn integrate_rows(a: &[f64], rows: &[f64], step_nm: f64, out: &mut [f64]) {
+    let l = a.len();
+    let n = out.len();
+    debug_assert!(n <= MAX_FUSED_CHANNELS && rows.len() == n * l);
+    let mut acc = [[0.0f64; 4]; MAX_FUSED_CHANNELS];
+    let body = l - l % 4;
+    for j in (0..body).step_by(4) {
+        let x = &a[j..j + 4];
+        for (i, acc) in acc.iter_mut().enumerate().take(n) {
+            let y = &rows[i * l + j..i * l + j + 4];
+            for k in 0..4 {
+                acc[k] += x[k] * y[k];
+            }
+        }
+    }
+    for (i, o) in out.iter_mut().enumerate() {
+        let tail: f64 = a[body..]
+            .iter()
+            .zip(&rows[i * l + body..(i + 1) * l])
+            .map(|(x, y)| x * y)
+            .sum();
+        let s = &acc[i];
+        *o = ((s[0] + s[1]) + (s[2] + s[3]) + tail) * step_nm;
+    }
+}
+
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn integrate_rows_is_integrate_bit_for_bit() {
+        for l in [1usize, 4, 7, 81, 403] {
+            let a: Vec<f64> = (0..l)
+                .map(|i| ((i * 7919) % 97) as f64 / 13.0 - 3.0)
+                .collect();
+            let rows: Vec<f64> = (0..3 * l)
+                .map(|i| ((i * 104729) % 89) as f64 / 7.0 - 5.0)
+                .collect();
+            let mut out = [0.0; 3];
+            integrate_rows(&a, &rows, 5.0, &mut out);
+            for (i, o) in out.iter().enumerate() {
+                let want = integrate(&a, &rows[i * l..(i + 1) * l], 5.0);
+                assert_eq!(o.to_bits(), want.to_bits(), "L = {l}, row {i}");
+            }
+        }
+    }
     use super::*;
 
     #[test]

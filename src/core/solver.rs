@@ -21,7 +21,7 @@
 //! returns a [`Solution`] whose colour and residual are recomputed from the returned spectrum.
 
 use crate::core::error::{Error, Result};
-use crate::core::grid::integrate;
+use crate::core::grid::{integrate, integrate_rows, MAX_FUSED_CHANNELS};
 use crate::core::space::{Achieved, Target};
 use crate::core::system::System;
 use serde::{Deserialize, Serialize};
@@ -273,6 +273,37 @@ pub struct Run<S: Borrow<System>> {
     best_before_window: f64,
     status: Option<Status>,
     started: Instant,
+    kernel: Kernel,
+}
+
+/// How a step applies the constraint. The plain bounds are applied in the same pass as the
+/// update, S := clamp(S + k·Base_c), which is the same arithmetic as an update followed by
+/// [`Chain::apply`](crate::core::constraint::Chain::apply) for that one link (bit for bit), in one
+/// pass over S instead of two; any other chain is applied after the update.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kernel {
+    /// No constraint.
+    Free,
+    /// S ≥ 0 alone: max(0, ·), as [`crate::core::constraint::nonneg`] does.
+    NonNegative,
+    /// One box: clamp(·, lo, hi), as the box constraint does.
+    Box(f64, f64),
+    /// Anything else: the chain itself.
+    Chain,
+}
+
+impl Kernel {
+    fn of(system: &System) -> Self {
+        match system.constraint.links() {
+            [] => Kernel::Free,
+            [only] => match (only.spec().as_str(), only.bounds()) {
+                ("nonneg", _) => Kernel::NonNegative,
+                (spec, Some((lo, hi))) if spec.starts_with("box:") => Kernel::Box(lo, hi),
+                _ => Kernel::Chain,
+            },
+            _ => Kernel::Chain,
+        }
+    }
 }
 
 impl System {
@@ -308,6 +339,7 @@ impl<S: Borrow<System>> Run<S> {
             });
         }
         let threshold = settings.tolerance.threshold(target.norm());
+        let kernel = Kernel::of(system.borrow());
         let mut run = Run {
             system,
             target: target.clone(),
@@ -322,6 +354,7 @@ impl<S: Borrow<System>> Run<S> {
             best_before_window: f64::INFINITY,
             status: None,
             started: Instant::now(),
+            kernel,
         };
         // S₀ = 0 passes through the constraint too (a box with LO > 0 does not contain 0), so
         // that even a run that is converged at the start returns an allowed spectrum.
@@ -362,18 +395,30 @@ impl<S: Borrow<System>> Run<S> {
         };
         // k = diff / ∫Base_c·c dλ (times ω, 1 in the paper); S := Constrain(S + k·Base_c).
         let k = self.settings.relaxation * self.residual[c] / sys.denominators[c];
-        for (s, b) in self
-            .values
-            .iter_mut()
-            .zip(&sys.basis_flat[c * l..(c + 1) * l])
-        {
-            *s += k * b;
+        let basis = &sys.basis_flat[c * l..(c + 1) * l];
+        let update = self.values.iter_mut().zip(basis);
+        match self.kernel {
+            Kernel::Free => update.for_each(|(s, b)| *s += k * b),
+            Kernel::NonNegative => update.for_each(|(s, b)| *s = (*s + k * b).max(0.0)),
+            Kernel::Box(lo, hi) => update.for_each(|(s, b)| *s = (*s + k * b).clamp(lo, hi)),
+            Kernel::Chain => {
+                update.for_each(|(s, b)| *s += k * b);
+                sys.constraint.apply(&mut self.values, sys.grid());
+            }
         }
-        sys.constraint.apply(&mut self.values, sys.grid());
         // The whole residual is recomputed: a constraint changes S everywhere, not along Base_c.
-        for (i, r) in self.residual.iter_mut().enumerate() {
-            let curve = &sys.response_flat[i * l..(i + 1) * l];
-            *r = self.target.0[i] - integrate(&self.values, curve, step);
+        // (All channels in one pass over S: the same sums as one `integrate` per channel.)
+        if n <= MAX_FUSED_CHANNELS {
+            let mut sums = [0.0f64; MAX_FUSED_CHANNELS];
+            integrate_rows(&self.values, &sys.response_flat, step, &mut sums[..n]);
+            for (i, r) in self.residual.iter_mut().enumerate() {
+                *r = self.target.0[i] - sums[i];
+            }
+        } else {
+            for (i, r) in self.residual.iter_mut().enumerate() {
+                let curve = &sys.response_flat[i * l..(i + 1) * l];
+                *r = self.target.0[i] - integrate(&self.values, curve, step);
+            }
         }
         self.norm = self.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
         self.steps += 1;
