@@ -10,8 +10,8 @@
 //!   `entry(code) = rank[code / 64] + popcount(word[code / 64] & (2^(code mod 64) − 1))`.
 //!   No per-pixel index and no colour list are stored: the image is the index, which keeps a
 //!   4096×2048 photo with 2.5 M colours within a few MiB beyond its own 24 MiB.
-//! - **16-bit and float** (a listed palette): a hash map from the colour's bit pattern to its entry
-//!   and a per-pixel entry index.
+//! - **16-bit and float** (a listed palette): the pixels' (key, position) pairs sorted by key, each
+//!   run of equal keys one entry, and a per-pixel entry index.
 //!
 //! **Scale invariance.** Under a homogeneous constraint (none, or S ≥ 0) the cycle from S₀ = 0 is
 //! equivariant under positive scaling: for a target k·t every iterate is k times the iterate for t,
@@ -28,7 +28,7 @@
 //! pay for a direction map over millions of colours.
 
 use crate::core::image::{srgb8_table, LinearImage, PixelData};
-use rustc_hash::FxHashMap;
+use rayon::prelude::*;
 
 /// The pixels a palette covers: every `stride`-th pixel of a rectangle of the image, in each
 /// direction (stride > 1 gives a view-resolution preview).
@@ -172,30 +172,44 @@ impl Palette {
                 Kind::Codes { words, rank }
             }
             _ => {
-                let mut seen: FxHashMap<[u32; 3], u32> = FxHashMap::default();
-                let mut colours: Vec<[f32; 3]> = Vec::new();
-                let mut index = Vec::with_capacity(view.len());
-                for j in 0..view.len() {
-                    let c = image.linear(view.image_index(image.width, j));
-                    if c.iter().any(|v| !v.is_finite()) {
-                        index.push(INVALID);
-                        continue;
-                    }
+                // Sort (key, pixel) pairs and number the runs of equal keys: 16 bytes a pixel for
+                // the sort, freed before solving, where a hash map of as many colours would hold
+                // about twice that for as long as the palette lives.
+                let key_of = |c: [f32; 3]| {
                     let m = magnitude(c);
-                    let key = if by_direction && m > 0.0 {
+                    if by_direction && m > 0.0 {
                         c.map(|v| ((v as f64 / m as f64) as f32).to_bits())
                     } else {
                         c.map(f32::to_bits)
-                    };
-                    let entry = *seen.entry(key).or_insert_with(|| {
-                        colours.push(c);
-                        (colours.len() - 1) as u32
-                    });
-                    // The ray's brightest colour is the one solved (module doc: k ≤ 1).
-                    if by_direction && m > magnitude(colours[entry as usize]) {
-                        colours[entry as usize] = c;
                     }
-                    index.push(entry);
+                };
+                let mut keyed: Vec<([u32; 3], u32)> = (0..view.len())
+                    .into_par_iter()
+                    .filter_map(|j| {
+                        let c = image.linear(view.image_index(image.width, j));
+                        c.iter()
+                            .all(|v| v.is_finite())
+                            .then(|| (key_of(c), j as u32))
+                    })
+                    .collect();
+                keyed.par_sort_unstable_by_key(|&(k, _)| k);
+                let distinct = keyed.chunk_by(|a, b| a.0 == b.0).count();
+                let mut colours = Vec::with_capacity(distinct);
+                let mut index = vec![INVALID; view.len()];
+                for run in keyed.chunk_by(|a, b| a.0 == b.0) {
+                    let entry = colours.len() as u32;
+                    // The ray's brightest colour is the one solved (module doc: k ≤ 1).
+                    let mut best = image.linear(view.image_index(image.width, run[0].1 as usize));
+                    for &(_, j) in run {
+                        index[j as usize] = entry;
+                        if by_direction {
+                            let c = image.linear(view.image_index(image.width, j as usize));
+                            if magnitude(c) > magnitude(best) {
+                                best = c;
+                            }
+                        }
+                    }
+                    colours.push(best);
                 }
                 Kind::Listed {
                     colours,
