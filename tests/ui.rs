@@ -251,9 +251,12 @@ fn the_slices_are_shown() {
         slices.stride, 1,
         "refined to the view's resolution: all of the 620×520 scene"
     );
-    // A large image is shown at most 1024 pixels along its longer side (exports write it whole).
-    assert_eq!(metamer::app::explorer::view_stride(4096, 2048), 4);
-    assert_eq!(metamer::app::explorer::view_stride(1024, 700), 1);
+    // A large image's slices are computed at most 1024 (the large one) or 512 (the tiles) pixels
+    // along the longer side; exports write it whole.
+    use metamer::app::explorer::{view_stride, SLICE_GRID_SIDE, SLICE_VIEW_SIDE};
+    assert_eq!(view_stride(4096, 2048, SLICE_VIEW_SIDE), 4);
+    assert_eq!(view_stride(4096, 2048, SLICE_GRID_SIDE), 8);
+    assert_eq!(view_stride(1024, 700, SLICE_VIEW_SIDE), 1);
     assert_eq!(
         slices.wavelengths_nm,
         [400.0, 450.0, 500.0, 550.0, 600.0, 650.0, 700.0]

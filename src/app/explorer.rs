@@ -422,25 +422,40 @@ impl Explorer {
         super::export_jobs::poll(s);
         let image = s.image.clone();
         let setup = s.setup.clone();
-        for cache in [&mut s.slices, &mut s.slice_single] {
-            poll_slices(cache, &setup, &image, self.exec, &self.ctx, &mut s.notice);
+        for (cache, side) in [
+            (&mut s.slices, SLICE_GRID_SIDE),
+            (&mut s.slice_single, SLICE_VIEW_SIDE),
+        ] {
+            poll_slices(
+                cache,
+                side,
+                &setup,
+                &image,
+                self.exec,
+                &self.ctx,
+                &mut s.notice,
+            );
         }
     }
 }
 
-/// The slices view's resolution: every n-th pixel so that the longer side is at most
-/// [`SLICE_VIEW_SIDE`] pixels. The view shows slices as tiles a fraction of the window wide, so more
-/// would be computed and never seen; exports write full resolution.
-pub fn view_stride(width: usize, height: usize) -> usize {
-    width.max(height).div_ceil(SLICE_VIEW_SIDE).max(1)
+/// The slices view's resolution: every n-th pixel so that the longer side is at most `side`
+/// pixels. The view shows the large slice in part of the window and the others as small tiles, so
+/// more would be computed and never seen; exports write full resolution.
+pub fn view_stride(width: usize, height: usize, side: usize) -> usize {
+    width.max(height).div_ceil(side.max(1)).max(1)
 }
 
-/// The longest side of a slice as the view computes it.
+/// The longest side of the large slice as the view computes it.
 pub const SLICE_VIEW_SIDE: usize = 1024;
+
+/// The longest side of each tile of the slice grid (tiles are a few hundred points wide).
+pub const SLICE_GRID_SIDE: usize = 512;
 
 /// Takes a finished slice job; after a preview, starts the view resolution.
 fn poll_slices(
     cache: &mut super::session::SliceCache,
+    side: usize,
     setup: &Result<Arc<crate::core::reconstruct::Setup>, String>,
     image: &Arc<LinearImage>,
     exec: Exec,
@@ -456,12 +471,12 @@ fn poll_slices(
         Ok(slices) => {
             cache.slices = Some(Arc::new(slices));
             cache.generation += 1;
-            let view = view_stride(image.width, image.height);
+            let view = view_stride(image.width, image.height, side);
             if let (true, Ok(setup), Some(key)) = (stride > view, setup, &cache.key) {
                 let wl = key.2.clone();
                 start_slices(cache, setup.clone(), image.clone(), wl, view, exec, ctx);
                 // Inline jobs have finished already: take the full-size result now.
-                poll_slices(cache, &Ok(setup.clone()), image, exec, ctx, notice);
+                poll_slices(cache, side, &Ok(setup.clone()), image, exec, ctx, notice);
             }
         }
         Err(_) => {

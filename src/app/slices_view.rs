@@ -163,7 +163,11 @@ pub fn ui(
         "Shared scale: white = {peak:.4} (99th percentile; the highest value, {top:.4}, clips){}",
         match session.slices.slices.as_ref().map(|s| s.stride) {
             Some(s)
-                if s > super::explorer::view_stride(session.image.width, session.image.height) =>
+                if s > super::explorer::view_stride(
+                    session.image.width,
+                    session.image.height,
+                    super::explorer::SLICE_GRID_SIDE
+                ) =>
             {
                 format!(" · preview at 1/{s} resolution, refining…")
             }
