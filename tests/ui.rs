@@ -248,8 +248,13 @@ fn the_slices_are_shown() {
     assert_eq!(s.saved.view.tab, Tab::Slices);
     let slices = s.slices.slices.as_ref().expect("slices computed");
     assert_eq!(
-        slices.stride, 1,
-        "refined to the view's resolution: all of the 620×520 scene"
+        slices.stride, 2,
+        "tiles refined to the view's resolution, ≤ 512 px across"
+    );
+    let single = s.slice_single.slices.as_ref().expect("the large slice");
+    assert_eq!(
+        single.stride, 1,
+        "the large slice at all of the 620×520 scene"
     );
     // A large image's slices are computed at most 1024 (the large one) or 512 (the tiles) pixels
     // along the longer side; exports write it whole.
