@@ -45,7 +45,7 @@ impl CachedTexture {
         ctx: &egui::Context,
         name: &str,
         key: u64,
-        make: impl FnOnce() -> ColorImage,
+        make: impl FnOnce() -> egui::ImageData,
     ) -> &TextureHandle {
         if self.key != Some(key) || self.handle.is_none() {
             self.handle = Some(ctx.load_texture(name, make(), egui::TextureOptions::NEAREST));
@@ -119,11 +119,10 @@ impl ImageView {
 
     fn texture_for(&mut self, ctx: &egui::Context, session: &Session) -> TextureHandle {
         // The display image was made off the UI thread; here it is only uploaded, once.
+        // (Shared, not copied: the session's display image is the texture's data.)
         let display = session.display.clone();
         self.texture
-            .get(ctx, "image", session.image_generation, || {
-                (*display).clone()
-            })
+            .get(ctx, "image", session.image_generation, || display.into())
             .clone()
     }
 
@@ -245,7 +244,7 @@ impl ImageView {
                                 }
                             })
                             .collect();
-                        ColorImage::new([region.rect.width, region.rect.height], px)
+                        ColorImage::new([region.rect.width, region.rect.height], px).into()
                     })
                     .clone();
                 let r = session.region.as_ref().expect("checked").rect;

@@ -191,9 +191,9 @@ pub fn ui(
                 egui::WidgetInfo::labeled(egui::WidgetType::Image, true, "large slice")
             });
             if let Some(s) = &session.slice_single.slices {
-                let tex = textures
-                    .single
-                    .get(ui.ctx(), "slice", key, || plane_image(s, 0, peak, tint));
+                let tex = textures.single.get(ui.ctx(), "slice", key, || {
+                    plane_image(s, 0, peak, tint).into()
+                });
                 paint_plane(ui, rect, tex, s.width, s.height);
             }
         });
@@ -219,8 +219,9 @@ pub fn ui(
                             resp.widget_info(|| {
                                 egui::WidgetInfo::labeled(egui::WidgetType::Image, true, &label)
                             });
-                            let tex = textures.grid[k]
-                                .get(ui.ctx(), "slice", key, || plane_image(&s, k, peak, tint));
+                            let tex = textures.grid[k].get(ui.ctx(), "slice", key, || {
+                                plane_image(&s, k, peak, tint).into()
+                            });
                             paint_plane(ui, rect, tex, s.width, s.height);
                         });
                         if (k + 1) % cols == 0 {
