@@ -500,6 +500,18 @@ fn fraction_bar(quiet: bool, what: &str) -> indicatif::ProgressBar {
         .with_message(what.to_string())
 }
 
+/// The cancel flag of the whole-image commands, set by Ctrl-C (SIGINT): the work stops at its next
+/// check, the temporaries are removed, and the command ends with `metamer: cancelled`.
+fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
+    static FLAG: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    static HANDLER: std::sync::Once = std::sync::Once::new();
+    HANDLER.call_once(|| {
+        // (If a handler cannot be installed, Ctrl-C keeps its default: the process ends.)
+        let _ = ctrlc::set_handler(|| FLAG.store(true, std::sync::atomic::Ordering::Relaxed));
+    });
+    &FLAG
+}
+
 /// Loads an image for a headless command, as one-line errors.
 fn load_image(path: &std::path::Path) -> Result<LinearImage, Error> {
     LinearImage::load(path).map_err(|e| Error::BadArgument(e.to_string()))
@@ -540,10 +552,9 @@ fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
     let started = std::time::Instant::now();
     let image = load_image(&args.image)?;
     let bar = fraction_bar(args.quiet, "slices");
-    let cancel = std::sync::atomic::AtomicBool::new(false);
     let progress = |f: f32| bar.set_position((f * 1000.0) as u64);
     let control = Control {
-        cancel: &cancel,
+        cancel: interrupt_flag(),
         progress: &progress,
     };
     let done = write_slice_pngs(
@@ -621,10 +632,9 @@ fn run_cube(args: &CubeArgs) -> Result<(), Error> {
     let started = std::time::Instant::now();
     let image = load_image(&args.image)?;
     let bar = fraction_bar(args.quiet, "cube");
-    let cancel = std::sync::atomic::AtomicBool::new(false);
     let progress = |f: f32| bar.set_position((f * 1000.0) as u64);
     let control = Control {
-        cancel: &cancel,
+        cancel: interrupt_flag(),
         progress: &progress,
     };
     if let Some(rect) = rect {

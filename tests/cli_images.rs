@@ -348,3 +348,61 @@ fn bad_inputs_get_one_line_and_leave_nothing() {
         "no temporaries beside the inputs"
     );
 }
+
+#[test]
+fn ctrl_c_cancels_and_leaves_nothing() {
+    let d = dir("sigint");
+    let input = d.join("noise.png");
+    let codes = metamer::core::synthetic::photo_like_codes(512, 512, 60, 9);
+    image::RgbImage::from_raw(512, 512, codes)
+        .unwrap()
+        .save(&input)
+        .unwrap();
+    let out = d.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_metamer"))
+        .args([
+            "cube",
+            "--image",
+            s(&input),
+            "--out",
+            s(&out.join("c.hdr")),
+            "--quiet",
+        ])
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Long enough for the work to be under way (a 512×512 cube of distinct colours takes seconds).
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let o = child.wait_with_output().unwrap();
+    assert_one_line_error(&o, "cancelled");
+    assert_eq!(
+        std::fs::read_dir(&out).unwrap().count(),
+        0,
+        "no cube and no temporary"
+    );
+}
+
+#[test]
+fn a_wavelength_given_twice_is_refused_before_any_work() {
+    let d = dir("twice");
+    let input = png(&d);
+    let out = d.join("out");
+    let o = metamer(&[
+        "slices",
+        "--image",
+        s(&input),
+        "--out",
+        s(&out),
+        "--wavelengths",
+        "550,550.0",
+    ]);
+    assert_one_line_error(&o, "wavelength 550 nm is given twice");
+    assert!(!out.exists() || std::fs::read_dir(&out).unwrap().count() == 0);
+}

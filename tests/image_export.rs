@@ -147,7 +147,7 @@ fn colours_on_one_ray_are_solved_once_and_scaled_only_when_that_is_exact() {
                 "{constraints:?} pixel {i}"
             );
             assert!(
-                target.distance(&achieved) <= threshold + 1e-6 * target.norm() + 1e-12,
+                target.distance(&achieved) <= threshold + 2e-7 * target.norm() + 1e-12,
                 "{constraints:?} pixel {i}"
             );
             // ...and the spectrum is the one the pixel gets alone, to the tolerance's order.

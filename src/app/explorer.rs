@@ -396,6 +396,7 @@ impl Explorer {
                     self.exec,
                     &self.ctx,
                 );
+                cache.job_preview = true;
             }
         }
     }
@@ -474,6 +475,7 @@ fn poll_slices(
             let view = view_stride(image.width, image.height, side);
             if let (true, Ok(setup), Some(key)) = (stride > view, setup, &cache.key) {
                 let wl = key.2.clone();
+                cache.job_preview = false;
                 start_slices(cache, setup.clone(), image.clone(), wl, view, exec, ctx);
                 // Inline jobs have finished already: take the full-size result now.
                 poll_slices(cache, side, &Ok(setup.clone()), image, exec, ctx, notice);

@@ -89,12 +89,18 @@ impl ExportState {
 /// Asks for a path with the native dialog, then exports there.
 pub fn ask_path(kind: ExportKind) -> Option<PathBuf> {
     let dialog = rfd::FileDialog::new().set_file_name(kind.default_name());
-    match kind {
-        ExportKind::SlicesPng { .. } => dialog.pick_folder(),
-        ExportKind::CubeExr => dialog.add_filter("OpenEXR", &["exr"]).save_file(),
-        ExportKind::CubeEnvi => dialog.add_filter("ENVI header", &["hdr"]).save_file(),
-        ExportKind::SelectionCsv => dialog.add_filter("CSV", &["csv"]).save_file(),
-    }
+    let (filter, ext) = match kind {
+        ExportKind::SlicesPng { .. } => return dialog.pick_folder(),
+        ExportKind::CubeExr => ("OpenEXR", "exr"),
+        ExportKind::CubeEnvi => ("ENVI header", "hdr"),
+        ExportKind::SelectionCsv => ("CSV", "csv"),
+    };
+    let path = dialog.add_filter(filter, &[ext]).save_file()?;
+    // A name typed without its extension gets the one the format implies.
+    let has = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case(ext));
+    Some(if has { path } else { path.with_extension(ext) })
 }
 
 /// The rectangle the selection covers, if any.
@@ -195,7 +201,14 @@ fn invalid_note(n: usize) -> String {
 
 /// Takes a finished export and says how it went.
 pub fn poll(session: &mut Session) {
-    let Some(result) = session.export.job.as_mut().and_then(|j| j.poll()) else {
+    let Some(job) = session.export.job.as_mut() else {
+        return;
+    };
+    let Some(result) = job.poll() else {
+        if job.lost() {
+            session.export.job = None;
+            session.error("export failed: its worker stopped unexpectedly; nothing was written");
+        }
         return;
     };
     session.export.job = None;

@@ -124,6 +124,14 @@ impl<T: Send + 'static> Job<T> {
     }
 
     /// The fraction done, 0–1.
+    /// True when the worker ended without a result (it panicked): the job will never finish.
+    pub fn lost(&self) -> bool {
+        matches!(
+            self.result_rx.try_recv(),
+            Err(std::sync::mpsc::TryRecvError::Disconnected)
+        )
+    }
+
     pub fn progress(&self) -> f32 {
         self.progress
     }

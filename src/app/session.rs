@@ -109,6 +109,8 @@ pub struct SliceCache {
     pub job: Option<Job<Result<Slices, Cancelled>>>,
     /// The stride of the job under way.
     pub job_stride: usize,
+    /// True when the job under way is the quick preview (then the view's resolution follows).
+    pub job_preview: bool,
 }
 
 /// A message in the status bar.

@@ -52,7 +52,7 @@ fn paint_plane(ui: &egui::Ui, rect: Rect, tex: &egui::TextureHandle, w: usize, h
 fn progress_ui(ui: &mut egui::Ui, cache: &SliceCache, what: &str, out: &mut Vec<Command>) {
     if let Some(job) = &cache.job {
         ui.horizontal(|ui| {
-            let stage = if cache.job_stride > 1 {
+            let stage = if cache.job_preview {
                 "preview"
             } else {
                 "view resolution"

@@ -6,8 +6,8 @@
 //! memory holds one block of spectra (16 rows × width × bands floats), never the cube; how many
 //! bands there are changes only that block. The price: a colour that appears in several blocks is
 //! solved once per block rather than once per image (a global palette of every band would be the
-//! cube again, compressed by the number of distinct colours: 2.5 M colours × 81 bands × 4 bytes
-//! is 0.8 GB for the benchmark photo).
+//! cube again, compressed by the number of distinct colours: 2.1 M colours × 81 bands × 4 bytes
+//! is 0.68 GB for the benchmark photo).
 //!
 //! Pixels that cannot be targets (NaN or ±∞ in a float file) are written as 0 in every band and in
 //! the preview, and reported with their coordinates; they never reach another pixel.
@@ -155,6 +155,7 @@ pub fn write_spectra_csv(
         ));
     }
     let staged = Staged::new(&[path.to_path_buf()]);
+    staged.check_targets()?;
     let mut w = csv::Writer::from_path(staged.temp(0)).map_err(|e| write_error(path, e))?;
     let header: Vec<&str> = std::iter::once("wavelength_nm")
         .chain(columns.iter().map(|(n, _)| n.as_str()))
@@ -162,7 +163,8 @@ pub fn write_spectra_csv(
     w.write_record(&header).map_err(|e| write_error(path, e))?;
     for (i, nm) in wavelengths_nm.iter().enumerate() {
         let row: Vec<String> = std::iter::once(nm.to_string())
-            .chain(columns.iter().map(|(_, v)| v[i].to_string()))
+            // (The engine keeps spectra as f32: print them as such, not widened.)
+            .chain(columns.iter().map(|(_, v)| (v[i] as f32).to_string()))
             .collect();
         w.write_record(&row).map_err(|e| write_error(path, e))?;
     }

@@ -5,7 +5,8 @@
 //! `fill` computes one block of [`ROWS_PER_BLOCK`] rows (the last block may be shorter), the block
 //! goes to disk, and the same two buffers are reused for the next block. Memory is one block of
 //! rows (`rows × width × bands` floats, plus the RGB preview and one encoded copy of the block),
-//! whatever the height of the image.
+//! whatever the height of the image; an EXR keeps up to 4 filled blocks (one per core, at most 4)
+//! to compress them in parallel, uncompressed and compressed.
 //!
 //! Nothing is half-written: every output goes to a temporary file beside its target (same folder,
 //! so the final rename stays on one file system), named `.<file name>.partial`, e.g.
@@ -507,7 +508,8 @@ fn write_exr(
     // Blocks are filled in order, then compressed a group at a time on the rayon pool (ZIP of
     // a float cube is otherwise the slowest part of an export, on one core), then written in
     // order. A group holds a few blocks, so memory stays a few blocks of spectra.
-    let group = rayon::current_num_threads().max(1);
+    // (At most 4 blocks, so memory does not grow with the machine's core count either.)
+    let group = rayon::current_num_threads().clamp(1, 4);
     let written = exr::block::write(&mut out, headers, true, |meta, chunks| {
         use exr::block::writer::ChunksWriter;
         use rayon::prelude::*;

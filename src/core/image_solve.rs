@@ -104,9 +104,9 @@ pub struct Solved {
     /// `values[e * reading.len() + k]`: value k of entry e.
     values: Vec<f32>,
     outcomes: Outcomes,
-    /// The achieved colour of each entry (channels per entry), kept only when the palette groups
-    /// colours by direction, for the per-pixel check of the scaled spectrum.
-    achieved: Vec<f32>,
+    /// The achieved colour of each entry (channels per entry, f64 as solved), kept only when the
+    /// palette groups colours by direction, for the per-pixel check of the scaled spectrum.
+    achieved: Vec<f64>,
 }
 
 /// Distinct colours per parallel chunk (between two progress reports and cancel checks).
@@ -143,7 +143,7 @@ pub fn solve_palette(
     let done = AtomicUsize::new(0);
     // Each chunk gives its outcomes (full, or the status alone: 1 byte instead of 12 per colour,
     // which matters at millions of colours) and, when grouping by direction, achieved colours.
-    type Chunk = (Vec<PixelOutcome>, Vec<Option<Status>>, Vec<f32>);
+    type Chunk = (Vec<PixelOutcome>, Vec<Option<Status>>, Vec<f64>);
     let chunks: Vec<Option<Chunk>> = values
         .par_chunks_mut(CHUNK * k)
         .enumerate()
@@ -164,13 +164,13 @@ pub fn solve_palette(
                             reading.read(&s.values, &mut vals[i * k..(i + 1) * k]);
                         }
                         if by_direction {
-                            achieved.extend(s.achieved.0.iter().map(|&v| v as f32));
+                            achieved.extend_from_slice(&s.achieved.0);
                         }
                         PixelOutcome::of(&s)
                     }
                     Err(_) => {
                         if by_direction {
-                            achieved.extend(std::iter::repeat_n(f32::NAN, channels));
+                            achieved.extend(std::iter::repeat_n(f64::NAN, channels));
                         }
                         PixelOutcome::INVALID
                     }
@@ -223,7 +223,7 @@ impl Solved {
             Outcomes::Status(v) => v.len(),
             Outcomes::Full(v) => v.len() * std::mem::size_of::<PixelOutcome>(),
         };
-        self.palette.bytes() + self.values.len() * 4 + outcomes + self.achieved.len() * 4
+        self.palette.bytes() + self.values.len() * 4 + outcomes + self.achieved.len() * 8
     }
 
     /// Reads view pixel `j` into `out` (one value per wavelength of the reading) and returns its
@@ -258,12 +258,12 @@ impl Solved {
         }
         let kk = k.max(1);
         let values = &self.values[e * kk..e * kk + k];
-        if !self.palette.by_direction() {
+        if lookup.same {
             out.copy_from_slice(values);
             return outcome;
         }
         // Scaled spectrum: check k·achieved(entry) against the pixel's own target.
-        let scale = lookup.scale as f64;
+        let scale = lookup.scale;
         let colour = image.linear(self.palette.view.image_index(image.width, j));
         let target = pixel_target(&setup.space, colour);
         let channels = target.0.len();
@@ -272,25 +272,28 @@ impl Solved {
             .0
             .iter()
             .zip(achieved)
-            .map(|(t, &a)| (t - scale * a as f64).powi(2))
+            .map(|(t, a)| (t - scale * a).powi(2))
             .sum::<f64>()
             .sqrt();
         let norm = target.norm();
-        let matched = residual <= setup.solver.tolerance.threshold(norm);
-        if matched || outcome.status != Some(Status::Converged) {
+        let relative_residual = if norm > 0.0 {
+            residual / norm
+        } else {
+            residual
+        } as f32;
+        if residual <= setup.solver.tolerance.threshold(norm) {
             for (o, v) in out.iter_mut().zip(values) {
                 *o = (scale * *v as f64) as f32;
             }
+            // Matched: converged for this pixel, whatever the ray's brightest colour did.
             return PixelOutcome {
-                relative_residual: if norm > 0.0 {
-                    residual / norm
-                } else {
-                    residual
-                } as f32,
+                status: Some(Status::Converged),
+                relative_residual,
                 ..outcome
             };
         }
-        // The ray's rounding moved this pixel off its entry: solve it on its own.
+        // Missed (the key's rounding, or a ray whose brightest colour did not converge): solve
+        // this pixel on its own.
         match reconstruct(&target, setup) {
             Ok(s) => {
                 self.reading.read(&s.values, out);

@@ -14,18 +14,21 @@
 //!   run of equal keys one entry, and a per-pixel entry index.
 //!
 //! **Scale invariance.** Under a homogeneous constraint (none, or S ≥ 0) the cycle from S₀ = 0 is
-//! equivariant under positive scaling: for a target k·t every iterate is k times the iterate for t,
-//! because each correction k_c is linear in the residual and max(0, k·x) = k·max(0, x) for k > 0.
+//! equivariant under positive scaling, in exact arithmetic: for a target k·t every iterate is k
+//! times the iterate for t, because each correction k_c is linear in the residual and
+//! max(0, k·x) = k·max(0, x) for k > 0 (in floating point, up to rounding; and the stopping step
+//! can differ, which is why the result is checked per pixel, below).
 //! So colours on one ray through black are one problem: a listed palette then groups colours by
 //! direction, c / max|cᵢ| (its f32 bit pattern), keeps the brightest colour of the ray as the
 //! entry, and a pixel reads the entry's spectrum times k = max|cᵢ(pixel)| / max|cᵢ(entry)| ≤ 1.
 //! That the scaled spectrum reaches the pixel's own colour is checked per pixel, from the entry's
 //! achieved colour (the response is linear: achieved(k·S) = k·achieved(S)); a pixel that misses
 //! is solved on its own. Scaling by k ≤ 1 divides the residual by at least as much as an absolute
-//! ε allows, and leaves a relative residual unchanged, so the check only catches the rounding of
+//! ε allows, and leaves a relative residual unchanged, so the check mostly catches the rounding of
 //! the direction key. 8-bit codes are not grouped this way: sRGB-encoded codes lie on one ray in
 //! linear light only when they are neutral or all within the linear toe (codes ≤ 10), too few to
-//! pay for a direction map over millions of colours.
+//! pay for a direction map over millions of colours. (16-bit codes are grouped; the same argument
+//! says few of them merge, which costs only the check.)
 
 use crate::core::image::{srgb8_table, LinearImage, PixelData};
 use rayon::prelude::*;
@@ -110,7 +113,10 @@ pub struct Lookup {
     /// The entry; [`INVALID`] for a pixel that cannot be a target (NaN or ±∞).
     pub entry: u32,
     /// k: the pixel's colour is k times the entry's (1 unless grouped by direction).
-    pub scale: f32,
+    pub scale: f64,
+    /// True when the pixel's colour is the entry's own, bit for bit (always, unless grouped by
+    /// direction): its spectrum needs no scaling and no check.
+    pub same: bool,
 }
 
 /// The entry of a pixel that has no palette entry (a non-finite colour).
@@ -266,6 +272,7 @@ impl Palette {
                 Lookup {
                     entry: rank[w] + below,
                     scale: 1.0,
+                    same: true,
                 }
             }
             (
@@ -277,17 +284,23 @@ impl Palette {
                 _,
             ) => {
                 let entry = index[j];
-                let scale = if *by_direction && entry != INVALID {
-                    let m = magnitude(colours[entry as usize]);
-                    if m > 0.0 {
-                        magnitude(image.linear(self.view.image_index(image.width, j))) / m
-                    } else {
-                        1.0
-                    }
-                } else {
+                if !*by_direction || entry == INVALID {
+                    return Lookup {
+                        entry,
+                        scale: 1.0,
+                        same: true,
+                    };
+                }
+                let rep = colours[entry as usize];
+                let own = image.linear(self.view.image_index(image.width, j));
+                let same = own.map(f32::to_bits) == rep.map(f32::to_bits);
+                let m = magnitude(rep) as f64;
+                let scale = if same || m == 0.0 {
                     1.0
+                } else {
+                    magnitude(own) as f64 / m
                 };
-                Lookup { entry, scale }
+                Lookup { entry, scale, same }
             }
             (Kind::Codes { .. }, _) => unreachable!("a code palette is built from 8-bit samples"),
         }
@@ -363,7 +376,7 @@ mod tests {
             let own = image.linear(palette.view.image_index(image.width, j));
             let entry = by_entry[l.entry as usize];
             for c in 0..3 {
-                let err = (entry[c] * l.scale - own[c]).abs();
+                let err = (entry[c] as f64 * l.scale - own[c] as f64).abs() as f32;
                 assert!(
                     err <= 1e-6 * magnitude(own).max(1e-30),
                     "pixel {j}: {entry:?}·{} vs {own:?}",

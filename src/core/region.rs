@@ -27,8 +27,8 @@ pub struct PixelRect {
 impl PixelRect {
     /// This rectangle clipped to an image of `width` × `height`; `None` if nothing is left.
     pub fn clipped(&self, width: usize, height: usize) -> Option<Self> {
-        let x1 = (self.x + self.width).min(width);
-        let y1 = (self.y + self.height).min(height);
+        let x1 = self.x.saturating_add(self.width).min(width);
+        let y1 = self.y.saturating_add(self.height).min(height);
         // (`then`, not `then_some`: the widths must not be computed when the rectangle is outside.)
         (self.x < x1 && self.y < y1).then(|| Self {
             x: self.x,

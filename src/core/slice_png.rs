@@ -5,7 +5,7 @@
 //! **Two ways to solve**, chosen by what the palette would cost. With few wavelengths the whole
 //! image's palette is solved once and kept, one value per colour and wavelength. When that would
 //! exceed [`palette_budget`] (1.5 × the decoded image, at least 16 MiB; e.g. all 81 slices of a
-//! 2.5 M-colour photo would keep 0.8 GB), the slices are solved block of rows by block of rows
+//! 2.1 M-colour photo would keep 0.68 GB), the slices are solved block of rows by block of rows
 //! instead, like a cube, so memory does not grow with the number of wavelengths; a colour seen in
 //! several blocks is then solved once per block.
 //!
@@ -95,7 +95,15 @@ pub fn check_wavelengths(setup: &Setup, wavelengths_nm: &[f64]) -> Result<()> {
     if wavelengths_nm.is_empty() {
         return Err(Error::BadArgument("no wavelength given".into()));
     }
-    for &nm in wavelengths_nm {
+    for (i, &nm) in wavelengths_nm.iter().enumerate() {
+        if wavelengths_nm[..i]
+            .iter()
+            .any(|&o| slice_file_name(o) == slice_file_name(nm))
+        {
+            return Err(Error::BadArgument(format!(
+                "wavelength {nm} nm is given twice"
+            )));
+        }
         if !(nm.is_finite() && nm >= grid.start_nm() && nm <= grid.end_nm()) {
             return Err(Error::BadArgument(format!(
                 "wavelength {nm} nm is outside the grid {}–{} nm",
@@ -105,6 +113,47 @@ pub fn check_wavelengths(setup: &Setup, wavelengths_nm: &[f64]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// A file sink that remembers its first I/O error and syncs the file when dropped. The PNG encoder
+/// writes its last chunk and IEND from its own `Drop`, where errors are dropped; this keeps them,
+/// so a full disk cannot pass a truncated PNG for a complete one.
+struct CheckedFile {
+    file: BufWriter<File>,
+    error: std::sync::Arc<std::sync::Mutex<Option<String>>>,
+}
+
+impl CheckedFile {
+    fn record<T>(&self, r: std::io::Result<T>) -> std::io::Result<T> {
+        if let Err(e) = &r {
+            if let Ok(mut slot) = self.error.lock() {
+                slot.get_or_insert_with(|| e.to_string());
+            }
+        }
+        r
+    }
+}
+
+impl Write for CheckedFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let r = self.file.write(buf);
+        self.record(r)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        let r = self.file.flush();
+        self.record(r)
+    }
+}
+
+impl Drop for CheckedFile {
+    fn drop(&mut self) {
+        let r = self
+            .file
+            .flush()
+            .and_then(|()| self.file.get_ref().sync_all());
+        let _ = self.record(r);
+    }
 }
 
 /// Temporary files that are removed unless [`Staged::commit`] renames them into place.
@@ -130,6 +179,17 @@ impl Staged {
             pairs,
             committed: false,
         }
+    }
+
+    /// Refuses targets that are folders (checked before any work; renaming onto one would fail
+    /// only at the end).
+    pub fn check_targets(&self) -> Result<()> {
+        for (_, target) in &self.pairs {
+            if target.is_dir() {
+                return Err(write_error(target, "it is a folder"));
+            }
+        }
+        Ok(())
     }
 
     /// The temporary path of target `i`.
@@ -241,11 +301,18 @@ pub fn write_slice_pngs_within(
         .map(|&nm| dir.join(slice_file_name(nm)))
         .collect();
     let staged = Staged::new(&files);
+    staged.check_targets()?;
     // Open every temporary first: an unwritable folder fails before any solving.
     let mut sinks = Vec::with_capacity(files.len());
+    let mut errors = Vec::with_capacity(files.len());
     for (i, file) in files.iter().enumerate() {
         let f = File::create(staged.temp(i)).map_err(|e| write_error(file, e))?;
-        sinks.push(Some(BufWriter::new(f)));
+        let error = std::sync::Arc::new(std::sync::Mutex::new(None));
+        errors.push(error.clone());
+        sinks.push(Some(CheckedFile {
+            file: BufWriter::new(f),
+            error,
+        }));
     }
     let solve_control = Control {
         cancel: control.cancel,
@@ -409,6 +476,12 @@ pub fn write_slice_pngs_within(
     }
     for (i, writer) in writers.into_iter().enumerate() {
         writer.finish().map_err(|e| write_error(&files[i], e))?;
+    }
+    // (Every encoder and its file are dropped by now: flushed, IEND written, synced.)
+    for (i, error) in errors.iter().enumerate() {
+        if let Some(why) = error.lock().ok().and_then(|e| e.clone()) {
+            return Err(write_error(&files[i], why));
+        }
     }
     staged.commit()?;
     Ok(SliceExport {
