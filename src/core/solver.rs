@@ -296,10 +296,12 @@ impl Kernel {
     fn of(system: &System) -> Self {
         match system.constraint.links() {
             [] => Kernel::Free,
-            [only] => match (only.spec().as_str(), only.bounds()) {
-                ("nonneg", _) => Kernel::NonNegative,
-                (spec, Some((lo, hi))) if spec.starts_with("box:") => Kernel::Box(lo, hi),
-                _ => Kernel::Chain,
+            // (By its bounds, not its spelling: no allocation per run. A single plain bound is
+            // S ≥ 0 or a box; for finite values max(0, ·) and clamp(·, 0, ∞) agree.)
+            [only] => match only.bounds() {
+                Some((lo, hi)) if lo == 0.0 && hi == f64::INFINITY => Kernel::NonNegative,
+                Some((lo, hi)) => Kernel::Box(lo, hi),
+                None => Kernel::Chain,
             },
             _ => Kernel::Chain,
         }
