@@ -13,6 +13,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 #[error("cancelled")]
 pub struct Cancelled;
 
+impl From<Cancelled> for crate::core::error::Error {
+    fn from(_: Cancelled) -> Self {
+        crate::core::error::Error::Cancelled
+    }
+}
+
 /// How a long computation reports progress and learns it should stop.
 pub struct Control<'a> {
     /// Set to true (from any thread) to stop at the next chunk.
@@ -22,6 +28,16 @@ pub struct Control<'a> {
 }
 
 impl Control<'_> {
+    /// The same cancel flag without progress reports: for a part of the work whose progress the
+    /// caller reports itself (a block of an export, a preview).
+    pub fn silent(&self) -> Control<'_> {
+        fn ignore(_: f32) {}
+        Control {
+            cancel: self.cancel,
+            progress: &ignore,
+        }
+    }
+
     /// True once the caller asked to stop.
     pub fn cancelled(&self) -> bool {
         self.cancel.load(Ordering::Relaxed)

@@ -18,9 +18,9 @@ use crate::core::error::{Error, Result};
 use crate::core::image::LinearImage;
 use crate::core::image_solve::{solve_view, status_slot, Reading};
 use crate::core::palette::View;
+use crate::core::partial_file::{write_error, PartialFile};
 use crate::core::reconstruct::Setup;
 use crate::core::region::PixelRect;
-use crate::core::slice_png::{cancelled, write_error, Staged};
 use crate::core::space::Mode;
 use std::path::Path;
 
@@ -70,15 +70,10 @@ pub fn export_cube(
         invalid_pixels: Vec::new(),
         colours_solved: 0,
     };
-    let quiet = |_: f32| {};
-    let block_control = Control {
-        cancel: control.cancel,
-        progress: &quiet,
-    };
+    let block_control = control.silent();
     write_cube(path, &header, &mut |block: &mut RowBlock| {
         let view = View::rows(image, block.y0, block.rows);
-        let solved = solve_view(setup, image, view, reading.clone(), false, &block_control)
-            .map_err(cancelled)?;
+        let solved = solve_view(setup, image, view, reading.clone(), false, &block_control)?;
         report.colours_solved += solved.colours();
         let bands = block.bands;
         for j in 0..view.len() {
@@ -121,7 +116,7 @@ pub fn region_spectra(
     })?;
     let view = View::rect(rect.x, rect.y, rect.width, rect.height);
     let reading = Reading::all_bands(&setup.settings.grid);
-    let solved = solve_view(setup, image, view, reading, false, control).map_err(cancelled)?;
+    let solved = solve_view(setup, image, view, reading, false, control)?;
     let mut out = vec![0.0f32; setup.settings.grid.len()];
     let mut columns = Vec::with_capacity(view.len());
     let mut invalid = 0;
@@ -154,9 +149,8 @@ pub fn write_spectra_csv(
             "no spectrum to write: every pixel of the selection is invalid".into(),
         ));
     }
-    let staged = Staged::new(&[path.to_path_buf()]);
-    staged.check_targets()?;
-    let mut w = csv::Writer::from_path(staged.temp(0)).map_err(|e| write_error(path, e))?;
+    let (partial, file) = PartialFile::create(path)?;
+    let mut w = csv::Writer::from_writer(file);
     let header: Vec<&str> = std::iter::once("wavelength_nm")
         .chain(columns.iter().map(|(n, _)| n.as_str()))
         .collect();
@@ -168,7 +162,6 @@ pub fn write_spectra_csv(
             .collect();
         w.write_record(&row).map_err(|e| write_error(path, e))?;
     }
-    w.flush().map_err(|e| write_error(path, e))?;
-    drop(w);
-    staged.commit()
+    let file = w.into_inner().map_err(|e| write_error(path, e.error()))?;
+    partial.place(file)
 }

@@ -74,7 +74,7 @@
 //! rename alone failed, the new `X.raw` would stay beside the old `X.hdr` (the error says so).
 
 use crate::core::error::{Error, Result};
-use std::fs::{self, File};
+use crate::core::partial_file::{write_error, PartialFile};
 use std::io::{BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
@@ -331,71 +331,6 @@ pub fn envi_data_path(header_path: &Path) -> PathBuf {
     header_path.with_extension("raw")
 }
 
-fn write_error(file: &Path, why: impl std::fmt::Display) -> Error {
-    Error::Write {
-        file: file.display().to_string(),
-        why: why.to_string(),
-    }
-}
-
-/// A temporary file beside its target, removed when dropped unless it was put in place.
-struct Partial {
-    target: PathBuf,
-    temp: PathBuf,
-    placed: bool,
-}
-
-impl Partial {
-    /// Checks that `target` can be replaced and creates (or truncates) its temporary.
-    fn create(target: &Path) -> Result<(Partial, File)> {
-        let name = target
-            .file_name()
-            .ok_or_else(|| write_error(target, "the path does not end in a file name"))?;
-        let folder = match target.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        if !folder.is_dir() {
-            return Err(write_error(
-                target,
-                format!("`{}` is not an existing folder", folder.display()),
-            ));
-        }
-        if target.is_dir() {
-            return Err(write_error(target, "it is a folder"));
-        }
-        let temp = folder.join(format!(".{}.partial", name.to_string_lossy()));
-        let file = File::create(&temp).map_err(|e| write_error(target, e))?;
-        Ok((
-            Partial {
-                target: target.to_path_buf(),
-                temp,
-                placed: false,
-            },
-            file,
-        ))
-    }
-
-    /// Syncs the finished temporary and renames it over the target.
-    fn place(mut self, file: File) -> Result<()> {
-        file.sync_all().map_err(|e| write_error(&self.target, e))?;
-        drop(file);
-        fs::rename(&self.temp, &self.target).map_err(|e| write_error(&self.target, e))?;
-        self.placed = true;
-        Ok(())
-    }
-}
-
-impl Drop for Partial {
-    fn drop(&mut self) {
-        if !self.placed {
-            // Best effort: the error being returned says what went wrong; a temporary that
-            // cannot be removed either is left with its `.partial` name.
-            let _ = fs::remove_file(&self.temp);
-        }
-    }
-}
-
 // ---------------------------------------------------------------------------------------------
 // Spectral OpenEXR
 // ---------------------------------------------------------------------------------------------
@@ -497,7 +432,7 @@ fn write_exr(
     header: &CubeHeader,
     fill: &mut dyn FnMut(&mut RowBlock) -> Result<()>,
 ) -> Result<()> {
-    let (partial, file) = Partial::create(path)?;
+    let (partial, file) = PartialFile::create(path)?;
     let channels = exr_channels(header);
     let headers: exr::meta::Headers = std::iter::once(exr_header(header, &channels)).collect();
     let mut out = BufWriter::new(file);
@@ -601,8 +536,8 @@ fn write_envi(
     fill: &mut dyn FnMut(&mut RowBlock) -> Result<()>,
 ) -> Result<()> {
     let data_path = envi_data_path(path);
-    let (data_partial, mut data) = Partial::create(&data_path)?;
-    let (header_partial, mut text) = Partial::create(path)?;
+    let (data_partial, mut data) = PartialFile::create(&data_path)?;
+    let (header_partial, mut text) = PartialFile::create(path)?;
     let (width, height, bands) = (header.width, header.height, header.bands());
     let total = (width as u64) * (height as u64) * (bands as u64) * 4;
     data.set_len(total)
@@ -645,6 +580,7 @@ fn write_envi(
 mod tests {
     use super::*;
     use std::collections::HashMap;
+    use std::fs;
 
     /// A fresh, empty folder for one test, removed when the test passes (kept to look at when
     /// it fails).

@@ -240,23 +240,13 @@ impl LinearImage {
             Encoding::LinearFloat => lin.0,
         })
     }
-
-    /// 8-bit sRGB-encoded RGBA for display, row by row; the stored values are not changed.
-    ///
-    /// A pixel brighter than the display (a component above 1, as in HDR files or saturated
-    /// lights) is scaled down as a whole, which keeps its hue; negative components (colours outside
-    /// the sRGB gamut) are then clipped to 0. Non-finite pixels are shown black.
-    pub fn to_display_rgba8(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(self.len() * 4);
-        for p in self.linear_pixels() {
-            out.extend(display_srgb8(p));
-            out.push(255);
-        }
-        out
-    }
 }
 
-/// The display form of one linear-sRGB pixel (see [`LinearImage::to_display_rgba8`]).
+/// The display form of one linear-sRGB pixel, 8-bit sRGB-encoded.
+///
+/// A pixel brighter than the display (a component above 1, as in HDR files or saturated lights)
+/// is scaled down as a whole, which keeps its hue; negative components (colours outside the sRGB
+/// gamut) are then clipped to 0. Non-finite pixels are shown black.
 pub fn display_srgb8(p: [f32; 3]) -> [u8; 3] {
     if p.iter().any(|v| !v.is_finite()) {
         return [0; 3];

@@ -217,15 +217,6 @@ impl Solved {
         self.palette.len()
     }
 
-    /// Bytes held (palette, kept values, outcomes), for the memory notes.
-    pub fn bytes(&self) -> usize {
-        let outcomes = match &self.outcomes {
-            Outcomes::Status(v) => v.len(),
-            Outcomes::Full(v) => v.len() * std::mem::size_of::<PixelOutcome>(),
-        };
-        self.palette.bytes() + self.values.len() * 4 + outcomes + self.achieved.len() * 8
-    }
-
     /// Reads view pixel `j` into `out` (one value per wavelength of the reading) and returns its
     /// outcome. Steps and residual are those of its entry when full outcomes were kept, else 0 and
     /// NaN; a pixel grouped by direction is checked against its own colour (module doc of
@@ -304,24 +295,6 @@ impl Solved {
                 PixelOutcome::INVALID
             }
         }
-    }
-
-    /// The per-status pixel counts of the view: converged, step cap, stalled, infeasible, invalid.
-    pub fn counts(&self, image: &LinearImage) -> [usize; 5] {
-        let mut counts = [0usize; 5];
-        for j in 0..self.palette.view.len() {
-            let l = self.palette.lookup(image, j);
-            let status = if l.entry == INVALID {
-                None
-            } else {
-                match &self.outcomes {
-                    Outcomes::Full(v) => v[l.entry as usize].status,
-                    Outcomes::Status(v) => v[l.entry as usize],
-                }
-            };
-            counts[status_slot(status)] += 1;
-        }
-        counts
     }
 }
 

@@ -22,6 +22,7 @@ pub mod image_solve;
 pub mod method_report;
 pub mod methods;
 pub mod palette;
+pub mod partial_file;
 pub mod reconstruct;
 pub mod region;
 pub mod scene;

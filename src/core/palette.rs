@@ -253,14 +253,6 @@ impl Palette {
         )
     }
 
-    /// Bytes the palette holds beyond the image.
-    pub fn bytes(&self) -> usize {
-        match &self.kind {
-            Kind::Codes { words, rank } => words.len() * 8 + rank.len() * 4,
-            Kind::Listed { colours, index, .. } => colours.capacity() * 12 + index.capacity() * 4,
-        }
-    }
-
     /// The entry of view pixel `j` and its scale.
     #[inline]
     pub fn lookup(&self, image: &LinearImage, j: usize) -> Lookup {

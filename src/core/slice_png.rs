@@ -17,13 +17,15 @@
 //! `wavelength_nm` and `white` in tEXt chunks, which make the codes values again.
 //!
 //! Nothing is half-written: every file goes to a hidden temporary name beside its target and is
-//! renamed only when all of them are complete; on any error or cancel the temporaries are removed.
+//! renamed only when all of them are complete ([`crate::core::partial_file`]); on any error or
+//! cancel the temporaries are removed.
 
-use crate::core::batch::{Cancelled, Control};
+use crate::core::batch::Control;
 use crate::core::error::{Error, Result};
 use crate::core::image::LinearImage;
 use crate::core::image_solve::{scale_invariant, solve_palette, solve_view, Reading, Solved};
 use crate::core::palette::{Palette, View};
+use crate::core::partial_file::{write_error, PartialFile};
 use crate::core::reconstruct::Setup;
 use rayon::prelude::*;
 use std::fs::File;
@@ -79,14 +81,6 @@ pub struct SliceExport {
 /// The file name of the slice at `nm`: `slice_550nm.png`, `slice_552.5nm.png`.
 pub fn slice_file_name(nm: f64) -> String {
     format!("slice_{nm}nm.png")
-}
-
-/// A write failure, as one line naming the file.
-pub fn write_error(path: &Path, why: impl std::fmt::Display) -> Error {
-    Error::Write {
-        file: path.display().to_string(),
-        why: why.to_string(),
-    }
 }
 
 /// Checks that every wavelength is finite and inside the grid.
@@ -156,67 +150,6 @@ impl Drop for CheckedFile {
     }
 }
 
-/// Temporary files that are removed unless [`Staged::commit`] renames them into place.
-pub struct Staged {
-    pairs: Vec<(PathBuf, PathBuf)>,
-    committed: bool,
-}
-
-impl Staged {
-    /// Stages `targets`: each gets a hidden temporary name in its own directory.
-    pub fn new(targets: &[PathBuf]) -> Self {
-        let pairs = targets
-            .iter()
-            .map(|t| {
-                let name = t
-                    .file_name()
-                    .map(|n| n.to_string_lossy())
-                    .unwrap_or_default();
-                (t.with_file_name(format!(".{name}.partial")), t.clone())
-            })
-            .collect();
-        Self {
-            pairs,
-            committed: false,
-        }
-    }
-
-    /// Refuses targets that are folders (checked before any work; renaming onto one would fail
-    /// only at the end).
-    pub fn check_targets(&self) -> Result<()> {
-        for (_, target) in &self.pairs {
-            if target.is_dir() {
-                return Err(write_error(target, "it is a folder"));
-            }
-        }
-        Ok(())
-    }
-
-    /// The temporary path of target `i`.
-    pub fn temp(&self, i: usize) -> &Path {
-        &self.pairs[i].0
-    }
-
-    /// Renames every temporary onto its target.
-    pub fn commit(mut self) -> Result<()> {
-        for (tmp, target) in &self.pairs {
-            std::fs::rename(tmp, target).map_err(|e| write_error(target, e))?;
-        }
-        self.committed = true;
-        Ok(())
-    }
-}
-
-impl Drop for Staged {
-    fn drop(&mut self) {
-        if !self.committed {
-            for (tmp, _) in &self.pairs {
-                let _ = std::fs::remove_file(tmp);
-            }
-        }
-    }
-}
-
 /// The most bytes of kept values for which the whole image's palette is solved at once.
 pub fn palette_budget(image: &LinearImage) -> usize {
     (image.data.bytes() * 3 / 2).max(16 << 20)
@@ -237,16 +170,10 @@ fn sampled_white(setup: &Setup, image: &LinearImage, solved: &Solved) -> f32 {
             v.extend(out.iter().copied().filter(|x| x.is_finite()));
         }
     }
-    if v.is_empty() {
-        return 1.0;
-    }
-    let k = ((v.len() - 1) as f64 * 0.99).round() as usize;
-    let (_, x, _) = v.select_nth_unstable_by(k, f32::total_cmp);
-    if *x > 0.0 {
-        *x
-    } else {
-        1.0
-    }
+    // (1 when nothing is positive: an all-black image writes as black.)
+    crate::core::slices::quantile(v, 0.99)
+        .filter(|&x| x > 0.0)
+        .unwrap_or(1.0)
 }
 
 /// Writes one PNG per wavelength of the whole `image` into `dir`; `white` fixes the full scale
@@ -300,13 +227,14 @@ pub fn write_slice_pngs_within(
         .iter()
         .map(|&nm| dir.join(slice_file_name(nm)))
         .collect();
-    let staged = Staged::new(&files);
-    staged.check_targets()?;
-    // Open every temporary first: an unwritable folder fails before any solving.
+    // Open every temporary first: an unwritable folder or a folder target fails before any
+    // solving.
+    let mut partials = Vec::with_capacity(files.len());
     let mut sinks = Vec::with_capacity(files.len());
     let mut errors = Vec::with_capacity(files.len());
-    for (i, file) in files.iter().enumerate() {
-        let f = File::create(staged.temp(i)).map_err(|e| write_error(file, e))?;
+    for file in &files {
+        let (partial, f) = PartialFile::create(file)?;
+        partials.push(partial);
         let error = std::sync::Arc::new(std::sync::Mutex::new(None));
         errors.push(error.clone());
         sinks.push(Some(CheckedFile {
@@ -321,10 +249,13 @@ pub fn write_slice_pngs_within(
     let reading = Reading::at_wavelengths(&setup.settings.grid, wavelengths_nm);
     let palette = Palette::of(image, View::whole(image), scale_invariant(setup));
     let whole = if palette.len() * reading.len() * 4 <= budget {
-        Some(
-            solve_palette(setup, palette, reading.clone(), false, &solve_control)
-                .map_err(cancelled)?,
-        )
+        Some(solve_palette(
+            setup,
+            palette,
+            reading.clone(),
+            false,
+            &solve_control,
+        )?)
     } else {
         drop(palette);
         None
@@ -335,20 +266,14 @@ pub fn write_slice_pngs_within(
         (None, None) => {
             // A strided preview of about 100 000 pixels gives the percentile before any row is written.
             let stride = ((image.len() as f64 / 1e5).sqrt().ceil() as usize).max(1);
-            let quiet = |_: f32| {};
-            let c = Control {
-                cancel: control.cancel,
-                progress: &quiet,
-            };
             let preview = solve_view(
                 setup,
                 image,
                 View::strided(image, stride),
                 reading.clone(),
                 false,
-                &c,
-            )
-            .map_err(cancelled)?;
+                &control.silent(),
+            )?;
             sampled_white(setup, image, &preview)
         }
     };
@@ -401,20 +326,14 @@ pub fn write_slice_pngs_within(
         let solved = match &whole {
             Some(s) => s,
             None => {
-                let quiet = |_: f32| {};
-                let c = Control {
-                    cancel: control.cancel,
-                    progress: &quiet,
-                };
                 block_solved = solve_view(
                     setup,
                     image,
                     View::rows(image, y0, rows),
                     reading.clone(),
                     false,
-                    &c,
-                )
-                .map_err(cancelled)?;
+                    &control.silent(),
+                )?;
                 &block_solved
             }
         };
@@ -483,7 +402,9 @@ pub fn write_slice_pngs_within(
             return Err(write_error(&files[i], why));
         }
     }
-    staged.commit()?;
+    for partial in partials {
+        partial.place_closed()?;
+    }
     Ok(SliceExport {
         files,
         white,
@@ -492,9 +413,4 @@ pub fn write_slice_pngs_within(
         counts,
         invalid_pixels,
     })
-}
-
-/// A cancelled solve as the core's error.
-pub fn cancelled(_: Cancelled) -> Error {
-    Error::Cancelled
 }

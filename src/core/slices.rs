@@ -87,18 +87,23 @@ pub fn compute_slices(
 fn percentile(planes: &[Vec<f32>], q: f64) -> Option<f32> {
     let total: usize = planes.iter().map(Vec::len).sum();
     let every = (total / 100_000).max(1);
-    let mut v: Vec<f32> = planes
+    let v: Vec<f32> = planes
         .iter()
         .flatten()
         .step_by(every)
         .copied()
         .filter(|x| x.is_finite())
         .collect();
-    if v.is_empty() {
+    quantile(v, q)
+}
+
+/// The `q`-quantile of `values` (the sample at rank round((n − 1)·q)); `None` when empty.
+pub fn quantile(mut values: Vec<f32>, q: f64) -> Option<f32> {
+    if values.is_empty() {
         return None;
     }
-    let k = ((v.len() - 1) as f64 * q).round() as usize;
-    let (_, x, _) = v.select_nth_unstable_by(k, f32::total_cmp);
+    let k = ((values.len() - 1) as f64 * q).round() as usize;
+    let (_, x, _) = values.select_nth_unstable_by(k, f32::total_cmp);
     Some(*x)
 }
 
