@@ -512,6 +512,20 @@ fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
     &FLAG
 }
 
+/// Runs `work` with the Ctrl-C cancel flag and, unless `quiet`, a progress bar on stderr that is
+/// cleared when it returns.
+fn with_progress<T>(quiet: bool, what: &str, work: impl FnOnce(&Control) -> T) -> T {
+    let bar = fraction_bar(quiet, what);
+    let progress = |f: f32| bar.set_position((f * 1000.0) as u64);
+    let control = Control {
+        cancel: interrupt_flag(),
+        progress: &progress,
+    };
+    let out = work(&control);
+    bar.finish_and_clear();
+    out
+}
+
 /// Loads an image for a headless command, as one-line errors.
 fn load_image(path: &std::path::Path) -> Result<LinearImage, Error> {
     LinearImage::load(path).map_err(|e| Error::BadArgument(e.to_string()))
@@ -551,22 +565,17 @@ fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
     check_wavelengths(&setup, &args.wavelengths)?;
     let started = std::time::Instant::now();
     let image = load_image(&args.image)?;
-    let bar = fraction_bar(args.quiet, "slices");
-    let progress = |f: f32| bar.set_position((f * 1000.0) as u64);
-    let control = Control {
-        cancel: interrupt_flag(),
-        progress: &progress,
-    };
-    let done = write_slice_pngs(
-        &setup,
-        &image,
-        &args.wavelengths,
-        &args.out,
-        depth,
-        args.white,
-        &control,
-    )?;
-    bar.finish_and_clear();
+    let done = with_progress(args.quiet, "slices", |control| {
+        write_slice_pngs(
+            &setup,
+            &image,
+            &args.wavelengths,
+            &args.out,
+            depth,
+            args.white,
+            control,
+        )
+    })?;
     if !args.quiet {
         eprintln!("{}", summary(&done.counts, done.colours, started.elapsed()));
         eprintln!("white (full scale) = {}", done.white);
@@ -631,22 +640,18 @@ fn run_cube(args: &CubeArgs) -> Result<(), Error> {
     }
     let started = std::time::Instant::now();
     let image = load_image(&args.image)?;
-    let bar = fraction_bar(args.quiet, "cube");
-    let progress = |f: f32| bar.set_position((f * 1000.0) as u64);
-    let control = Control {
-        cancel: interrupt_flag(),
-        progress: &progress,
-    };
     if let Some(rect) = rect {
-        let (columns, invalid) = region_spectra(&setup, &image, rect, &control)?;
-        bar.finish_and_clear();
+        let (columns, invalid) = with_progress(args.quiet, "cube", |control| {
+            region_spectra(&setup, &image, rect, control)
+        })?;
         if invalid > 0 {
             eprintln!("metamer: {invalid} pixel(s) hold NaN or ±∞ and were left out");
         }
         write_spectra_csv(&args.out, &setup.settings.grid.wavelengths_nm(), &columns)?;
     } else {
-        let done = export_cube(&setup, &image, &args.out, &control)?;
-        bar.finish_and_clear();
+        let done = with_progress(args.quiet, "cube", |control| {
+            export_cube(&setup, &image, &args.out, control)
+        })?;
         if !args.quiet {
             eprintln!(
                 "{}",

@@ -28,6 +28,17 @@ fn settle(h: &mut Harness<'_, Explorer>) {
     }
 }
 
+/// Steps a threaded harness until its image has loaded (at most 5 s).
+fn wait_for_load(h: &mut Harness<'_, Explorer>) {
+    for _ in 0..500 {
+        if h.state().session.load_job.is_none() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        h.step();
+    }
+}
+
 fn harness() -> Harness<'static, Explorer> {
     harness_with(Exec::Inline, StartOptions::default())
 }
@@ -208,13 +219,7 @@ fn a_large_region_shows_progress_and_can_be_cancelled() {
             ..Default::default()
         },
     );
-    for _ in 0..500 {
-        if h.state().session.load_job.is_none() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(10));
-        h.step();
-    }
+    wait_for_load(&mut h);
     assert_eq!(h.state().session.image.width, 384);
     drag_pixels(&mut h, (0, 0), (383, 383));
     assert!(
@@ -665,13 +670,7 @@ fn an_export_shows_progress_and_cancel_leaves_nothing() {
             ..Default::default()
         },
     );
-    for _ in 0..500 {
-        if h.state().session.load_job.is_none() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(10));
-        h.step();
-    }
+    wait_for_load(&mut h);
     assert_eq!(h.state().session.image.width, 512);
     h.state_mut()
         .apply(Command::ExportTo(ExportKind::CubeExr, dir.join("cube.exr")));
