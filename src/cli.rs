@@ -9,6 +9,7 @@ use metamer::core::basis::BASES;
 use metamer::core::batch::Control;
 use metamer::core::builtin::{ILLUMINANTS, REFLECTANCES, RESPONSES};
 use metamer::core::constraint::CONSTRAINT_FORMS;
+use metamer::core::envelope::{envelope, Envelope, EnvelopeStatus};
 use metamer::core::error::Error;
 use metamer::core::grid::WavelengthGrid;
 use metamer::core::image::LinearImage;
@@ -84,12 +85,36 @@ pub enum Command {
     /// The spectral cube of a whole image (.exr: spectral OpenEXR, .hdr: ENVI with .raw), or the
     /// spectra of a pixel or region (.csv, with --pixel or --region).
     Cube(Box<CubeArgs>),
+    /// The metamer envelope of one colour: the lowest and highest value at each wavelength over
+    /// every spectrum with that colour under the constraints (linear programmes, exact).
+    Envelope(Box<EnvelopeArgs>),
     /// Render the built-in scene from its spectra: writes spectra.csv, layout.csv and chart.exr to DIR.
     Scene {
         /// The folder to write into (assets/scene in a checkout).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
     },
+}
+
+/// The flags of `envelope`.
+#[derive(Debug, Args)]
+pub struct EnvelopeArgs {
+    /// The colour, one comma-separated value per channel, in the response space.
+    #[arg(long, value_name = "R,G,B", allow_hyphen_values = true)]
+    pub rgb: String,
+    /// The problem (only the response, constraints, mode and grid matter here).
+    #[command(flatten)]
+    pub solve: SolverFlags,
+    /// Bound the mean over windows of this width, nm, centred on each wavelength, instead of
+    /// single samples (under a box alone single samples can reach the box almost everywhere).
+    #[arg(long, value_name = "NM")]
+    pub band: Option<f64>,
+    /// What the --rgb numbers are: a target in the response space, or an sRGB pixel to map into it.
+    #[arg(long, value_enum, default_value_t = RgbSpace::Target)]
+    pub rgb_space: RgbSpace,
+    /// The output format: json, or csv (wavelength_nm,lower,upper; empty where unbounded).
+    #[arg(long, value_enum, default_value_t = Format::Json)]
+    pub format: Format,
 }
 
 /// The flags of `slices`.
@@ -280,6 +305,7 @@ pub fn main(args: Vec<String>) -> ExitCode {
         Some(Command::Reconstruct(args)) => run_reconstruct(&args),
         Some(Command::Slices(args)) => run_slices(&args),
         Some(Command::Cube(args)) => run_cube(&args),
+        Some(Command::Envelope(args)) => run_envelope(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -399,6 +425,66 @@ fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
         }
     };
     write_stdout(&text)
+}
+
+/// `envelope`: the bounds of the metamer set, printed whole once computed.
+fn run_envelope(args: &EnvelopeArgs) -> Result<(), Error> {
+    let setup = settings_from(&args.solve)?.prepare()?;
+    let target = parse_target(&args.rgb, &setup, args.rgb_space, None)?;
+    let e = envelope(&setup.system, &target, args.band)?;
+    let text = match args.format {
+        Format::Json => envelope_json(&e, &target, &setup).to_string() + "\n",
+        Format::Csv => {
+            let cell = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
+            let mut out = String::from("wavelength_nm,lower,upper\n");
+            for (i, nm) in e.wavelengths_nm.iter().enumerate() {
+                let (lo, hi) = (e.lower.get(i).copied(), e.upper.get(i).copied());
+                out += &format!("{nm},{},{}\n", cell(lo.flatten()), cell(hi.flatten()));
+            }
+            out
+        }
+    };
+    if e.status == EnvelopeStatus::Infeasible {
+        eprintln!("{}", infeasible_reason(&e, &setup));
+    }
+    write_stdout(&text)
+}
+
+/// Why there are no bounds, in one line.
+fn infeasible_reason(e: &Envelope, setup: &Setup) -> String {
+    match e.region.empty_at() {
+        Some(i) => format!(
+            "infeasible: the constraints {} leave no value at {} nm",
+            setup.system.constraint.specs().join(" "),
+            e.wavelengths_nm[i]
+        ),
+        None => format!(
+            "infeasible: no spectrum under {} has this colour",
+            setup.system.constraint.specs().join(" ")
+        ),
+    }
+}
+
+/// The envelope as the JSON of the command-line contract; no bounds at all when infeasible.
+fn envelope_json(e: &Envelope, target: &Target, setup: &Setup) -> serde_json::Value {
+    let infeasible = e.status == EnvelopeStatus::Infeasible;
+    json!({
+        "wavelengths_nm": e.wavelengths_nm,
+        "lower": (!infeasible).then_some(&e.lower),
+        "upper": (!infeasible).then_some(&e.upper),
+        "status": e.status.name(),
+        "reason": infeasible.then(|| infeasible_reason(e, setup)),
+        "window_nm": e.window_nm,
+        "samples_at_constraint_limits": (!infeasible).then(|| e.at_region_limits()),
+        "target": target.0,
+        "elapsed_s": e.elapsed.as_secs_f64(),
+        "settings": {
+            "response": setup.settings.response,
+            "constraints": setup.system.constraint.specs(),
+            "mode": setup.settings.mode,
+            "grid": setup.settings.grid,
+        },
+    })
 }
 
 fn write_stdout(text: &str) -> Result<(), Error> {

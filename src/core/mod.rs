@@ -14,6 +14,7 @@ pub mod cube_export;
 pub mod cube_file;
 pub mod curve_set;
 pub mod dual_newton;
+pub mod envelope;
 pub mod error;
 pub mod error_plot;
 pub mod grid;

@@ -1,6 +1,6 @@
 //! S(λ) = 0 outside a wavelength band [LO, HI] nm.
 
-use super::Constraint;
+use super::{Constraint, LinearRegion};
 use crate::core::grid::WavelengthGrid;
 
 /// Zeroes every sample whose wavelength lies outside [lo_nm, hi_nm].
@@ -46,5 +46,10 @@ impl Constraint for Band {
             .enumerate()
             .filter(|(i, _)| self.outside(grid.wavelength_nm(*i)))
             .fold(0.0, |m, (_, v)| m.max(v.abs()))
+    }
+
+    fn narrow(&self, region: &mut LinearRegion, grid: &WavelengthGrid) -> bool {
+        region.bound(0.0, 0.0, grid, |nm| self.outside(nm));
+        true
     }
 }

@@ -7,7 +7,7 @@
 //! [`Chain::MAX_PASSES`] is reached. Sets with no spectrum in common (a band with box:0.1,1) cannot
 //! all hold: then the last one holds, and the solver reports the colour it reaches honestly.
 
-use super::{parse_constraint, Constraint};
+use super::{parse_constraint, Constraint, LinearRegion};
 use crate::core::error::Result;
 use crate::core::grid::WavelengthGrid;
 use std::sync::Arc;
@@ -90,6 +90,21 @@ impl Chain {
             b = (b.0.max(lo), b.1.min(hi));
         }
         (b.0 <= b.1).then_some(b)
+    }
+
+    /// The chain's feasible set as linear inequalities (the intersection of its links' sets), or
+    /// the spelling of the first link that is an operator and has no set.
+    pub fn linear_region(
+        &self,
+        grid: &WavelengthGrid,
+    ) -> std::result::Result<LinearRegion, String> {
+        let mut region = LinearRegion::everything(grid.len());
+        for link in &self.links {
+            if !link.narrow(&mut region, grid) {
+                return Err(link.spec());
+            }
+        }
+        Ok(region)
     }
 
     /// The largest violation of any constraint in the chain.

@@ -11,6 +11,7 @@
 mod band;
 mod box_bound;
 mod chain;
+mod linear;
 mod nonneg;
 mod slope;
 mod smooth;
@@ -18,6 +19,7 @@ mod smooth;
 pub use band::Band;
 pub use box_bound::BoxBound;
 pub use chain::Chain;
+pub use linear::LinearRegion;
 pub use nonneg::NonNegative;
 pub use slope::SlopeLimit;
 pub use smooth::Smooth;
@@ -38,6 +40,11 @@ pub trait Constraint: Debug + Send + Sync {
     /// exact solvers and the reachability test handle exactly these. `None` for anything else.
     fn bounds(&self) -> Option<(f64, f64)> {
         None
+    }
+    /// For a set constraint, intersects `region` with its set and returns `true`; `false` for an
+    /// operator (smoothing), which has no set to write as linear inequalities.
+    fn narrow(&self, _region: &mut LinearRegion, _grid: &WavelengthGrid) -> bool {
+        false
     }
 }
 

@@ -6,7 +6,7 @@
 //! mean S ← ½(F + B) also satisfies it, and treats both ends alike. Clamping toward a neighbour
 //! never leaves the range [min S, max S], so the operator keeps S ≥ 0 and any box it was in.
 
-use super::Constraint;
+use super::{Constraint, LinearRegion};
 use crate::core::grid::WavelengthGrid;
 
 /// Limits the difference between neighbouring samples to `max_step` (in the spectrum's units per grid step).
@@ -54,5 +54,10 @@ impl Constraint for SlopeLimit {
             .windows(2)
             .fold(0.0_f64, |m, w| m.max((w[1] - w[0]).abs() - self.max_step))
             .max(0.0)
+    }
+
+    fn narrow(&self, region: &mut LinearRegion, _grid: &WavelengthGrid) -> bool {
+        region.limit_step(self.max_step);
+        true
     }
 }

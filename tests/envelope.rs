@@ -1,0 +1,412 @@
+//! The metamer envelope against an independent linear-programming solver.
+//!
+//! The core solves its programmes with clarabel's interior-point method. Here every bound is
+//! recomputed from scratch with microlp, a simplex solver, on a programme written out again in
+//! this file from the response curves and the constraint parameters (not from the core's
+//! `LinearRegion`). The targets are the colours of random spectra drawn from seeds that were not
+//! used while developing the module.
+
+use metamer::core::envelope::{envelope, Envelope, EnvelopeStatus};
+use metamer::core::reconstruct::{reconstruct, Settings, Setup};
+use metamer::core::solver::Status;
+use metamer::core::space::Target;
+use microlp::{ComparisonOp, LinearExpr, OptimizationDirection, Problem};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+
+/// The problem's constraints, spelled out for the reference programme.
+#[derive(Clone, Copy)]
+struct Limits {
+    lo: f64,
+    hi: f64,
+    slope: Option<f64>,
+    /// Samples outside this band are 0.
+    band_nm: Option<(f64, f64)>,
+}
+
+fn setup(response: &str, mode: &str, constraints: &[&str]) -> Setup {
+    Settings {
+        response: response.into(),
+        mode: mode.into(),
+        constraints: constraints.iter().map(|s| s.to_string()).collect(),
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap()
+}
+
+/// A = c(λᵢ)·Δλ from the effective curves (the response the colour is measured with).
+fn response_rows(setup: &Setup) -> Vec<Vec<f64>> {
+    let step = setup.settings.grid.step_nm();
+    setup
+        .space
+        .effective
+        .values
+        .iter()
+        .map(|row| row.iter().map(|v| v * step).collect())
+        .collect()
+}
+
+/// The reference: extremise Σ wᵢ·Sᵢ over {A·S = t, limits} with microlp. `Ok(None)`: unbounded.
+fn reference(
+    setup: &Setup,
+    target: &[f64],
+    limits: Limits,
+    weights: &[f64],
+    direction: OptimizationDirection,
+) -> Result<Option<f64>, microlp::Error> {
+    let a = response_rows(setup);
+    let grid = setup.settings.grid;
+    let mut p = Problem::new(direction);
+    let vars: Vec<_> = (0..grid.len())
+        .map(|i| {
+            let nm = grid.wavelength_nm(i);
+            let outside = limits.band_nm.is_some_and(|(lo, hi)| nm < lo || nm > hi);
+            let (lo, hi) = if outside {
+                (limits.lo.max(0.0), limits.hi.min(0.0))
+            } else {
+                (limits.lo, limits.hi)
+            };
+            p.add_var(weights[i], (lo, hi))
+        })
+        .collect();
+    for (row, t) in a.iter().zip(target) {
+        let mut e = LinearExpr::empty();
+        for (v, c) in vars.iter().zip(row) {
+            e.add(*v, *c);
+        }
+        p.add_constraint(e, ComparisonOp::Eq, *t);
+    }
+    if let Some(d) = limits.slope {
+        for w in vars.windows(2) {
+            p.add_constraint([(w[1], 1.0), (w[0], -1.0)], ComparisonOp::Le, d);
+            p.add_constraint([(w[1], 1.0), (w[0], -1.0)], ComparisonOp::Ge, -d);
+        }
+    }
+    match p.solve() {
+        Ok(outcome) => {
+            let s = outcome.solution().expect("microlp finished").clone();
+            Ok(Some(
+                vars.iter()
+                    .zip(weights)
+                    .map(|(v, w)| w * s.var_value(*v))
+                    .sum(),
+            ))
+        }
+        Err(microlp::Error::Unbounded) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+/// A random spectrum inside the limits: a walk with steps of at most half the slope limit,
+/// kept a margin inside the box, zero outside the band.
+fn random_spectrum(rng: &mut StdRng, setup: &Setup, limits: Limits) -> Vec<f64> {
+    let grid = setup.settings.grid;
+    let span = limits.hi - limits.lo;
+    let step = limits.slope.map_or(0.2 * span, |d| 0.5 * d);
+    let mut v = rng.random_range(limits.lo + 0.2 * span..limits.hi - 0.2 * span);
+    (0..grid.len())
+        .map(|i| {
+            v = (v + rng.random_range(-step..step))
+                .clamp(limits.lo + 0.1 * span, limits.hi - 0.1 * span);
+            let nm = grid.wavelength_nm(i);
+            match limits.band_nm {
+                Some((lo, hi)) if nm < lo || nm > hi => 0.0,
+                _ => v,
+            }
+        })
+        .collect()
+}
+
+fn unit(len: usize, i: usize) -> Vec<f64> {
+    (0..len).map(|j| f64::from(u8::from(i == j))).collect()
+}
+
+/// Every bound of `e` equals the reference to `tol` times the box span, both ways.
+fn assert_matches_reference(
+    setup: &Setup,
+    target: &Target,
+    limits: Limits,
+    e: &Envelope,
+    tol: f64,
+) {
+    assert_eq!(e.status, EnvelopeStatus::Solved);
+    let l = setup.settings.grid.len();
+    for i in 0..l {
+        let w = unit(l, i);
+        let lo = reference(
+            setup,
+            &target.0,
+            limits,
+            &w,
+            OptimizationDirection::Minimize,
+        )
+        .unwrap()
+        .unwrap();
+        let hi = reference(
+            setup,
+            &target.0,
+            limits,
+            &w,
+            OptimizationDirection::Maximize,
+        )
+        .unwrap()
+        .unwrap();
+        let (got_lo, got_hi) = (e.lower[i].unwrap(), e.upper[i].unwrap());
+        assert!(
+            (got_lo - lo).abs() <= tol && (got_hi - hi).abs() <= tol,
+            "{} nm: envelope [{got_lo}, {got_hi}], reference [{lo}, {hi}]",
+            e.wavelengths_nm[i]
+        );
+    }
+}
+
+#[test]
+fn box_and_slope_bounds_equal_an_independent_simplex() {
+    let mut rng = StdRng::seed_from_u64(0x5eed_7a11);
+    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.04"]);
+    let limits = Limits {
+        lo: 0.0,
+        hi: 1.0,
+        slope: Some(0.04),
+        band_nm: None,
+    };
+    for _ in 0..4 {
+        let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
+        let e = envelope(&s.system, &target, None).unwrap();
+        assert_matches_reference(&s, &target, limits, &e, 1e-6);
+    }
+}
+
+#[test]
+fn box_only_bounds_equal_the_simplex_and_are_mostly_the_box() {
+    let mut rng = StdRng::seed_from_u64(0xb0c5_0001);
+    let s = setup("srgb", "reflectance:a", &["box:0,1"]);
+    let limits = Limits {
+        lo: 0.0,
+        hi: 1.0,
+        slope: None,
+        band_nm: None,
+    };
+    let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
+    let e = envelope(&s.system, &target, None).unwrap();
+    assert_matches_reference(&s, &target, limits, &e, 1e-6);
+    // The reason --band exists: under a box alone single samples say almost nothing.
+    assert!(e.at_region_limits() > 60, "{} of 81", e.at_region_limits());
+}
+
+#[test]
+fn window_means_equal_the_simplex() {
+    let mut rng = StdRng::seed_from_u64(0x00ba_4d40);
+    let s = setup("cie1931-xyz", "reflectance:d65", &["box:0,1"]);
+    let limits = Limits {
+        lo: 0.0,
+        hi: 1.0,
+        slope: None,
+        band_nm: None,
+    };
+    let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
+    let e = envelope(&s.system, &target, Some(40.0)).unwrap();
+    assert_eq!(e.status, EnvelopeStatus::Solved);
+    let grid = s.settings.grid;
+    for i in (0..grid.len()).step_by(7) {
+        // The window: samples within 20 nm of λᵢ, each weighted 1/n.
+        let centre = grid.wavelength_nm(i);
+        let inside: Vec<bool> = (0..grid.len())
+            .map(|j| (grid.wavelength_nm(j) - centre).abs() <= 20.0 + 1e-9)
+            .collect();
+        let n = inside.iter().filter(|b| **b).count() as f64;
+        assert_eq!(n, if (5..=75).contains(&i) { 9.0 } else { n });
+        let w: Vec<f64> = inside
+            .iter()
+            .map(|&b| if b { 1.0 / n } else { 0.0 })
+            .collect();
+        let lo = reference(&s, &target.0, limits, &w, OptimizationDirection::Minimize)
+            .unwrap()
+            .unwrap();
+        let hi = reference(&s, &target.0, limits, &w, OptimizationDirection::Maximize)
+            .unwrap()
+            .unwrap();
+        assert!((e.lower[i].unwrap() - lo).abs() < 1e-6, "{centre} nm lower");
+        assert!((e.upper[i].unwrap() - hi).abs() < 1e-6, "{centre} nm upper");
+    }
+    // Window means say more than single samples, which are all at the box for this colour.
+    let single = envelope(&s.system, &target, None).unwrap();
+    assert!(
+        e.at_region_limits() + 20 < single.at_region_limits(),
+        "{} windows, {} samples at the box",
+        e.at_region_limits(),
+        single.at_region_limits()
+    );
+}
+
+#[test]
+fn band_constraint_bounds_equal_the_simplex() {
+    let mut rng = StdRng::seed_from_u64(0x0bad_cafe);
+    let s = setup("srgb", "reflectance:d65", &["box:0,1", "band:420,700"]);
+    let limits = Limits {
+        lo: 0.0,
+        hi: 1.0,
+        slope: None,
+        band_nm: Some((420.0, 700.0)),
+    };
+    let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
+    let e = envelope(&s.system, &target, None).unwrap();
+    assert_matches_reference(&s, &target, limits, &e, 1e-6);
+    assert_eq!(e.upper[0], Some(0.0));
+}
+
+#[test]
+fn emission_bounds_equal_the_simplex_relative_to_their_scale() {
+    let mut rng = StdRng::seed_from_u64(0xe111_5510);
+    let s = setup("lms", "emission", &["nonneg", "slope:0.002"]);
+    let limits = Limits {
+        lo: 0.0,
+        hi: f64::INFINITY,
+        slope: Some(0.002),
+        band_nm: None,
+    };
+    let walk = Limits { hi: 0.02, ..limits };
+    let target = s.space.target_of(&random_spectrum(&mut rng, &s, walk));
+    let e = envelope(&s.system, &target, None).unwrap();
+    assert_eq!(e.status, EnvelopeStatus::Solved);
+    let scale = e.upper.iter().flatten().fold(0.0_f64, |m, v| m.max(*v));
+    let l = s.settings.grid.len();
+    for i in (0..l).step_by(4) {
+        let w = unit(l, i);
+        let lo = reference(&s, &target.0, limits, &w, OptimizationDirection::Minimize)
+            .unwrap()
+            .unwrap();
+        let hi = reference(&s, &target.0, limits, &w, OptimizationDirection::Maximize)
+            .unwrap()
+            .unwrap();
+        assert!((e.lower[i].unwrap() - lo).abs() <= 1e-6 * scale);
+        assert!((e.upper[i].unwrap() - hi).abs() <= 1e-6 * scale);
+    }
+}
+
+#[test]
+fn extreme_spectra_have_the_colour_and_attain_the_bounds() {
+    let mut rng = StdRng::seed_from_u64(0x0e77_e4e5);
+    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
+    let limits = Limits {
+        lo: 0.0,
+        hi: 1.0,
+        slope: Some(0.05),
+        band_nm: None,
+    };
+    let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
+    let e = envelope(&s.system, &target, None).unwrap();
+    let grid = s.settings.grid;
+    for i in 0..grid.len() {
+        for (x, bound) in [
+            (e.lowest[i].as_ref().unwrap(), e.lower[i].unwrap()),
+            (e.highest[i].as_ref().unwrap(), e.upper[i].unwrap()),
+        ] {
+            assert!((x[i] - bound).abs() < 1e-9);
+            assert!(target.distance(&s.space.achieved(x)) < 1e-7 * target.norm());
+            assert!(x.iter().all(|v| (-1e-7..=1.0 + 1e-7).contains(v)));
+            assert!(x.windows(2).all(|w| (w[1] - w[0]).abs() <= 0.05 + 1e-7));
+        }
+    }
+}
+
+#[test]
+fn a_reconstruction_lies_inside_its_envelope() {
+    let mut rng = StdRng::seed_from_u64(0x1a51_de00);
+    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
+    let limits = Limits {
+        lo: 0.0,
+        hi: 1.0,
+        slope: Some(0.05),
+        band_nm: None,
+    };
+    let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
+    let solution = reconstruct(&target, &s).unwrap();
+    assert_eq!(solution.status, Status::Converged);
+    let e = envelope(&s.system, &target, None).unwrap();
+    for (i, v) in solution.values.iter().enumerate() {
+        // The reconstruction meets the colour to ε only, so allow a little slack.
+        assert!(e.lower[i].unwrap() - 1e-4 <= *v && *v <= e.upper[i].unwrap() + 1e-4);
+    }
+}
+
+#[test]
+fn unreachable_colours_are_infeasible_with_no_bounds() {
+    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
+    let limits = Limits {
+        lo: 0.0,
+        hi: 1.0,
+        slope: Some(0.05),
+        band_nm: None,
+    };
+    // A red no reflectance reaches, and a grey brighter than the perfect reflector.
+    for rgb in [[1.4, 0.2, 0.1], [1.3, 1.3, 1.3]] {
+        let target = Target(rgb.to_vec());
+        let w = unit(81, 40);
+        assert_eq!(
+            reference(&s, &target.0, limits, &w, OptimizationDirection::Minimize),
+            Err(microlp::Error::Infeasible),
+            "{rgb:?} is reachable after all"
+        );
+        let e = envelope(&s.system, &target, None).unwrap();
+        assert_eq!(e.status, EnvelopeStatus::Infeasible, "{rgb:?}");
+        assert!(e.lower.is_empty() && e.upper.is_empty() && e.lowest.is_empty());
+    }
+    // Constraints that contradict each other leave nothing for any colour.
+    let s = setup("srgb", "reflectance:d65", &["box:0.1,1", "band:450,650"]);
+    let e = envelope(&s.system, &Target(vec![0.2, 0.2, 0.2]), None).unwrap();
+    assert_eq!(e.status, EnvelopeStatus::Infeasible);
+}
+
+#[test]
+fn unbounded_sides_are_reported_not_invented() {
+    // The camera sees nothing below 400 nm or above 680 nm: light there is free in emission.
+    let s = setup("sigma-sd-merrill", "emission", &["nonneg"]);
+    let target = s.space.target_of(&vec![0.01; 81]);
+    let e = envelope(&s.system, &target, None).unwrap();
+    assert_eq!(e.status, EnvelopeStatus::Unbounded);
+    let grid = s.settings.grid;
+    for i in 0..grid.len() {
+        let w = unit(grid.len(), i);
+        let limits = Limits {
+            lo: 0.0,
+            hi: f64::INFINITY,
+            slope: None,
+            band_nm: None,
+        };
+        let hi = reference(&s, &target.0, limits, &w, OptimizationDirection::Maximize).unwrap();
+        assert_eq!(
+            e.upper[i].is_none(),
+            hi.is_none(),
+            "{} nm",
+            grid.wavelength_nm(i)
+        );
+        assert_eq!(e.lower[i].map(|v| v.abs() < 1e-9), Some(true));
+    }
+    // No constraint at all: every sample is free in both directions.
+    let s = setup("srgb", "emission", &["none"]);
+    let e = envelope(&s.system, &Target(vec![0.1, 0.1, 0.1]), None).unwrap();
+    assert_eq!(e.status, EnvelopeStatus::Unbounded);
+    assert!(e.lower.iter().chain(&e.upper).all(Option::is_none));
+}
+
+#[test]
+fn bad_requests_are_errors() {
+    let s = setup("srgb", "reflectance:d65", &["box:0,1"]);
+    let t = Target(vec![0.2, 0.2, 0.2]);
+    for w in [0.0, -5.0, f64::NAN, f64::INFINITY] {
+        let err = envelope(&s.system, &t, Some(w)).unwrap_err().to_string();
+        assert!(err.contains("window width"), "{err}");
+    }
+    let err = envelope(&s.system, &Target(vec![0.2, f64::NAN, 0.2]), None).unwrap_err();
+    assert!(err.to_string().contains("finite"), "{err}");
+    let err = envelope(&s.system, &Target(vec![0.2, 0.2]), None).unwrap_err();
+    assert!(err.to_string().contains("expected 3"), "{err}");
+    let s = setup("srgb", "reflectance:d65", &["box:0,1", "smooth:10"]);
+    let err = envelope(&s.system, &t, None).unwrap_err().to_string();
+    assert!(
+        err.contains("smooth:10") && err.contains("operator"),
+        "{err}"
+    );
+}
