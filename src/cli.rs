@@ -174,7 +174,7 @@ pub struct SolverFlags {
     /// A constraint; repeat to chain them in order (none, nonneg, box:LO,HI, slope:D, smooth:S, band:LO,HI).
     #[arg(long = "constraint", value_name = "SPEC", default_values_t = vec!["nonneg".to_string()])]
     pub constraints: Vec<String>,
-    /// emission, or reflectance:ILLUMINANT (d65, a, e or a CSV file).
+    /// emission, or reflectance:ILLUMINANT (d65, a, e, f2, f7, f11 or a CSV file).
     #[arg(long, value_name = "MODE", default_value = "emission")]
     pub mode: String,
     /// Absolute tolerance on ‖target − achieved‖.

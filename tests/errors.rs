@@ -198,7 +198,7 @@ fn unknown_names_list_the_valid_ones() {
         ),
         (
             Settings {
-                mode: "reflectance:f11".into(),
+                mode: "reflectance:f12".into(),
                 ..Settings::default()
             },
             "d65, a, e",

@@ -28,6 +28,9 @@ const LMS: Asset = asset!("stockman_sharpe_2deg_lms.csv");
 const SIGMA: Asset = asset!("camera_sigma_sdmerrill_npl.csv");
 const D65: Asset = asset!("cie_d65.csv");
 const ILLUMINANT_A: Asset = asset!("cie_a.csv");
+const FL2: Asset = asset!("cie_fl2.csv");
+const FL7: Asset = asset!("cie_fl7.csv");
+const FL11: Asset = asset!("cie_fl11.csv");
 const COLORCHECKER: Asset = asset!("colorchecker_babelcolor_avg.csv");
 const PHOSPHORS: Asset = asset!("crt_phosphors_brainard1997.csv");
 const MALLETT2019: Asset = asset!("mallett2019_srgb_basis.csv");
@@ -58,6 +61,9 @@ pub const ILLUMINANTS: &[(&str, &str)] = &[
     ("d65", "CIE standard illuminant D65 (daylight, 6504 K)"),
     ("a", "CIE standard illuminant A (tungsten, 2856 K)"),
     ("e", "equal-energy illuminant E (constant 1)"),
+    ("f2", "CIE illuminant F2 (cool-white fluorescent)"),
+    ("f7", "CIE illuminant F7 (broadband daylight fluorescent)"),
+    ("f11", "CIE illuminant F11 (narrow tri-band fluorescent)"),
 ];
 
 /// The built-in reflectance sets, with a one-line description each.
@@ -131,6 +137,9 @@ pub fn illuminant(name: &str) -> Result<CurveSet> {
     let mut set = match name {
         "d65" => parse(&D65),
         "a" => parse(&ILLUMINANT_A),
+        "f2" => parse(&FL2),
+        "f7" => parse(&FL7),
+        "f11" => parse(&FL11),
         // Flat: two samples spanning every grid in use, so linear interpolation gives 1 throughout.
         "e" => CurveSet {
             name: "e".into(),
@@ -196,10 +205,37 @@ mod tests {
     }
 
     #[test]
+    fn illuminant_whites_have_the_cie_chromaticities() {
+        use crate::core::grid::WavelengthGrid;
+        use crate::core::space::{Mode, ResponseSpace};
+        // CIE 15:2004 Table T.8 (2° observer), as colour-science 0.4.7 records them in
+        // `CCS_ILLUMINANTS`; the tolerance allows for their 4 printed decimals and the 5 nm sums.
+        for (name, x, y) in [
+            ("a", 0.44758, 0.40745),
+            ("f2", 0.3721, 0.3751),
+            ("f7", 0.3129, 0.3292),
+            ("f11", 0.3805, 0.3769),
+        ] {
+            let mode = Mode::Reflectance {
+                illuminant: name.into(),
+            };
+            let space =
+                ResponseSpace::new(&cie1931_xyz(), &WavelengthGrid::default(), mode).unwrap();
+            let xy = space.white.to_xyy();
+            assert!(
+                (xy.0[0] - x).abs() < 2e-4 && (xy.0[1] - y).abs() < 2e-4,
+                "{name}: ({}, {}) vs ({x}, {y})",
+                xy.0[0],
+                xy.0[1]
+            );
+        }
+    }
+
+    #[test]
     fn unknown_names_list_the_valid_ones() {
         let e = response("cie2006").unwrap_err().to_string();
         assert!(e.contains("cie2006") && e.contains("cie1931-xyz") && e.contains("srgb"));
-        let e = illuminant("f2").unwrap_err().to_string();
-        assert!(e.contains("d65") && e.contains(", a, e"));
+        let e = illuminant("f12").unwrap_err().to_string();
+        assert!(e.contains("f12") && e.contains("d65") && e.contains(", a, e, f2, f7, f11"));
     }
 }
