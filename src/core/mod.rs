@@ -21,6 +21,7 @@ pub mod image;
 pub mod image_solve;
 pub mod method_report;
 pub mod methods;
+pub mod mismatch;
 pub mod palette;
 pub mod partial_file;
 pub mod reconstruct;
