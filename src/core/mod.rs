@@ -16,6 +16,8 @@ pub mod curve_set;
 pub mod dual_newton;
 pub mod error;
 pub mod error_plot;
+pub mod figure;
+pub mod figure_svg;
 pub mod grid;
 pub mod image;
 pub mod image_solve;
