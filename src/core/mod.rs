@@ -17,6 +17,8 @@ pub mod dual_newton;
 pub mod envelope;
 pub mod error;
 pub mod error_plot;
+pub mod figure;
+pub mod figure_svg;
 pub mod grid;
 pub mod image;
 pub mod image_solve;
