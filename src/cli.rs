@@ -107,7 +107,7 @@ pub struct EnvelopeArgs {
     pub solve: SolverFlags,
     /// Bound the mean over windows of this width, nm, centred on each wavelength, instead of
     /// single samples (under a box alone single samples can reach the box almost everywhere).
-    #[arg(long, value_name = "NM")]
+    #[arg(long, value_name = "NM", allow_hyphen_values = true)]
     pub band: Option<f64>,
     /// What the --rgb numbers are: a target in the response space, or an sRGB pixel to map into it.
     #[arg(long, value_enum, default_value_t = RgbSpace::Target)]

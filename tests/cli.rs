@@ -620,3 +620,104 @@ fn a_reference_method_refuses_flags_of_another_problem() {
     assert_eq!(e.trim().lines().count(), 1);
     assert!(e.contains("meng2015") && e.contains("otsu2018"), "{e}");
 }
+
+#[test]
+fn envelope_prints_the_contract_and_matches_the_core() {
+    use metamer::core::envelope::envelope;
+    let o = metamer(&[
+        "envelope",
+        "--rgb",
+        "0.31,0.42,0.22",
+        "--mode",
+        "reflectance:d65",
+        "--constraint",
+        "box:0,1",
+        "--constraint",
+        "slope:0.05",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["status"], "solved");
+    let setup = Settings {
+        mode: "reflectance:d65".into(),
+        constraints: vec!["box:0,1".into(), "slope:0.05".into()],
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let core = envelope(
+        &setup.system,
+        &metamer::core::space::Target(vec![0.31, 0.42, 0.22]),
+        None,
+    )
+    .unwrap();
+    let lower = v["lower"].as_array().unwrap();
+    let upper = v["upper"].as_array().unwrap();
+    assert_eq!(v["wavelengths_nm"].as_array().unwrap().len(), 81);
+    assert_eq!(lower.len(), 81);
+    for i in 0..81 {
+        assert_eq!(lower[i].as_f64(), core.lower[i]);
+        assert_eq!(upper[i].as_f64(), core.upper[i]);
+        assert!(core.lower[i].unwrap() <= core.upper[i].unwrap());
+    }
+    // Window means: the same shape, tighter.
+    let o = metamer(&[
+        "envelope",
+        "--rgb",
+        "0.31,0.42,0.22",
+        "--mode",
+        "reflectance",
+        "--constraint",
+        "box:0,1",
+        "--band",
+        "40",
+    ]);
+    let w: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(w["window_nm"], 40.0);
+    assert_eq!(w["lower"].as_array().unwrap().len(), 81);
+}
+
+#[test]
+fn envelope_says_infeasible_and_gives_no_bounds() {
+    let o = metamer(&[
+        "envelope",
+        "--rgb",
+        "1.5,0.1,0.1",
+        "--mode",
+        "reflectance",
+        "--constraint",
+        "box:0,1",
+    ]);
+    assert!(o.status.success());
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["status"], "infeasible");
+    assert!(v["lower"].is_null() && v["upper"].is_null());
+    assert!(stderr(&o).starts_with("infeasible:"), "{}", stderr(&o));
+    // Unbounded sides print as null, not as a number.
+    let o = metamer(&["envelope", "--rgb", "0.1,0.1,0.1", "--constraint", "none"]);
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["status"], "unbounded");
+    assert!(v["upper"][40].is_null());
+}
+
+#[test]
+fn envelope_refusals_are_one_line() {
+    for (args, needle) in [
+        (vec!["--band", "0"], "window width"),
+        (vec!["--band", "-3"], "window width"),
+        (vec!["--constraint", "smooth:10"], "operator"),
+        (vec!["--constraint", "box:1,0"], "box:1,0"),
+        (
+            vec!["--rgb-space", "srgb", "--mode", "reflectance:nowhere.csv"],
+            "nowhere.csv",
+        ),
+    ] {
+        let mut all = vec!["envelope", "--rgb", "0.2,0.2,0.2"];
+        all.extend(args);
+        assert_one_line_error(&metamer(&all), needle);
+    }
+    assert_one_line_error(&metamer(&["envelope", "--rgb", "0.2,nan,0.2"]), "finite");
+    assert_one_line_error(&metamer(&["envelope", "--rgb", "0.2,0.2"]), "expected 3");
+}

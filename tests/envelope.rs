@@ -410,3 +410,38 @@ fn bad_requests_are_errors() {
         "{err}"
     );
 }
+
+#[test]
+fn progress_reaches_one_and_cancel_stops_with_no_result() {
+    use metamer::core::batch::Control;
+    use metamer::core::envelope::envelope_with;
+    use metamer::core::error::Error;
+    use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+    use std::sync::Mutex;
+    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
+    let target = s.space.target_of(&vec![0.4; 81]);
+    let calls = AtomicU32::new(0);
+    let last = Mutex::new(0.0_f32);
+    let report = |f: f32| {
+        calls.fetch_add(1, Ordering::Relaxed);
+        let mut l = last.lock().unwrap();
+        *l = l.max(f);
+    };
+    let go = AtomicBool::new(false);
+    let control = Control {
+        cancel: &go,
+        progress: &report,
+    };
+    envelope_with(&s.system, &target, None, &control).unwrap();
+    assert_eq!(calls.load(Ordering::Relaxed), 162);
+    assert_eq!(*last.lock().unwrap(), 1.0);
+    let stop = AtomicBool::new(true);
+    let control = Control {
+        cancel: &stop,
+        progress: &|_| {},
+    };
+    assert_eq!(
+        envelope_with(&s.system, &target, None, &control).unwrap_err(),
+        Error::Cancelled
+    );
+}

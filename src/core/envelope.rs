@@ -31,6 +31,7 @@
 //! side that is unbounded (no constraint above, say, in emission mode where all curves vanish) is
 //! `None` at that wavelength and the status is [`EnvelopeStatus::Unbounded`].
 
+use crate::core::batch::Control;
 use crate::core::constraint::LinearRegion;
 use crate::core::error::{Error, Result};
 use crate::core::space::Target;
@@ -43,6 +44,7 @@ use clarabel::solver::{
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use serde::Serialize;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// The interior-point solver's gap and feasibility tolerances.
@@ -260,7 +262,14 @@ impl Programme {
     }
 
     /// One solver for a run of objectives: set up with the first, `update_q` for the rest.
-    fn solve_all(&self, objectives: &[Vec<f64>]) -> Result<Vec<Extreme>> {
+    /// Stops between programmes once `control` is cancelled; `done` counts finished ones.
+    fn solve_all(
+        &self,
+        objectives: &[Vec<f64>],
+        control: &Control,
+        done: &AtomicUsize,
+        total: usize,
+    ) -> Result<Vec<Extreme>> {
         let Some(first) = objectives.first() else {
             return Ok(Vec::new());
         };
@@ -273,6 +282,9 @@ impl Programme {
             .map_err(|e| Error::BadArgument(format!("metamer envelope: {e:?}")))?;
         let mut out = Vec::with_capacity(objectives.len());
         for (k, q) in objectives.iter().enumerate() {
+            if control.cancelled() {
+                return Err(Error::Cancelled);
+            }
             if k > 0 {
                 solver
                     .update_q(q)
@@ -295,6 +307,8 @@ impl Programme {
                     )))
                 }
             });
+            let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
+            (control.progress)(finished as f32 / total as f32);
         }
         Ok(out)
     }
@@ -310,6 +324,22 @@ enum Extreme {
 /// The envelope of the metamer set of `target` under `system`'s response and constraints
 /// (module doc), of single samples or of `window_nm`-wide window means.
 pub fn envelope(system: &System, target: &Target, window_nm: Option<f64>) -> Result<Envelope> {
+    let never = AtomicBool::new(false);
+    let control = Control {
+        cancel: &never,
+        progress: &|_| {},
+    };
+    envelope_with(system, target, window_nm, &control)
+}
+
+/// [`envelope`] with progress (the fraction of programmes solved) and cancel between programmes
+/// ([`Error::Cancelled`]).
+pub fn envelope_with(
+    system: &System,
+    target: &Target,
+    window_nm: Option<f64>,
+    control: &Control,
+) -> Result<Envelope> {
     let started = Instant::now();
     target.validate()?;
     if target.0.len() != system.channels() {
@@ -350,9 +380,10 @@ pub fn envelope(system: &System, target: &Target, window_nm: Option<f64>) -> Res
     let per_worker = objectives
         .len()
         .div_ceil(rayon::current_num_threads().max(1));
+    let done = AtomicUsize::new(0);
     let extremes: Vec<Extreme> = objectives
         .par_chunks(per_worker.max(1))
-        .map(|chunk| programme.solve_all(chunk))
+        .map(|chunk| programme.solve_all(chunk, control, &done, objectives.len()))
         .collect::<Result<Vec<_>>>()?
         .into_iter()
         .flatten()

@@ -1,0 +1,179 @@
+//! A [`Figure`] drawn with egui_plot, and the menu that exports it.
+//!
+//! Every plot of the explorer is first described as a core [`Figure`] and then drawn from it
+//! here, so what is exported (SVG by `core::figure_svg`, PNG by [`super::plot_png`]) is exactly the
+//! data on screen: there is no second copy of any plot's logic.
+
+use super::command::Command;
+use crate::core::figure::{Figure, Marker, SeriesKind};
+use egui::Color32;
+use egui_plot::{FilledArea, HLine, Line, LineStyle, MarkerShape, PlotPoints, PlotUi, Points, Polygon, VLine};
+
+/// The egui colour of a series.
+pub fn colour(rgb: [u8; 3]) -> Color32 {
+    Color32::from_rgb(rgb[0], rgb[1], rgb[2])
+}
+
+/// The [u8; 3] of an egui colour (for building figures from the views' palettes).
+pub fn rgb(c: Color32) -> [u8; 3] {
+    [c.r(), c.g(), c.b()]
+}
+
+/// Draws every series of `figure` into the plot, in order (later on top).
+pub fn draw(plot: &mut PlotUi, figure: &Figure) {
+    for s in &figure.series {
+        let name = if s.in_legend { s.name.clone() } else { String::new() };
+        let c = colour(s.colour);
+        match &s.kind {
+            SeriesKind::Line {
+                points,
+                width,
+                dashed,
+            } => {
+                // A non-finite point breaks the line: draw each finite run as its own piece.
+                for run in points.split(|p| !(p[0].is_finite() && p[1].is_finite())) {
+                    if run.is_empty() {
+                        continue;
+                    }
+                    let pts: PlotPoints<'static> = run.iter().copied().collect();
+                    let mut line = Line::new(name.clone(), pts).color(c).width(*width);
+                    if *dashed {
+                        line = line.style(LineStyle::Dashed { length: 6.0 });
+                    }
+                    plot.line(line);
+                }
+            }
+            SeriesKind::Points {
+                points,
+                radius,
+                marker,
+            } => {
+                let pts: PlotPoints<'static> = points
+                    .iter()
+                    .filter(|p| p[0].is_finite() && p[1].is_finite())
+                    .copied()
+                    .collect();
+                let shape = match marker {
+                    Marker::Circle => MarkerShape::Circle,
+                    Marker::Cross => MarkerShape::Cross,
+                    Marker::Square => MarkerShape::Square,
+                };
+                plot.points(
+                    Points::new(name, pts)
+                        .color(c)
+                        .radius(*radius)
+                        .shape(shape)
+                        .filled(true),
+                );
+            }
+            SeriesKind::Band {
+                x,
+                lower,
+                upper,
+                opacity,
+            } => {
+                let n = x.len().min(lower.len()).min(upper.len());
+                let fill = Color32::from_rgba_unmultiplied(
+                    s.colour[0],
+                    s.colour[1],
+                    s.colour[2],
+                    (opacity.clamp(0.0, 1.0) * 255.0) as u8,
+                );
+                // Pieces between non-finite samples, as in the SVG.
+                let finite = |i: usize| x[i].is_finite() && lower[i].is_finite() && upper[i].is_finite();
+                let mut i = 0;
+                while i < n {
+                    if !finite(i) {
+                        i += 1;
+                        continue;
+                    }
+                    let start = i;
+                    while i < n && finite(i) {
+                        i += 1;
+                    }
+                    plot.add(
+                        FilledArea::new(
+                            name.clone(),
+                            &x[start..i],
+                            &lower[start..i],
+                            &upper[start..i],
+                        )
+                        .fill_color(fill),
+                    );
+                }
+            }
+            SeriesKind::Polygon {
+                points,
+                fill_opacity,
+            } => {
+                let pts: PlotPoints<'static> = points
+                    .iter()
+                    .filter(|p| p[0].is_finite() && p[1].is_finite())
+                    .copied()
+                    .collect();
+                let fill = Color32::from_rgba_unmultiplied(
+                    s.colour[0],
+                    s.colour[1],
+                    s.colour[2],
+                    (fill_opacity.clamp(0.0, 1.0) * 255.0) as u8,
+                );
+                plot.polygon(
+                    Polygon::new(name, pts)
+                        .stroke(egui::Stroke::new(1.5, c))
+                        .fill_color(fill),
+                );
+            }
+            SeriesKind::HLine { y, dashed } => {
+                let mut l = HLine::new(name, *y).color(c);
+                if *dashed {
+                    l = l.style(LineStyle::Dashed { length: 6.0 });
+                }
+                plot.hline(l);
+            }
+            SeriesKind::VLine { x, dashed } => {
+                let mut l = VLine::new(name, *x).color(c);
+                if *dashed {
+                    l = l.style(LineStyle::Dashed { length: 6.0 });
+                }
+                plot.vline(l);
+            }
+        }
+    }
+}
+
+/// A small "Save plot" menu next to a plot: SVG or PNG of `figure`, through a file dialog.
+pub fn export_menu(ui: &mut egui::Ui, figure: &Figure, out: &mut Vec<Command>) {
+    ui.menu_button("⤓ plot", |ui| {
+        if ui
+            .button("Save as SVG…")
+            .on_hover_text("A vector file of this plot, as shown (white background)")
+            .clicked()
+        {
+            out.push(Command::ExportPlot(Box::new(figure.clone()), "svg"));
+            ui.close();
+        }
+        if ui
+            .button("Save as PNG…")
+            .on_hover_text("A 1800×1120 picture of this plot (the SVG rasterised)")
+            .clicked()
+        {
+            out.push(Command::ExportPlot(Box::new(figure.clone()), "png"));
+            ui.close();
+        }
+    })
+    .response
+    .on_hover_text(format!("Save “{}” as SVG or PNG", figure.title));
+}
+
+/// The figure as printed on white: series drawn for the dark theme in near-white are darkened so
+/// they stay visible (relative luminance above 0.7 maps to grey 60).
+pub fn for_print(figure: &Figure) -> Figure {
+    let mut f = figure.clone();
+    for s in &mut f.series {
+        let [r, g, b] = s.colour.map(|v| f64::from(v) / 255.0);
+        if 0.2126 * r + 0.7152 * g + 0.0722 * b > 0.7 {
+            s.colour = [60, 60, 60];
+        }
+    }
+    f
+}
