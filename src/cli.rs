@@ -49,9 +49,12 @@ pub struct ExplorerArgs {
     /// Solve this region at start.
     #[arg(long, value_name = "X,Y,W,H")]
     pub region: Option<String>,
-    /// The view to start on: explore, slices or compare.
+    /// The view to start on: explore, slices, compare, mismatch, xy or ab.
     #[arg(long, value_name = "VIEW")]
     pub view: Option<String>,
+    /// Open a saved session (JSON): its image, settings, view, selection and A.
+    #[arg(long, value_name = "FILE.json", conflicts_with_all = ["image", "pick", "region"])]
+    pub session: Option<PathBuf>,
     /// Print how long the UI thread spent per frame (median, p95, max) when the window closes.
     #[arg(long)]
     pub frame_stats: bool,
@@ -355,11 +358,14 @@ fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
         Some("explore") => Some(Tab::Explore),
         Some("slices") => Some(Tab::Slices),
         Some("compare") => Some(Tab::Compare),
+        Some("mismatch") => Some(Tab::Mismatch),
+        Some("xy") => Some(Tab::Chromaticity),
+        Some("ab") => Some(Tab::AB),
         Some(v) => {
             return Err(Error::UnknownName {
                 kind: "view",
                 name: v.into(),
-                valid: "explore, slices, compare".into(),
+                valid: "explore, slices, compare, mismatch, xy, ab".into(),
             })
         }
     };
@@ -375,6 +381,7 @@ fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
         tab,
         screenshot: args.screenshot.clone(),
         frame_stats: args.frame_stats,
+        session: args.session.clone(),
     };
     metamer::app::run(start)
         .map_err(|e| Error::BadArgument(format!("the explorer could not start: {e}")))
@@ -382,7 +389,7 @@ fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
 
 #[cfg(not(feature = "gui"))]
 fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
-    if args.image.is_some() || args.screenshot.is_some() {
+    if args.image.is_some() || args.screenshot.is_some() || args.session.is_some() {
         return Err(Error::BadArgument(
             "this build has no explorer (built without the `gui` feature)".into(),
         ));

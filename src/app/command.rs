@@ -41,4 +41,26 @@ pub enum Command {
     ExportTo(super::export_jobs::ExportKind, PathBuf),
     /// Stop the export (nothing is left half-written).
     CancelExport,
+    /// Ask for a path (native dialog), then save the plot there ("svg" or "png").
+    ExportPlot(Box<crate::core::figure::Figure>, &'static str),
+    /// Save the plot to this path (the format from its extension: .svg or .png).
+    ExportPlotTo(Box<crate::core::figure::Figure>, PathBuf),
+    /// Keep the current pick's spectrum and settings as A.
+    PinA,
+    /// Forget A.
+    ClearA,
+    /// Restore A's settings and pick A's pixel.
+    RestoreA,
+    /// Switch the settings to reflectance mode (the mismatch view's relit row needs it).
+    UseReflectance,
+    /// Ask for a path, then save the session there.
+    SaveSession,
+    /// Save the session (JSON) to this path.
+    SaveSessionTo(PathBuf),
+    /// Ask for a session file, then open it.
+    OpenSession,
+    /// Open this session file: its image, then its settings, view, selection and A.
+    LoadSession(PathBuf),
+    /// Apply a checked session file to the image now loaded.
+    RestoreSession(Box<super::session_file::SessionFile>),
 }

@@ -8,7 +8,8 @@ use super::live_run::LiveRun;
 use super::screenshot::Screenshot;
 use super::session::{Saved, Selection, Session, Tab};
 use super::{
-    compare_view, convergence_view, settings_panel, slices_view, spectrum_view, status_bar,
+    ab_view, chromaticity_view, compare_view, convergence_view, mismatch_view, settings_panel,
+    slices_view, spectrum_view, status_bar,
 };
 use crate::core::image::LinearImage;
 use crate::core::region::solve_region;
@@ -31,6 +32,8 @@ pub struct StartOptions {
     pub screenshot: Option<PathBuf>,
     /// Record how long the UI thread spends on each frame and print a summary on exit.
     pub frame_stats: bool,
+    /// A session file to open at start (instead of the image, pick and region above).
+    pub session: Option<PathBuf>,
 }
 
 /// Durations of the UI thread's work per frame (logic + ui), for `--frame-stats`.
@@ -104,6 +107,11 @@ impl Explorer {
         if let Some(tab) = start.tab {
             app.session.saved.view.tab = tab;
         }
+        if let Some(path) = &start.session {
+            app.commands.push(Command::LoadSession(path.clone()));
+            app.apply_commands();
+            return app;
+        }
         match (&start.image, start.pick, start.region) {
             (Some(path), _, _) => app.commands.push(Command::LoadImage(path.clone())),
             (None, _, Some(rect)) => app.commands.push(Command::SelectRegion(rect)),
@@ -174,7 +182,7 @@ impl Explorer {
                     let image = LinearImage::load(&path)?;
                     let max_side = ctx.input(|i| i.max_texture_side);
                     let display = super::image_view::display_image(&image, max_side);
-                    Ok((image, display))
+                    Ok((image, display, path))
                 }));
                 self.poll_load();
             }
@@ -183,6 +191,7 @@ impl Explorer {
                 let image = scene.image.clone();
                 let display = super::image_view::display_image(&image, 2048);
                 s.scene = Some(scene);
+                s.image_path = None;
                 self.replace_image(image, display);
             }
             Command::Pick { x, y } => {
@@ -272,6 +281,125 @@ impl Explorer {
                     job.cancel();
                 }
             }
+            Command::ExportPlot(figure, format) => {
+                let name = format!("{}.{format}", file_stem(&figure.title));
+                if let Some(path) = rfd::FileDialog::new()
+                    .add_filter(format.to_uppercase(), &[format])
+                    .set_file_name(name)
+                    .save_file()
+                {
+                    self.apply(Command::ExportPlotTo(figure, path));
+                }
+            }
+            Command::ExportPlotTo(figure, path) => {
+                let figure = super::figure_plot::for_print(&figure);
+                s.info(format!("saving {}…", path.display()));
+                s.plot_export = Some(Job::start("save-plot", self.exec, &self.ctx, move |_| {
+                    let ext = path
+                        .extension()
+                        .and_then(|e| e.to_str())
+                        .map(str::to_ascii_lowercase);
+                    let written = match ext.as_deref() {
+                        Some("svg") => crate::core::figure_svg::write_svg(&figure, &path),
+                        Some("png") => super::plot_png::write_png(&figure, &path),
+                        _ => {
+                            return Err(format!(
+                                "{}: a plot is saved as .svg or .png",
+                                path.display()
+                            ))
+                        }
+                    };
+                    written.map(|()| path).map_err(|e| e.to_string())
+                }));
+                self.poll_jobs();
+            }
+            Command::PinA => match super::ab_view::Pinned::current(s) {
+                Some(p) => {
+                    s.info(format!("pinned A: {}", p.summary()));
+                    s.pinned = Some(Arc::new(p));
+                }
+                None => s.error("nothing to pin: pick a pixel and let its run finish"),
+            },
+            Command::ClearA => s.pinned = None,
+            Command::RestoreA => {
+                if let Some(a) = s.pinned.clone() {
+                    s.saved.choices = a.choices.clone();
+                    self.apply(Command::SettingsChanged);
+                    self.apply(Command::Pick {
+                        x: a.pixel.0,
+                        y: a.pixel.1,
+                    });
+                }
+            }
+            Command::UseReflectance => {
+                s.saved.choices.reflectance = true;
+                self.apply(Command::SettingsChanged);
+            }
+            Command::SaveSession => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .add_filter("Metamer session", &["json"])
+                    .set_file_name("session.json")
+                    .save_file()
+                {
+                    self.apply(Command::SaveSessionTo(path));
+                }
+            }
+            Command::SaveSessionTo(path) => {
+                let file = super::session_file::SessionFile::of(s);
+                match super::session_file::save(&file, &path) {
+                    Ok(()) => s.info(format!("session saved to {}", path.display())),
+                    Err(e) => s.error(format!("session not saved: {e}")),
+                }
+            }
+            Command::OpenSession => {
+                if let Some(path) = rfd::FileDialog::new()
+                    .add_filter("Metamer session", &["json"])
+                    .pick_file()
+                {
+                    self.apply(Command::LoadSession(path));
+                }
+            }
+            Command::LoadSession(path) => match super::session_file::load(&path) {
+                Err(e) => s.error(format!("session not opened: {e}")),
+                Ok(file) => {
+                    let file = Box::new(file);
+                    match file.image.clone() {
+                        Some(image) => {
+                            self.after_load = vec![Command::RestoreSession(file)];
+                            self.apply(Command::LoadImage(image));
+                        }
+                        None => {
+                            if s.scene.is_none() {
+                                self.apply(Command::LoadBuiltin);
+                            }
+                            self.apply(Command::RestoreSession(file));
+                        }
+                    }
+                }
+            },
+            Command::RestoreSession(file) => {
+                s.saved.choices = file.choices.clone();
+                s.saved.view = file.view.clone();
+                s.pinned = file.pinned.clone().map(Arc::new);
+                self.apply(Command::SettingsChanged);
+                match (file.selection, file.region()) {
+                    (super::session_file::SavedSelection::Pixel { x, y }, _) => {
+                        let s = &self.session;
+                        if x < s.image.width && y < s.image.height {
+                            self.apply(Command::Pick { x, y });
+                        } else {
+                            self.session.error(format!(
+                                "the session's pixel ({x}, {y}) is outside the image"
+                            ));
+                        }
+                    }
+                    (_, Some(rect)) => self.apply(Command::SelectRegion(rect)),
+                    _ => {}
+                }
+                if !self.session.notice.as_ref().is_some_and(|n| n.error) {
+                    self.session.info("session opened");
+                }
+            }
         }
     }
 
@@ -295,6 +423,8 @@ impl Explorer {
         s.slices = Default::default();
         s.slice_single = Default::default();
         super::compare_jobs::forget(&mut s.compare);
+        s.envelope = Default::default();
+        s.mismatch = Default::default();
         self.image_view.reset();
     }
 
@@ -307,15 +437,27 @@ impl Explorer {
         };
         self.session.load_job = None;
         match result {
-            Ok((image, display)) => {
+            Ok((image, display, path)) => {
                 self.session.scene = None;
+                self.session.image_path = Some(path);
                 self.replace_image(image, display);
                 for c in std::mem::take(&mut self.after_load) {
                     self.apply(c);
                 }
             }
-            // The current image stays.
-            Err(e) => self.session.error(e.to_string()),
+            // The current image stays, and so does everything waiting for the new one.
+            Err(e) => {
+                let waiting = std::mem::take(&mut self.after_load);
+                let why = if waiting
+                    .iter()
+                    .any(|c| matches!(c, Command::RestoreSession(_)))
+                {
+                    format!("session not opened: {e}")
+                } else {
+                    e.to_string()
+                };
+                self.session.error(why);
+            }
         }
     }
 
@@ -421,6 +563,15 @@ impl Explorer {
         }
         super::compare_jobs::poll(s, &self.ctx);
         super::export_jobs::poll(s);
+        super::envelope_jobs::poll(s);
+        super::mismatch_jobs::poll(s);
+        if let Some(result) = s.plot_export.as_mut().and_then(|j| j.poll()) {
+            s.plot_export = None;
+            match result {
+                Ok(path) => s.info(format!("plot saved to {}", path.display())),
+                Err(e) => s.error(format!("plot not saved: {e}")),
+            }
+        }
         let image = s.image.clone();
         let setup = s.setup.clone();
         for (cache, side) in [
@@ -438,6 +589,21 @@ impl Explorer {
             );
         }
     }
+}
+
+/// A file name from a plot's title: letters and digits, the rest as `_`.
+fn file_stem(title: &str) -> String {
+    let s: String = title
+        .chars()
+        .map(|c| {
+            if c.is_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    s.trim_matches('_').to_string()
 }
 
 /// The slices view's resolution: every n-th pixel so that the longer side is at most `side`
@@ -529,9 +695,16 @@ impl eframe::App for Explorer {
         match self.session.saved.view.tab {
             Tab::Slices => self.ensure_slices(),
             Tab::Compare => super::compare_jobs::ensure(&mut self.session, self.exec, &self.ctx),
-            Tab::Explore => {}
+            Tab::Explore | Tab::Mismatch | Tab::Chromaticity | Tab::AB => {}
         }
         self.poll_jobs();
+        // The envelope is drawn in Explore and used by Mismatch; the swatches only in Mismatch.
+        if matches!(self.session.saved.view.tab, Tab::Explore | Tab::Mismatch) {
+            super::envelope_jobs::ensure(&mut self.session, self.exec, &self.ctx);
+        }
+        if self.session.saved.view.tab == Tab::Mismatch {
+            super::mismatch_jobs::ensure(&mut self.session, self.exec, &self.ctx);
+        }
         if let Some(shot) = &mut self.screenshot {
             let before = shot.done();
             shot.logic(ctx, self.session.busy());
@@ -564,7 +737,7 @@ impl eframe::App for Explorer {
                     self.image_view.ui(&mut cols[0], &self.session, &mut out);
                     let spectrum_h = (h * 0.55).max(200.0);
                     cols[1].allocate_ui(egui::vec2(cols[1].available_width(), spectrum_h), |ui| {
-                        spectrum_view::ui(ui, &mut self.session);
+                        spectrum_view::ui(ui, &mut self.session, &mut out);
                     });
                     convergence_view::ui(&mut cols[1], &mut self.session, &mut out);
                 });
@@ -586,6 +759,21 @@ impl eframe::App for Explorer {
                     if cancel {
                         out.push(Command::CancelCompare);
                     }
+                });
+            }
+            Tab::Mismatch | Tab::Chromaticity | Tab::AB => {
+                let tab = self.session.saved.view.tab;
+                ui.columns(2, |cols| {
+                    self.image_view.ui(&mut cols[0], &self.session, &mut out);
+                    egui::ScrollArea::vertical()
+                        .id_salt("right_view")
+                        .show(&mut cols[1], |ui| match tab {
+                            Tab::Mismatch => mismatch_view::ui(ui, &mut self.session, &mut out),
+                            Tab::Chromaticity => {
+                                chromaticity_view::ui(ui, &mut self.session, &mut out)
+                            }
+                            _ => ab_view::ui(ui, &mut self.session, &mut out),
+                        });
                 });
             }
         });

@@ -7,7 +7,9 @@
 use super::command::Command;
 use crate::core::figure::{Figure, Marker, SeriesKind};
 use egui::Color32;
-use egui_plot::{FilledArea, HLine, Line, LineStyle, MarkerShape, PlotPoints, PlotUi, Points, Polygon, VLine};
+use egui_plot::{
+    FilledArea, HLine, Line, LineStyle, MarkerShape, PlotPoints, PlotUi, Points, Polygon, VLine,
+};
 
 /// The egui colour of a series.
 pub fn colour(rgb: [u8; 3]) -> Color32 {
@@ -22,7 +24,11 @@ pub fn rgb(c: Color32) -> [u8; 3] {
 /// Draws every series of `figure` into the plot, in order (later on top).
 pub fn draw(plot: &mut PlotUi, figure: &Figure) {
     for s in &figure.series {
-        let name = if s.in_legend { s.name.clone() } else { String::new() };
+        let name = if s.in_legend {
+            s.name.clone()
+        } else {
+            String::new()
+        };
         let c = colour(s.colour);
         match &s.kind {
             SeriesKind::Line {
@@ -80,7 +86,8 @@ pub fn draw(plot: &mut PlotUi, figure: &Figure) {
                     (opacity.clamp(0.0, 1.0) * 255.0) as u8,
                 );
                 // Pieces between non-finite samples, as in the SVG.
-                let finite = |i: usize| x[i].is_finite() && lower[i].is_finite() && upper[i].is_finite();
+                let finite =
+                    |i: usize| x[i].is_finite() && lower[i].is_finite() && upper[i].is_finite();
                 let mut i = 0;
                 while i < n {
                     if !finite(i) {

@@ -7,20 +7,32 @@
 //!   [`status_bar`]: the panels;
 //! - [`live_run`]: the step-by-step run in the background; [`job`]: other background work;
 //!   [`compare_jobs`], [`export_jobs`]: the comparison and the file exports as jobs;
+//! - [`envelope_jobs`], [`mismatch_jobs`]: the metamer envelope and the mismatch swatches as jobs;
+//!   [`mismatch_view`], [`chromaticity_view`], [`ab_view`]: the views of the metamer set;
+//! - [`figure_plot`]: every plot drawn from a core figure, which [`plot_png`] and
+//!   `core::figure_svg` save; [`session_file`]: sessions as JSON;
 //! - [`screenshot`]: `--screenshot FILE`.
 
+pub mod ab_view;
 pub mod choices;
+pub mod chromaticity_view;
 pub mod command;
 pub mod compare_jobs;
 pub mod compare_view;
 pub mod convergence_view;
+pub mod envelope_jobs;
 pub mod explorer;
 pub mod export_jobs;
+pub mod figure_plot;
 pub mod image_view;
 pub mod job;
 pub mod live_run;
+pub mod mismatch_jobs;
+pub mod mismatch_view;
+pub mod plot_png;
 pub mod screenshot;
 pub mod session;
+pub mod session_file;
 pub mod settings_panel;
 pub mod slices_view;
 pub mod spectrum_view;

@@ -45,8 +45,8 @@ pub fn render_png(figure: &Figure) -> Result<Vec<u8>> {
         (DEFAULT_WIDTH_PX as f32 * SCALE) as u32,
         (DEFAULT_HEIGHT_PX as f32 * SCALE) as u32,
     );
-    let mut pixmap =
-        resvg::tiny_skia::Pixmap::new(w, h).ok_or_else(|| bad("no memory for the picture".into()))?;
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(w, h)
+        .ok_or_else(|| bad("no memory for the picture".into()))?;
     resvg::render(
         &tree,
         resvg::tiny_skia::Transform::from_scale(SCALE, SCALE),

@@ -23,6 +23,12 @@ pub enum Tab {
     Slices,
     /// Every reference method on the picked pixel.
     Compare,
+    /// The pick's metamers under a second illuminant and a second observer.
+    Mismatch,
+    /// The CIE 1931 xy diagram: locus, gamut, picks, the region's cloud.
+    Chromaticity,
+    /// Two picks, or two settings for one pick, side by side.
+    AB,
 }
 
 /// How the region's spread is drawn.
@@ -34,8 +40,9 @@ pub enum Spread {
     Sigma,
 }
 
-/// View options that persist between runs.
+/// View options that persist between runs (fields missing from an older file take their defaults).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct ViewOptions {
     /// The central view.
     pub tab: Tab,
@@ -57,6 +64,16 @@ pub struct ViewOptions {
     pub slice_wavelength: f64,
     /// Tint slices with the wavelength's colour (else grey).
     pub slice_tint: bool,
+    /// Shade the pick's metamer envelope behind its spectrum.
+    pub show_envelope: bool,
+    /// The envelope's window width, nm (0: single samples).
+    pub envelope_window_nm: f64,
+    /// The mismatch view's second illuminant (a built-in name or a CSV path).
+    pub mismatch_illuminant: String,
+    /// The mismatch view's second observer or camera (a built-in response name or a CSV path).
+    pub mismatch_observer: String,
+    /// The wavelength whose envelope extremes the mismatch view shows (None: the widest).
+    pub mismatch_wavelength: Option<f64>,
 }
 
 impl Default for ViewOptions {
@@ -72,6 +89,11 @@ impl Default for ViewOptions {
             slice_wavelengths: (0..7).map(|i| 400.0 + 50.0 * i as f64).collect(),
             slice_wavelength: 550.0,
             slice_tint: true,
+            show_envelope: true,
+            envelope_window_nm: 0.0,
+            mismatch_illuminant: "f11".into(),
+            mismatch_observer: "sigma-sd-merrill".into(),
+            mismatch_wavelength: None,
         }
     }
 }
@@ -132,6 +154,8 @@ pub struct Session {
     pub display: Arc<egui::ColorImage>,
     /// Bumped whenever `image` changes.
     pub image_generation: u64,
+    /// The file the image came from (`None`: the built-in scene).
+    pub image_path: Option<std::path::PathBuf>,
     /// The truth behind the image, when it is the built-in scene.
     pub scene: Option<Arc<Scene>>,
     /// The problem the settings build, or why they build none.
@@ -156,8 +180,17 @@ pub struct Session {
     pub compare: CompareState,
     /// The export under way.
     pub export: super::export_jobs::ExportState,
+    /// The pick's metamer envelope.
+    pub envelope: super::envelope_jobs::EnvelopeState,
+    /// The mismatch view's swatches.
+    pub mismatch: super::mismatch_jobs::MismatchState,
+    /// Spectrum A of the A/B view.
+    pub pinned: Option<Arc<super::ab_view::Pinned>>,
+    /// A plot being written to a file.
+    pub plot_export: Option<Job<Result<std::path::PathBuf, String>>>,
     /// An image being loaded, with its display form.
-    pub load_job: Option<Job<Result<(LinearImage, egui::ColorImage), ImageError>>>,
+    pub load_job:
+        Option<Job<Result<(LinearImage, egui::ColorImage, std::path::PathBuf), ImageError>>>,
     /// The latest message.
     pub notice: Option<Notice>,
 }
@@ -178,6 +211,7 @@ impl Session {
             display,
             image: Arc::new(scene.image.clone()),
             image_generation: 1,
+            image_path: None,
             scene: Some(scene),
             setup,
             settings_generation: 1,
@@ -190,6 +224,10 @@ impl Session {
             slice_single: SliceCache::default(),
             compare: CompareState::default(),
             export: Default::default(),
+            envelope: Default::default(),
+            mismatch: Default::default(),
+            pinned: None,
+            plot_export: None,
             load_job: None,
             notice: None,
         }
@@ -219,6 +257,9 @@ impl Session {
             || self.load_job.is_some()
             || self.compare.busy()
             || self.export.busy()
+            || self.envelope.job.is_some()
+            || self.mismatch.job.is_some()
+            || self.plot_export.is_some()
             || self.live.as_ref().is_some_and(|l| l.state.playing)
     }
 }

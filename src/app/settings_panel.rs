@@ -318,7 +318,7 @@ fn choices_ui(ui: &mut egui::Ui, c: &mut Choices) {
 
 /// A path field with a browse button. What is typed is kept as the field's own state and becomes
 /// `value` on Enter or when the field loses focus, so a half-typed path is never solved with.
-fn path_ui(ui: &mut egui::Ui, id: &str, value: &mut String, tip: &str) {
+pub(super) fn path_ui(ui: &mut egui::Ui, id: &str, value: &mut String, tip: &str) {
     let id = ui.make_persistent_id(id);
     let is_path = value.to_ascii_lowercase().ends_with(".csv");
     let mut text = ui

@@ -2,11 +2,15 @@
 //! or the region's mean with its spread; the true spectrum where the scene has one; the response
 //! curves on request; values on hover. Below: target and achieved colour as swatches and numbers.
 
+use super::command::Command;
+use super::figure_plot::rgb;
 use super::session::{Selection, Session, Spread};
+use crate::core::envelope::EnvelopeStatus;
+use crate::core::figure::{Figure, Series};
 use crate::core::scene::truth_in_mode;
 use crate::core::space::Mode;
 use egui::Color32;
-use egui_plot::{FilledArea, Legend, Line, LineStyle, Plot, PlotPoints};
+use egui_plot::{Legend, Plot};
 
 /// Colours of the plotted series.
 pub const SPECTRUM: Color32 = Color32::from_rgb(250, 250, 250);
@@ -22,10 +26,6 @@ const CHANNELS: [Color32; 4] = [
 /// The colour of channel `c` in plots.
 pub fn channel_colour(c: usize) -> Color32 {
     CHANNELS[c % CHANNELS.len()]
-}
-
-fn points(wl: &[f64], v: &[f64]) -> PlotPoints<'static> {
-    wl.iter().zip(v).map(|(x, y)| [*x, *y]).collect()
 }
 
 /// The hover text of a plot over wavelength: the series' name near one, then `λ nm: value` with
@@ -61,8 +61,202 @@ fn truth(session: &Session) -> Option<(String, Vec<f64>)> {
     Some((format!("truth: {}", patch.name), values))
 }
 
+/// The envelope's shading.
+const ENVELOPE: Color32 = Color32::from_rgb(120, 170, 255);
+
+/// How high an envelope is drawn when it would dwarf the spectrum: unbounded sides, and bounds
+/// beyond [`ENVELOPE_CLIP`] × the curves' peak, are drawn to that height (the caption says so).
+const ENVELOPE_CLIP: f64 = 3.0;
+
+/// The spectrum plot as a figure: what is drawn and what "⤓ plot" saves. Also returns whether the
+/// envelope had to be clipped to keep the curves readable.
+pub fn figure(session: &Session) -> Option<(Figure, bool)> {
+    let view = &session.saved.view;
+    let setup = session.setup.as_ref().ok()?;
+    let wl = setup.settings.grid.wavelengths_nm();
+    let pts = |v: &[f64]| -> Vec<[f64; 2]> { wl.iter().zip(v).map(|(x, y)| [*x, *y]).collect() };
+    let mut fig = Figure::new(
+        "Spectrum",
+        "wavelength (nm)",
+        if setup.settings.mode == "emission" {
+            "spectral power"
+        } else {
+            "reflectance"
+        },
+    );
+    let mut curves: Vec<Series> = Vec::new();
+    let mut peak: f64 = 0.0;
+    let peak_of = |v: &[f64]| v.iter().cloned().fold(0.0, f64::max);
+    if let Some((name, v)) = truth(session).filter(|_| view.show_truth) {
+        peak = peak.max(peak_of(&v));
+        curves.push(Series::line(name, rgb(TRUTH), pts(&v)).width(2.0).dashed());
+    }
+    let live = session.live.as_ref().map(|l| &l.state);
+    if let (Selection::Region(_), Some(r)) = (session.selection, session.region.as_ref()) {
+        let (lo, hi): (Vec<f64>, Vec<f64>) = match view.spread {
+            Spread::MinMax => (r.min.clone(), r.max.clone()),
+            Spread::Sigma => (
+                r.mean.iter().zip(&r.std).map(|(m, s)| m - s).collect(),
+                r.mean.iter().zip(&r.std).map(|(m, s)| m + s).collect(),
+            ),
+        };
+        peak = peak.max(peak_of(&hi));
+        let name = match view.spread {
+            Spread::MinMax => "region min–max",
+            Spread::Sigma => "region ±σ",
+        };
+        curves.push(Series::band(name, [200, 200, 255], wl.clone(), lo, hi).fill(0.2));
+        curves.push(Series::line("region mean", rgb(SPECTRUM), pts(&r.mean)).width(2.5));
+    }
+    if let Some(l) = live {
+        peak = peak.max(peak_of(&l.values));
+        curves.push(
+            Series::line(
+                format!("S after step {}", l.steps()),
+                rgb(SPECTRUM),
+                pts(&l.values),
+            )
+            .width(2.5),
+        );
+        if let (true, Some((c, k))) = (view.show_correction, l.correction) {
+            let b = &setup.system.basis.values[c];
+            let corr: Vec<f64> = b.iter().map(|v| k * v).collect();
+            curves.push(
+                Series::line(
+                    format!("last correction k·Base_{}", setup.system.basis.labels[c]),
+                    rgb(CORRECTION),
+                    pts(&corr),
+                )
+                .dashed(),
+            );
+        }
+    }
+    if view.show_response {
+        let eff = &setup.space.effective;
+        let most = eff.values.iter().flatten().cloned().fold(0.0, f64::max);
+        let scale = if most > 0.0 {
+            peak.max(1e-12) / most
+        } else {
+            1.0
+        };
+        for (c, v) in eff.values.iter().enumerate() {
+            let scaled: Vec<f64> = v.iter().map(|x| x * scale).collect();
+            curves.push(
+                Series::line(
+                    format!("response {} (scaled)", eff.labels[c]),
+                    rgb(channel_colour(c).gamma_multiply(0.6)),
+                    pts(&scaled),
+                )
+                .width(1.0),
+            );
+        }
+    }
+    // The envelope goes first, behind everything.
+    let mut clipped = false;
+    if let (true, Selection::Pixel { .. }, Some(e)) = (
+        view.show_envelope,
+        session.selection,
+        session.envelope.shown.as_ref(),
+    ) {
+        if !e.lower.is_empty() {
+            let widest = e
+                .lower
+                .iter()
+                .zip(&e.upper)
+                .filter_map(|(l, u)| Some(u.as_ref()?.abs().max(l.as_ref()?.abs())))
+                .fold(0.0, f64::max);
+            let unbounded = e.lower.iter().chain(&e.upper).any(Option::is_none);
+            let limit = if unbounded || widest > 10.0 * ENVELOPE_CLIP * peak.max(1e-300) {
+                ENVELOPE_CLIP * peak.max(1e-12)
+            } else {
+                f64::INFINITY
+            };
+            let mut held = |v: Option<f64>, side: f64| {
+                let v = v.unwrap_or(side * f64::INFINITY);
+                if v.abs() > limit {
+                    clipped = true;
+                    side * limit
+                } else {
+                    v
+                }
+            };
+            let lower: Vec<f64> = e.lower.iter().map(|v| held(*v, -1.0)).collect();
+            let upper: Vec<f64> = e.upper.iter().map(|v| held(*v, 1.0)).collect();
+            drop(held);
+            let name = match e.window_nm {
+                Some(w) => format!("metamer envelope ({w} nm means)"),
+                None => "metamer envelope".to_string(),
+            };
+            fig = fig.with(
+                Series::band(name, rgb(ENVELOPE), e.wavelengths_nm.clone(), lower, upper).fill(0.3),
+            );
+        }
+    }
+    for c in curves {
+        fig = fig.with(c);
+    }
+    Some((fig, clipped))
+}
+
+/// The envelope's line under the plot: how long it took and what it says, or why there is none.
+fn envelope_caption(session: &Session, clipped: bool) -> Option<(String, Color32)> {
+    let view = &session.saved.view;
+    if !view.show_envelope || !matches!(session.selection, Selection::Pixel { .. }) {
+        return None;
+    }
+    let state = &session.envelope;
+    let warn = Color32::from_rgb(255, 170, 120);
+    if let Some(job) = &state.job {
+        return Some((
+            format!(
+                "metamer envelope: computing… {:.0} %",
+                100.0 * job.progress()
+            ),
+            Color32::GRAY,
+        ));
+    }
+    if let Some(why) = &state.error {
+        return Some((format!("metamer envelope: {why}"), warn));
+    }
+    let e = state.shown.as_ref()?;
+    let specs = session
+        .setup
+        .as_ref()
+        .map(|s| s.system.constraint.specs().join(" "))
+        .unwrap_or_default();
+    let time = format!("{:.1} ms", e.elapsed.as_secs_f64() * 1e3);
+    if e.status == EnvelopeStatus::Infeasible {
+        return Some((
+            format!("metamer envelope: infeasible: no spectrum under {specs} has this colour (no bounds; {time})"),
+            Color32::from_rgb(255, 120, 120),
+        ));
+    }
+    let n = e.wavelengths_nm.len();
+    let mut text = format!(
+        "metamer envelope under {specs}: {} linear programmes in {time}",
+        2 * n
+    );
+    if e.status == EnvelopeStatus::Unbounded {
+        let free = e.upper.iter().filter(|v| v.is_none()).count();
+        text += &format!(" · unbounded above at {free} of {n} wavelengths");
+    }
+    if clipped {
+        text += &format!(" · drawn up to {ENVELOPE_CLIP}× the spectrum's peak");
+    }
+    let at_limits = e.at_region_limits();
+    if e.window_nm.is_none() && at_limits * 10 >= n * 7 {
+        text += &format!(
+            "\nUnder these constraints {at_limits} of {n} single samples can take any value the constraint allows: \
+             a narrow spike carries one sample anywhere at little cost in colour. Widen the window to bound means over bands."
+        );
+        return Some((text, warn));
+    }
+    Some((text, Color32::GRAY))
+}
+
 /// The spectrum plot and the colour swatches.
-pub fn ui(ui: &mut egui::Ui, session: &mut Session) {
+pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
+    let built = figure(session);
     let view = &mut session.saved.view;
     ui.horizontal_wrapped(|ui| {
         ui.strong("Spectrum");
@@ -78,111 +272,70 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session) {
                 .on_hover_text("Shade from the lowest to the highest value per wavelength");
             ui.radio_value(&mut view.spread, Spread::Sigma, "±σ")
                 .on_hover_text("Shade one standard deviation either side of the mean");
+        } else {
+            ui.separator();
+            ui.checkbox(&mut view.show_envelope, "envelope")
+                .on_hover_text(
+                "The metamer envelope: the lowest and highest value each wavelength takes over \
+                 every spectrum with the pick's colour under the constraints (exact: two linear \
+                 programmes per wavelength)",
+            );
+            ui.add_enabled(
+                view.show_envelope,
+                egui::DragValue::new(&mut view.envelope_window_nm)
+                    .range(0.0..=400.0)
+                    .speed(1.0)
+                    .suffix(" nm"),
+            )
+            .on_hover_text(
+                "Window: bound the mean over this many nm around each wavelength instead of \
+                 single samples (0: single samples). Under a box alone single samples say \
+                 little; means over 20–60 nm say what the colour pins down.",
+            );
+        }
+        let finished = session
+            .live
+            .as_ref()
+            .is_some_and(|l| l.state.status.is_some());
+        if ui
+            .add_enabled(finished, egui::Button::new("📌 Pin as A"))
+            .on_hover_text(
+                "Keep this pick's spectrum and settings as A; the A/B view compares it with \
+                 whatever you pick or set next (B)",
+            )
+            .clicked()
+        {
+            out.push(Command::PinA);
+        }
+        if let Some((fig, _)) = &built {
+            super::figure_plot::export_menu(ui, fig, out);
         }
     });
-    let view = session.saved.view.clone();
-    let Ok(setup) = session.setup.clone() else {
+    let Some((fig, clipped)) = built else {
         ui.colored_label(
             Color32::LIGHT_RED,
             "No spectrum: the settings have an error (see the status bar).",
         );
         return;
     };
-    let wl = setup.settings.grid.wavelengths_nm();
-    let truth = truth(session).filter(|_| view.show_truth);
-    let swatch_h = 3.2 * ui.text_style_height(&egui::TextStyle::Body);
+    let caption = envelope_caption(session, clipped);
+    let lines = caption
+        .as_ref()
+        .map_or(0.0, |(t, _)| t.lines().count() as f32 + 0.3);
+    let row = ui.text_style_height(&egui::TextStyle::Body);
+    let swatch_h = 3.2 * row + lines * row;
     let plot_h = (ui.available_height() - swatch_h).max(120.0);
-    let mut peak: f64 = 0.0;
-    let live = session.live.as_ref().map(|l| &l.state);
-    let region = session.region.as_ref();
     Plot::new("spectrum")
         .height(plot_h)
         .legend(Legend::default().follow_insertion_order(true))
-        .x_axis_label("wavelength (nm)")
-        .y_axis_label(if setup.settings.mode == "emission" {
-            "spectral power"
-        } else {
-            "reflectance"
-        })
+        .x_axis_label(fig.x_label.clone())
+        .y_axis_label(fig.y_label.clone())
         .include_y(0.0)
         .label_formatter(|pos| spectrum_hover(pos, 5))
-        .show(ui, |plot| {
-            if let Some((name, v)) = &truth {
-                peak = peak.max(v.iter().cloned().fold(0.0, f64::max));
-                plot.line(
-                    Line::new(name.clone(), points(&wl, v))
-                        .color(TRUTH)
-                        .width(2.0)
-                        .style(LineStyle::Dashed { length: 8.0 }),
-                );
-            }
-            if let (Selection::Region(_), Some(r)) = (session.selection, region) {
-                let (lo, hi): (Vec<f64>, Vec<f64>) = match view.spread {
-                    Spread::MinMax => (r.min.clone(), r.max.clone()),
-                    Spread::Sigma => (
-                        r.mean.iter().zip(&r.std).map(|(m, s)| m - s).collect(),
-                        r.mean.iter().zip(&r.std).map(|(m, s)| m + s).collect(),
-                    ),
-                };
-                peak = peak.max(hi.iter().cloned().fold(0.0, f64::max));
-                let name = match view.spread {
-                    Spread::MinMax => "region min–max",
-                    Spread::Sigma => "region ±σ",
-                };
-                plot.add(
-                    FilledArea::new(name, &wl, &lo, &hi)
-                        .fill_color(Color32::from_rgba_unmultiplied(200, 200, 255, 50)),
-                );
-                plot.line(
-                    Line::new("region mean", points(&wl, &r.mean))
-                        .color(SPECTRUM)
-                        .width(2.5),
-                );
-            }
-            if let Some(l) = live {
-                peak = peak.max(l.values.iter().cloned().fold(0.0, f64::max));
-                plot.line(
-                    Line::new(
-                        format!("S after step {}", l.steps()),
-                        points(&wl, &l.values),
-                    )
-                    .color(SPECTRUM)
-                    .width(2.5),
-                );
-                if let (true, Some((c, k))) = (view.show_correction, l.correction) {
-                    let b = &setup.system.basis.values[c];
-                    let corr: Vec<f64> = b.iter().map(|v| k * v).collect();
-                    plot.line(
-                        Line::new(
-                            format!("last correction k·Base_{}", setup.system.basis.labels[c]),
-                            points(&wl, &corr),
-                        )
-                        .color(CORRECTION)
-                        .style(LineStyle::Dashed { length: 5.0 }),
-                    );
-                }
-            }
-            if view.show_response {
-                let curves = &setup.space.effective;
-                let top = curves.values.iter().flatten().cloned().fold(0.0, f64::max);
-                let scale = if top > 0.0 {
-                    peak.max(1e-12) / top
-                } else {
-                    1.0
-                };
-                for (c, v) in curves.values.iter().enumerate() {
-                    let scaled: Vec<f64> = v.iter().map(|x| x * scale).collect();
-                    plot.line(
-                        Line::new(
-                            format!("response {} (scaled)", curves.labels[c]),
-                            points(&wl, &scaled),
-                        )
-                        .color(channel_colour(c).gamma_multiply(0.6))
-                        .width(1.0),
-                    );
-                }
-            }
-        });
+        .show(ui, |plot| super::figure_plot::draw(plot, &fig));
+    if let Some((text, colour)) = caption {
+        ui.colored_label(colour, text);
+    }
     swatches_ui(ui, session);
 }
 

@@ -32,7 +32,27 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             .on_hover_text("The image decomposed into monochromatic slices (the paper's Fig. 2)");
         ui.selectable_value(&mut session.saved.view.tab, Tab::Compare, "Compare")
             .on_hover_text("The picked pixel's spectrum from every reference method, with ΔE00, RMSE against the truth and time");
+        ui.selectable_value(&mut session.saved.view.tab, Tab::Mismatch, "Mismatch")
+            .on_hover_text("The pick's metamers (methods, A, the envelope's extremes) under a second illuminant and a second observer, with ΔE00");
+        ui.selectable_value(&mut session.saved.view.tab, Tab::Chromaticity, "xy")
+            .on_hover_text("The CIE 1931 chromaticity diagram: spectral locus, the response set's gamut, the picks and the region's cloud, unreachable targets marked");
+        ui.selectable_value(&mut session.saved.view.tab, Tab::AB, "A/B")
+            .on_hover_text("Pinned spectrum A against the current pick and settings (B)");
         ui.separator();
+        ui.menu_button("🗂 Session", |ui| {
+            if ui
+                .button("Save session…")
+                .on_hover_text("The image path, settings, view, selection and A, as JSON")
+                .clicked()
+            {
+                out.push(Command::SaveSession);
+                ui.close();
+            }
+            if ui.button("Open session…").clicked() {
+                out.push(Command::OpenSession);
+                ui.close();
+            }
+        });
         super::export_jobs::ui(ui, session, out);
         ui.separator();
         if let Some(job) = &session.load_job {

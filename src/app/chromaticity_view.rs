@@ -1,0 +1,200 @@
+//! The CIE 1931 xy chromaticity diagram: the spectral locus and the purple line, the gamut of the
+//! response set, the white, the pick (and A), and the cloud of a region, with the targets the
+//! current constraint does not reach marked.
+//!
+//! Chromaticity: x = X/(X+Y+Z), y = Y/(X+Y+Z). The locus is that of each monochromatic light
+//! (x̄, ȳ, z̄ at one wavelength, 380–780 nm at 5 nm). The response set's gamut is the polygon of
+//! its channels' primaries: the xy of the colour whose target is the unit vector e_c, taken to XYZ
+//! by the space's stated mapping M⁺; targets with every channel ≥ 0 lie inside it (for linear
+//! sRGB, the sRGB triangle). A target is marked *unreachable* when the solver proved it
+//! (status infeasible: no spectrum under the constraint has that colour) and *not reached* when
+//! it stalled or hit the step cap without a proof either way.
+
+use super::command::Command;
+use super::session::{Selection, Session};
+use crate::core::builtin::cie1931_xyz;
+use crate::core::colorimetry::Xyz;
+use crate::core::figure::{Figure, Marker, Series};
+use crate::core::solver::Status;
+use egui_plot::{Legend, Plot};
+
+/// The most region pixels drawn (an even subsample of larger regions).
+pub const CLOUD_POINTS: usize = 4000;
+
+fn xy(xyz: Xyz) -> Option<[f64; 2]> {
+    let s = xyz.0.iter().sum::<f64>();
+    (s.is_finite() && s > 0.0).then(|| [xyz.0[0] / s, xyz.0[1] / s])
+}
+
+const REACHED: [u8; 3] = [200, 200, 200];
+const UNREACHABLE: [u8; 3] = [255, 70, 70];
+const NOT_REACHED: [u8; 3] = [255, 170, 60];
+
+/// Which marker group a status belongs to.
+fn group(status: Option<Status>) -> Option<usize> {
+    match status? {
+        Status::Converged => Some(0),
+        Status::Infeasible => Some(1),
+        Status::Stalled | Status::StepCap => Some(2),
+    }
+}
+
+/// The diagram as a figure (drawn, and saved by "⤓ plot").
+pub fn figure(session: &Session) -> Figure {
+    let mut fig = Figure::new("CIE 1931 xy chromaticity", "x", "y")
+        .x_range(0.0, 0.8)
+        .y_range(0.0, 0.9)
+        .equal_aspect();
+    let cmf = cie1931_xyz();
+    let locus: Vec<[f64; 2]> = (0..cmf.wavelengths_nm.len())
+        .filter_map(|i| {
+            xy(Xyz([
+                cmf.columns[0][i],
+                cmf.columns[1][i],
+                cmf.columns[2][i],
+            ]))
+        })
+        .collect();
+    if let (Some(first), Some(last)) = (locus.first(), locus.last()) {
+        fig = fig.with(Series::line("purple line", [170, 120, 200], vec![*last, *first]).dashed());
+    }
+    fig = fig.with(Series::line("spectral locus (380–780 nm)", [235, 235, 235], locus).width(2.0));
+    let Ok(setup) = &session.setup else {
+        return fig;
+    };
+    let space = &setup.space;
+    let n = space.channels();
+    let primaries: Vec<[f64; 2]> = (0..n)
+        .filter_map(|c| {
+            let mut e = vec![0.0; n];
+            e[c] = 1.0;
+            xy(space.xyz_of(&e))
+        })
+        .collect();
+    if primaries.len() >= 3 {
+        fig = fig.with(
+            Series::polygon(
+                format!("gamut of {} (every channel ≥ 0)", setup.settings.response),
+                [110, 170, 255],
+                primaries,
+            )
+            .fill(0.12),
+        );
+    }
+    if let Some(w) = xy(space.white) {
+        fig =
+            fig.with(Series::points("white", [255, 255, 255], vec![w]).marker(Marker::Square, 4.0));
+    }
+    // The region's cloud, by outcome.
+    if let (Selection::Region(_), Some(r)) = (session.selection, &session.region) {
+        let rect = r.rect;
+        let area = rect.area();
+        let every = area.div_ceil(CLOUD_POINTS).max(1);
+        let mut groups: [Vec<[f64; 2]>; 3] = Default::default();
+        for k in (0..area).step_by(every) {
+            let (x, y) = (rect.x + k % rect.width, rect.y + k / rect.width);
+            let (Some(pixel), Some(g)) = (session.image.pixel(x, y), group(r.outcomes[k].status))
+            else {
+                continue;
+            };
+            if let Some(p) = xy(space.xyz_of(&space.target_from_linear_srgb(pixel).0)) {
+                groups[g].push(p);
+            }
+        }
+        let [reached, unreachable, not_reached] = groups;
+        let label = |what: &str, n: usize| format!("region: {what} ({n})");
+        if !reached.is_empty() {
+            fig = fig.with(
+                Series::points(label("reached", reached.len()), REACHED, reached)
+                    .marker(Marker::Circle, 1.5),
+            );
+        }
+        if !not_reached.is_empty() {
+            fig = fig.with(
+                Series::points(
+                    label("not reached", not_reached.len()),
+                    NOT_REACHED,
+                    not_reached,
+                )
+                .marker(Marker::Square, 2.5),
+            );
+        }
+        if !unreachable.is_empty() {
+            fig = fig.with(
+                Series::points(
+                    label("unreachable under the constraint", unreachable.len()),
+                    UNREACHABLE,
+                    unreachable,
+                )
+                .marker(Marker::Cross, 4.0),
+            );
+        }
+    }
+    if let Some(a) = &session.pinned {
+        if let Some(p) = xy(space.xyz_of(&a.target.0)) {
+            fig =
+                fig.with(Series::points("A", [255, 220, 90], vec![p]).marker(Marker::Square, 5.0));
+        }
+    }
+    if let (Selection::Pixel { x, y }, Some(live)) = (session.selection, &session.live) {
+        let s = &live.state;
+        if let Some(p) = xy(space.xyz_of(&s.target.0)) {
+            let (name, colour, marker) = match group(s.status) {
+                Some(1) => (
+                    format!("pick ({x}, {y}): unreachable"),
+                    UNREACHABLE,
+                    Marker::Cross,
+                ),
+                Some(2) => (
+                    format!("pick ({x}, {y}): not reached"),
+                    NOT_REACHED,
+                    Marker::Square,
+                ),
+                _ => (format!("pick ({x}, {y})"), [120, 230, 140], Marker::Circle),
+            };
+            if let Some(q) = s.nearest.as_ref().and_then(|n| xy(space.xyz_of(&n.colour))) {
+                fig = fig.with(
+                    Series::line("nearest reachable colour", NOT_REACHED, vec![p, q]).dashed(),
+                );
+                fig = fig.with(
+                    Series::points("nearest reachable", NOT_REACHED, vec![q])
+                        .marker(Marker::Circle, 4.0)
+                        .hidden_from_legend(),
+                );
+            }
+            fig = fig.with(Series::points(name, colour, vec![p]).marker(marker, 6.0));
+        }
+    }
+    fig
+}
+
+/// The view.
+pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
+    let fig = figure(session);
+    ui.horizontal(|ui| {
+        ui.strong("Chromaticity (CIE 1931 xy)");
+        super::figure_plot::export_menu(ui, &fig, out);
+    });
+    ui.weak("Pick a pixel or drag a region on the image; red crosses are targets no spectrum under the current constraint reaches.");
+    Plot::new("chromaticity")
+        .legend(Legend::default().follow_insertion_order(true))
+        .data_aspect(1.0)
+        .include_x(0.0)
+        .include_x(0.8)
+        .include_y(0.0)
+        .include_y(0.9)
+        .x_axis_label("x")
+        .y_axis_label("y")
+        .label_formatter(|pos| {
+            let (name, p) = match pos {
+                egui_plot::HoverPosition::NearDataPoint {
+                    plot_name,
+                    position,
+                    ..
+                } => (format!("{plot_name}\n"), position),
+                egui_plot::HoverPosition::Elsewhere { position } => (String::new(), position),
+            };
+            Some(format!("{name}x {:.4}, y {:.4}", p.x, p.y))
+        })
+        .show(ui, |plot| super::figure_plot::draw(plot, &fig));
+}

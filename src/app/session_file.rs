@@ -1,0 +1,156 @@
+//! Sessions as JSON files: the image (by path), the settings, the view options, the selection and
+//! A, so that a session can be saved, mailed and reopened as it was.
+//!
+//! ```json
+//! {"format": "metamer-session", "version": 1, "image": "photo.png" | null (the built-in scene),
+//!  "choices": {…}, "settings": {…}, "view": {…},
+//!  "selection": {"kind": "pixel", "x": 10, "y": 20} | {"kind": "region", …} | {"kind": "none"},
+//!  "pinned": {…} | null}
+//! ```
+//!
+//! `settings` is what the choices build, written for people and scripts reading the file; loading
+//! uses `choices`. A file is written through [`PartialFile`] (never half-written) and checked in
+//! full before anything of the running session changes.
+
+use super::ab_view::Pinned;
+use super::choices::Choices;
+use super::session::{Selection, Session, ViewOptions};
+use crate::core::partial_file::{write_error, PartialFile};
+use crate::core::reconstruct::Settings;
+use crate::core::region::PixelRect;
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The value of `format`.
+pub const FORMAT: &str = "metamer-session";
+/// The version this program writes and reads.
+pub const VERSION: u32 = 1;
+
+/// The selection as saved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum SavedSelection {
+    /// Nothing selected.
+    None,
+    /// One pixel.
+    Pixel { x: usize, y: usize },
+    /// A rectangle.
+    Region {
+        x: usize,
+        y: usize,
+        width: usize,
+        height: usize,
+    },
+}
+
+/// A saved session.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SessionFile {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// [`VERSION`].
+    pub version: u32,
+    /// The image file; `None` for the built-in scene.
+    pub image: Option<PathBuf>,
+    /// The settings panel's choices.
+    pub choices: Choices,
+    /// The core settings the choices build (informative).
+    pub settings: Option<Settings>,
+    /// The view options.
+    pub view: ViewOptions,
+    /// The selection.
+    pub selection: SavedSelection,
+    /// Spectrum A of the A/B view.
+    pub pinned: Option<Pinned>,
+}
+
+impl SessionFile {
+    /// The session as it is now.
+    pub fn of(session: &Session) -> Self {
+        Self {
+            format: FORMAT.into(),
+            version: VERSION,
+            image: session.image_path.clone(),
+            choices: session.saved.choices.clone(),
+            settings: session.setup.as_ref().ok().map(|s| s.settings.clone()),
+            view: session.saved.view.clone(),
+            selection: match session.selection {
+                Selection::None => SavedSelection::None,
+                Selection::Pixel { x, y } => SavedSelection::Pixel { x, y },
+                Selection::Region(r) => SavedSelection::Region {
+                    x: r.x,
+                    y: r.y,
+                    width: r.width,
+                    height: r.height,
+                },
+            },
+            pinned: session.pinned.as_deref().cloned(),
+        }
+    }
+
+    /// The region of a saved region selection.
+    pub fn region(&self) -> Option<PixelRect> {
+        match self.selection {
+            SavedSelection::Region {
+                x,
+                y,
+                width,
+                height,
+            } => Some(PixelRect {
+                x,
+                y,
+                width,
+                height,
+            }),
+            _ => None,
+        }
+    }
+}
+
+/// Writes `file` as pretty JSON at `path`.
+pub fn save(file: &SessionFile, path: &Path) -> Result<(), String> {
+    let text = serde_json::to_string_pretty(file).map_err(|e| e.to_string())?;
+    let (partial, mut out) = PartialFile::create(path).map_err(|e| e.to_string())?;
+    out.write_all(text.as_bytes())
+        .map_err(|e| write_error(path, e).to_string())?;
+    partial.place(out).map_err(|e| e.to_string())
+}
+
+/// Reads and checks a session file: one line saying what is wrong, naming the file.
+pub fn load(path: &Path) -> Result<SessionFile, String> {
+    let at = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{at}: cannot read: {e}"))?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("{at}: not JSON: {e}"))?;
+    if value.get("format").and_then(|f| f.as_str()) != Some(FORMAT) {
+        return Err(format!(
+            "{at}: not a Metamer session (no \"format\": \"{FORMAT}\")"
+        ));
+    }
+    match value.get("version").and_then(|v| v.as_u64()) {
+        Some(v) if v == u64::from(VERSION) => {}
+        v => {
+            return Err(format!(
+                "{at}: session version {} is not the {VERSION} this program reads",
+                v.map_or("(none)".to_string(), |v| v.to_string())
+            ))
+        }
+    }
+    let mut file: SessionFile = serde_json::from_value(value).map_err(|e| format!("{at}: {e}"))?;
+    // A relative image path is relative to the session file's folder.
+    if let Some(image) = file.image.as_mut().filter(|i| i.is_relative()) {
+        *image = path.parent().unwrap_or(Path::new(".")).join(&*image);
+    }
+    // The settings must build before anything changes.
+    file.choices
+        .to_settings()
+        .prepare()
+        .map_err(|e| format!("{at}: the saved settings do not build: {e}"))?;
+    if let Some(image) = &file.image {
+        if !image.is_file() {
+            return Err(format!("{at}: its image {} is not a file", image.display()));
+        }
+    }
+    Ok(file)
+}
