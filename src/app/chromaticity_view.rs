@@ -39,7 +39,7 @@ fn group(status: Option<Status>) -> Option<usize> {
     }
 }
 
-/// The diagram as a figure (drawn, and saved by "⤓ plot").
+/// The diagram as a figure (drawn, and saved by "💾 plot").
 pub fn figure(session: &Session) -> Figure {
     let mut fig = Figure::new("CIE 1931 xy chromaticity", "x", "y")
         .x_range(0.0, 0.8)

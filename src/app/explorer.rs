@@ -694,8 +694,11 @@ impl eframe::App for Explorer {
         self.apply_commands();
         match self.session.saved.view.tab {
             Tab::Slices => self.ensure_slices(),
-            Tab::Compare => super::compare_jobs::ensure(&mut self.session, self.exec, &self.ctx),
-            Tab::Explore | Tab::Mismatch | Tab::Chromaticity | Tab::AB => {}
+            // The mismatch view shows the reference methods' spectra of the pick too.
+            Tab::Compare | Tab::Mismatch => {
+                super::compare_jobs::ensure(&mut self.session, self.exec, &self.ctx)
+            }
+            Tab::Explore | Tab::Chromaticity | Tab::AB => {}
         }
         self.poll_jobs();
         // The envelope is drawn in Explore and used by Mismatch; the swatches only in Mismatch.

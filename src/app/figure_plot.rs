@@ -148,9 +148,9 @@ pub fn draw(plot: &mut PlotUi, figure: &Figure) {
     }
 }
 
-/// A small "Save plot" menu next to a plot: SVG or PNG of `figure`, through a file dialog.
+/// A small "💾 plot" menu next to a plot: SVG or PNG of `figure`, through a file dialog.
 pub fn export_menu(ui: &mut egui::Ui, figure: &Figure, out: &mut Vec<Command>) {
-    ui.menu_button("⤓ plot", |ui| {
+    ui.menu_button("💾 plot", |ui| {
         if ui
             .button("Save as SVG…")
             .on_hover_text("A vector file of this plot, as shown (white background)")

@@ -33,7 +33,7 @@ fn colour_of(k: usize, name: &str) -> Color32 {
     }
 }
 
-/// The spectra as a figure (drawn, and saved by "⤓ plot").
+/// The spectra as a figure (drawn, and saved by "💾 plot").
 pub fn figure(session: &Session) -> Option<Figure> {
     let shown = session.mismatch.shown.as_ref()?;
     let m = &shown.metamers;
@@ -265,6 +265,28 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
         .is_some_and(|l| l.state.status.is_none())
     {
         ui.weak("Waiting for the reconstruction to finish…");
+    }
+    let compare = &session.compare;
+    let running = match (&compare.prepare_job, &compare.job) {
+        (Some(j), _) => Some((j.label.clone(), j.progress())),
+        (None, Some(j)) => Some((j.label.clone(), j.progress())),
+        _ => None,
+    };
+    if let Some((label, done)) = running {
+        ui.horizontal(|ui| {
+            ui.add(
+                egui::ProgressBar::new(done)
+                    .desired_width(200.0)
+                    .text(format!("reference methods: {label} {:.0} %", 100.0 * done)),
+            );
+            if ui
+                .button("Cancel")
+                .on_hover_text("Compare without the reference methods")
+                .clicked()
+            {
+                out.push(Command::CancelCompare);
+            }
+        });
     }
     if session.envelope.job.is_some() {
         ui.horizontal(|ui| {

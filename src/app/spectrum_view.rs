@@ -68,7 +68,7 @@ const ENVELOPE: Color32 = Color32::from_rgb(120, 170, 255);
 /// beyond [`ENVELOPE_CLIP`] × the curves' peak, are drawn to that height (the caption says so).
 const ENVELOPE_CLIP: f64 = 3.0;
 
-/// The spectrum plot as a figure: what is drawn and what "⤓ plot" saves. Also returns whether the
+/// The spectrum plot as a figure: what is drawn and what "💾 plot" saves. Also returns whether the
 /// envelope had to be clipped to keep the curves readable.
 pub fn figure(session: &Session) -> Option<(Figure, bool)> {
     let view = &session.saved.view;

@@ -39,7 +39,7 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
         ui.selectable_value(&mut session.saved.view.tab, Tab::AB, "A/B")
             .on_hover_text("Pinned spectrum A against the current pick and settings (B)");
         ui.separator();
-        ui.menu_button("🗂 Session", |ui| {
+        ui.menu_button("📂 Session", |ui| {
             if ui
                 .button("Save session…")
                 .on_hover_text("The image path, settings, view, selection and A, as JSON")
