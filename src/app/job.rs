@@ -123,7 +123,6 @@ impl<T: Send + 'static> Job<T> {
         }
     }
 
-    /// The fraction done, 0–1.
     /// True when the worker ended without a result (it panicked): the job will never finish.
     pub fn lost(&self) -> bool {
         matches!(
@@ -132,6 +131,7 @@ impl<T: Send + 'static> Job<T> {
         )
     }
 
+    /// The fraction done, 0–1.
     pub fn progress(&self) -> f32 {
         self.progress
     }

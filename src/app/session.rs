@@ -144,6 +144,9 @@ pub struct Notice {
     pub error: bool,
 }
 
+/// An image read in the background: the image, its display form and the file it came from.
+pub type LoadedImage = (LinearImage, egui::ColorImage, std::path::PathBuf);
+
 /// Everything the explorer shows.
 pub struct Session {
     /// Settings and view options (saved).
@@ -189,8 +192,7 @@ pub struct Session {
     /// A plot being written to a file.
     pub plot_export: Option<Job<Result<std::path::PathBuf, String>>>,
     /// An image being loaded, with its display form.
-    pub load_job:
-        Option<Job<Result<(LinearImage, egui::ColorImage, std::path::PathBuf), ImageError>>>,
+    pub load_job: Option<Job<Result<LoadedImage, ImageError>>>,
     /// The latest message.
     pub notice: Option<Notice>,
 }

@@ -171,18 +171,16 @@ pub fn figure(session: &Session) -> Option<(Figure, bool)> {
             } else {
                 f64::INFINITY
             };
-            let mut held = |v: Option<f64>, side: f64| {
-                let v = v.unwrap_or(side * f64::INFINITY);
-                if v.abs() > limit {
-                    clipped = true;
-                    side * limit
-                } else {
-                    v
-                }
-            };
-            let lower: Vec<f64> = e.lower.iter().map(|v| held(*v, -1.0)).collect();
-            let upper: Vec<f64> = e.upper.iter().map(|v| held(*v, 1.0)).collect();
-            drop(held);
+            // An unbounded side is drawn to the limit; finite bounds beyond it are held there.
+            let held =
+                |v: &Option<f64>, side: f64| v.unwrap_or(side * f64::INFINITY).clamp(-limit, limit);
+            clipped = limit.is_finite()
+                && e.lower
+                    .iter()
+                    .chain(&e.upper)
+                    .any(|v| v.is_none_or(|v| v.abs() > limit));
+            let lower: Vec<f64> = e.lower.iter().map(|v| held(v, -1.0)).collect();
+            let upper: Vec<f64> = e.upper.iter().map(|v| held(v, 1.0)).collect();
             let name = match e.window_nm {
                 Some(w) => format!("metamer envelope ({w} nm means)"),
                 None => "metamer envelope".to_string(),
