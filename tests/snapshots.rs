@@ -9,10 +9,14 @@ use metamer::app::session::{Saved, Tab};
 use metamer::app::{Explorer, StartOptions};
 
 fn render(start: StartOptions, name: &str) {
+    // The envelope's caption prints its computation time, which differs from run to run; the
+    // envelope has its own UI tests (tests/ui_metamers.rs).
+    let mut saved = Saved::default();
+    saved.view.show_envelope = false;
     let mut h = Harness::builder()
         .with_size([1440.0, 900.0])
         .wgpu()
-        .build_eframe(move |cc| Explorer::new(&cc.egui_ctx, Saved::default(), Exec::Inline, start));
+        .build_eframe(move |cc| Explorer::new(&cc.egui_ctx, saved, Exec::Inline, start));
     h.run();
     h.snapshot(name);
 }

@@ -289,7 +289,7 @@ fn a_session_saves_and_opens_as_it_was() {
     assert!(v["image"].is_null());
     assert_eq!(v["selection"]["kind"], "pixel");
     assert_eq!(v["settings"]["constraints"][1], "slope:0.05");
-    assert!(v["pinned"]["values"].as_array().unwrap().len() == 81);
+    assert_eq!(v["pinned"]["x"], x);
 
     // A fresh explorer opens it as it was.
     let mut g = harness();
@@ -299,7 +299,15 @@ fn a_session_saves_and_opens_as_it_was() {
     assert_eq!(b.saved.choices, a.saved.choices);
     assert_eq!(b.saved.view, a.saved.view);
     assert_eq!(b.selection, Selection::Pixel { x, y });
-    assert_eq!(b.pinned, a.pinned);
+    // A is solved again from its pick and settings: the same spectrum.
+    let (pa, pb) = (a.pinned.as_ref().unwrap(), b.pinned.as_ref().unwrap());
+    assert_eq!(
+        (pb.pixel, &pb.choices, pb.status),
+        (pa.pixel, &pa.choices, pa.status)
+    );
+    for (u, v) in pa.values.iter().zip(&pb.values) {
+        assert!((u - v).abs() <= 1e-12, "{u} {v}");
+    }
     assert_eq!(
         b.live.as_ref().unwrap().state.values,
         a.live.as_ref().unwrap().state.values
@@ -406,6 +414,18 @@ fn every_plot_saves_as_svg_and_png() {
         settle(&mut h);
         assert!(dir.join(name).is_file(), "{name}");
     }
+    // The convergence plot keeps its log scale in the file.
+    let live = h.state().session.live.as_ref().unwrap().state.clone();
+    let conv = metamer::app::convergence_view::figure(&live, false);
+    let path = dir.join("convergence.svg");
+    h.state_mut()
+        .command(Command::ExportPlotTo(Box::new(conv), path.clone()));
+    settle(&mut h);
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        text.contains("1e-6") && text.contains("tolerance"),
+        "{text}"
+    );
     // A wrong extension is refused and writes nothing.
     h.state_mut()
         .command(Command::ExportPlotTo(Box::new(fig), dir.join("plot.bmp")));

@@ -7,15 +7,15 @@ use super::command::Command;
 use super::figure_plot::rgb;
 use super::session::{Selection, Session};
 use crate::core::figure::{Figure, Series};
-use crate::core::reconstruct::Settings;
+use crate::core::image::LinearImage;
+use crate::core::reconstruct::{reconstruct, Settings};
 use crate::core::solver::Status;
 use crate::core::space::Target;
 use egui::{Color32, RichText};
 use egui_plot::{Legend, Plot};
-use serde::{Deserialize, Serialize};
 
 /// Spectrum A: a finished reconstruction and everything it was made from.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Pinned {
     /// The pixel.
     pub pixel: (usize, usize),
@@ -53,6 +53,37 @@ impl Pinned {
         )
     }
 
+    /// A solved afresh from its inputs (a session file keeps only those): the pixel of `image`
+    /// under `choices`, by the core's [`reconstruct`], as the CLI would.
+    pub fn solve(
+        image: &LinearImage,
+        pixel: (usize, usize),
+        choices: &Choices,
+    ) -> Result<Pinned, String> {
+        let setup = choices.to_settings().prepare().map_err(|e| e.to_string())?;
+        let rgb = image.pixel(pixel.0, pixel.1).ok_or_else(|| {
+            format!(
+                "A's pixel ({}, {}) is outside the {}×{} image",
+                pixel.0, pixel.1, image.width, image.height
+            )
+        })?;
+        let target = setup.space.target_from_linear_srgb(rgb);
+        let s = reconstruct(&target, &setup).map_err(|e| e.to_string())?;
+        Ok(Pinned {
+            pixel,
+            image: image.name.clone(),
+            choices: choices.clone(),
+            settings: setup.settings.clone(),
+            target,
+            achieved: s.achieved.0.clone(),
+            residual: s.residual,
+            steps: s.steps,
+            elapsed_s: s.elapsed.as_secs_f64(),
+            status: s.status,
+            values: s.values,
+        })
+    }
+
     /// B: the current pick and settings, if its run has finished.
     pub fn current(session: &Session) -> Option<Pinned> {
         let Selection::Pixel { x, y } = session.selection else {
@@ -84,7 +115,12 @@ const B_COLOUR: Color32 = Color32::from_rgb(110, 200, 255);
 pub fn figure(a: &Pinned, b: Option<&Pinned>) -> Figure {
     let wl = a.settings.grid.wavelengths_nm();
     let pts = |wl: &[f64], v: &[f64]| wl.iter().zip(v).map(|(x, y)| [*x, *y]).collect::<Vec<_>>();
-    let mut fig = Figure::new("A/B", "wavelength (nm)", "value").with(
+    let y = if a.settings.mode == "emission" {
+        "spectral power"
+    } else {
+        "reflectance"
+    };
+    let mut fig = Figure::new("A/B", "wavelength (nm)", y).with(
         Series::line(
             format!("A: {}", a.summary()),
             rgb(A_COLOUR),
@@ -252,6 +288,7 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     Plot::new("ab_spectra")
         .legend(Legend::default().follow_insertion_order(true))
         .x_axis_label(fig.x_label.clone())
+        .y_axis_label(fig.y_label.clone())
         .include_y(0.0)
         .label_formatter(|pos| super::spectrum_view::spectrum_hover(pos, 4))
         .show(ui, |plot| super::figure_plot::draw(plot, &fig));

@@ -85,8 +85,9 @@ impl ConstraintChoice {
     }
 }
 
-/// Every choice the settings panel offers.
+/// Every choice the settings panel offers (fields missing from a file take their defaults).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Choices {
     /// A built-in response set name, or a CSV path.
     pub response: String,

@@ -5,10 +5,13 @@
 //! settings joins them as `paper-settings` when those settings are in that frame and are not one
 //! of the presets. The comparison comes from the session.
 
+use super::command::Command;
 use super::compare_jobs::Shown;
+use super::figure_plot::rgb;
 use super::session::Session;
+use crate::core::figure::{Figure, Series};
 use egui::Color32;
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints};
+use egui_plot::{Legend, Plot};
 
 /// Distinct line colours for the methods (none close to the truth's green).
 const PALETTE: [Color32; 16] = [
@@ -46,7 +49,7 @@ fn time_text(s: f64) -> String {
 }
 
 /// The view: a header, progress while the methods are prepared, the plot and the table.
-pub fn ui(ui: &mut egui::Ui, session: &mut Session, cancel: &mut bool) {
+pub fn ui(ui: &mut egui::Ui, session: &mut Session, cancel: &mut bool, out: &mut Vec<Command>) {
     ui.horizontal(|ui| {
         ui.strong("Compare methods");
         ui.weak("(click a legend entry to hide its curve)");
@@ -88,39 +91,45 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, cancel: &mut bool) {
     let table_h =
         (c.rows.len() as f32 + 1.5) * (ui.text_style_height(&egui::TextStyle::Body) + 6.0);
     let plot_h = (ui.available_height() - table_h).max(160.0);
+    let fig = figure(c);
+    super::figure_plot::export_menu(ui, &fig, out);
     Plot::new("compare")
         .height(plot_h)
         .legend(Legend::default().follow_insertion_order(true))
-        .x_axis_label("wavelength (nm)")
-        .y_axis_label("reflectance")
+        .x_axis_label(fig.x_label.clone())
+        .y_axis_label(fig.y_label.clone())
         .include_y(0.0)
         .include_y(1.0)
         .label_formatter(|pos| super::spectrum_view::spectrum_hover(pos, 4))
-        .show(ui, |plot| {
-            let pts = |v: &[f64]| -> PlotPoints<'static> {
-                c.wavelengths_nm
-                    .iter()
-                    .zip(v)
-                    .map(|(x, y)| [*x, *y])
-                    .collect()
-            };
-            if let Some(t) = &c.truth {
-                plot.line(
-                    Line::new("truth", pts(t))
-                        .color(TRUTH)
-                        .width(2.5)
-                        .style(LineStyle::Dashed { length: 8.0 }),
-                );
-            }
-            for (k, row) in c.rows.iter().enumerate() {
-                plot.line(
-                    Line::new(row.method.clone(), pts(&row.values))
-                        .color(method_colour(k))
-                        .width(1.5),
-                );
-            }
-        });
+        .show(ui, |plot| super::figure_plot::draw(plot, &fig));
     table_ui(ui, c);
+}
+
+/// The methods' spectra (and the truth) as a figure: drawn, and saved by "💾 plot".
+pub fn figure(c: &crate::core::methods::compare::Comparison) -> Figure {
+    let pts = |v: &[f64]| -> Vec<[f64; 2]> {
+        c.wavelengths_nm
+            .iter()
+            .zip(v)
+            .map(|(x, y)| [*x, *y])
+            .collect()
+    };
+    let mut fig = Figure::new("Compare methods", "wavelength (nm)", "reflectance");
+    if let Some(t) = &c.truth {
+        fig = fig.with(
+            Series::line("truth", rgb(TRUTH), pts(t))
+                .width(2.5)
+                .dashed(),
+        );
+    }
+    for (k, row) in c.rows.iter().enumerate() {
+        fig = fig.with(Series::line(
+            row.method.clone(),
+            rgb(method_colour(k)),
+            pts(&row.values),
+        ));
+    }
+    fig
 }
 
 fn header_ui(ui: &mut egui::Ui, shown: &Shown, failures: &[(String, String)]) {

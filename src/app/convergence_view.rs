@@ -4,9 +4,10 @@
 use super::command::Command;
 use super::live_run::MAX_SPEED;
 use super::session::{Selection, Session};
+use crate::core::figure::{Figure, Series};
 use crate::core::solver::Status;
 use egui::{Color32, RichText};
-use egui_plot::{HLine, Legend, Line, Plot, PlotPoints};
+use egui_plot::{Legend, Plot};
 
 /// How a status reads to a person.
 pub fn status_text(status: Option<Status>) -> (&'static str, Color32) {
@@ -111,31 +112,12 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
         );
     }
     let time_axis = session.saved.view.time_axis;
-    // Thin very long traces for drawing; the last point is always kept.
-    let every = (s.trace.len() / 4000).max(1);
-    let pts: PlotPoints = s
-        .trace
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| i % every == 0 || *i + 1 == s.trace.len())
-        .filter(|(_, p)| p.residual > 0.0)
-        .map(|(_, p)| {
-            let x = if time_axis {
-                p.elapsed_s * 1e6
-            } else {
-                p.step as f64
-            };
-            [x, p.residual.log10()]
-        })
-        .collect();
+    let fig = figure(s, time_axis);
+    super::figure_plot::export_menu(ui, &fig, out);
     Plot::new("convergence")
         .legend(Legend::default())
-        .x_axis_label(if time_axis {
-            "solver time (µs)"
-        } else {
-            "step"
-        })
-        .y_axis_label("|t − achieved|")
+        .x_axis_label(fig.x_label.clone())
+        .y_axis_label(fig.y_label.clone())
         .y_grid_spacer(egui_plot::log_grid_spacer(10))
         .y_axis_formatter(|mark, _| format!("1e{:.0}", mark.value))
         .label_formatter(move |pos| {
@@ -150,19 +132,47 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             };
             Some(format!("{x}\nresidual {:.3e}", 10f64.powf(p.y)))
         })
-        .show(ui, |plot| {
-            plot.line(
-                Line::new("residual", pts)
-                    .color(Color32::from_rgb(120, 190, 255))
-                    .width(2.0),
-            );
-            if s.threshold > 0.0 {
-                plot.hline(
-                    HLine::new("tolerance", s.threshold.log10())
-                        .color(Color32::from_rgb(90, 220, 120)),
-                );
-            }
-        });
+        .show(ui, |plot| super::figure_plot::draw(plot, &fig));
+}
+
+/// The residual against step or solver time, on a log scale, as a figure (drawn, and saved by
+/// "💾 plot"). Very long traces are thinned to about 4000 points; the last point is always kept.
+pub fn figure(s: &super::live_run::LiveState, time_axis: bool) -> Figure {
+    let every = (s.trace.len() / 4000).max(1);
+    let pts: Vec<[f64; 2]> = s
+        .trace
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i % every == 0 || *i + 1 == s.trace.len())
+        .filter(|(_, p)| p.residual > 0.0)
+        .map(|(_, p)| {
+            let x = if time_axis {
+                p.elapsed_s * 1e6
+            } else {
+                p.step as f64
+            };
+            [x, p.residual.log10()]
+        })
+        .collect();
+    let mut fig = Figure::new(
+        "Convergence",
+        if time_axis {
+            "solver time (µs)"
+        } else {
+            "step"
+        },
+        "|t − achieved|",
+    )
+    .y_log10()
+    .with(Series::line("residual", [120, 190, 255], pts).width(2.0));
+    if s.threshold > 0.0 {
+        fig = fig.with(Series::hline(
+            "tolerance",
+            [90, 220, 120],
+            s.threshold.log10(),
+        ));
+    }
+    fig
 }
 
 fn region_ui(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {

@@ -380,7 +380,13 @@ impl Explorer {
             Command::RestoreSession(file) => {
                 s.saved.choices = file.choices.clone();
                 s.saved.view = file.view.clone();
-                s.pinned = file.pinned.clone().map(Arc::new);
+                s.pinned = None;
+                s.pin_job = file.pinned.clone().map(|a| {
+                    let image = s.image.clone();
+                    Job::start("solve-a", self.exec, &self.ctx, move |_| {
+                        super::ab_view::Pinned::solve(&image, (a.x, a.y), &a.choices)
+                    })
+                });
                 self.apply(Command::SettingsChanged);
                 match (file.selection, file.region()) {
                     (super::session_file::SavedSelection::Pixel { x, y }, _) => {
@@ -565,6 +571,13 @@ impl Explorer {
         super::export_jobs::poll(s);
         super::envelope_jobs::poll(s);
         super::mismatch_jobs::poll(s);
+        if let Some(result) = s.pin_job.as_mut().and_then(|j| j.poll()) {
+            s.pin_job = None;
+            match result {
+                Ok(a) => s.pinned = Some(Arc::new(a)),
+                Err(e) => s.error(format!("the session's A: {e}")),
+            }
+        }
         if let Some(result) = s.plot_export.as_mut().and_then(|j| j.poll()) {
             s.plot_export = None;
             match result {
@@ -758,7 +771,7 @@ impl eframe::App for Explorer {
                 ui.columns(2, |cols| {
                     self.image_view.ui(&mut cols[0], &self.session, &mut out);
                     let mut cancel = false;
-                    compare_view::ui(&mut cols[1], &mut self.session, &mut cancel);
+                    compare_view::ui(&mut cols[1], &mut self.session, &mut cancel, &mut out);
                     if cancel {
                         out.push(Command::CancelCompare);
                     }

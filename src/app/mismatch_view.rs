@@ -8,6 +8,8 @@ use super::figure_plot::rgb;
 use super::session::{Selection, Session};
 use crate::core::builtin::{ILLUMINANTS, RESPONSES};
 use crate::core::figure::{Figure, Series};
+use crate::core::mismatch::Viewing;
+use crate::core::space::Mode;
 use egui::{Color32, RichText};
 use egui_plot::{Legend, Plot};
 
@@ -150,7 +152,7 @@ fn controls(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
 }
 
 fn swatch(ui: &mut egui::Ui, rgb8: [u8; 3], tip: String) {
-    let (rect, resp) = ui.allocate_exact_size(egui::vec2(64.0, 40.0), egui::Sense::hover());
+    let (rect, resp) = ui.allocate_exact_size(egui::vec2(44.0, 24.0), egui::Sense::hover());
     ui.painter()
         .rect_filled(rect, 3.0, Color32::from_rgb(rgb8[0], rgb8[1], rgb8[2]));
     ui.painter().rect_stroke(
@@ -162,63 +164,79 @@ fn swatch(ui: &mut egui::Ui, rgb8: [u8; 3], tip: String) {
     resp.on_hover_text(tip);
 }
 
-/// The swatch table: a row per viewing, a column per spectrum.
+/// A column heading: `reference`, `under ILLUMINANT` or the other observer's name.
+fn short_label(reference: &Viewing, v: &Viewing) -> String {
+    if v.response != reference.response {
+        v.response.clone()
+    } else if v.mode != reference.mode {
+        match &v.mode {
+            Mode::Reflectance { illuminant } => format!("under {illuminant}"),
+            Mode::Emission => "emission".into(),
+        }
+    } else {
+        "reference".into()
+    }
+}
+
+/// The swatch table: a row per spectrum, a column per viewing, each swatch with its ΔE₀₀ against
+/// the first row's under the same viewing.
 fn table(ui: &mut egui::Ui, session: &Session) {
     let Some(shown) = &session.mismatch.shown else {
         return;
     };
     let names = &shown.metamers.names;
-    egui::ScrollArea::horizontal()
-        .id_salt("mismatch_table")
+    ui.weak(
+        "Each swatch: the spectrum's colour under that viewing, and ΔE₀₀ from the first row's.",
+    );
+    egui::Grid::new("mismatch_swatches")
+        .num_columns(shown.rows.len() + 1)
+        .spacing([12.0, 4.0])
+        .striped(true)
         .show(ui, |ui| {
-            egui::Grid::new("mismatch_swatches")
-                .num_columns(names.len() + 1)
-                .spacing([10.0, 6.0])
-                .show(ui, |ui| {
-                    ui.label("");
-                    for (k, n) in names.iter().enumerate() {
-                        ui.add_sized(
-                            [90.0, 30.0],
-                            egui::Label::new(RichText::new(n).small().color(colour_of(k, n)))
-                                .wrap(),
-                        );
-                    }
-                    ui.end_row();
-                    for row in &shown.rows {
-                        ui.label(&row.viewing.label);
-                        for (k, sw) in row.swatches.iter().enumerate() {
-                            ui.vertical(|ui| {
-                                swatch(
-                                    ui,
-                                    sw.srgb8,
-                                    format!(
-                                        "{}\nXYZ {:.4}, {:.4}, {:.4}\nL*a*b* {:.2}, {:.2}, {:.2}{}",
-                                        names[k],
-                                        sw.xyz.0[0],
-                                        sw.xyz.0[1],
-                                        sw.xyz.0[2],
-                                        sw.lab.0[0],
-                                        sw.lab.0[1],
-                                        sw.lab.0[2],
-                                        if sw.clipped {
-                                            "\n(outside sRGB: shown clipped)"
-                                        } else {
-                                            ""
-                                        }
-                                    ),
-                                );
-                                if k == 0 {
-                                    ui.weak("reference");
+            ui.label("");
+            for row in &shown.rows {
+                ui.label(RichText::new(short_label(&shown.rows[0].viewing, &row.viewing)).strong())
+                    .on_hover_text(&row.viewing.label);
+            }
+            ui.end_row();
+            for (k, n) in names.iter().enumerate() {
+                ui.label(RichText::new(n).color(colour_of(k, n)));
+                for row in &shown.rows {
+                    let sw = &row.swatches[k];
+                    ui.horizontal(|ui| {
+                        swatch(
+                            ui,
+                            sw.srgb8,
+                            format!(
+                                "{n}\n{}\nXYZ {:.4}, {:.4}, {:.4}\nL*a*b* {:.2}, {:.2}, {:.2}{}",
+                                row.viewing.label,
+                                sw.xyz.0[0],
+                                sw.xyz.0[1],
+                                sw.xyz.0[2],
+                                sw.lab.0[0],
+                                sw.lab.0[1],
+                                sw.lab.0[2],
+                                if sw.clipped {
+                                    "\n(outside sRGB: shown clipped)"
                                 } else {
-                                    let strong = sw.delta_e >= 1.0;
-                                    let text = RichText::new(format!("ΔE₀₀ {:.2}", sw.delta_e));
-                                    ui.label(if strong { text.strong() } else { text });
+                                    ""
                                 }
+                            ),
+                        );
+                        if k == 0 {
+                            ui.weak("ref.");
+                        } else {
+                            let text = RichText::new(format!("{:.2}", sw.delta_e));
+                            ui.label(if sw.delta_e >= 1.0 {
+                                text.strong()
+                            } else {
+                                text
                             });
                         }
-                        ui.end_row();
-                    }
-                });
+                    });
+                }
+                ui.end_row();
+            }
         });
     if let Some(note) = &shown.relit_note {
         ui.weak(format!("No relit row: {note}"));
@@ -310,6 +328,7 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             super::figure_plot::export_menu(ui, &fig, out);
         });
         Plot::new("mismatch_spectra")
+            .height(360.0)
             .legend(Legend::default().follow_insertion_order(true))
             .x_axis_label(fig.x_label.clone())
             .y_axis_label(fig.y_label.clone())

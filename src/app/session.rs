@@ -189,6 +189,8 @@ pub struct Session {
     pub mismatch: super::mismatch_jobs::MismatchState,
     /// Spectrum A of the A/B view.
     pub pinned: Option<Arc<super::ab_view::Pinned>>,
+    /// A being solved again from a session file.
+    pub pin_job: Option<Job<Result<super::ab_view::Pinned, String>>>,
     /// A plot being written to a file.
     pub plot_export: Option<Job<Result<std::path::PathBuf, String>>>,
     /// An image being loaded, with its display form.
@@ -229,6 +231,7 @@ impl Session {
             envelope: Default::default(),
             mismatch: Default::default(),
             pinned: None,
+            pin_job: None,
             plot_export: None,
             load_job: None,
             notice: None,
@@ -262,6 +265,7 @@ impl Session {
             || self.envelope.job.is_some()
             || self.mismatch.job.is_some()
             || self.plot_export.is_some()
+            || self.pin_job.is_some()
             || self.live.as_ref().is_some_and(|l| l.state.playing)
     }
 }

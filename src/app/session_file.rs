@@ -5,14 +5,16 @@
 //! {"format": "metamer-session", "version": 1, "image": "photo.png" | null (the built-in scene),
 //!  "choices": {…}, "settings": {…}, "view": {…},
 //!  "selection": {"kind": "pixel", "x": 10, "y": 20} | {"kind": "region", …} | {"kind": "none"},
-//!  "pinned": {…} | null}
+//!  "pinned": {"x": 10, "y": 20, "choices": {…}} | null}
 //! ```
 //!
-//! `settings` is what the choices build, written for people and scripts reading the file; loading
-//! uses `choices`. A file is written through [`PartialFile`] (never half-written) and checked in
+//! A session keeps inputs, not results: the picks and their settings. On loading, the pick is
+//! solved again and so is A (in the background), exactly as when they were made. `settings` is
+//! what the choices build, written for people and scripts reading the file; loading uses
+//! `choices`. Missing `choices` or `view` fields take their defaults, so a hand-written session
+//! need only say what differs. A file is written through [`PartialFile`] (never half-written) and checked in
 //! full before anything of the running session changes.
 
-use super::ab_view::Pinned;
 use super::choices::Choices;
 use super::session::{Selection, Session, ViewOptions};
 use crate::core::partial_file::{write_error, PartialFile};
@@ -44,6 +46,17 @@ pub enum SavedSelection {
     },
 }
 
+/// A pick with its own settings: spectrum A of the A/B view.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SavedPick {
+    /// Column.
+    pub x: usize,
+    /// Row.
+    pub y: usize,
+    /// The settings it was solved with.
+    pub choices: Choices,
+}
+
 /// A saved session.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SessionFile {
@@ -56,13 +69,16 @@ pub struct SessionFile {
     /// The settings panel's choices.
     pub choices: Choices,
     /// The core settings the choices build (informative).
+    #[serde(default)]
     pub settings: Option<Settings>,
     /// The view options.
+    #[serde(default)]
     pub view: ViewOptions,
     /// The selection.
     pub selection: SavedSelection,
-    /// Spectrum A of the A/B view.
-    pub pinned: Option<Pinned>,
+    /// A of the A/B view.
+    #[serde(default)]
+    pub pinned: Option<SavedPick>,
 }
 
 impl SessionFile {
@@ -85,7 +101,11 @@ impl SessionFile {
                     height: r.height,
                 },
             },
-            pinned: session.pinned.as_deref().cloned(),
+            pinned: session.pinned.as_ref().map(|a| SavedPick {
+                x: a.pixel.0,
+                y: a.pixel.1,
+                choices: a.choices.clone(),
+            }),
         }
     }
 
@@ -147,6 +167,12 @@ pub fn load(path: &Path) -> Result<SessionFile, String> {
         .to_settings()
         .prepare()
         .map_err(|e| format!("{at}: the saved settings do not build: {e}"))?;
+    if let Some(a) = &file.pinned {
+        a.choices
+            .to_settings()
+            .prepare()
+            .map_err(|e| format!("{at}: A's saved settings do not build: {e}"))?;
+    }
     if let Some(image) = &file.image {
         if !image.is_file() {
             return Err(format!("{at}: its image {} is not a file", image.display()));

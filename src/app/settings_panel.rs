@@ -4,11 +4,13 @@
 
 use super::choices::{BasisChoice, Choices, ConstraintChoice};
 use super::command::Command;
+use super::figure_plot::rgb;
 use super::session::Session;
 use super::spectrum_view::channel_colour;
 use crate::core::builtin::{ILLUMINANTS, RESPONSES};
+use crate::core::figure::{Figure, Series};
 use egui::{Color32, DragValue};
-use egui_plot::{Legend, Line, Plot};
+use egui_plot::{Legend, Plot};
 
 /// The panel.
 pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
@@ -22,7 +24,7 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             ui.colored_label(Color32::LIGHT_RED, format!("⚠ {e}"));
         }
         ui.separator();
-        curves_ui(ui, session);
+        curves_ui(ui, session, out);
     });
 }
 
@@ -354,7 +356,7 @@ pub(super) fn path_ui(ui: &mut egui::Ui, id: &str, value: &mut String, tip: &str
     ui.data_mut(|d| d.insert_temp(id, text));
 }
 
-fn curves_ui(ui: &mut egui::Ui, session: &Session) {
+fn curves_ui(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {
     let Ok(setup) = &session.setup else { return };
     let wl = setup.settings.grid.wavelengths_nm();
     for (title, curves, id) in [
@@ -365,26 +367,25 @@ fn curves_ui(ui: &mut egui::Ui, session: &Session) {
         ),
         ("Basis functions", &setup.system.basis, "basis_plot"),
     ] {
-        ui.label(title);
+        let mut fig = Figure::new(title, "wavelength (nm)", "");
+        for (c, v) in curves.values.iter().enumerate() {
+            let pts = wl.iter().zip(v).map(|(x, y)| [*x, *y]).collect();
+            fig = fig.with(Series::line(
+                curves.labels[c].clone(),
+                rgb(channel_colour(c)),
+                pts,
+            ));
+        }
+        ui.horizontal(|ui| {
+            ui.label(title);
+            super::figure_plot::export_menu(ui, &fig, out);
+        });
         Plot::new(id)
             .height(140.0)
             .legend(Legend::default())
             .x_axis_label("nm")
             .allow_scroll(false)
-            .show(ui, |plot| {
-                for (c, v) in curves.values.iter().enumerate() {
-                    plot.line(
-                        Line::new(
-                            curves.labels[c].clone(),
-                            wl.iter()
-                                .zip(v)
-                                .map(|(x, y)| [*x, *y])
-                                .collect::<egui_plot::PlotPoints>(),
-                        )
-                        .color(channel_colour(c)),
-                    );
-                }
-            });
+            .show(ui, |plot| super::figure_plot::draw(plot, &fig));
     }
     if setup.space.raw.resampled {
         ui.weak("The response curves were resampled onto the 5 nm grid.");
