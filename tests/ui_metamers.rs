@@ -76,6 +76,21 @@ fn the_envelope_is_shaded_behind_the_pick_with_its_time() {
         .query_by_label_contains("single samples can take any value")
         .is_none());
 
+    // Only a view that shows it computes it: a setting changed on the Slices tab starts no
+    // envelope; back in Explore the band is computed for the new settings.
+    h.get_by_label("Slices").click();
+    settle(&mut h);
+    let before = h.state().session.envelope.generation;
+    set_constraints(&mut h, box_and_slope());
+    let e = &h.state().session.envelope;
+    assert!(e.job.is_none());
+    assert_eq!(e.generation, before);
+    h.get_by_label("Explore").click();
+    settle(&mut h);
+    let e = &h.state().session.envelope;
+    assert!(e.generation > before);
+    assert!(e.shown.as_ref().unwrap().region.max_step.is_finite());
+
     // The envelope checkbox turns it off; nothing is computed or drawn.
     h.get_by_label("envelope").click();
     settle(&mut h);
@@ -249,6 +264,8 @@ fn a_b_compares_two_settings_for_one_pick() {
     // The differing setting is in the table, both ways.
     h.get_by_label("nonneg");
     h.get_by_label("box:0,1 slope:0.01");
+    // Both times come from live runs, and say so.
+    assert_eq!(h.get_all_by_label_contains("µs (live run)").count(), 2);
     let b = metamer::app::ab_view::Pinned::current(&h.state().session).unwrap();
     assert_ne!(a.values, b.values);
     // The same colour, two metamers.
@@ -313,6 +330,11 @@ fn a_session_saves_and_opens_as_it_was() {
         a.live.as_ref().unwrap().state.values
     );
     g.get_by_label("session opened");
+    // The restored A was solved in one go: its time says so, beside B's live run.
+    g.get_by_label("A/B").click();
+    settle(&mut g);
+    g.get_by_label_contains("µs (one solve)");
+    g.get_by_label_contains("µs (live run)");
 
     // Bad files change nothing and say why in one line.
     let before = g.state().session.saved.clone();

@@ -39,6 +39,28 @@ pub struct Pinned {
     pub steps: usize,
     /// Solver time, s.
     pub elapsed_s: f64,
+    /// How that time was taken: a live run is driven a step at a time and records a trace point
+    /// per step, so its time is not comparable with one uninterrupted solve.
+    pub timed: Timing,
+}
+
+/// Where a [`Pinned`] solver time comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Timing {
+    /// The convergence view's step-by-step run, with its per-step trace.
+    LiveRun,
+    /// One uninterrupted solve by the core (an A restored from a session).
+    OneSolve,
+}
+
+impl Timing {
+    /// A short label for the table.
+    fn label(self) -> &'static str {
+        match self {
+            Timing::LiveRun => "live run",
+            Timing::OneSolve => "one solve",
+        }
+    }
 }
 
 impl Pinned {
@@ -79,6 +101,7 @@ impl Pinned {
             residual: s.residual,
             steps: s.steps,
             elapsed_s: s.elapsed.as_secs_f64(),
+            timed: Timing::OneSolve,
             status: s.status,
             values: s.values,
         })
@@ -104,6 +127,7 @@ impl Pinned {
             residual: s.residual_norm(),
             steps: s.steps(),
             elapsed_s: s.trace.last().map_or(0.0, |p| p.elapsed_s),
+            timed: Timing::LiveRun,
         })
     }
 }
@@ -170,7 +194,7 @@ fn rows(a: &Pinned, b: &Pinned) -> Vec<(&'static str, String, String)> {
             p.status.name().to_string(),
             p.steps.to_string(),
             format!("{:.3e}", p.residual),
-            format!("{:.1} µs", p.elapsed_s * 1e6),
+            format!("{:.1} µs ({})", p.elapsed_s * 1e6, p.timed.label()),
         ]
     };
     let names = [
@@ -239,7 +263,13 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
                     ui.label(RichText::new("B").color(B_COLOUR).strong());
                     ui.end_row();
                     for (name, x, y) in rows(&a, b) {
-                        ui.label(name);
+                        let label = ui.label(name);
+                        if name == "solver time" {
+                            label.on_hover_text(
+                                "A live run takes one step at a time and records each for the convergence plot; \
+                                 an A restored from a session is solved in one go. Compare times of the same kind.",
+                            );
+                        }
                         let differs = x != y;
                         let cell = |t: String| {
                             if differs {
