@@ -24,6 +24,18 @@ struct Limits {
     band_nm: Option<(f64, f64)>,
 }
 
+impl Limits {
+    /// lo ≤ S ≤ hi and nothing else.
+    fn boxed(lo: f64, hi: f64) -> Limits {
+        Limits {
+            lo,
+            hi,
+            slope: None,
+            band_nm: None,
+        }
+    }
+}
+
 fn setup(response: &str, mode: &str, constraints: &[&str]) -> Setup {
     Settings {
         response: response.into(),
@@ -166,10 +178,8 @@ fn box_and_slope_bounds_equal_an_independent_simplex() {
     let mut rng = StdRng::seed_from_u64(0x5eed_7a11);
     let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.04"]);
     let limits = Limits {
-        lo: 0.0,
-        hi: 1.0,
         slope: Some(0.04),
-        band_nm: None,
+        ..Limits::boxed(0.0, 1.0)
     };
     for _ in 0..4 {
         let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
@@ -182,12 +192,7 @@ fn box_and_slope_bounds_equal_an_independent_simplex() {
 fn box_only_bounds_equal_the_simplex_and_are_mostly_the_box() {
     let mut rng = StdRng::seed_from_u64(0xb0c5_0001);
     let s = setup("srgb", "reflectance:a", &["box:0,1"]);
-    let limits = Limits {
-        lo: 0.0,
-        hi: 1.0,
-        slope: None,
-        band_nm: None,
-    };
+    let limits = Limits::boxed(0.0, 1.0);
     let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
     let e = envelope(&s.system, &target, None).unwrap();
     assert_matches_reference(&s, &target, limits, &e, 1e-6);
@@ -199,12 +204,7 @@ fn box_only_bounds_equal_the_simplex_and_are_mostly_the_box() {
 fn window_means_equal_the_simplex() {
     let mut rng = StdRng::seed_from_u64(0x00ba_4d40);
     let s = setup("cie1931-xyz", "reflectance:d65", &["box:0,1"]);
-    let limits = Limits {
-        lo: 0.0,
-        hi: 1.0,
-        slope: None,
-        band_nm: None,
-    };
+    let limits = Limits::boxed(0.0, 1.0);
     let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
     let e = envelope(&s.system, &target, Some(40.0)).unwrap();
     assert_eq!(e.status, EnvelopeStatus::Solved);
@@ -245,10 +245,8 @@ fn band_constraint_bounds_equal_the_simplex() {
     let mut rng = StdRng::seed_from_u64(0x0bad_cafe);
     let s = setup("srgb", "reflectance:d65", &["box:0,1", "band:420,700"]);
     let limits = Limits {
-        lo: 0.0,
-        hi: 1.0,
-        slope: None,
         band_nm: Some((420.0, 700.0)),
+        ..Limits::boxed(0.0, 1.0)
     };
     let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
     let e = envelope(&s.system, &target, None).unwrap();
@@ -261,10 +259,8 @@ fn emission_bounds_equal_the_simplex_relative_to_their_scale() {
     let mut rng = StdRng::seed_from_u64(0xe111_5510);
     let s = setup("lms", "emission", &["nonneg", "slope:0.002"]);
     let limits = Limits {
-        lo: 0.0,
-        hi: f64::INFINITY,
         slope: Some(0.002),
-        band_nm: None,
+        ..Limits::boxed(0.0, f64::INFINITY)
     };
     let walk = Limits { hi: 0.02, ..limits };
     let target = s.space.target_of(&random_spectrum(&mut rng, &s, walk));
@@ -290,10 +286,8 @@ fn extreme_spectra_have_the_colour_and_attain_the_bounds() {
     let mut rng = StdRng::seed_from_u64(0x0e77_e4e5);
     let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
     let limits = Limits {
-        lo: 0.0,
-        hi: 1.0,
         slope: Some(0.05),
-        band_nm: None,
+        ..Limits::boxed(0.0, 1.0)
     };
     let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
     let e = envelope(&s.system, &target, None).unwrap();
@@ -316,10 +310,8 @@ fn a_reconstruction_lies_inside_its_envelope() {
     let mut rng = StdRng::seed_from_u64(0x1a51_de00);
     let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
     let limits = Limits {
-        lo: 0.0,
-        hi: 1.0,
         slope: Some(0.05),
-        band_nm: None,
+        ..Limits::boxed(0.0, 1.0)
     };
     let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
     let solution = reconstruct(&target, &s).unwrap();
@@ -335,10 +327,8 @@ fn a_reconstruction_lies_inside_its_envelope() {
 fn unreachable_colours_are_infeasible_with_no_bounds() {
     let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
     let limits = Limits {
-        lo: 0.0,
-        hi: 1.0,
         slope: Some(0.05),
-        band_nm: None,
+        ..Limits::boxed(0.0, 1.0)
     };
     // A red no reflectance reaches, and a grey brighter than the perfect reflector.
     for rgb in [[1.4, 0.2, 0.1], [1.3, 1.3, 1.3]] {
@@ -369,12 +359,7 @@ fn unbounded_sides_are_reported_not_invented() {
     let grid = s.settings.grid;
     for i in 0..grid.len() {
         let w = unit(grid.len(), i);
-        let limits = Limits {
-            lo: 0.0,
-            hi: f64::INFINITY,
-            slope: None,
-            band_nm: None,
-        };
+        let limits = Limits::boxed(0.0, f64::INFINITY);
         let hi = reference(&s, &target.0, limits, &w, OptimizationDirection::Maximize).unwrap();
         assert_eq!(
             e.upper[i].is_none(),

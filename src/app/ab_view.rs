@@ -12,7 +12,6 @@ use crate::core::reconstruct::{reconstruct, Settings};
 use crate::core::solver::Status;
 use crate::core::space::Target;
 use egui::{Color32, RichText};
-use egui_plot::{Legend, Plot};
 
 /// Spectrum A: a finished reconstruction and everything it was made from.
 #[derive(Debug, Clone, PartialEq)]
@@ -315,11 +314,6 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
         ui.strong("Spectra");
         super::figure_plot::export_menu(ui, &fig, out);
     });
-    Plot::new("ab_spectra")
-        .legend(Legend::default().follow_insertion_order(true))
-        .x_axis_label(fig.x_label.clone())
-        .y_axis_label(fig.y_label.clone())
-        .include_y(0.0)
-        .label_formatter(|pos| super::spectrum_view::spectrum_hover(pos, 4))
+    super::figure_plot::spectra_plot("ab_spectra", &fig, 4)
         .show(ui, |plot| super::figure_plot::draw(plot, &fig));
 }

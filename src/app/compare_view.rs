@@ -11,7 +11,6 @@ use super::figure_plot::rgb;
 use super::session::Session;
 use crate::core::figure::{Figure, Series};
 use egui::Color32;
-use egui_plot::{Legend, Plot};
 
 /// Distinct line colours for the methods (none close to the truth's green).
 const PALETTE: [Color32; 16] = [
@@ -93,14 +92,9 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, cancel: &mut bool, out: &mut
     let plot_h = (ui.available_height() - table_h).max(160.0);
     let fig = figure(c);
     super::figure_plot::export_menu(ui, &fig, out);
-    Plot::new("compare")
+    super::figure_plot::spectra_plot("compare", &fig, 4)
         .height(plot_h)
-        .legend(Legend::default().follow_insertion_order(true))
-        .x_axis_label(fig.x_label.clone())
-        .y_axis_label(fig.y_label.clone())
-        .include_y(0.0)
         .include_y(1.0)
-        .label_formatter(|pos| super::spectrum_view::spectrum_hover(pos, 4))
         .show(ui, |plot| super::figure_plot::draw(plot, &fig));
     table_ui(ui, c);
 }

@@ -8,8 +8,30 @@ use super::command::Command;
 use crate::core::figure::{Figure, Marker, SeriesKind};
 use egui::Color32;
 use egui_plot::{
-    FilledArea, HLine, Line, LineStyle, MarkerShape, PlotPoints, PlotUi, Points, Polygon, VLine,
+    FilledArea, HLine, Legend, Line, LineStyle, MarkerShape, Plot, PlotPoints, PlotUi, Points,
+    Polygon, VLine,
 };
+
+/// A plot of spectra against wavelength, set up from its figure: the legend in the order the
+/// series were added, the figure's axis titles, y = 0 in view, and the wavelength and value on
+/// hover (`digits` decimals).
+pub fn spectra_plot(id: &str, fig: &Figure, digits: usize) -> Plot<'static> {
+    Plot::new(id)
+        .legend(Legend::default().follow_insertion_order(true))
+        .x_axis_label(fig.x_label.clone())
+        .y_axis_label(fig.y_label.clone())
+        .include_y(0.0)
+        .label_formatter(move |pos| super::spectrum_view::spectrum_hover(pos, digits))
+}
+
+/// The points that can be drawn: both coordinates finite (a gap in a series is a NaN).
+fn finite(points: &[[f64; 2]]) -> PlotPoints<'static> {
+    points
+        .iter()
+        .filter(|p| p[0].is_finite() && p[1].is_finite())
+        .copied()
+        .collect()
+}
 
 /// The egui colour of a series.
 pub fn colour(rgb: [u8; 3]) -> Color32 {
@@ -54,11 +76,7 @@ pub fn draw(plot: &mut PlotUi, figure: &Figure) {
                 radius,
                 marker,
             } => {
-                let pts: PlotPoints<'static> = points
-                    .iter()
-                    .filter(|p| p[0].is_finite() && p[1].is_finite())
-                    .copied()
-                    .collect();
+                let pts = finite(points);
                 let shape = match marker {
                     Marker::Circle => MarkerShape::Circle,
                     Marker::Cross => MarkerShape::Cross,
@@ -113,11 +131,7 @@ pub fn draw(plot: &mut PlotUi, figure: &Figure) {
                 points,
                 fill_opacity,
             } => {
-                let pts: PlotPoints<'static> = points
-                    .iter()
-                    .filter(|p| p[0].is_finite() && p[1].is_finite())
-                    .copied()
-                    .collect();
+                let pts = finite(points);
                 let fill = Color32::from_rgba_unmultiplied(
                     s.colour[0],
                     s.colour[1],

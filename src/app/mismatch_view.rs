@@ -11,7 +11,6 @@ use crate::core::figure::{Figure, Series};
 use crate::core::mismatch::Viewing;
 use crate::core::space::Mode;
 use egui::{Color32, RichText};
-use egui_plot::{Legend, Plot};
 
 /// Distinct line colours for the spectra (the first is the reconstruction's white).
 const PALETTE: [Color32; 8] = [
@@ -152,16 +151,8 @@ fn controls(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
 }
 
 fn swatch(ui: &mut egui::Ui, rgb8: [u8; 3], tip: String) {
-    let (rect, resp) = ui.allocate_exact_size(egui::vec2(44.0, 24.0), egui::Sense::hover());
-    ui.painter()
-        .rect_filled(rect, 3.0, Color32::from_rgb(rgb8[0], rgb8[1], rgb8[2]));
-    ui.painter().rect_stroke(
-        rect,
-        3.0,
-        egui::Stroke::new(1.0, Color32::GRAY),
-        egui::StrokeKind::Inside,
-    );
-    resp.on_hover_text(tip);
+    let colour = super::figure_plot::colour(rgb8);
+    super::spectrum_view::swatch_sized(ui, colour, egui::vec2(44.0, 24.0), &tip);
 }
 
 /// A column heading: `reference`, `under ILLUMINANT` or the other observer's name.
@@ -327,13 +318,8 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             ui.strong("The spectra");
             super::figure_plot::export_menu(ui, &fig, out);
         });
-        Plot::new("mismatch_spectra")
+        super::figure_plot::spectra_plot("mismatch_spectra", &fig, 4)
             .height(360.0)
-            .legend(Legend::default().follow_insertion_order(true))
-            .x_axis_label(fig.x_label.clone())
-            .y_axis_label(fig.y_label.clone())
-            .include_y(0.0)
-            .label_formatter(|pos| super::spectrum_view::spectrum_hover(pos, 4))
             .show(ui, |plot| super::figure_plot::draw(plot, &fig));
     }
 }

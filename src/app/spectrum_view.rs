@@ -10,7 +10,6 @@ use crate::core::figure::{Figure, Series};
 use crate::core::scene::truth_in_mode;
 use crate::core::space::Mode;
 use egui::Color32;
-use egui_plot::{Legend, Plot};
 
 /// Colours of the plotted series.
 pub const SPECTRUM: Color32 = Color32::from_rgb(250, 250, 250);
@@ -323,13 +322,8 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     let row = ui.text_style_height(&egui::TextStyle::Body);
     let swatch_h = 3.2 * row + lines * row;
     let plot_h = (ui.available_height() - swatch_h).max(120.0);
-    Plot::new("spectrum")
+    super::figure_plot::spectra_plot("spectrum", &fig, 5)
         .height(plot_h)
-        .legend(Legend::default().follow_insertion_order(true))
-        .x_axis_label(fig.x_label.clone())
-        .y_axis_label(fig.y_label.clone())
-        .include_y(0.0)
-        .label_formatter(|pos| spectrum_hover(pos, 5))
         .show(ui, |plot| super::figure_plot::draw(plot, &fig));
     if let Some((text, colour)) = caption {
         ui.colored_label(colour, text);
@@ -343,8 +337,9 @@ pub fn display_colour(rgb: [f64; 3]) -> Color32 {
     Color32::from_rgb(e[0], e[1], e[2])
 }
 
-fn swatch(ui: &mut egui::Ui, colour: Color32, tip: &str) {
-    let (rect, resp) = ui.allocate_exact_size(egui::vec2(36.0, 24.0), egui::Sense::hover());
+/// A colour swatch of `size` points with a grey outline and its explanation on hover.
+pub fn swatch_sized(ui: &mut egui::Ui, colour: Color32, size: egui::Vec2, tip: &str) {
+    let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::hover());
     ui.painter().rect_filled(rect, 3.0, colour);
     ui.painter().rect_stroke(
         rect,
@@ -360,6 +355,10 @@ fn numbers(v: &[f64]) -> String {
         .map(|x| format!("{x:.5}"))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+fn swatch(ui: &mut egui::Ui, colour: Color32, tip: &str) {
+    swatch_sized(ui, colour, egui::vec2(36.0, 24.0), tip);
 }
 
 fn swatches_ui(ui: &mut egui::Ui, session: &Session) {
