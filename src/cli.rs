@@ -115,7 +115,7 @@ pub struct EnvelopeArgs {
     /// What the --rgb numbers are: a target in the response space, or an sRGB pixel to map into it.
     #[arg(long, value_enum, default_value_t = RgbSpace::Target)]
     pub rgb_space: RgbSpace,
-    /// The output format: json, or csv (wavelength_nm,lower,upper; empty where unbounded).
+    /// The output format: json, or csv (wavelength_nm,lower,upper; empty where unbounded; the header alone when infeasible).
     #[arg(long, value_enum, default_value_t = Format::Json)]
     pub format: Format,
 }
@@ -443,8 +443,14 @@ fn run_envelope(args: &EnvelopeArgs) -> Result<(), Error> {
         Format::Json => envelope_json(&e, &target, &setup).to_string() + "\n",
         Format::Csv => {
             let cell = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
+            // Infeasible: the header alone (an empty cell means unbounded, not "no spectrum").
             let mut out = String::from("wavelength_nm,lower,upper\n");
-            for (i, nm) in e.wavelengths_nm.iter().enumerate() {
+            let rows = if e.status == EnvelopeStatus::Infeasible {
+                0
+            } else {
+                e.wavelengths_nm.len()
+            };
+            for (i, nm) in e.wavelengths_nm.iter().take(rows).enumerate() {
                 let (lo, hi) = (e.lower.get(i).copied(), e.upper.get(i).copied());
                 out += &format!("{nm},{},{}\n", cell(lo.flatten()), cell(hi.flatten()));
             }

@@ -658,25 +658,49 @@ fn envelope_prints_the_contract_and_matches_the_core() {
     assert_eq!(v["wavelengths_nm"].as_array().unwrap().len(), 81);
     assert_eq!(lower.len(), 81);
     for i in 0..81 {
-        assert_eq!(lower[i].as_f64(), core.lower[i]);
-        assert_eq!(upper[i].as_f64(), core.upper[i]);
+        // The same programmes in another process: equal to the last digits the JSON keeps.
+        let close = |json: &Value, core: Option<f64>| {
+            (json.as_f64().unwrap() - core.unwrap()).abs() <= 1e-12
+        };
+        assert!(close(&lower[i], core.lower[i]), "{i}");
+        assert!(close(&upper[i], core.upper[i]), "{i}");
         assert!(core.lower[i].unwrap() <= core.upper[i].unwrap());
     }
-    // Window means: the same shape, tighter.
-    let o = metamer(&[
-        "envelope",
-        "--rgb",
-        "0.31,0.42,0.22",
-        "--mode",
-        "reflectance",
-        "--constraint",
-        "box:0,1",
-        "--band",
-        "40",
-    ]);
-    let w: Value = serde_json::from_str(&stdout(&o)).unwrap();
-    assert_eq!(w["window_nm"], 40.0);
-    assert_eq!(w["lower"].as_array().unwrap().len(), 81);
+    // Under a box alone, window means are bounded tighter than single samples.
+    let box_only = |band: &[&str]| {
+        let mut args = vec![
+            "envelope",
+            "--rgb",
+            "0.31,0.42,0.22",
+            "--mode",
+            "reflectance",
+            "--constraint",
+            "box:0,1",
+        ];
+        args.extend_from_slice(band);
+        let o = metamer(&args);
+        serde_json::from_str::<Value>(&stdout(&o)).unwrap()
+    };
+    let width = |v: &Value| -> f64 {
+        let (lo, hi) = (
+            v["lower"].as_array().unwrap(),
+            v["upper"].as_array().unwrap(),
+        );
+        assert_eq!(lo.len(), 81);
+        lo.iter()
+            .zip(hi)
+            .map(|(l, h)| h.as_f64().unwrap() - l.as_f64().unwrap())
+            .sum()
+    };
+    let (single, windows) = (box_only(&[]), box_only(&["--band", "40"]));
+    assert!(single["window_nm"].is_null());
+    assert_eq!(windows["window_nm"], 40.0);
+    assert!(
+        width(&windows) < 0.95 * width(&single),
+        "{} {}",
+        width(&windows),
+        width(&single)
+    );
 }
 
 #[test]
@@ -695,6 +719,20 @@ fn envelope_says_infeasible_and_gives_no_bounds() {
     assert_eq!(v["status"], "infeasible");
     assert!(v["lower"].is_null() && v["upper"].is_null());
     assert!(stderr(&o).starts_with("infeasible:"), "{}", stderr(&o));
+    // As CSV: the header and no rows (an empty cell would read as unbounded).
+    let o = metamer(&[
+        "envelope",
+        "--rgb",
+        "1.5,0.1,0.1",
+        "--mode",
+        "reflectance",
+        "--constraint",
+        "box:0,1",
+        "--format",
+        "csv",
+    ]);
+    assert!(o.status.success());
+    assert_eq!(stdout(&o), "wavelength_nm,lower,upper\n");
     // Unbounded sides print as null, not as a number.
     let o = metamer(&["envelope", "--rgb", "0.1,0.1,0.1", "--constraint", "none"]);
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();

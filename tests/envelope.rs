@@ -216,7 +216,12 @@ fn window_means_equal_the_simplex() {
             .map(|j| (grid.wavelength_nm(j) - centre).abs() <= 20.0 + 1e-9)
             .collect();
         let n = inside.iter().filter(|b| **b).count() as f64;
-        assert_eq!(n, if (5..=75).contains(&i) { 9.0 } else { n });
+        // Nine samples (±4) inside the grid, fewer where the window is clipped at its ends.
+        if (4..=76).contains(&i) {
+            assert_eq!(n, 9.0);
+        } else {
+            assert!(n < 9.0);
+        }
         let w: Vec<f64> = inside
             .iter()
             .map(|&b| if b { 1.0 / n } else { 0.0 })

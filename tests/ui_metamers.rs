@@ -177,6 +177,8 @@ fn the_mismatch_view_shows_metamers_apart_under_another_light() {
         shown.rows[1].viewing.label
     );
     // Emission: nothing relights a light; the view says so and offers reflectance.
+    // (The illuminant last chosen for reflectance is A; the button reads under D65 all the same.)
+    h.state_mut().session.saved.choices.illuminant = "a".into();
     h.get_by_label("emission").click();
     settle(&mut h);
     let shown = h.state().session.mismatch.shown.clone().unwrap();
@@ -185,6 +187,7 @@ fn the_mismatch_view_shows_metamers_apart_under_another_light() {
     h.get_by_label("Read as reflectance under D65").click();
     settle(&mut h);
     assert!(h.state().session.saved.choices.reflectance);
+    assert_eq!(h.state().session.saved.choices.illuminant, "d65");
     assert_eq!(
         h.state()
             .session
@@ -282,6 +285,41 @@ fn a_b_compares_two_settings_for_one_pick() {
     let s = &h.state().session;
     assert_eq!(s.saved.choices, a.choices);
     assert_eq!(s.selection, Selection::Pixel { x, y });
+
+    // B may read colours in another space, even with four channels: A keeps its own colours.
+    let dir = out_dir("ab-four");
+    let camera = dir.join("four.csv");
+    let mut csv = String::from("wavelength_nm,c1,c2,c3,c4\n");
+    for nm in (380..=780).step_by(5) {
+        let g = |c: f64| (-((nm as f64 - c) / 25.0).powi(2) / 2.0).exp();
+        csv += &format!("{nm},{},{},{},{}\n", g(450.0), g(520.0), g(590.0), g(650.0));
+    }
+    std::fs::write(&camera, csv).unwrap();
+    h.state_mut().session.saved.choices.response = camera.display().to_string();
+    h.state_mut().command(Command::SettingsChanged);
+    settle(&mut h);
+    assert_eq!(
+        h.state().session.setup.as_ref().unwrap().space.channels(),
+        4
+    );
+    // (Still on the A/B tab, whose heading is "A/B" too.)
+    assert_eq!(h.state().session.saved.view.tab, Tab::AB);
+    h.get_by_label_contains("different response spaces");
+    h.get_by_label("xy").click();
+    settle(&mut h);
+    assert_eq!(h.state().session.saved.view.tab, Tab::Chromaticity);
+    let fig = metamer::app::chromaticity_view::figure(&h.state().session);
+    let point = fig
+        .series
+        .iter()
+        .find(|s| s.name == "A")
+        .expect("A in the diagram");
+    let SeriesKind::Points { points, .. } = &point.kind else {
+        panic!("A is a point");
+    };
+    let [x0, y0, z0] = a.target_xyz.0;
+    let sum = x0 + y0 + z0;
+    assert!((points[0][0] - x0 / sum).abs() < 1e-12 && (points[0][1] - y0 / sum).abs() < 1e-12);
 }
 
 #[test]

@@ -6,11 +6,13 @@ use super::choices::Choices;
 use super::command::Command;
 use super::figure_plot::rgb;
 use super::session::{Selection, Session};
+use crate::core::colorimetry::Xyz;
 use crate::core::figure::{Figure, Series};
 use crate::core::image::LinearImage;
 use crate::core::reconstruct::{reconstruct, Settings};
 use crate::core::solver::Status;
 use crate::core::space::Target;
+use crate::core::srgb::LinearSrgb;
 use egui::{Color32, RichText};
 
 /// Spectrum A: a finished reconstruction and everything it was made from.
@@ -30,6 +32,11 @@ pub struct Pinned {
     pub values: Vec<f64>,
     /// Its colour.
     pub achieved: Vec<f64>,
+    /// The target in XYZ, through A's own response space (for the xy diagram: the current
+    /// settings may read colours in another space, even with another channel count).
+    pub target_xyz: Xyz,
+    /// The achieved colour as linear sRGB, through A's own space (its swatch).
+    pub achieved_linear_srgb: LinearSrgb,
     /// How the run ended.
     pub status: Status,
     /// ‖t − achieved‖.
@@ -95,6 +102,8 @@ impl Pinned {
             image: image.name.clone(),
             choices: choices.clone(),
             settings: setup.settings.clone(),
+            target_xyz: setup.space.xyz_of(&target.0),
+            achieved_linear_srgb: setup.space.linear_srgb_of(&s.achieved.0),
             target,
             achieved: s.achieved.0.clone(),
             residual: s.residual,
@@ -120,7 +129,11 @@ impl Pinned {
             choices: session.saved.choices.clone(),
             settings: setup.settings.clone(),
             target: s.target.clone(),
+            target_xyz: setup.space.xyz_of(&s.target.0),
             values: s.values.clone(),
+            achieved_linear_srgb: setup
+                .space
+                .linear_srgb_of(&setup.space.achieved(&s.values).0),
             achieved: setup.space.achieved(&s.values).0,
             status,
             residual: s.residual_norm(),
@@ -283,15 +296,15 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
                     }
                 });
             ui.horizontal(|ui| {
-                if let Ok(setup) = &session.setup {
-                    if setup.space.channels() == 3 {
-                        for (label, p) in [("A", &*a), ("B", b)] {
-                            let c = super::spectrum_view::display_colour(setup.space.linear_srgb_of(&p.achieved).0);
-                            let (rect, resp) = ui.allocate_exact_size(egui::vec2(56.0, 32.0), egui::Sense::hover());
-                            ui.painter().rect_filled(rect, 3.0, c);
-                            resp.on_hover_text(format!("{label}'s colour, as sRGB"));
-                        }
-                    }
+                // Each in its own space, so A and B show as they are whatever their settings.
+                for (label, p) in [("A", &*a), ("B", b)] {
+                    let c = super::spectrum_view::display_colour(p.achieved_linear_srgb.0);
+                    super::spectrum_view::swatch_sized(
+                        ui,
+                        c,
+                        egui::vec2(56.0, 32.0),
+                        &format!("{label}'s colour, as sRGB"),
+                    );
                 }
                 match delta_e(session, &a, b) {
                     Some(de) => ui.label(format!("ΔE₀₀(A, B) = {de:.4}")),

@@ -39,22 +39,31 @@ fn group(status: Option<Status>) -> Option<usize> {
     }
 }
 
+/// The xy of each monochromatic light on the CIE table's grid, read once: the figure is built
+/// every frame the view is shown.
+fn spectral_locus() -> &'static [[f64; 2]] {
+    static LOCUS: std::sync::OnceLock<Vec<[f64; 2]>> = std::sync::OnceLock::new();
+    LOCUS.get_or_init(|| {
+        let cmf = cie1931_xyz();
+        (0..cmf.wavelengths_nm.len())
+            .filter_map(|i| {
+                xy(Xyz([
+                    cmf.columns[0][i],
+                    cmf.columns[1][i],
+                    cmf.columns[2][i],
+                ]))
+            })
+            .collect()
+    })
+}
+
 /// The diagram as a figure (drawn, and saved by "💾 plot").
 pub fn figure(session: &Session) -> Figure {
     let mut fig = Figure::new("CIE 1931 xy chromaticity", "x", "y")
         .x_range(0.0, 0.8)
         .y_range(0.0, 0.9)
         .equal_aspect();
-    let cmf = cie1931_xyz();
-    let locus: Vec<[f64; 2]> = (0..cmf.wavelengths_nm.len())
-        .filter_map(|i| {
-            xy(Xyz([
-                cmf.columns[0][i],
-                cmf.columns[1][i],
-                cmf.columns[2][i],
-            ]))
-        })
-        .collect();
+    let locus = spectral_locus().to_vec();
     if let (Some(first), Some(last)) = (locus.first(), locus.last()) {
         fig = fig.with(Series::line("purple line", [170, 120, 200], vec![*last, *first]).dashed());
     }
@@ -131,7 +140,7 @@ pub fn figure(session: &Session) -> Figure {
         }
     }
     if let Some(a) = &session.pinned {
-        if let Some(p) = xy(space.xyz_of(&a.target.0)) {
+        if let Some(p) = xy(a.target_xyz) {
             fig =
                 fig.with(Series::points("A", [255, 220, 90], vec![p]).marker(Marker::Square, 5.0));
         }

@@ -65,6 +65,11 @@ pub fn ensure(session: &mut Session, exec: Exec, ctx: &egui::Context) {
     }
     e.key = Some(key);
     e.error = None;
+    // The last envelope belongs to another pick or settings: neither the band nor the mismatch
+    // rows may use it while the new one is computed.
+    if e.shown.take().is_some() {
+        e.generation += 1;
+    }
     let setup = setup.clone();
     e.job = Some(Job::start("envelope", exec, ctx, move |p| {
         p.with_control(|c| {

@@ -333,6 +333,7 @@ impl Explorer {
             }
             Command::UseReflectance => {
                 s.saved.choices.reflectance = true;
+                s.saved.choices.illuminant = "d65".into();
                 self.apply(Command::SettingsChanged);
             }
             Command::SaveSession => {

@@ -67,7 +67,14 @@ pub fn metamers(session: &Session) -> Option<Metamers> {
         left_out: Vec::new(),
     };
     if let Some(a) = &session.pinned {
-        if a.pixel == (x, y) && a.settings.grid == grid && a.settings.mode == setup.settings.mode {
+        // A is a metamer of this pick only if it is the same colour read the same way: the same
+        // image and pixel, response, mode and grid.
+        let s = &setup.settings;
+        let same_colour = a.image == session.image.name
+            && a.pixel == (x, y)
+            && (&a.settings.response, &a.settings.mode, a.settings.grid)
+                == (&s.response, &s.mode, s.grid);
+        if same_colour {
             m.names.push(format!("A: {}", a.summary()));
             m.spectra.push(a.values.clone());
         }

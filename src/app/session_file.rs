@@ -128,13 +128,34 @@ impl SessionFile {
     }
 }
 
-/// Writes `file` as pretty JSON at `path`.
+/// Writes `file` as pretty JSON at `path`, with its image path as [`stored_image_path`] gives it.
 pub fn save(file: &SessionFile, path: &Path) -> Result<(), String> {
-    let text = serde_json::to_string_pretty(file).map_err(|e| e.to_string())?;
+    let mut file = file.clone();
+    file.image = file.image.map(|image| stored_image_path(&image, path));
+    let text = serde_json::to_string_pretty(&file).map_err(|e| e.to_string())?;
     let (partial, mut out) = PartialFile::create(path).map_err(|e| e.to_string())?;
     out.write_all(text.as_bytes())
         .map_err(|e| write_error(path, e).to_string())?;
     partial.place(out).map_err(|e| e.to_string())
+}
+
+/// The image path as a session file at `session` stores it, so that [`load`] (which reads a
+/// relative path from the session file's folder) finds the same file: relative to that folder
+/// when the image is inside it (the two can move together), absolute otherwise. The image path
+/// as the explorer holds it may be relative to the working directory, which the file knows
+/// nothing of.
+pub fn stored_image_path(image: &Path, session: &Path) -> PathBuf {
+    let absolute = |p: &Path| {
+        std::fs::canonicalize(p)
+            .or_else(|_| std::path::absolute(p))
+            .unwrap_or_else(|_| p.to_path_buf())
+    };
+    let image = absolute(image);
+    let folder = absolute(session.parent().unwrap_or(Path::new(".")));
+    match image.strip_prefix(&folder) {
+        Ok(inside) => inside.to_path_buf(),
+        Err(_) => image,
+    }
 }
 
 /// Reads and checks a session file: one line saying what is wrong, naming the file.
@@ -179,4 +200,37 @@ pub fn load(path: &Path) -> Result<SessionFile, String> {
         }
     }
     Ok(file)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A stored path, read back as `load` reads it, names the same file wherever the session
+    /// is saved; inside the session's folder it is stored relative, so the two can move.
+    #[test]
+    fn a_stored_image_path_finds_the_image_from_the_session_file() {
+        let root =
+            std::env::temp_dir().join(format!("metamer-session-paths-{}", std::process::id()));
+        let sub = root.join("sessions");
+        std::fs::create_dir_all(&sub).unwrap();
+        let image = root.join("photo.png");
+        std::fs::write(&image, b"not really a png").unwrap();
+        let canonical = std::fs::canonicalize(&image).unwrap();
+        for session in [root.join("s.json"), sub.join("s.json")] {
+            let stored = stored_image_path(&image, &session);
+            let read_back = session.parent().unwrap().join(&stored);
+            assert_eq!(
+                std::fs::canonicalize(read_back).unwrap(),
+                canonical,
+                "{stored:?}"
+            );
+        }
+        assert_eq!(
+            stored_image_path(&image, &root.join("s.json")),
+            Path::new("photo.png")
+        );
+        assert!(stored_image_path(&image, &sub.join("s.json")).is_absolute());
+        std::fs::remove_dir_all(&root).unwrap();
+    }
 }

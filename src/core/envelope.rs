@@ -388,8 +388,22 @@ pub fn envelope_with(
         .into_iter()
         .flatten()
         .collect();
-    if extremes.iter().any(|e| matches!(e, Extreme::Empty)) {
-        return Ok(infeasible(region));
+    // Every programme has the same feasible set M(t): one point found proves it is not empty,
+    // so "infeasible" needs every programme to say so. A mix means the colour sits on the edge
+    // of what the constraints reach (M(t) with no interior), where the solver cannot decide.
+    let empty = extremes
+        .iter()
+        .filter(|e| matches!(e, Extreme::Empty))
+        .count();
+    if empty > 0 {
+        if extremes.iter().all(|e| matches!(e, Extreme::Empty)) {
+            return Ok(infeasible(region));
+        }
+        return Err(Error::BadArgument(format!(
+            "metamer envelope: {empty} of {} linear programmes found no spectrum with this colour and the others did: \
+             the colour is on the edge of what the constraints reach, where the set has no width to bound",
+            extremes.len()
+        )));
     }
     let l = weights.len();
     // wᵢ·x, held inside [wᵢ·l, wᵢ·u] where those are finite: the true optimum is there, and the
