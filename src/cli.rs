@@ -489,6 +489,7 @@ fn envelope_json(e: &Envelope, target: &Target, setup: &Setup) -> serde_json::Va
         "reason": infeasible.then(|| infeasible_reason(e, setup)),
         "window_nm": e.window_nm,
         "samples_at_constraint_limits": (!infeasible).then(|| e.at_region_limits()),
+        "programmes_at_reduced_accuracy": e.reduced_accuracy,
         "target": target.0,
         "elapsed_s": e.elapsed.as_secs_f64(),
         "settings": {

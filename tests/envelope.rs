@@ -435,3 +435,54 @@ fn progress_reaches_one_and_cancel_stops_with_no_result() {
         Error::Cancelled
     );
 }
+
+/// S ≥ 0 alone in reflectance: where the illuminant and the curves are weak a single sample can
+/// be huge (bounds of 1e5 and more), an ill-scaled programme on which clarabel without
+/// iterative refinement reported `Solved` 1e-4 short of the optimum.
+#[test]
+fn large_bounds_under_nonneg_alone_equal_the_simplex_relatively() {
+    let mut rng = StdRng::seed_from_u64(0x0ee9_1a7e);
+    let s = setup("srgb", "reflectance:d65", &["nonneg"]);
+    let limits = Limits::boxed(0.0, f64::INFINITY);
+    let target = s
+        .space
+        .target_of(&random_spectrum(&mut rng, &s, Limits::boxed(0.0, 1.0)));
+    let e = envelope(&s.system, &target, None).unwrap();
+    assert_eq!(e.status, EnvelopeStatus::Solved);
+    let l = s.settings.grid.len();
+    let mut largest: f64 = 0.0;
+    for i in 0..l {
+        let w = unit(l, i);
+        for (got, direction) in [
+            (e.lower[i].unwrap(), OptimizationDirection::Minimize),
+            (e.upper[i].unwrap(), OptimizationDirection::Maximize),
+        ] {
+            let want = reference(&s, &target.0, limits, &w, direction)
+                .unwrap()
+                .unwrap();
+            largest = largest.max(want.abs());
+            assert!(
+                (got - want).abs() <= 1e-6 * want.abs().max(1.0),
+                "{} nm: {got} against {want}",
+                e.wavelengths_nm[i]
+            );
+        }
+    }
+    assert!(largest > 1e3, "the case has large bounds: {largest}");
+}
+
+/// A target next to black: the set is a sliver around S = 0, where a feasibility tolerance of
+/// 1e-10 let the colour slip enough to move the bounds by 3e-5; they must be the simplex's.
+#[test]
+fn near_black_bounds_equal_the_simplex() {
+    let mut rng = StdRng::seed_from_u64(0xb1ac_0001);
+    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
+    let limits = Limits {
+        slope: Some(0.05),
+        ..Limits::boxed(0.0, 1.0)
+    };
+    let colour = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
+    let target = Target(colour.0.iter().map(|v| v * 1e-6).collect());
+    let e = envelope(&s.system, &target, None).unwrap();
+    assert_matches_reference(&s, &target, limits, &e, 1e-6);
+}

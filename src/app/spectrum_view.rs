@@ -240,6 +240,7 @@ fn envelope_caption(session: &Session, clipped: bool) -> Option<(String, Color32
     if clipped {
         text += &format!(" · drawn up to {ENVELOPE_CLIP}× the spectrum's peak");
     }
+
     let at_limits = e.at_region_limits();
     if e.window_nm.is_none() && at_limits * 10 >= n * 7 {
         text += &format!(

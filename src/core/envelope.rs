@@ -48,7 +48,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// The interior-point solver's gap and feasibility tolerances.
-pub const TOLERANCE: f64 = 1e-10;
+pub const TOLERANCE: f64 = 1e-12;
 
 /// How the metamer set turned out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -92,6 +92,11 @@ pub struct Envelope {
     pub highest: Vec<Option<Vec<f64>>>,
     /// The constraints as the linear region the programmes used.
     pub region: LinearRegion,
+    /// How many programmes did not reach [`TOLERANCE`]: clarabel's `AlmostSolved` (within its
+    /// looser reduced tolerances), or solved only by the 1e-10 fallback after the tight
+    /// settings stalled. A few of the 162 for many colours, since 1e-12 is near the limit of
+    /// double precision; their bounds matched the simplex to 1e-6 in every test.
+    pub reduced_accuracy: usize,
     /// Wall-clock time of the whole computation.
     pub elapsed: Duration,
 }
@@ -217,17 +222,29 @@ impl Programme {
         }
     }
 
+    /// Tolerances of [`TOLERANCE`] with iterative refinement of each Newton step. With 1e-10 and no
+    /// refinement (twice as fast) clarabel reported `Solved` 1e-4 (relative) short of the
+    /// optimum on ill-scaled programmes (S ≥ 0 alone in reflectance, bounds of 1e5) and let a
+    /// near-black colour move bounds by 3e-5; either change alone fixed only one of the two
+    /// (tests/envelope.rs: `large_bounds_…`, `near_black_…`).
     fn settings() -> DefaultSettings<f64> {
+        Self::settings_with(TOLERANCE, true)
+    }
+
+    /// The fallback for a programme that did not finish with [`Self::settings`]: 1e-10, no
+    /// refinement. It finishes where the tight settings stall, as proving an empty set can.
+    fn settings_fast() -> DefaultSettings<f64> {
+        Self::settings_with(1e-10, false)
+    }
+
+    fn settings_with(tolerance: f64, refine: bool) -> DefaultSettings<f64> {
         DefaultSettingsBuilder::default()
             .verbose(false)
-            .tol_gap_abs(TOLERANCE)
-            .tol_gap_rel(TOLERANCE)
-            .tol_feas(TOLERANCE)
+            .tol_gap_abs(tolerance)
+            .tol_gap_rel(tolerance)
+            .tol_feas(tolerance)
             .max_iter(200)
-            // Iterative refinement of each Newton step doubled the time and changed no bound by
-            // 1e-6 against the simplex reference (tests/envelope.rs): these programmes are small
-            // and, after clarabel's equilibration, well conditioned.
-            .iterative_refinement_enable(false)
+            .iterative_refinement_enable(refine)
             // Presolve would drop rows and forbid replacing q between solves.
             .presolve_enable(false)
             .build()
@@ -268,6 +285,7 @@ impl Programme {
         objectives: &[Vec<f64>],
         control: &Control,
         done: &AtomicUsize,
+        reduced: &AtomicUsize,
         total: usize,
     ) -> Result<Vec<Extreme>> {
         let Some(first) = objectives.first() else {
@@ -291,27 +309,49 @@ impl Programme {
                     .map_err(|e| Error::BadArgument(format!("metamer envelope: {e:?}")))?;
             }
             solver.solve();
-            out.push(match solver.solution.status {
-                SolverStatus::Solved | SolverStatus::AlmostSolved => {
-                    Extreme::At(solver.solution.x.clone())
+            let extreme = match outcome(&solver, reduced) {
+                Some(e) => e,
+                // Stalled or out of iterations at the tight tolerances (e.g. proving an empty
+                // set): once more at the fast ones, counted as reduced accuracy.
+                None => {
+                    let mut again =
+                        DefaultSolver::new(&p, q, &a, &self.b, &self.cones, Self::settings_fast())
+                            .map_err(|e| Error::BadArgument(format!("metamer envelope: {e:?}")))?;
+                    again.solve();
+                    let e = outcome(&again, reduced).ok_or_else(|| {
+                        Error::BadArgument(format!(
+                            "metamer envelope: the linear programme did not finish ({:?})",
+                            again.solution.status
+                        ))
+                    })?;
+                    if matches!(e, Extreme::At(_)) && again.solution.status == SolverStatus::Solved
+                    {
+                        reduced.fetch_add(1, Ordering::Relaxed);
+                    }
+                    e
                 }
-                SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                    Extreme::Empty
-                }
-                SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
-                    Extreme::Unbounded
-                }
-                status => {
-                    return Err(Error::BadArgument(format!(
-                        "metamer envelope: the linear programme did not finish ({status:?})"
-                    )))
-                }
-            });
+            };
+            out.push(extreme);
             let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
             (control.progress)(finished as f32 / total as f32);
         }
         Ok(out)
     }
+}
+
+/// What a finished solve says, or `None` if it did not finish (stalled, out of iterations, a
+/// numerical failure). An `AlmostSolved` is counted in `reduced`.
+fn outcome(solver: &DefaultSolver<f64>, reduced: &AtomicUsize) -> Option<Extreme> {
+    Some(match solver.solution.status {
+        SolverStatus::Solved => Extreme::At(solver.solution.x.clone()),
+        SolverStatus::AlmostSolved => {
+            reduced.fetch_add(1, Ordering::Relaxed);
+            Extreme::At(solver.solution.x.clone())
+        }
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Extreme::Empty,
+        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => Extreme::Unbounded,
+        _ => return None,
+    })
 }
 
 /// The outcome of one programme.
@@ -365,6 +405,7 @@ pub fn envelope_with(
         lowest: Vec::new(),
         highest: Vec::new(),
         region,
+        reduced_accuracy: 0,
         elapsed: started.elapsed(),
     };
     if region.empty_at().is_some() {
@@ -381,9 +422,10 @@ pub fn envelope_with(
         .len()
         .div_ceil(rayon::current_num_threads().max(1));
     let done = AtomicUsize::new(0);
+    let reduced = AtomicUsize::new(0);
     let extremes: Vec<Extreme> = objectives
         .par_chunks(per_worker.max(1))
-        .map(|chunk| programme.solve_all(chunk, control, &done, objectives.len()))
+        .map(|chunk| programme.solve_all(chunk, control, &done, &reduced, objectives.len()))
         .collect::<Result<Vec<_>>>()?
         .into_iter()
         .flatten()
@@ -449,6 +491,7 @@ pub fn envelope_with(
         lowest: extremes[..l].iter().map(spectrum).collect(),
         highest: extremes[l..].iter().map(spectrum).collect(),
         region,
+        reduced_accuracy: reduced.into_inner(),
         elapsed: started.elapsed(),
     })
 }
