@@ -656,6 +656,17 @@ fn envelope_prints_the_contract_and_matches_the_core() {
     let lower = v["lower"].as_array().unwrap();
     let upper = v["upper"].as_array().unwrap();
     assert_eq!(v["wavelengths_nm"].as_array().unwrap().len(), 81);
+    // The counts the explorer and the README speak of, as the core computes them.
+    assert_eq!(
+        v["samples_at_constraint_limits"].as_u64(),
+        Some(core.at_region_limits() as u64)
+    );
+    assert_eq!(
+        v["programmes_at_reduced_accuracy"].as_u64(),
+        Some(core.reduced_accuracy as u64)
+    );
+    assert!(v["reason"].is_null() && v["window_nm"].is_null());
+    assert!(v["elapsed_s"].as_f64().unwrap() > 0.0);
     assert_eq!(lower.len(), 81);
     for i in 0..81 {
         // The same programmes in another process: equal to the last digits the JSON keeps.
