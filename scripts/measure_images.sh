@@ -20,6 +20,7 @@ run() { # label, then the command
   /usr/bin/time -f "$label|%e|%M" "$@" >/dev/null 2>>"$work/times.txt"
 }
 : > "$work/times.txt"
+: > "$work/sizes.txt"
 for i in 1 2 3; do
   run "3 slices, 8-bit PNG (run $i)" $bin slices --image "$png" --wavelengths 450,550,650 --out "$work/s3" --bits 8 --quiet
 done
@@ -27,12 +28,15 @@ run "81 slices, 8-bit PNG" $bin slices --image "$png" --wavelengths "$(seq -s, 3
 rm -rf "$work/s81"
 run "3 slices, float EXR" $bin slices --image "$exr" --wavelengths 450,550,650 --out "$work/f3" --bits 8 --quiet
 run "cube, 8-bit PNG to ENVI" $bin cube --image "$png" --out "$work/cube.hdr" --quiet
+echo "cube.raw: $(stat -c %s "$work/cube.raw") bytes" >> "$work/sizes.txt"
 rm -f "$work/cube.raw" "$work/cube.hdr"
 run "cube, 8-bit PNG to spectral EXR" $bin cube --image "$png" --out "$work/cube.exr" --quiet
+echo "cube.exr: $(stat -c %s "$work/cube.exr") bytes" >> "$work/sizes.txt"
 rm -f "$work/cube.exr"
 echo "| what | wall s | peak RSS MiB |"
 echo "| --- | ---: | ---: |"
 grep '|' "$work/times.txt" | awk -F'|' '{ printf "| %s | %.2f | %.1f |\n", $1, $2, $3 / 1024 }'
+cat "$work/sizes.txt"
 
 # The explorer browsing slices (needs Xvfb: apt-get install -y --no-install-recommends xvfb xauth
 # libgl1-mesa-dri libegl1 mesa-vulkan-drivers): its peak RSS on the built-in scene and on the photo,

@@ -716,7 +716,7 @@ fn envelope_prints_the_contract_and_matches_the_core() {
 
 #[test]
 fn envelope_says_infeasible_and_gives_no_bounds() {
-    let o = metamer(&[
+    let unreachable = [
         "envelope",
         "--rgb",
         "1.5,0.1,0.1",
@@ -724,24 +724,15 @@ fn envelope_says_infeasible_and_gives_no_bounds() {
         "reflectance",
         "--constraint",
         "box:0,1",
-    ]);
+    ];
+    let o = metamer(&unreachable);
     assert!(o.status.success());
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["status"], "infeasible");
     assert!(v["lower"].is_null() && v["upper"].is_null());
     assert!(stderr(&o).starts_with("infeasible:"), "{}", stderr(&o));
     // As CSV: the header and no rows (an empty cell would read as unbounded).
-    let o = metamer(&[
-        "envelope",
-        "--rgb",
-        "1.5,0.1,0.1",
-        "--mode",
-        "reflectance",
-        "--constraint",
-        "box:0,1",
-        "--format",
-        "csv",
-    ]);
+    let o = metamer(&[&unreachable[..], &["--format", "csv"]].concat());
     assert!(o.status.success());
     assert_eq!(stdout(&o), "wavelength_nm,lower,upper\n");
     // Unbounded sides print as null, not as a number.

@@ -36,6 +36,17 @@ impl Limits {
     }
 }
 
+/// The case: linear sRGB, reflectance under D65, box:0,1 then slope:0.05, and the same
+/// limits for the reference.
+fn box_and_slope() -> (Setup, Limits) {
+    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
+    let limits = Limits {
+        slope: Some(0.05),
+        ..Limits::boxed(0.0, 1.0)
+    };
+    (s, limits)
+}
+
 fn setup(response: &str, mode: &str, constraints: &[&str]) -> Setup {
     Settings {
         response: response.into(),
@@ -289,11 +300,7 @@ fn emission_bounds_equal_the_simplex_relative_to_their_scale() {
 #[test]
 fn extreme_spectra_have_the_colour_and_attain_the_bounds() {
     let mut rng = StdRng::seed_from_u64(0x0e77_e4e5);
-    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
-    let limits = Limits {
-        slope: Some(0.05),
-        ..Limits::boxed(0.0, 1.0)
-    };
+    let (s, limits) = box_and_slope();
     let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
     let e = envelope(&s.system, &target, None).unwrap();
     let grid = s.settings.grid;
@@ -313,11 +320,7 @@ fn extreme_spectra_have_the_colour_and_attain_the_bounds() {
 #[test]
 fn a_reconstruction_lies_inside_its_envelope() {
     let mut rng = StdRng::seed_from_u64(0x1a51_de00);
-    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
-    let limits = Limits {
-        slope: Some(0.05),
-        ..Limits::boxed(0.0, 1.0)
-    };
+    let (s, limits) = box_and_slope();
     let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
     let solution = reconstruct(&target, &s).unwrap();
     assert_eq!(solution.status, Status::Converged);
@@ -330,11 +333,7 @@ fn a_reconstruction_lies_inside_its_envelope() {
 
 #[test]
 fn unreachable_colours_are_infeasible_with_no_bounds() {
-    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
-    let limits = Limits {
-        slope: Some(0.05),
-        ..Limits::boxed(0.0, 1.0)
-    };
+    let (s, limits) = box_and_slope();
     // A red no reflectance reaches, and a grey brighter than the perfect reflector.
     for rgb in [[1.4, 0.2, 0.1], [1.3, 1.3, 1.3]] {
         let target = Target(rgb.to_vec());
@@ -476,11 +475,7 @@ fn large_bounds_under_nonneg_alone_equal_the_simplex_relatively() {
 #[test]
 fn near_black_bounds_equal_the_simplex() {
     let mut rng = StdRng::seed_from_u64(0xb1ac_0001);
-    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
-    let limits = Limits {
-        slope: Some(0.05),
-        ..Limits::boxed(0.0, 1.0)
-    };
+    let (s, limits) = box_and_slope();
     let colour = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
     let target = Target(colour.0.iter().map(|v| v * 1e-6).collect());
     let e = envelope(&s.system, &target, None).unwrap();

@@ -451,8 +451,6 @@ fn the_plausible_preset_is_one_click() {
     assert!(live.state.values.iter().all(|v| (0.0..=1.0).contains(v)));
 }
 
-/// A fresh folder for a test's files.
-
 #[test]
 fn the_export_menu_writes_slices_cubes_and_the_selection() {
     use metamer::app::command::Command;

@@ -159,9 +159,11 @@ fn the_mismatch_view_shows_metamers_apart_under_another_light() {
         relit[n - 2].delta_e > 0.5 || relit[n - 1].delta_e > 0.5,
         "{relit:?}"
     );
-    h.get_all_by_label_contains("ΔE₀₀")
+    // The table shows that difference as a number in the extreme's row.
+    let extreme = format!("{:.2}", relit[n - 1].delta_e);
+    h.get_all_by_label(&extreme)
         .next()
-        .expect("ΔE labels");
+        .unwrap_or_else(|| panic!("no cell {extreme}"));
     h.get_all_by_label_contains("reference: srgb, reflectance")
         .next()
         .expect("the reference row");

@@ -11,7 +11,6 @@ use crate::core::figure::{Figure, Series};
 use crate::core::image::LinearImage;
 use crate::core::reconstruct::{reconstruct, Settings};
 use crate::core::solver::Status;
-use crate::core::space::Target;
 use crate::core::srgb::LinearSrgb;
 use egui::{Color32, RichText};
 
@@ -26,8 +25,6 @@ pub struct Pinned {
     pub choices: Choices,
     /// The core settings they built.
     pub settings: Settings,
-    /// The target.
-    pub target: Target,
     /// The spectrum.
     pub values: Vec<f64>,
     /// Its colour.
@@ -104,7 +101,6 @@ impl Pinned {
             settings: setup.settings.clone(),
             target_xyz: setup.space.xyz_of(&target.0),
             achieved_linear_srgb: setup.space.linear_srgb_of(&s.achieved.0),
-            target,
             achieved: s.achieved.0.clone(),
             residual: s.residual,
             steps: s.steps,
@@ -123,18 +119,16 @@ impl Pinned {
         let setup = session.setup.as_ref().ok()?;
         let s = &session.live.as_ref()?.state;
         let status = s.status?;
+        let achieved = setup.space.achieved(&s.values).0;
         Some(Pinned {
             pixel: (x, y),
             image: session.image.name.clone(),
             choices: session.saved.choices.clone(),
             settings: setup.settings.clone(),
-            target: s.target.clone(),
             target_xyz: setup.space.xyz_of(&s.target.0),
             values: s.values.clone(),
-            achieved_linear_srgb: setup
-                .space
-                .linear_srgb_of(&setup.space.achieved(&s.values).0),
-            achieved: setup.space.achieved(&s.values).0,
+            achieved_linear_srgb: setup.space.linear_srgb_of(&achieved),
+            achieved,
             status,
             residual: s.residual_norm(),
             steps: s.steps(),

@@ -283,11 +283,8 @@ impl Explorer {
             }
             Command::ExportPlot(figure, format) => {
                 let name = format!("{}.{format}", file_stem(&figure.title));
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter(format.to_uppercase(), &[format])
-                    .set_file_name(name)
-                    .save_file()
-                {
+                let filter = format.to_uppercase();
+                if let Some(path) = super::export_jobs::save_dialog(&filter, format, &name) {
                     self.apply(Command::ExportPlotTo(figure, path));
                 }
             }
@@ -337,10 +334,8 @@ impl Explorer {
                 self.apply(Command::SettingsChanged);
             }
             Command::SaveSession => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("Metamer session", &["json"])
-                    .set_file_name("session.json")
-                    .save_file()
+                if let Some(path) =
+                    super::export_jobs::save_dialog("Metamer session", "json", "session.json")
                 {
                     self.apply(Command::SaveSessionTo(path));
                 }

@@ -88,15 +88,26 @@ impl ExportState {
 
 /// Asks for a path with the native dialog, then exports there.
 pub fn ask_path(kind: ExportKind) -> Option<PathBuf> {
-    let dialog = rfd::FileDialog::new().set_file_name(kind.default_name());
     let (filter, ext) = match kind {
-        ExportKind::SlicesPng { .. } => return dialog.pick_folder(),
+        ExportKind::SlicesPng { .. } => {
+            return rfd::FileDialog::new()
+                .set_file_name(kind.default_name())
+                .pick_folder()
+        }
         ExportKind::CubeExr => ("OpenEXR", "exr"),
         ExportKind::CubeEnvi => ("ENVI header", "hdr"),
         ExportKind::SelectionCsv => ("CSV", "csv"),
     };
-    let path = dialog.add_filter(filter, &[ext]).save_file()?;
-    // A name typed without its extension gets the one the format implies.
+    save_dialog(filter, ext, kind.default_name())
+}
+
+/// The native save dialog for one kind of file (`filter` names it, `ext` without the dot). A
+/// name typed without its extension gets the one the format implies.
+pub fn save_dialog(filter: &str, ext: &str, name: &str) -> Option<PathBuf> {
+    let path = rfd::FileDialog::new()
+        .set_file_name(name)
+        .add_filter(filter, &[ext])
+        .save_file()?;
     let has = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case(ext));

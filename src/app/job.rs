@@ -66,6 +66,8 @@ pub struct Job<T> {
     progress_rx: Receiver<Message<()>>,
     result_rx: Receiver<Message<T>>,
     cancel: Arc<AtomicBool>,
+    /// Set by [`Job::poll`] when the worker is gone without a result.
+    lost: bool,
 }
 
 impl<T: Send + 'static> Job<T> {
@@ -109,6 +111,7 @@ impl<T: Send + 'static> Job<T> {
             progress_rx,
             result_rx,
             cancel,
+            lost: false,
         }
     }
 
@@ -119,16 +122,19 @@ impl<T: Send + 'static> Job<T> {
         }
         match self.result_rx.try_recv() {
             Ok(Message::Done(t)) => Some(t),
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                self.lost = true;
+                None
+            }
             _ => None,
         }
     }
 
-    /// True when the worker ended without a result (it panicked): the job will never finish.
+    /// True when the last [`Job::poll`] found the worker ended without a result (it panicked):
+    /// the job will never finish. (Read from `poll`, so a result that arrives between the two
+    /// calls is never taken and dropped here.)
     pub fn lost(&self) -> bool {
-        matches!(
-            self.result_rx.try_recv(),
-            Err(std::sync::mpsc::TryRecvError::Disconnected)
-        )
+        self.lost
     }
 
     /// The fraction done, 0–1.
@@ -145,5 +151,36 @@ impl<T: Send + 'static> Job<T> {
 impl<T> Drop for Job<T> {
     fn drop(&mut self) {
         self.cancel.store(true, Ordering::Relaxed);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wait_for<T: Send + 'static>(job: &mut Job<T>) -> Option<T> {
+        for _ in 0..500 {
+            if let Some(t) = job.poll() {
+                return Some(t);
+            }
+            if job.lost() {
+                return None;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        panic!("the job neither finished nor was lost");
+    }
+
+    #[test]
+    fn a_result_is_taken_once_and_a_panicked_worker_is_lost() {
+        let ctx = egui::Context::default();
+        let mut done = Job::start("test-done", Exec::Threads, &ctx, |_| 42);
+        assert_eq!(wait_for(&mut done), Some(42));
+        assert!(!done.lost());
+        let mut panics: Job<i32> = Job::start("test-panic", Exec::Threads, &ctx, |_| {
+            panic!("a worker that dies (expected in this test)")
+        });
+        assert_eq!(wait_for(&mut panics), None);
+        assert!(panics.lost());
     }
 }

@@ -7,8 +7,7 @@
 use crate::core::error::{Error, Result};
 use crate::core::figure::Figure;
 use crate::core::figure_svg::{to_svg, DEFAULT_HEIGHT_PX, DEFAULT_WIDTH_PX};
-use crate::core::partial_file::{write_error, PartialFile};
-use std::io::Write;
+use crate::core::partial_file::write_bytes;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -57,8 +56,5 @@ pub fn render_png(figure: &Figure) -> Result<Vec<u8>> {
 
 /// Writes `figure` as a PNG file.
 pub fn write_png(figure: &Figure, path: &Path) -> Result<()> {
-    let bytes = render_png(figure)?;
-    let (partial, mut file) = PartialFile::create(path)?;
-    file.write_all(&bytes).map_err(|e| write_error(path, e))?;
-    partial.place(file)
+    write_bytes(path, &render_png(figure)?)
 }

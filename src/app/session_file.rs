@@ -17,11 +17,10 @@
 
 use super::choices::Choices;
 use super::session::{Selection, Session, ViewOptions};
-use crate::core::partial_file::{write_error, PartialFile};
+use crate::core::partial_file::write_bytes;
 use crate::core::reconstruct::Settings;
 use crate::core::region::PixelRect;
 use serde::{Deserialize, Serialize};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// The value of `format`.
@@ -133,10 +132,7 @@ pub fn save(file: &SessionFile, path: &Path) -> Result<(), String> {
     let mut file = file.clone();
     file.image = file.image.map(|image| stored_image_path(&image, path));
     let text = serde_json::to_string_pretty(&file).map_err(|e| e.to_string())?;
-    let (partial, mut out) = PartialFile::create(path).map_err(|e| e.to_string())?;
-    out.write_all(text.as_bytes())
-        .map_err(|e| write_error(path, e).to_string())?;
-    partial.place(out).map_err(|e| e.to_string())
+    write_bytes(path, text.as_bytes()).map_err(|e| e.to_string())
 }
 
 /// The image path as a session file at `session` stores it, so that [`load`] (which reads a

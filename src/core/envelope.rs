@@ -296,41 +296,40 @@ impl Programme {
         }
         let p = CscMatrix::zeros((self.samples, self.samples));
         let a = CscMatrix::from(&self.rows);
+        let lp_error =
+            |e: &dyn std::fmt::Debug| Error::BadArgument(format!("metamer envelope: {e:?}"));
         let mut solver = DefaultSolver::new(&p, first, &a, &self.b, &self.cones, Self::settings())
-            .map_err(|e| Error::BadArgument(format!("metamer envelope: {e:?}")))?;
+            .map_err(|e| lp_error(&e))?;
         let mut out = Vec::with_capacity(objectives.len());
         for (k, q) in objectives.iter().enumerate() {
             if control.cancelled() {
                 return Err(Error::Cancelled);
             }
             if k > 0 {
-                solver
-                    .update_q(q)
-                    .map_err(|e| Error::BadArgument(format!("metamer envelope: {e:?}")))?;
+                solver.update_q(q).map_err(|e| lp_error(&e))?;
             }
             solver.solve();
-            let extreme = match outcome(&solver, reduced) {
-                Some(e) => e,
+            let (extreme, exact) = match outcome(&solver) {
+                Some(found) => found,
                 // Stalled or out of iterations at the tight tolerances (e.g. proving an empty
-                // set): once more at the fast ones, counted as reduced accuracy.
+                // set): once more at the fast ones, which are never exact in this sense.
                 None => {
-                    let mut again =
-                        DefaultSolver::new(&p, q, &a, &self.b, &self.cones, Self::settings_fast())
-                            .map_err(|e| Error::BadArgument(format!("metamer envelope: {e:?}")))?;
+                    let settings = Self::settings_fast();
+                    let mut again = DefaultSolver::new(&p, q, &a, &self.b, &self.cones, settings)
+                        .map_err(|e| lp_error(&e))?;
                     again.solve();
-                    let e = outcome(&again, reduced).ok_or_else(|| {
+                    let (extreme, _) = outcome(&again).ok_or_else(|| {
                         Error::BadArgument(format!(
                             "metamer envelope: the linear programme did not finish ({:?})",
                             again.solution.status
                         ))
                     })?;
-                    if matches!(e, Extreme::At(_)) && again.solution.status == SolverStatus::Solved
-                    {
-                        reduced.fetch_add(1, Ordering::Relaxed);
-                    }
-                    e
+                    (extreme, false)
                 }
             };
+            if !exact && matches!(extreme, Extreme::At(_)) {
+                reduced.fetch_add(1, Ordering::Relaxed);
+            }
             out.push(extreme);
             let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
             (control.progress)(finished as f32 / total as f32);
@@ -339,17 +338,19 @@ impl Programme {
     }
 }
 
-/// What a finished solve says, or `None` if it did not finish (stalled, out of iterations, a
-/// numerical failure). An `AlmostSolved` is counted in `reduced`.
-fn outcome(solver: &DefaultSolver<f64>, reduced: &AtomicUsize) -> Option<Extreme> {
+/// What a finished solve says, and whether it reached [`TOLERANCE`] (`AlmostSolved` did not);
+/// `None` if it did not finish (stalled, out of iterations, a numerical failure).
+fn outcome(solver: &DefaultSolver<f64>) -> Option<(Extreme, bool)> {
+    let x = || Extreme::At(solver.solution.x.clone());
     Some(match solver.solution.status {
-        SolverStatus::Solved => Extreme::At(solver.solution.x.clone()),
-        SolverStatus::AlmostSolved => {
-            reduced.fetch_add(1, Ordering::Relaxed);
-            Extreme::At(solver.solution.x.clone())
+        SolverStatus::Solved => (x(), true),
+        SolverStatus::AlmostSolved => (x(), false),
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            (Extreme::Empty, true)
         }
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Extreme::Empty,
-        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => Extreme::Unbounded,
+        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
+            (Extreme::Unbounded, true)
+        }
         _ => return None,
     })
 }

@@ -50,8 +50,7 @@ use ticks::tick_label;
 
 use crate::core::error::Result;
 use crate::core::figure::{Figure, Marker, Series, SeriesKind};
-use crate::core::partial_file::{write_error, PartialFile};
-use std::io::Write;
+use crate::core::partial_file::write_bytes;
 use std::path::Path;
 use svg::node::element::path::Data;
 use svg::node::element::{
@@ -537,10 +536,7 @@ fn rule_plain(a: [f64; 2], b: [f64; 2]) -> SvgLine {
 /// [`PartialFile`]: on any error there is no file at `path` (nor a temporary beside it).
 pub fn write_svg(figure: &Figure, path: &Path) -> Result<()> {
     let text = to_svg(figure, DEFAULT_WIDTH_PX, DEFAULT_HEIGHT_PX);
-    let (partial, mut file) = PartialFile::create(path)?;
-    file.write_all(text.as_bytes())
-        .map_err(|e| write_error(path, e))?;
-    partial.place(file)
+    write_bytes(path, text.as_bytes())
 }
 
 #[cfg(test)]

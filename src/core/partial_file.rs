@@ -73,6 +73,15 @@ impl PartialFile {
     }
 }
 
+/// Writes `bytes` to `target` whole, through a [`PartialFile`]: after an error there is no file
+/// at `target` (nor a temporary beside it).
+pub fn write_bytes(target: &Path, bytes: &[u8]) -> Result<()> {
+    use std::io::Write;
+    let (partial, mut file) = PartialFile::create(target)?;
+    file.write_all(bytes).map_err(|e| write_error(target, e))?;
+    partial.place(file)
+}
+
 impl Drop for PartialFile {
     fn drop(&mut self) {
         if !self.placed {

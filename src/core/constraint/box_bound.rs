@@ -1,6 +1,6 @@
 //! LO ≤ S(λ) ≤ HI: a box, e.g. [0, 1] for a reflectance.
 
-use super::{Constraint, LinearRegion};
+use super::Constraint;
 use crate::core::grid::WavelengthGrid;
 
 /// Clips every sample into [lo, hi] (the Euclidean projection onto the box).
@@ -52,10 +52,5 @@ impl Constraint for BoxBound {
 
     fn bounds(&self) -> Option<(f64, f64)> {
         Some((self.lo, self.hi))
-    }
-
-    fn narrow(&self, region: &mut LinearRegion, grid: &WavelengthGrid) -> bool {
-        region.bound(self.lo, self.hi, grid, |_| true);
-        true
     }
 }

@@ -42,9 +42,16 @@ pub trait Constraint: Debug + Send + Sync {
         None
     }
     /// For a set constraint, intersects `region` with its set and returns `true`; `false` for an
-    /// operator (smoothing), which has no set to write as linear inequalities.
-    fn narrow(&self, _region: &mut LinearRegion, _grid: &WavelengthGrid) -> bool {
-        false
+    /// operator (smoothing), which has no set to write as linear inequalities. By default the
+    /// plain [`Constraint::bounds`] at every sample, if there are any.
+    fn narrow(&self, region: &mut LinearRegion, grid: &WavelengthGrid) -> bool {
+        match self.bounds() {
+            Some((lo, hi)) => {
+                region.bound(lo, hi, grid, |_| true);
+                true
+            }
+            None => false,
+        }
     }
 }
 

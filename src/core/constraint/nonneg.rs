@@ -1,6 +1,6 @@
 //! S(λ) ≥ 0, the paper's constraint: every negative sample is set to 0.
 
-use super::{Constraint, LinearRegion};
+use super::Constraint;
 use crate::core::grid::WavelengthGrid;
 
 /// Sets every negative sample to 0 (the Euclidean projection onto the non-negative orthant).
@@ -24,10 +24,5 @@ impl Constraint for NonNegative {
 
     fn bounds(&self) -> Option<(f64, f64)> {
         Some((0.0, f64::INFINITY))
-    }
-
-    fn narrow(&self, region: &mut LinearRegion, grid: &WavelengthGrid) -> bool {
-        region.bound(0.0, f64::INFINITY, grid, |_| true);
-        true
     }
 }
