@@ -373,8 +373,16 @@ fn ctrl_c_cancels_and_leaves_nothing() {
         .stdout(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // Long enough for the work to be under way (a 512×512 cube of distinct colours takes seconds).
-    std::thread::sleep(std::time::Duration::from_millis(1500));
+    // Once a temporary exists the work is under way (and the Ctrl-C handler installed); the
+    // 512×512 cube of distinct colours then takes seconds more, so the signal lands mid-way.
+    let started = std::time::Instant::now();
+    while std::fs::read_dir(&out).unwrap().next().is_none() {
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(120),
+            "no temporary appeared"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
     let killed = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
