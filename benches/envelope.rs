@@ -4,9 +4,9 @@
 //! alone, and box:0,1 with 40 nm window means.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use metamer::core::builtin::reflectances;
-use metamer::core::envelope::envelope;
-use metamer::core::reconstruct::Settings;
+use metamer::core::metamers::envelope::envelope;
+use metamer::core::solve::reconstruct::Settings;
+use metamer::core::spectra::builtin::reflectances;
 use std::hint::black_box;
 
 fn envelopes(c: &mut Criterion) {

@@ -1,6 +1,6 @@
 //! `cargo bench --bench images`: whole images through the image engine, end to end (decode from
 //! the file's bytes, solve, encode and write), on images the bench generates itself
-//! ([`metamer::core::synthetic`]): a 4096×2048 8-bit photo-like PNG and a float EXR of the same
+//! ([`metamer::core::image::synthetic`]): a 4096×2048 8-bit photo-like PNG and a float EXR of the same
 //! size, and a 1024×512 crop of the same generator for the slower exports (81 slices and cubes,
 //! which at full size take a minute each; the README's `/usr/bin/time -v` commands time those).
 //!
@@ -10,13 +10,13 @@
 //! over the median time.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use metamer::core::batch::Control;
-use metamer::core::cube_export::export_cube;
-use metamer::core::image::LinearImage;
-use metamer::core::palette::{Palette, View};
-use metamer::core::reconstruct::Settings;
-use metamer::core::slice_png::{write_slice_pngs, Depth};
-use metamer::core::synthetic::{photo_like_codes, photo_like_float};
+use metamer::core::export::cube_export::export_cube;
+use metamer::core::export::slice_png::{write_slice_pngs, Depth};
+use metamer::core::image::distinct::{Palette, View};
+use metamer::core::image::linear::LinearImage;
+use metamer::core::image::synthetic::{photo_like_codes, photo_like_float};
+use metamer::core::solve::control::Control;
+use metamer::core::solve::reconstruct::Settings;
 use std::io::Cursor;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;

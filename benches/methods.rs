@@ -4,8 +4,8 @@
 //! built in memory (not from the cache) before its measurement.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use metamer::core::builtin::reflectances;
 use metamer::core::methods::{Frame, Method, Preparation};
+use metamer::core::spectra::builtin::reflectances;
 use std::hint::black_box;
 
 fn methods(c: &mut Criterion) {

@@ -4,8 +4,8 @@
 //! solver on the 379 colours of the monochromatic stress sweep.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use metamer::core::builtin::reflectances;
-use metamer::core::reconstruct::{reconstruct, Settings};
+use metamer::core::solve::reconstruct::{reconstruct, Settings};
+use metamer::core::spectra::builtin::reflectances;
 use std::hint::black_box;
 
 fn colorchecker(c: &mut Criterion) {
@@ -48,7 +48,7 @@ fn colorchecker(c: &mut Criterion) {
 /// The monochromatic sweep of the stress suite (379 colours, every built-in response set, S ≥ 0)
 /// with the exact solver: criterion reports the time for all of them.
 fn monochromatic(c: &mut Criterion) {
-    use metamer::core::stress::cases;
+    use metamer::core::report::stress::cases;
     // One prepared setup per case (the settings are built once, as for an image), then solves only.
     let sweep: Vec<_> = cases()
         .unwrap()

@@ -2,8 +2,8 @@
 //! gives DIR/photo_4096x2048.png (8-bit) and DIR/photo_4096x2048.exr (float), the inputs of the
 //! README's `/usr/bin/time -v` commands, and prints their distinct-colour counts.
 
-use metamer::core::palette::{Palette, View};
-use metamer::core::synthetic::{photo_like, photo_like_codes, photo_like_float};
+use metamer::core::image::distinct::{Palette, View};
+use metamer::core::image::synthetic::{photo_like, photo_like_codes, photo_like_float};
 
 fn main() {
     let dir = std::path::PathBuf::from(

@@ -1,4 +1,4 @@
-use metamer::core::stress::*;
+use metamer::core::report::stress::*;
 fn main() {
     let cases = cases().unwrap();
     let mut agg = std::collections::BTreeMap::new();
@@ -13,16 +13,16 @@ fn main() {
                 .or_insert((0, 0, 0, 0, 0, 0usize, 0f64));
             e.0 += 1;
             match r.solution.status {
-                metamer::core::solver::Status::Converged => e.1 += 1,
-                metamer::core::solver::Status::Stalled => e.2 += 1,
-                metamer::core::solver::Status::Infeasible => e.3 += 1,
+                metamer::core::solve::cycle::Status::Converged => e.1 += 1,
+                metamer::core::solve::cycle::Status::Stalled => e.2 += 1,
+                metamer::core::solve::cycle::Status::Infeasible => e.3 += 1,
                 _ => e.4 += 1,
             }
             e.5 = e.5.max(r.solution.steps);
             e.6 = e.6.max(r.solution.elapsed.as_secs_f64());
             if c.group == "monochromatic"
                 && r.solver == "newton"
-                && r.solution.status != metamer::core::solver::Status::Converged
+                && r.solution.status != metamer::core::solve::cycle::Status::Converged
             {
                 println!(
                     "newton fail {} {:?} res {}",

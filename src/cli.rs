@@ -5,19 +5,19 @@
 //! command line, 1 for bad input), never a panic and never a half-written output.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use metamer::core::basis::BASES;
-use metamer::core::batch::Control;
-use metamer::core::builtin::{ILLUMINANTS, REFLECTANCES, RESPONSES};
-use metamer::core::constraint::CONSTRAINT_FORMS;
-use metamer::core::envelope::{envelope, Envelope, EnvelopeStatus};
 use metamer::core::error::Error;
-use metamer::core::grid::WavelengthGrid;
-use metamer::core::image::LinearImage;
+use metamer::core::image::linear::LinearImage;
+use metamer::core::metamers::envelope::{envelope, Envelope, EnvelopeStatus};
 use metamer::core::methods::{Frame, Method, Preparation, METHODS};
-use metamer::core::reconstruct::{reconstruct, Settings, Setup, SOLVERS};
-use metamer::core::solver::{ChannelOrder, Solution};
-use metamer::core::space::Target;
-use metamer::core::srgb::{EncodedSrgb, LinearSrgb};
+use metamer::core::solve::constraint::CONSTRAINT_FORMS;
+use metamer::core::solve::control::Control;
+use metamer::core::solve::cycle::{ChannelOrder, Solution};
+use metamer::core::solve::reconstruct::{reconstruct, Settings, Setup, SOLVERS};
+use metamer::core::spectra::basis::BASES;
+use metamer::core::spectra::builtin::{ILLUMINANTS, REFLECTANCES, RESPONSES};
+use metamer::core::spectra::grid::WavelengthGrid;
+use metamer::core::spectra::space::Target;
+use metamer::core::spectra::srgb::{EncodedSrgb, LinearSrgb};
 use rayon::prelude::*;
 use serde_json::json;
 use std::io::Write;
@@ -184,7 +184,7 @@ pub enum Format {
 pub enum RgbSpace {
     /// Already a target in the space of the response curves (one value per channel).
     Target,
-    /// Linear sRGB, mapped into the response space by the stated matrix (see `src/core/space.rs`).
+    /// Linear sRGB, mapped into the response space by the stated matrix (see `src/core/spectra/space.rs`).
     LinearSrgb,
     /// sRGB-encoded (0–1, as in an 8-bit file divided by 255): decoded, then as linear-srgb.
     Srgb,
@@ -372,7 +372,7 @@ fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
     let start = metamer::app::StartOptions {
         image: args.image.clone(),
         pick: pick.map(|p| (p[0], p[1])),
-        region: region.map(|r| metamer::core::region::PixelRect {
+        region: region.map(|r| metamer::core::image::region::PixelRect {
             x: r[0],
             y: r[1],
             width: r[2],
@@ -562,7 +562,7 @@ fn run_method(args: &ReconstructArgs, name: &str) -> Result<(), Error> {
                     "values": r.values,
                     "target": t.0,
                     "achieved": achieved.0,
-                    "residual": t.distance(&metamer::core::space::Achieved(achieved.0.clone())),
+                    "residual": t.distance(&metamer::core::spectra::space::Achieved(achieved.0.clone())),
                     "de2000": frame.delta_e(t, &r.values),
                     "iterations": r.iterations,
                     "converged": r.converged,
@@ -659,7 +659,7 @@ fn summary(counts: &[usize; 5], colours: usize, elapsed: std::time::Duration) ->
 
 /// `metamer slices`.
 fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
-    use metamer::core::slice_png::{check_wavelengths, write_slice_pngs, Depth};
+    use metamer::core::export::slice_png::{check_wavelengths, write_slice_pngs, Depth};
     let setup = settings_from(&args.solve)?.prepare()?;
     let depth = Depth::parse(args.bits)?;
     check_wavelengths(&setup, &args.wavelengths)?;
@@ -691,9 +691,9 @@ fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
 
 /// `metamer cube`.
 fn run_cube(args: &CubeArgs) -> Result<(), Error> {
-    use metamer::core::cube_export::{export_cube, region_spectra, write_spectra_csv};
-    use metamer::core::cube_file::CubeFormat;
-    use metamer::core::region::PixelRect;
+    use metamer::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
+    use metamer::core::export::cube_file::CubeFormat;
+    use metamer::core::image::region::PixelRect;
     let setup = settings_from(&args.solve)?.prepare()?;
     let rect = match (&args.pixel, &args.region) {
         (Some(p), _) => {
@@ -1020,8 +1020,8 @@ fn write_method_report(
     methods: &[Method],
     command: &str,
 ) -> Result<(), Error> {
-    use metamer::core::error_plot::{svg, ErrorAxis};
-    use metamer::core::method_report::{run, test_sets, to_csv, to_markdown};
+    use metamer::core::report::error_plot::{svg, ErrorAxis};
+    use metamer::core::report::method_report::{run, test_sets, to_csv, to_markdown};
     let frame = Frame::new()?;
     let sets = test_sets(&frame, image)?;
     let bar = indicatif::ProgressBar::new(0).with_style(
@@ -1076,7 +1076,7 @@ fn write_method_report(
 
 /// stress.csv and stress.md, with a progress line on stderr.
 fn write_stress_report(dir: &std::path::Path) -> Result<(), Error> {
-    use metamer::core::stress_report::{run_suite, summary_markdown, to_csv};
+    use metamer::core::report::stress_report::{run_suite, summary_markdown, to_csv};
     let progress = |done: usize, total: usize| {
         eprint!("\rstress suite: {done}/{total} cases");
         if done == total {
@@ -1087,7 +1087,7 @@ fn write_stress_report(dir: &std::path::Path) -> Result<(), Error> {
     let summary = summary_markdown(&runs);
     let md = format!(
         "# Stress suite\n\nMade by `metamer report --out DIR`; one row per case and solver in stress.csv.\n\n{summary}\n## Refused inputs\n\n{}",
-        metamer::core::stress_report::refused_markdown()
+        metamer::core::report::stress_report::refused_markdown()
     );
     write_whole(dir, "stress.csv", &to_csv(&runs))?;
     write_whole(dir, "stress.md", &md)?;
@@ -1097,7 +1097,7 @@ fn write_stress_report(dir: &std::path::Path) -> Result<(), Error> {
 
 /// `metamer scene`: the built-in scene's spectra, layout and image, each written whole or not at all.
 fn write_scene(dir: &std::path::Path) -> Result<(), Error> {
-    use metamer::core::scene::{generate_patches, render, to_csv};
+    use metamer::core::image::scene::{generate_patches, render, to_csv};
     let patches = generate_patches();
     let image = render(&patches)?;
     let (spectra, layout) = to_csv(&patches);

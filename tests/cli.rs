@@ -1,6 +1,6 @@
 //! The command-line contract of DESIGN.md, through the real binary.
 
-use metamer::core::reconstruct::Settings;
+use metamer::core::solve::reconstruct::Settings;
 use serde_json::Value;
 use std::process::{Command, Output};
 
@@ -469,7 +469,7 @@ fn report_of_methods_agrees_between_csv_markdown_and_plot() {
             );
             assert!(plot.contains(&point), "{set}: no point {point}");
             // The markdown has the whole row, every number of the CSV rounded for reading.
-            use metamer::core::method_report::{micros, short};
+            use metamer::core::report::method_report::{micros, short};
             let num = |k: &str| row[k].parse::<f64>().unwrap();
             let opt = |k: &str| {
                 if row[k].is_empty() {
@@ -546,7 +546,7 @@ fn report_refuses_bad_methods_and_images_before_writing() {
 #[test]
 fn a_reference_method_prints_what_the_core_computes() {
     use metamer::core::methods::{Frame, Method, Preparation};
-    use metamer::core::srgb::LinearSrgb;
+    use metamer::core::spectra::srgb::LinearSrgb;
     let o = metamer(&[
         "reconstruct",
         "--method",
@@ -623,7 +623,7 @@ fn a_reference_method_refuses_flags_of_another_problem() {
 
 #[test]
 fn envelope_prints_the_contract_and_matches_the_core() {
-    use metamer::core::envelope::envelope;
+    use metamer::core::metamers::envelope::envelope;
     let o = metamer(&[
         "envelope",
         "--rgb",
@@ -649,7 +649,7 @@ fn envelope_prints_the_contract_and_matches_the_core() {
     .unwrap();
     let core = envelope(
         &setup.system,
-        &metamer::core::space::Target(vec![0.31, 0.42, 0.22]),
+        &metamer::core::spectra::space::Target(vec![0.31, 0.42, 0.22]),
         None,
     )
     .unwrap();

@@ -43,7 +43,7 @@ fn s(p: &Path) -> &str {
 /// A small photo-like 8-bit PNG.
 fn png(d: &Path) -> PathBuf {
     let p = d.join("in.png");
-    let codes = metamer::core::synthetic::photo_like_codes(24, 12, 6, 3);
+    let codes = metamer::core::image::synthetic::photo_like_codes(24, 12, 6, 3);
     image::RgbImage::from_raw(24, 12, codes)
         .unwrap()
         .save(&p)
@@ -353,7 +353,7 @@ fn bad_inputs_get_one_line_and_leave_nothing() {
 fn ctrl_c_cancels_and_leaves_nothing() {
     let d = dir("sigint");
     let input = d.join("noise.png");
-    let codes = metamer::core::synthetic::photo_like_codes(512, 512, 60, 9);
+    let codes = metamer::core::image::synthetic::photo_like_codes(512, 512, 60, 9);
     image::RgbImage::from_raw(512, 512, codes)
         .unwrap()
         .save(&input)

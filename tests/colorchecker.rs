@@ -1,9 +1,9 @@
 //! The paper's setting on measured data: the 24 ColorChecker reflectances under D65, their
 //! linear-sRGB colours as targets, Base = the response curves, S ≥ 0.
 
-use metamer::core::builtin::reflectances;
-use metamer::core::reconstruct::{reconstruct, Settings};
-use metamer::core::solver::Status;
+use metamer::core::solve::cycle::Status;
+use metamer::core::solve::reconstruct::{reconstruct, Settings};
+use metamer::core::spectra::builtin::reflectances;
 
 fn settings() -> Settings {
     Settings {

@@ -1,8 +1,8 @@
 //! Every kind of bad curve file gets its own clear error naming the file, the line and the reason.
 
-use metamer::core::csv_curves::{load_csv_path, parse_csv};
 use metamer::core::error::CsvProblem;
-use metamer::core::grid::WavelengthGrid;
+use metamer::core::spectra::csv_curves::{load_csv_path, parse_csv};
+use metamer::core::spectra::grid::WavelengthGrid;
 
 fn problem(text: &str) -> (Option<u64>, CsvProblem, String) {
     let e = parse_csv("bad.csv", text).unwrap_err();

@@ -1,14 +1,14 @@
 //! Each bad input gets its own clear error, never a panic.
 
-use metamer::core::constraint::Chain;
-use metamer::core::curve_set::Curves;
 use metamer::core::error::Error;
-use metamer::core::grid::WavelengthGrid;
-use metamer::core::reconstruct::{reconstruct, Settings};
-use metamer::core::space::Target;
-use metamer::core::system::System;
+use metamer::core::solve::constraint::Chain;
+use metamer::core::solve::reconstruct::{reconstruct, Settings};
+use metamer::core::solve::system::System;
+use metamer::core::spectra::curve_set::Curves;
+use metamer::core::spectra::grid::WavelengthGrid;
+use metamer::core::spectra::space::Target;
 
-fn setup() -> metamer::core::reconstruct::Setup {
+fn setup() -> metamer::core::solve::reconstruct::Setup {
     Settings::default().prepare().unwrap()
 }
 

@@ -2,17 +2,18 @@
 //! codes, float rays), slices, streamed PNGs, spectral EXR (read back with the exr crate and with
 //! colour-science), ENVI, region CSV, cancel, NaN pixels and unwritable paths.
 
-use metamer::core::batch::{pixel_target, Control};
-use metamer::core::cube_export::{export_cube, region_spectra, write_spectra_csv};
 use metamer::core::error::Error;
-use metamer::core::image::{LinearImage, PixelData};
-use metamer::core::image_solve::{solve_view, Reading};
-use metamer::core::palette::View;
-use metamer::core::reconstruct::{reconstruct, Settings, Setup};
-use metamer::core::region::PixelRect;
-use metamer::core::slice_png::{write_slice_pngs, write_slice_pngs_within, Depth};
-use metamer::core::solver::Status;
-use metamer::core::synthetic::{photo_like, photo_like_float};
+use metamer::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
+use metamer::core::export::slice_png::{write_slice_pngs, write_slice_pngs_within, Depth};
+use metamer::core::image::distinct::View;
+use metamer::core::image::engine::{solve_view, Reading};
+use metamer::core::image::linear::{LinearImage, PixelData};
+use metamer::core::image::pixel::pixel_target;
+use metamer::core::image::region::PixelRect;
+use metamer::core::image::synthetic::{photo_like, photo_like_float};
+use metamer::core::solve::control::Control;
+use metamer::core::solve::cycle::Status;
+use metamer::core::solve::reconstruct::{reconstruct, Settings, Setup};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 

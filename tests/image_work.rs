@@ -1,10 +1,11 @@
 //! Regions and slices over the built-in scene: what they report agrees with single solves.
 
-use metamer::core::batch::{pixel_target, Cancelled, Control};
-use metamer::core::reconstruct::{reconstruct, Settings};
-use metamer::core::region::{solve_region, PixelRect};
-use metamer::core::scene::Scene;
-use metamer::core::slices::compute_slices;
+use metamer::core::image::pixel::pixel_target;
+use metamer::core::image::region::{solve_region, PixelRect};
+use metamer::core::image::scene::Scene;
+use metamer::core::image::slices::compute_slices;
+use metamer::core::solve::control::{Cancelled, Control};
+use metamer::core::solve::reconstruct::{reconstruct, Settings};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 #[test]

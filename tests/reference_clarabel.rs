@@ -6,9 +6,9 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
-use metamer::core::reconstruct::SolverKind;
-use metamer::core::solver::Status;
-use metamer::core::stress::{cases, run, StressCase};
+use metamer::core::report::stress::{cases, run, StressCase};
+use metamer::core::solve::cycle::Status;
+use metamer::core::solve::reconstruct::SolverKind;
 
 /// clarabel's distance from `t` to {A·x : lo ≤ x ≤ hi}.
 fn reference_distance(a: &[Vec<f64>], t: &[f64], lo: f64, hi: f64) -> f64 {

@@ -1,13 +1,13 @@
 //! Contracts of the solver loop: how it stops, what each step reports, the channel count.
 
-use metamer::core::basis::gaussian;
-use metamer::core::constraint::Chain;
-use metamer::core::curve_set::Curves;
-use metamer::core::grid::WavelengthGrid;
-use metamer::core::reconstruct::{reconstruct, Settings};
-use metamer::core::solver::{ChannelOrder, SolverSettings, Status, Tolerance};
-use metamer::core::space::Target;
-use metamer::core::system::System;
+use metamer::core::solve::constraint::Chain;
+use metamer::core::solve::cycle::{ChannelOrder, SolverSettings, Status, Tolerance};
+use metamer::core::solve::reconstruct::{reconstruct, Settings};
+use metamer::core::solve::system::System;
+use metamer::core::spectra::basis::gaussian;
+use metamer::core::spectra::curve_set::Curves;
+use metamer::core::spectra::grid::WavelengthGrid;
+use metamer::core::spectra::space::Target;
 
 fn gaussians(grid: &WavelengthGrid, bumps: &[(f64, f64)]) -> Curves {
     Curves {

@@ -1,11 +1,11 @@
-//! The stress suite (`src/core/stress.rs`): stiff and extreme targets, every solver, and the
+//! The stress suite (`src/core/report/stress.rs`): stiff and extreme targets, every solver, and the
 //! promises of issue 4 — no NaN, honest statuses, bounded work, and the exact path reaching every
 //! monochromatic colour.
 
-use metamer::core::reconstruct::{reconstruct, Settings, SolverKind};
-use metamer::core::solver::Status;
-use metamer::core::space::Target;
-use metamer::core::stress::{cases, check, run, solvers_for};
+use metamer::core::report::stress::{cases, check, run, solvers_for};
+use metamer::core::solve::cycle::Status;
+use metamer::core::solve::reconstruct::{reconstruct, Settings, SolverKind};
+use metamer::core::spectra::space::Target;
 
 #[test]
 fn every_run_keeps_the_promises() {
@@ -111,7 +111,7 @@ fn unreachable_targets_are_infeasible_with_the_nearest_colour() {
 
 #[test]
 fn over_relaxation_converges_on_the_colorchecker_too() {
-    let chart = metamer::core::builtin::reflectances("colorchecker").unwrap();
+    let chart = metamer::core::spectra::builtin::reflectances("colorchecker").unwrap();
     let steps = |solver: &str| -> usize {
         let setup = Settings {
             mode: "reflectance:d65".into(),

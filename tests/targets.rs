@@ -1,11 +1,11 @@
 //! Targets: emission and reflectance modes, and the stated map from sRGB pixels into a response space.
 
-use metamer::core::builtin::RESPONSES;
-use metamer::core::reconstruct::Settings;
-use metamer::core::srgb::{srgb_to_xyz_matrix, EncodedSrgb, LinearSrgb};
+use metamer::core::solve::reconstruct::Settings;
+use metamer::core::spectra::builtin::RESPONSES;
+use metamer::core::spectra::srgb::{srgb_to_xyz_matrix, EncodedSrgb, LinearSrgb};
 use nalgebra::Vector3;
 
-fn space(response: &str, mode: &str) -> metamer::core::space::ResponseSpace {
+fn space(response: &str, mode: &str) -> metamer::core::spectra::space::ResponseSpace {
     Settings {
         response: response.into(),
         mode: mode.into(),

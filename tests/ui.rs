@@ -10,7 +10,7 @@ use egui_kittest::Harness;
 use metamer::app::job::Exec;
 use metamer::app::session::{Saved, Selection, Tab};
 use metamer::app::{Explorer, StartOptions};
-use metamer::core::solver::Status;
+use metamer::core::solve::cycle::Status;
 
 #[test]
 fn picking_a_pixel_shows_its_spectrum() {
@@ -291,7 +291,7 @@ fn the_exact_solver_can_be_chosen_and_agrees_with_the_core() {
     let target = setup
         .space
         .target_from_linear_srgb(s.image.pixel(x, y).unwrap());
-    let direct = metamer::core::reconstruct::reconstruct(&target, setup).unwrap();
+    let direct = metamer::core::solve::reconstruct::reconstruct(&target, setup).unwrap();
     assert_eq!(direct.values, live.values);
     h.get_by_label_contains("solved in one go");
 }
@@ -568,7 +568,7 @@ fn an_export_shows_progress_and_cancel_leaves_nothing() {
     use metamer::app::export_jobs::ExportKind;
     let dir = out_dir("export-cancel");
     let path = dir.join("noise.png");
-    let codes = metamer::core::synthetic::photo_like_codes(512, 512, 40, 1);
+    let codes = metamer::core::image::synthetic::photo_like_codes(512, 512, 40, 1);
     image::RgbImage::from_raw(512, 512, codes)
         .unwrap()
         .save(&path)

@@ -11,10 +11,10 @@ use metamer::app::choices::ConstraintChoice;
 use metamer::app::command::Command;
 use metamer::app::session::{Selection, Tab};
 use metamer::app::Explorer;
-use metamer::core::envelope::{envelope, EnvelopeStatus};
-use metamer::core::figure::SeriesKind;
+use metamer::core::figure::data::SeriesKind;
+use metamer::core::metamers::envelope::{envelope, EnvelopeStatus};
 use metamer::core::methods::Method;
-use metamer::core::solver::Status;
+use metamer::core::solve::cycle::Status;
 
 /// Sets the constraint chain as the settings panel would, and re-solves.
 fn set_constraints(h: &mut Harness<'_, Explorer>, chain: Vec<ConstraintChoice>) {
@@ -230,7 +230,7 @@ fn the_chromaticity_diagram_marks_unreachable_targets() {
     let SeriesKind::Points { points, marker, .. } = &unreachable.kind else {
         panic!("points expected")
     };
-    assert_eq!(*marker, metamer::core::figure::Marker::Cross);
+    assert_eq!(*marker, metamer::core::figure::data::Marker::Cross);
     // The greys are at the white point's chromaticity, inside the gamut.
     for p in points {
         assert!(

@@ -6,12 +6,12 @@ use super::choices::Choices;
 use super::command::Command;
 use super::figure_plot::rgb;
 use super::session::{Selection, Session};
-use crate::core::colorimetry::Xyz;
-use crate::core::figure::{Figure, Series};
-use crate::core::image::LinearImage;
-use crate::core::reconstruct::{reconstruct, Settings};
-use crate::core::solver::Status;
-use crate::core::srgb::LinearSrgb;
+use crate::core::figure::data::{Figure, Series};
+use crate::core::image::linear::LinearImage;
+use crate::core::solve::cycle::Status;
+use crate::core::solve::reconstruct::{reconstruct, Settings};
+use crate::core::spectra::colorimetry::Xyz;
+use crate::core::spectra::srgb::LinearSrgb;
 use egui::{Color32, RichText};
 
 /// Spectrum A: a finished reconstruction and everything it was made from.

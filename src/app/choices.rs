@@ -1,8 +1,8 @@
 //! The explorer's editable settings, as the user chooses them, and their translation to core
 //! [`Settings`]. This is what persists between runs (serde).
 
-use crate::core::basis::BasisSpec;
-use crate::core::reconstruct::Settings;
+use crate::core::solve::reconstruct::Settings;
+use crate::core::spectra::basis::BasisSpec;
 use serde::{Deserialize, Serialize};
 
 /// Which basis functions, as chosen in the settings panel.

@@ -12,10 +12,10 @@
 
 use super::command::Command;
 use super::session::{Selection, Session};
-use crate::core::builtin::cie1931_xyz;
-use crate::core::colorimetry::Xyz;
-use crate::core::figure::{Figure, Marker, Series};
-use crate::core::solver::Status;
+use crate::core::figure::data::{Figure, Marker, Series};
+use crate::core::solve::cycle::Status;
+use crate::core::spectra::builtin::cie1931_xyz;
+use crate::core::spectra::colorimetry::Xyz;
 use egui_plot::{Legend, Plot};
 
 /// The most region pixels drawn (an even subsample of larger regions).

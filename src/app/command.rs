@@ -1,7 +1,7 @@
 //! What the panels ask for. A panel never changes shared state in the middle of a frame: it emits a
 //! [`Command`], and [`super::explorer::Explorer`] applies all of them in one place between frames.
 
-use crate::core::region::PixelRect;
+use crate::core::image::region::PixelRect;
 use std::path::PathBuf;
 
 /// A request from the UI.
@@ -42,9 +42,9 @@ pub enum Command {
     /// Stop the export (nothing is left half-written).
     CancelExport,
     /// Ask for a path (native dialog), then save the plot there ("svg" or "png").
-    ExportPlot(Box<crate::core::figure::Figure>, &'static str),
+    ExportPlot(Box<crate::core::figure::data::Figure>, &'static str),
     /// Save the plot to this path (the format from its extension: .svg or .png).
-    ExportPlotTo(Box<crate::core::figure::Figure>, PathBuf),
+    ExportPlotTo(Box<crate::core::figure::data::Figure>, PathBuf),
     /// Keep the current pick's spectrum and settings as A.
     PinA,
     /// Forget A.

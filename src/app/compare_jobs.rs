@@ -4,11 +4,11 @@
 
 use super::job::{Exec, Job};
 use super::session::{Selection, Session};
+use crate::core::image::scene::PatchKind;
 use crate::core::methods::compare::{compare_with, Comparison, PreparedMethods};
 use crate::core::methods::paper::PaperMethod;
 use crate::core::methods::{Method, Preparation, Recover};
-use crate::core::scene::PatchKind;
-use crate::core::srgb::LinearSrgb;
+use crate::core::spectra::srgb::LinearSrgb;
 use std::sync::Arc;
 
 /// What a comparison is of: (image generation, x, y, settings generation).
@@ -132,7 +132,7 @@ pub fn ensure(session: &mut Session, exec: Exec, ctx: &egui::Context) {
 
 /// The paper's method at the panel's settings, when they are in the frame and not a preset.
 fn own_method(
-    settings: Option<&crate::core::reconstruct::Settings>,
+    settings: Option<&crate::core::solve::reconstruct::Settings>,
     prepared: &PreparedMethods,
 ) -> (Option<PaperMethod>, Option<String>) {
     let Some(settings) = settings else {
@@ -167,7 +167,7 @@ fn own_method(
 /// rest; `None` when cancelled.
 fn compare_pick(
     prepared: &PreparedMethods,
-    settings: Option<crate::core::reconstruct::Settings>,
+    settings: Option<crate::core::solve::reconstruct::Settings>,
     pixel: (usize, usize),
     rgb: LinearSrgb,
     truth: Option<Vec<f64>>,

@@ -9,7 +9,7 @@ use super::command::Command;
 use super::compare_jobs::Shown;
 use super::figure_plot::rgb;
 use super::session::Session;
-use crate::core::figure::{Figure, Series};
+use crate::core::figure::data::{Figure, Series};
 use egui::Color32;
 
 /// Distinct line colours for the methods (none close to the truth's green).

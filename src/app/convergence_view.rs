@@ -4,8 +4,8 @@
 use super::command::Command;
 use super::live_run::MAX_SPEED;
 use super::session::{Selection, Session};
-use crate::core::figure::{Figure, Series};
-use crate::core::solver::Status;
+use crate::core::figure::data::{Figure, Series};
+use crate::core::solve::cycle::Status;
 use egui::{Color32, RichText};
 use egui_plot::{Legend, Plot};
 

@@ -3,8 +3,8 @@
 
 use super::job::{Exec, Job};
 use super::session::{Selection, Session};
-use crate::core::envelope::{envelope_with, Envelope};
 use crate::core::error::Error;
+use crate::core::metamers::envelope::{envelope_with, Envelope};
 use std::sync::Arc;
 
 /// What an envelope is of: settings generation, target (bit patterns) and window (bit pattern).

@@ -11,9 +11,9 @@ use super::{
     ab_view, chromaticity_view, compare_view, convergence_view, mismatch_view, settings_panel,
     slices_view, spectrum_view, status_bar,
 };
-use crate::core::image::LinearImage;
-use crate::core::region::solve_region;
-use crate::core::slices::compute_slices;
+use crate::core::image::linear::LinearImage;
+use crate::core::image::region::solve_region;
+use crate::core::image::slices::compute_slices;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -25,7 +25,7 @@ pub struct StartOptions {
     /// A pixel to pick at start (default: a ColorChecker patch of the built-in scene).
     pub pick: Option<(usize, usize)>,
     /// A region to solve at start.
-    pub region: Option<crate::core::region::PixelRect>,
+    pub region: Option<crate::core::image::region::PixelRect>,
     /// The view to start on.
     pub tab: Option<Tab>,
     /// Save a screenshot here once everything is computed, then quit.
@@ -187,7 +187,7 @@ impl Explorer {
                 self.poll_load();
             }
             Command::LoadBuiltin => {
-                let scene = Arc::new(crate::core::scene::Scene::builtin());
+                let scene = Arc::new(crate::core::image::scene::Scene::builtin());
                 let image = scene.image.clone();
                 let display = super::image_view::display_image(&image, 2048);
                 s.scene = Some(scene);
@@ -297,7 +297,7 @@ impl Explorer {
                         .and_then(|e| e.to_str())
                         .map(str::to_ascii_lowercase);
                     let written = match ext.as_deref() {
-                        Some("svg") => crate::core::figure_svg::write_svg(&figure, &path),
+                        Some("svg") => crate::core::figure::svg_file::write_svg(&figure, &path),
                         Some("png") => super::plot_png::write_png(&figure, &path),
                         _ => {
                             return Err(format!(
@@ -477,7 +477,7 @@ impl Explorer {
             return;
         };
         let target = setup.space.target_from_linear_srgb(pixel);
-        if setup.kind == crate::core::reconstruct::SolverKind::Newton {
+        if setup.kind == crate::core::solve::reconstruct::SolverKind::Newton {
             match LiveRun::exact(setup.clone(), &target, self.exec, &self.ctx) {
                 Ok(live) => s.live = Some(live),
                 Err(e) => s.error(format!("pixel ({x}, {y}): {e}")),
@@ -632,7 +632,7 @@ pub const SLICE_GRID_SIDE: usize = 512;
 fn poll_slices(
     cache: &mut super::session::SliceCache,
     side: usize,
-    setup: &Result<Arc<crate::core::reconstruct::Setup>, String>,
+    setup: &Result<Arc<crate::core::solve::reconstruct::Setup>, String>,
     image: &Arc<LinearImage>,
     exec: Exec,
     ctx: &egui::Context,
@@ -667,7 +667,7 @@ fn poll_slices(
 
 fn start_slices(
     cache: &mut super::session::SliceCache,
-    setup: Arc<crate::core::reconstruct::Setup>,
+    setup: Arc<crate::core::solve::reconstruct::Setup>,
     image: Arc<LinearImage>,
     wavelengths: Vec<f64>,
     stride: usize,

@@ -9,10 +9,10 @@
 use super::command::Command;
 use super::job::{Exec, Job};
 use super::session::{Selection, Session};
-use crate::core::cube_export::{export_cube, region_spectra, write_spectra_csv};
 use crate::core::error::Error;
-use crate::core::region::PixelRect;
-use crate::core::slice_png::{write_slice_pngs, Depth};
+use crate::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
+use crate::core::export::slice_png::{write_slice_pngs, Depth};
+use crate::core::image::region::PixelRect;
 use std::path::PathBuf;
 
 /// What to export.

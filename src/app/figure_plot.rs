@@ -1,11 +1,11 @@
 //! A [`Figure`] drawn with egui_plot, and the menu that exports it.
 //!
 //! Every plot of the explorer is first described as a core [`Figure`] and then drawn from it
-//! here, so what is exported (SVG by `core::figure_svg`, PNG by [`super::plot_png`]) is exactly the
+//! here, so what is exported (SVG by `core::figure::svg_file`, PNG by [`super::plot_png`]) is exactly the
 //! data on screen: there is no second copy of any plot's logic.
 
 use super::command::Command;
-use crate::core::figure::{Figure, Marker, SeriesKind};
+use crate::core::figure::data::{Figure, Marker, SeriesKind};
 use egui::Color32;
 use egui_plot::{
     FilledArea, HLine, Legend, Line, LineStyle, MarkerShape, Plot, PlotPoints, PlotUi, Points,

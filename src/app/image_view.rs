@@ -6,8 +6,8 @@
 
 use super::command::Command;
 use super::session::{Selection, Session};
-use crate::core::image::LinearImage;
-use crate::core::region::PixelRect;
+use crate::core::image::linear::LinearImage;
+use crate::core::image::region::PixelRect;
 use egui::{Color32, ColorImage, Pos2, Rect, Sense, Stroke, StrokeKind, TextureHandle, Vec2};
 
 /// Image pixels ↔ UI points: `pos_in_ui = origin + scale · pos_in_image`.
@@ -74,7 +74,7 @@ pub fn display_image(image: &LinearImage, max_side: usize) -> ColorImage {
     for y in 0..h {
         for x in 0..w {
             let p = image.linear((y * factor) * image.width + x * factor);
-            out.extend(crate::core::image::display_srgb8(p));
+            out.extend(crate::core::image::linear::display_srgb8(p));
             out.push(255);
         }
     }
@@ -317,10 +317,10 @@ fn readout_ui(ui: &mut egui::Ui, session: &Session, hovered: Option<(usize, usiz
             let image = &session.image;
             let file = image.file_value(x, y).unwrap_or([f64::NAN; 3]);
             let file = match image.encoding() {
-                crate::core::image::Encoding::Srgb { .. } => {
+                crate::core::image::linear::Encoding::Srgb { .. } => {
                     format!("file RGB {:.0}, {:.0}, {:.0}", file[0], file[1], file[2])
                 }
-                crate::core::image::Encoding::LinearFloat => {
+                crate::core::image::linear::Encoding::LinearFloat => {
                     format!("file RGB {:.4}, {:.4}, {:.4}", file[0], file[1], file[2])
                 }
             };

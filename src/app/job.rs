@@ -7,7 +7,7 @@
 //! In [`Exec::Inline`] (tests) the closure runs at once on the calling thread, so a test sees
 //! the result on the next frame, with no real thread or clock involved.
 
-use crate::core::batch::Control;
+use crate::core::solve::control::Control;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex};

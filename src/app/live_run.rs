@@ -8,10 +8,10 @@
 //! `Play` runs to the end, which makes tests deterministic.
 
 use super::job::Exec;
-use crate::core::reconstruct::{reconstruct, Setup};
-use crate::core::solver::{Run, SolverSettings, Status};
-use crate::core::space::Target;
-use crate::core::system::System;
+use crate::core::solve::cycle::{Run, SolverSettings, Status};
+use crate::core::solve::reconstruct::{reconstruct, Setup};
+use crate::core::solve::system::System;
+use crate::core::spectra::space::Target;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender};
 use std::sync::Arc;

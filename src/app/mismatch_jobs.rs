@@ -3,9 +3,9 @@
 
 use super::job::{Exec, Job};
 use super::session::{Selection, Session};
-use crate::core::grid::WavelengthGrid;
-use crate::core::mismatch::{mismatch, Viewing, ViewingRow};
-use crate::core::space::Mode;
+use crate::core::metamers::mismatch::{mismatch, Viewing, ViewingRow};
+use crate::core::spectra::grid::WavelengthGrid;
+use crate::core::spectra::space::Mode;
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;

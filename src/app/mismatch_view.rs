@@ -6,10 +6,10 @@
 use super::command::Command;
 use super::figure_plot::rgb;
 use super::session::{Selection, Session};
-use crate::core::builtin::{ILLUMINANTS, RESPONSES};
-use crate::core::figure::{Figure, Series};
-use crate::core::mismatch::Viewing;
-use crate::core::space::Mode;
+use crate::core::figure::data::{Figure, Series};
+use crate::core::metamers::mismatch::Viewing;
+use crate::core::spectra::builtin::{ILLUMINANTS, RESPONSES};
+use crate::core::spectra::space::Mode;
 use egui::{Color32, RichText};
 
 /// Distinct line colours for the spectra (the first is the reconstruction's white).
@@ -236,7 +236,7 @@ fn table(ui: &mut egui::Ui, session: &Session) {
         ui.weak(format!("Not included: {l}"));
     }
     // The lesson in one sentence.
-    let worst = |r: &crate::core::mismatch::ViewingRow| {
+    let worst = |r: &crate::core::metamers::mismatch::ViewingRow| {
         r.swatches.iter().map(|s| s.delta_e).fold(0.0, f64::max)
     };
     if let Some(first) = shown.rows.first() {

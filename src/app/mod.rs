@@ -10,7 +10,7 @@
 //! - [`envelope_jobs`], [`mismatch_jobs`]: the metamer envelope and the mismatch swatches as jobs;
 //!   [`mismatch_view`], [`chromaticity_view`], [`ab_view`]: the views of the metamer set;
 //! - [`figure_plot`]: every plot drawn from a core figure, which [`plot_png`] and
-//!   `core::figure_svg` save; [`session_file`]: sessions as JSON;
+//!   `core::figure::svg_file` save; [`session_file`]: sessions as JSON;
 //! - [`screenshot`]: `--screenshot FILE`.
 
 pub mod ab_view;

@@ -1,13 +1,13 @@
-//! PNG export of a plot: its SVG ([`crate::core::figure_svg::to_svg`]) rasterised by resvg.
+//! PNG export of a plot: its SVG ([`crate::core::figure::svg_file::to_svg`]) rasterised by resvg.
 //!
 //! The text is set in egui's own built-in fonts, handed to resvg's font database, so the PNG
 //! needs no system fonts and looks the same on every machine. Written through
 //! [`PartialFile`]: a failure leaves nothing behind.
 
 use crate::core::error::{Error, Result};
-use crate::core::figure::Figure;
-use crate::core::figure_svg::{to_svg, DEFAULT_HEIGHT_PX, DEFAULT_WIDTH_PX};
-use crate::core::partial_file::write_bytes;
+use crate::core::export::partial_file::write_bytes;
+use crate::core::figure::data::Figure;
+use crate::core::figure::svg_file::{to_svg, DEFAULT_HEIGHT_PX, DEFAULT_WIDTH_PX};
 use std::path::Path;
 use std::sync::Arc;
 

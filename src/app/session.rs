@@ -5,12 +5,12 @@ use super::choices::Choices;
 pub use super::compare_jobs::CompareState;
 use super::job::Job;
 use super::live_run::LiveRun;
-use crate::core::batch::Cancelled;
-use crate::core::image::{ImageError, LinearImage};
-use crate::core::reconstruct::Setup;
-use crate::core::region::{PixelRect, RegionResult};
-use crate::core::scene::Scene;
-use crate::core::slices::Slices;
+use crate::core::image::linear::{ImageError, LinearImage};
+use crate::core::image::region::{PixelRect, RegionResult};
+use crate::core::image::scene::Scene;
+use crate::core::image::slices::Slices;
+use crate::core::solve::control::Cancelled;
+use crate::core::solve::reconstruct::Setup;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 

@@ -17,9 +17,9 @@
 
 use super::choices::Choices;
 use super::session::{Selection, Session, ViewOptions};
-use crate::core::partial_file::write_bytes;
-use crate::core::reconstruct::Settings;
-use crate::core::region::PixelRect;
+use crate::core::export::partial_file::write_bytes;
+use crate::core::image::region::PixelRect;
+use crate::core::solve::reconstruct::Settings;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 

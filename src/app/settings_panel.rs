@@ -7,8 +7,8 @@ use super::command::Command;
 use super::figure_plot::rgb;
 use super::session::Session;
 use super::spectrum_view::channel_colour;
-use crate::core::builtin::{ILLUMINANTS, RESPONSES};
-use crate::core::figure::{Figure, Series};
+use crate::core::figure::data::{Figure, Series};
+use crate::core::spectra::builtin::{ILLUMINANTS, RESPONSES};
 use egui::{Color32, DragValue};
 use egui_plot::{Legend, Plot};
 
@@ -287,7 +287,7 @@ fn choices_ui(ui: &mut egui::Ui, c: &mut Choices) {
             egui::ComboBox::from_id_salt("solver")
                 .selected_text(c.solver.clone())
                 .show_ui(ui, |ui| {
-                    for (name, what) in crate::core::reconstruct::SOLVERS {
+                    for (name, what) in crate::core::solve::reconstruct::SOLVERS {
                         ui.selectable_value(&mut c.solver, name.to_string(), *name)
                             .on_hover_text(*what);
                     }

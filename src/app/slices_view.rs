@@ -6,8 +6,8 @@
 use super::command::Command;
 use super::image_view::{CachedTexture, ImageView};
 use super::session::{Session, SliceCache};
-use crate::core::slices::{wavelength_colour, Slices};
-use crate::core::srgb::srgb_encode;
+use crate::core::image::slices::{wavelength_colour, Slices};
+use crate::core::spectra::srgb::srgb_encode;
 use egui::{Color32, ColorImage, Pos2, Rect, Vec2};
 
 /// Textures of the slices, remade only when the slices or the tint change.

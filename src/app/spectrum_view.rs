@@ -5,10 +5,10 @@
 use super::command::Command;
 use super::figure_plot::rgb;
 use super::session::{Selection, Session, Spread};
-use crate::core::envelope::EnvelopeStatus;
-use crate::core::figure::{Figure, Series};
-use crate::core::scene::truth_in_mode;
-use crate::core::space::Mode;
+use crate::core::figure::data::{Figure, Series};
+use crate::core::image::scene::truth_in_mode;
+use crate::core::metamers::envelope::EnvelopeStatus;
+use crate::core::spectra::space::Mode;
 use egui::Color32;
 
 /// Colours of the plotted series.
@@ -334,7 +334,9 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
 
 /// An sRGB display colour of a linear-sRGB value, clipped.
 pub fn display_colour(rgb: [f64; 3]) -> Color32 {
-    let e = rgb.map(|v| (crate::core::srgb::srgb_encode(v.clamp(0.0, 1.0)) * 255.0).round() as u8);
+    let e = rgb.map(|v| {
+        (crate::core::spectra::srgb::srgb_encode(v.clamp(0.0, 1.0)) * 255.0).round() as u8
+    });
     Color32::from_rgb(e[0], e[1], e[2])
 }
 

@@ -1,41 +1,27 @@
 //! The science of Metamer, shared by the command line, the explorer and the tests.
 //!
 //! No UI crate is imported anywhere below this module: `cargo test --no-default-features` builds
-//! and tests it alone.
+//! and tests it alone. The groups, bottom layer first; each imports only from the groups above it
+//! in this list (and from [`error`]):
+//!
+//! | group        | what it holds |
+//! |--------------|---------------|
+//! | [`error`]    | the one error type every fallible call returns |
+//! | [`spectra`]  | wavelength grids, curve sets and their CSV files, built-in data, bases, response spaces, colorimetry, sRGB |
+//! | [`solve`]    | the system, the paper's cycle, the exact solvers, constraints, the solver dispatcher, progress and cancel |
+//! | [`methods`]  | the reference methods, one module per author + year, and their common frame |
+//! | [`image`]    | the image engine: linear images, distinct colours, whole-image solves, regions, slices, the built-in scene |
+//! | [`export`]   | atomic files, spectral cubes (EXR, ENVI, CSV), slice PNGs |
+//! | [`metamers`] | the metamer set: envelope, mismatch across viewings |
+//! | [`figure`]   | plots as data, and their SVG |
+//! | [`report`]   | error against run time, the stress suite and their tables and plots |
 
-pub mod basis;
-pub mod batch;
-pub mod builtin;
-pub mod bvls;
-pub mod colorimetry;
-pub mod constraint;
-pub mod csv_curves;
-pub mod cube_export;
-pub mod cube_file;
-pub mod curve_set;
-pub mod dual_newton;
-pub mod envelope;
 pub mod error;
-pub mod error_plot;
+pub mod export;
 pub mod figure;
-pub mod figure_svg;
-pub mod grid;
 pub mod image;
-pub mod image_solve;
-pub mod method_report;
+pub mod metamers;
 pub mod methods;
-pub mod mismatch;
-pub mod palette;
-pub mod partial_file;
-pub mod reconstruct;
-pub mod region;
-pub mod scene;
-pub mod slice_png;
-pub mod slices;
-pub mod solver;
-pub mod space;
-pub mod srgb;
-pub mod stress;
-pub mod stress_report;
-pub mod synthetic;
-pub mod system;
+pub mod report;
+pub mod solve;
+pub mod spectra;

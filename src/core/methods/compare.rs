@@ -7,8 +7,8 @@
 
 use super::{rmse, Frame, Method, Preparation, Recover};
 use crate::core::error::{Error, Result};
-use crate::core::space::Target;
-use crate::core::srgb::LinearSrgb;
+use crate::core::spectra::space::Target;
+use crate::core::spectra::srgb::LinearSrgb;
 use std::path::PathBuf;
 use std::time::Instant;
 

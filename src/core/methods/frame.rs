@@ -9,11 +9,11 @@
 //!
 //! so ρ ≡ 1 gives the D65 white, t ≈ (1, 1, 1), and an sRGB pixel in [0, 1]³ is a target as it is.
 
-use crate::core::colorimetry::{Lab, Xyz};
 use crate::core::error::Result;
-use crate::core::grid::WavelengthGrid;
-use crate::core::space::{load_response, Mode, ResponseSpace, Target};
-use crate::core::srgb::LinearSrgb;
+use crate::core::spectra::colorimetry::{Lab, Xyz};
+use crate::core::spectra::grid::WavelengthGrid;
+use crate::core::spectra::space::{load_response, Mode, ResponseSpace, Target};
+use crate::core::spectra::srgb::LinearSrgb;
 
 /// Reflectance under D65, linear sRGB, default grid (module doc).
 #[derive(Debug, Clone)]
@@ -83,7 +83,7 @@ impl Frame {
     /// The 24 measured ColorChecker reflectances on the frame's grid (the truth of the report's
     /// first test set and of the methods' round-trip tests).
     pub fn colorchecker(&self) -> Vec<Vec<f64>> {
-        crate::core::builtin::reflectances("colorchecker")
+        crate::core::spectra::builtin::reflectances("colorchecker")
             .expect("a built-in set")
             .on_grid(self.grid())
             .values

@@ -11,8 +11,8 @@
 
 use super::linear::LinearCombination;
 use super::Frame;
-use crate::core::basis::BasisSpec;
 use crate::core::error::Result;
+use crate::core::spectra::basis::BasisSpec;
 
 /// Glassner's basis in `frame`.
 pub fn prepare(frame: &Frame) -> Result<LinearCombination> {
@@ -29,7 +29,7 @@ pub fn prepare(frame: &Frame) -> Result<LinearCombination> {
 mod tests {
     use super::*;
     use crate::core::methods::Recover;
-    use crate::core::space::Target;
+    use crate::core::spectra::space::Target;
 
     #[test]
     fn grey_is_flat_colours_match_and_saturated_ones_go_negative() {

@@ -10,7 +10,7 @@
 
 use super::{Frame, Recover, Recovery};
 use crate::core::error::{Error, Result};
-use crate::core::space::Target;
+use crate::core::spectra::space::Target;
 use nalgebra::{Matrix3, Vector3};
 
 /// ρ = mean + Σₖ wₖ·basisₖ with w from the 3×3 solve (module doc).
@@ -48,7 +48,10 @@ impl LinearCombination {
     }
 
     /// ρ = B·w with no offset, for the first three curves of `basis` (refs. [1] and [2]).
-    pub fn of_basis(frame: &Frame, basis: &crate::core::curve_set::Curves) -> Result<Self> {
+    pub fn of_basis(
+        frame: &Frame,
+        basis: &crate::core::spectra::curve_set::Curves,
+    ) -> Result<Self> {
         let b = |k: usize| basis.values.get(k).cloned().unwrap_or_default();
         Self::new(frame, vec![0.0; frame.samples()], [b(0), b(1), b(2)])
     }

@@ -14,9 +14,9 @@
 
 use super::linear::check_target;
 use super::{Frame, Recover, Recovery};
-use crate::core::builtin;
 use crate::core::error::Result;
-use crate::core::space::Target;
+use crate::core::spectra::builtin;
+use crate::core::spectra::space::Target;
 
 /// The three basis reflectances on the frame's grid and the frame (for the pixel → weight map).
 #[derive(Debug, Clone)]
@@ -55,7 +55,7 @@ impl Recover for Mallett2019 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::srgb::LinearSrgb;
+    use crate::core::spectra::srgb::LinearSrgb;
 
     #[test]
     fn the_basis_sums_to_one_and_lies_in_the_unit_interval() {

@@ -32,7 +32,7 @@ pub mod smits1999;
 pub use frame::{rmse, Frame};
 
 use crate::core::error::{Error, Result};
-use crate::core::space::Target;
+use crate::core::spectra::space::Target;
 use std::path::PathBuf;
 
 /// How close an iterative method must come, and how long it may try.

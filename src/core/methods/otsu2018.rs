@@ -17,9 +17,9 @@
 
 use super::linear::{check_target, LinearCombination};
 use super::{Frame, Recover, Recovery};
-use crate::core::builtin;
 use crate::core::error::{Error, Result};
-use crate::core::space::Target;
+use crate::core::spectra::builtin;
+use crate::core::spectra::space::Target;
 
 /// One node of the kd-tree over xy: compare xy[axis] with the threshold, go left (≤) or right.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -194,7 +194,7 @@ mod tests {
             let t = f.colour_of(&rho);
             let r = exact.recover(&t).unwrap().values;
             let got = f.colour_of(&r);
-            assert!(t.distance(&crate::core::space::Achieved(got.0)) < 1e-12);
+            assert!(t.distance(&crate::core::spectra::space::Achieved(got.0)) < 1e-12);
             let c = clipped.recover(&t).unwrap().values;
             assert!(c.iter().all(|v| (0.0..=1.0).contains(v)));
             total += rmse(&c, &rho);

@@ -1,6 +1,6 @@
 //! The paper's iterative method in the comparison frame: start from S = 0, cycle over the channels
 //! adding k·Base_c so that channel c's error becomes 0 (k = diff / ∫Base_c·c dλ), apply the
-//! constraint, repeat until ‖t − A·S‖ ≤ ε (`METHOD.md`; the solver is [`crate::core::solver`]).
+//! constraint, repeat until ‖t − A·S‖ ≤ ε (`METHOD.md`; the solver is [`crate::core::solve::cycle`]).
 //!
 //! "An iterative method for reconstructing a spectrum from an RGB colour" (in Russian; the copy in
 //! `shared/seed/` carries no bibliographic record, so the module is named after the paper, not its
@@ -19,12 +19,12 @@
 
 use super::{Accuracy, Frame, Recover, Recovery};
 use crate::core::error::Result;
-use crate::core::reconstruct::{reconstruct, Settings, Setup, SolverKind};
-use crate::core::solver::Status;
-use crate::core::space::Target;
+use crate::core::solve::cycle::Status;
+use crate::core::solve::reconstruct::{reconstruct, Settings, Setup, SolverKind};
+use crate::core::spectra::space::Target;
 
 /// The plausible-reflectance preset's basis: the response curves through the least-slope kernel
-/// of length 500 nm (`least-slope:500`, [`crate::core::basis::BasisSpec::LeastSlope`]).
+/// of length 500 nm (`least-slope:500`, [`crate::core::spectra::basis::BasisSpec::LeastSlope`]).
 ///
 /// Why it works: with Base_c = K·a_c, K = (DᵀD + α·I)⁻¹, the unconstrained cycle is Kaczmarz's
 /// method in the metric K⁻¹, so it converges to the spectrum of least Σ(ρᵢ₊₁ − ρᵢ)² + α·Σρᵢ² that
@@ -79,7 +79,7 @@ impl PaperMethod {
         }
     }
 
-    /// The same cycle over-relaxed (ω = [`crate::core::reconstruct::SOR_OMEGA`]).
+    /// The same cycle over-relaxed (ω = [`crate::core::solve::reconstruct::SOR_OMEGA`]).
     pub fn sor() -> Self {
         Self {
             name: "paper-sor",

@@ -12,8 +12,8 @@
 
 use super::linear::LinearCombination;
 use super::Frame;
-use crate::core::builtin;
 use crate::core::error::Result;
+use crate::core::spectra::builtin;
 
 /// The phosphor combination in `frame`.
 pub fn prepare(frame: &Frame) -> Result<LinearCombination> {
@@ -30,7 +30,7 @@ pub fn prepare(frame: &Frame) -> Result<LinearCombination> {
 mod tests {
     use super::*;
     use crate::core::methods::Recover;
-    use crate::core::space::Target;
+    use crate::core::spectra::space::Target;
 
     #[test]
     fn matches_every_colour_and_goes_negative_outside_the_phosphor_gamut() {

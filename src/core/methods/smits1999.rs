@@ -23,8 +23,8 @@
 use super::linear::check_target;
 use super::{Frame, Recover, Recovery};
 use crate::core::error::{Error, Result};
-use crate::core::space::Target;
-use crate::core::srgb::LinearSrgb;
+use crate::core::spectra::space::Target;
+use crate::core::spectra::srgb::LinearSrgb;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
@@ -189,7 +189,7 @@ mod tests {
             let t = f.target_of_srgb(LinearSrgb(c));
             let got = f.colour_of(b);
             assert!(
-                t.distance(&crate::core::space::Achieved(got.0)) < 1e-6,
+                t.distance(&crate::core::spectra::space::Achieved(got.0)) < 1e-6,
                 "{name}"
             );
         }

@@ -1,0 +1,341 @@
+//! Spectral cubes written to disk one block of rows at a time: spectral OpenEXR or ENVI.
+//!
+//! A reconstructed image with many bands is far larger than the RGB image it came from (a
+//! 4000×3000 image at 81 bands is 3.9 GB of f32), so the cube is never held whole: the caller's
+//! `fill` computes one block of [`ROWS_PER_BLOCK`] rows (the last block may be shorter), the block
+//! goes to disk, and the same two buffers are reused for the next block. Memory is one block of
+//! rows (`rows × width × bands` floats, plus the RGB preview and one encoded copy of the block),
+//! whatever the height of the image; an EXR keeps up to 4 filled blocks (one per core, at most 4)
+//! to compress them in parallel, uncompressed and compressed.
+//!
+//! Nothing is half-written: every output goes to a temporary file beside its target (same folder,
+//! so the final rename stays on one file system), named `.<file name>.partial`, e.g.
+//! `.cube.exr.partial`. The temporaries are renamed over the targets only after the last block
+//! was written and synced, and removed on any error, including a `fill` that returns
+//! [`Error::Cancelled`]. An existing target is therefore left as it was until the new file is
+//! complete. Targets that cannot be written (a missing folder, a target that is a folder) are
+//! refused before `fill` is first called, so no work is spent on a file that cannot be kept.
+//!
+//! # Spectral OpenEXR (`.exr`)
+//!
+//! The layout of Fichet, Pacanowski & Wilkie 2021, "An OpenEXR Layout for Spectral Images",
+//! JCGT 10(3): a single-part scan-line image with
+//!
+//! - one FLOAT (f32) channel per wavelength, named `S0.<λ>nm` for an emission spectrum (the
+//!   unpolarised Stokes component S0, radiance-like) or `T.<λ>nm` for a reflectance; λ is written
+//!   with a comma as decimal mark (the dot separates layers in EXR names) and six decimals, so
+//!   550 nm is `S0.550,000000nm` and 550.5 nm is `T.550,500000nm`;
+//! - the FLOAT channels `R`, `G`, `B`: a linear-sRGB preview, so that ordinary EXR viewers show
+//!   the picture (the `chromaticities` attribute says Rec. 709 primaries with a D65 white, which
+//!   are those of linear sRGB);
+//! - the text attribute `spectralLayoutVersion` = `1.0`, and for emission `emissiveUnits` =
+//!   `W.m^-2.sr^-1`; the header's `description` is the standard `comments` attribute (its UTF-8
+//!   bytes) and `software` names metamer.
+//!
+//! EXR stores channels sorted by name (byte order), which is not wavelength order (`T.1000,…`
+//! sorts before `T.380,…`, and `B`, `G`, `R` come before both prefixes); each written channel
+//! keeps the band (or preview component) it comes from. The compression is ZIP over blocks of 16
+//! scan lines, one compressed chunk per block of rows, written in increasing line order as
+//! `fill` produces them, through the exr crate's chunk writer (the offset table at the start of
+//! the file is filled in at the end by seeking back).
+//!
+//! # ENVI (`.hdr` + `.raw`)
+//!
+//! The path given is the text header `X.hdr`; the samples are in `X.raw` beside it: f32
+//! little-endian, band-sequential (BSQ): all of band 0 row by row from the top left, then band 1,
+//! and so on, so the sample (x, y, b) is at byte `((b · height + y) · width + x) · 4`. Because
+//! each block of rows touches every band, the data file is first sized to
+//! `width · height · bands · 4` bytes and each block writes, for each band, its rows (contiguous
+//! within the band) at their offset. The header reads:
+//!
+//! ```text
+//! ENVI
+//! description = {<the header's description>}
+//! samples = <width>
+//! lines = <height>
+//! bands = <bands>
+//! header offset = 0
+//! file type = ENVI Standard
+//! data type = 4
+//! interleave = bsq
+//! byte order = 0
+//! wavelength units = Nanometers
+//! wavelength = { 380.000000, 390.000000, ... }
+//! band names = { 380.000000 nm, 390.000000 nm, ... }
+//! spectrum kind = emission | reflectance
+//! ```
+//!
+//! (`data type = 4` is 32-bit float, `byte order = 0` little-endian. `spectrum kind` is not an
+//! ENVI key; ENVI readers keep unknown keys, and without it the file would not say whether the
+//! cube is a radiance or a reflectance.) Braces in the description are written as parentheses,
+//! since `}` would end the field; line breaks are kept, as ENVI allows inside braces. The RGB
+//! preview has no place in the cube and is not written. The data file is renamed into place
+//! first, then the header, so a reader that finds the header finds its data; if the header's
+//! rename alone failed, the new `X.raw` would stay beside the old `X.hdr` (the error says so).
+
+use crate::core::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// Rows per block handed to `fill`: the 16 scan lines of one ZIP chunk of the EXR, and the same
+/// for ENVI so both formats see the same calls. The last block of an image may be shorter.
+pub const ROWS_PER_BLOCK: usize = 16;
+
+/// The EXR text attribute naming the layout version of Fichet et al. 2021.
+pub const EXR_LAYOUT_VERSION_ATTRIBUTE: &str = "spectralLayoutVersion";
+/// The EXR text attribute giving the units of emission channels.
+pub const EXR_EMISSIVE_UNITS_ATTRIBUTE: &str = "emissiveUnits";
+/// The units written for emission spectra (radiance).
+pub const EXR_EMISSIVE_UNITS: &str = "W.m^-2.sr^-1";
+
+/// Which file format, chosen from the output extension (.exr → Exr, .hdr → Envi); anything else
+/// is an [`Error::BadArgument`] naming the extension and the valid ones.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CubeFormat {
+    /// Spectral OpenEXR in the layout of Fichet et al. 2021 (one file).
+    Exr,
+    /// ENVI: the `.hdr` text header given, plus the raw BSQ data in `.raw` beside it.
+    Envi,
+}
+
+impl CubeFormat {
+    /// The format the extension of `path` asks for (case-insensitive).
+    pub fn from_path(path: &Path) -> Result<Self> {
+        let extension = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        match extension.as_deref() {
+            Some("exr") => Ok(CubeFormat::Exr),
+            Some("hdr") => Ok(CubeFormat::Envi),
+            other => Err(Error::BadArgument(format!(
+                "{}: unknown spectral cube extension {}; valid: .exr (spectral OpenEXR), \
+                 .hdr (ENVI header, with the data in .raw beside it)",
+                path.display(),
+                match other {
+                    Some(e) => format!("`.{e}`"),
+                    None => "(none)".to_string(),
+                }
+            ))),
+        }
+    }
+}
+
+/// How to read the spectra: emission (radiance-like, EXR channels `S0.<λ>nm`) or reflectance
+/// (EXR channels `T.<λ>nm`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpectrumKind {
+    /// Light leaving the pixel, in the units of [`EXR_EMISSIVE_UNITS`].
+    Emission,
+    /// A reflectance factor, unitless.
+    Reflectance,
+}
+
+impl SpectrumKind {
+    /// The EXR channel prefix of Fichet et al. 2021: `S0` (unpolarised emission) or `T`.
+    pub fn exr_prefix(self) -> &'static str {
+        match self {
+            SpectrumKind::Emission => "S0",
+            SpectrumKind::Reflectance => "T",
+        }
+    }
+
+    /// The word written in the ENVI header's `spectrum kind`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpectrumKind::Emission => "emission",
+            SpectrumKind::Reflectance => "reflectance",
+        }
+    }
+}
+
+/// The EXR channel name of one wavelength: `S0.550,000000nm` (emission) or `T.550,000000nm`.
+pub fn exr_channel_name(kind: SpectrumKind, wavelength_nm: f64) -> String {
+    format!(
+        "{}.{}nm",
+        kind.exr_prefix(),
+        format!("{wavelength_nm:.6}").replace('.', ",")
+    )
+}
+
+/// What the cube is: its size, its wavelengths and how to read its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CubeHeader {
+    /// Pixels per row (≥ 1).
+    pub width: usize,
+    /// Rows (≥ 1).
+    pub height: usize,
+    /// One per band, in nm: finite, > 0, increasing, and distinct at six decimals (the channel
+    /// names and the ENVI header carry six).
+    pub wavelengths_nm: Vec<f64>,
+    /// Emission or reflectance.
+    pub kind: SpectrumKind,
+    /// Free text stored in the files (settings, source image): the EXR `comments` attribute, the
+    /// ENVI `description`.
+    pub description: String,
+}
+
+impl CubeHeader {
+    /// The number of bands.
+    pub fn bands(&self) -> usize {
+        self.wavelengths_nm.len()
+    }
+
+    /// Refuses a header no file could hold: an empty image, no band, a wavelength that is not a
+    /// finite positive number, wavelengths out of order or equal once written with six decimals,
+    /// or a data size past `u64`.
+    pub fn validate(&self) -> Result<()> {
+        if self.width == 0 || self.height == 0 {
+            return Err(Error::BadArgument(format!(
+                "a spectral cube needs at least one pixel, got {}×{}",
+                self.width, self.height
+            )));
+        }
+        if self.wavelengths_nm.is_empty() {
+            return Err(Error::BadArgument(
+                "a spectral cube needs at least one wavelength".into(),
+            ));
+        }
+        for (i, &nm) in self.wavelengths_nm.iter().enumerate() {
+            if !(nm.is_finite() && nm > 0.0) {
+                return Err(Error::BadArgument(format!(
+                    "wavelength {i} is {nm} nm: each must be a finite number > 0"
+                )));
+            }
+        }
+        for (i, pair) in self.wavelengths_nm.windows(2).enumerate() {
+            if format!("{:.6}", pair[0]) == format!("{:.6}", pair[1]) || pair[1] < pair[0] {
+                return Err(Error::BadArgument(format!(
+                    "wavelengths {i} and {} ({} nm, {} nm) must increase and differ at six decimals",
+                    i + 1,
+                    pair[0],
+                    pair[1]
+                )));
+            }
+        }
+        let bytes = (self.width as u64)
+            .checked_mul(self.height as u64)
+            .and_then(|n| n.checked_mul(self.bands() as u64))
+            .and_then(|n| n.checked_mul(4));
+        if bytes.is_none() {
+            return Err(Error::BadArgument(format!(
+                "a {}×{}×{} cube is too large for a file",
+                self.width,
+                self.height,
+                self.bands()
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// One block of rows, filled by the producer. `spectra[(r * width + x) * bands + b]`,
+/// `preview[(r * width + x) * 3 + c]` = linear sRGB of the pixel (for the EXR R,G,B channels).
+/// Row `r` of the block is row `y0 + r` of the image.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RowBlock {
+    /// The image row of the block's first row.
+    pub y0: usize,
+    /// Rows in this block (≤ [`ROWS_PER_BLOCK`]; fewer for the last block).
+    pub rows: usize,
+    /// Pixels per row, the cube's width.
+    pub width: usize,
+    /// Values per pixel, the cube's band count.
+    pub bands: usize,
+    /// `rows × width × bands` values, pixel after pixel, each pixel's bands together.
+    pub spectra: Vec<f32>,
+    /// `rows × width × 3` linear-sRGB values.
+    pub preview: Vec<f32>,
+}
+
+impl RowBlock {
+    fn new(width: usize, bands: usize) -> Self {
+        RowBlock {
+            y0: 0,
+            rows: 0,
+            width,
+            bands,
+            spectra: Vec::new(),
+            preview: Vec::new(),
+        }
+    }
+
+    /// Makes this the zeroed block of `rows` rows from `y0`, reusing the buffers' memory.
+    fn reset(&mut self, y0: usize, rows: usize) {
+        self.y0 = y0;
+        self.rows = rows;
+        self.spectra.clear();
+        self.spectra.resize(rows * self.width * self.bands, 0.0);
+        self.preview.clear();
+        self.preview.resize(rows * self.width * 3, 0.0);
+    }
+
+    /// The bands of pixel `x` on the block's row `r`.
+    pub fn spectrum_mut(&mut self, r: usize, x: usize) -> &mut [f32] {
+        let start = (r * self.width + x) * self.bands;
+        &mut self.spectra[start..start + self.bands]
+    }
+
+    /// The linear-sRGB preview of pixel `x` on the block's row `r`.
+    pub fn preview_mut(&mut self, r: usize, x: usize) -> &mut [f32] {
+        let start = (r * self.width + x) * 3;
+        &mut self.preview[start..start + 3]
+    }
+
+    /// The buffers are public: a producer that resized them gets an error, not a garbled file.
+    fn check_sizes(&self) -> Result<()> {
+        let spectra = self.rows * self.width * self.bands;
+        if self.spectra.len() != spectra {
+            return Err(Error::Mismatch {
+                what: format!("spectra of the row block at y = {}", self.y0),
+                expected: spectra,
+                found: self.spectra.len(),
+            });
+        }
+        let preview = self.rows * self.width * 3;
+        if self.preview.len() != preview {
+            return Err(Error::Mismatch {
+                what: format!("preview of the row block at y = {}", self.y0),
+                expected: preview,
+                found: self.preview.len(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Writes the cube at `path`, in the format its extension names ([`CubeFormat::from_path`]).
+/// `fill` is called once per block of rows, in increasing y, with y0/rows set and both buffers
+/// sized (zeroed); it fills them, or returns an error (e.g. [`Error::Cancelled`]) to abort, and
+/// that error is returned.
+///
+/// Nothing is half-written: everything is written to temporary files beside the target (same
+/// directory, named `.<name>.partial`), renamed over the target(s) only after the last block
+/// succeeds, and removed on any error. A path that cannot be written gives [`Error::Write`]
+/// naming the file, before `fill` is first called where it can be known then.
+pub fn write_cube(
+    path: &Path,
+    header: &CubeHeader,
+    fill: &mut dyn FnMut(&mut RowBlock) -> Result<()>,
+) -> Result<()> {
+    let format = CubeFormat::from_path(path)?;
+    header.validate()?;
+    match format {
+        CubeFormat::Exr => write_exr(path, header, fill),
+        CubeFormat::Envi => write_envi(path, header, fill),
+    }
+}
+
+/// The ENVI data file of a header path: same folder and stem, extension `.raw`.
+pub fn envi_data_path(header_path: &Path) -> PathBuf {
+    header_path.with_extension("raw")
+}
+
+// ---------------------------------------------------------------------------------------------
+
+mod envi;
+mod exr;
+#[cfg(test)]
+mod tests;
+
+pub use envi::envi_header_text;
+use envi::write_envi;
+use exr::write_exr;

@@ -1,0 +1,9 @@
+//! The metamer set: not one spectrum for a colour, but all of them.
+//!
+//! | file | what it holds |
+//! |------|---------------|
+//! | [`envelope`] | per wavelength, the lowest and highest value any metamer can take |
+//! | [`mismatch`] | how metamers under one viewing look under another (ΔE2000 tables) |
+
+pub mod envelope;
+pub mod mismatch;

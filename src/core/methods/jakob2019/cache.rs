@@ -1,0 +1,111 @@
+//! The table's file: `jakob2019-d65-srgb-<res>-<L>.bin`, little-endian throughout:
+//! magic `MTMRJH19`, version (u32), res (u32), L (u32), the fingerprint's length (u32) and values
+//! (f64), 3·res³·3 coefficients (f32), and an FNV-1a 64-bit checksum (u64) of everything before.
+//! The fingerprint (grid, table accuracy, XYZ and target of fixed spectra) detects a file made
+//! for another frame or by another version; the length and checksum detect a damaged one.
+
+use super::table::TABLE_ACCURACY;
+use crate::core::methods::Frame;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+const MAGIC: &[u8; 8] = b"MTMRJH19";
+const VERSION: u32 = 1;
+
+pub fn path(dir: &Path, resolution: usize, samples: usize) -> PathBuf {
+    dir.join(format!("jakob2019-d65-srgb-{resolution}-{samples}.bin"))
+}
+
+/// What the table depends on: the grid, the fill accuracy, and the frame's XYZ and target of
+/// ρ ≡ 1, ρ = x and ρ = x² (x the normalised wavelength).
+pub fn fingerprint(frame: &Frame) -> Vec<f64> {
+    let g = frame.grid();
+    let mut key = vec![
+        g.start_nm(),
+        g.step_nm(),
+        g.len() as f64,
+        TABLE_ACCURACY.rel_tolerance,
+        TABLE_ACCURACY.max_iterations as f64,
+    ];
+    let last = (g.len() - 1).max(1) as f64;
+    for p in 0..3 {
+        let rho: Vec<f64> = (0..g.len()).map(|i| (i as f64 / last).powi(p)).collect();
+        key.extend(frame.xyz_of_spectrum(&rho).0);
+        key.extend(frame.colour_of(&rho).0);
+    }
+    key
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+pub fn encode(resolution: usize, samples: usize, key: &[f64], coefficients: &[f32]) -> Vec<u8> {
+    let mut b = MAGIC.to_vec();
+    for v in [VERSION, resolution as u32, samples as u32, key.len() as u32] {
+        b.extend(v.to_le_bytes());
+    }
+    key.iter().for_each(|v| b.extend(v.to_le_bytes()));
+    coefficients.iter().for_each(|v| b.extend(v.to_le_bytes()));
+    let sum = fnv1a(&b);
+    b.extend(sum.to_le_bytes());
+    b
+}
+
+/// The coefficients in `bytes` if they are a valid table for (res, L, key), else `None`.
+pub fn decode(bytes: &[u8], resolution: usize, samples: usize, key: &[f64]) -> Option<Vec<f32>> {
+    let count = 3 * resolution.pow(3) * 3;
+    let head = 8 + 16 + 8 * key.len();
+    if bytes.len() != head + 4 * count + 8 || &bytes[..8] != MAGIC {
+        return None;
+    }
+    let (body, sum) = bytes.split_at(bytes.len() - 8);
+    if fnv1a(body).to_le_bytes() != sum {
+        return None;
+    }
+    let u32_at = |i: usize| u32::from_le_bytes(bytes[8 + 4 * i..12 + 4 * i].try_into().unwrap());
+    let expected = [VERSION, resolution as u32, samples as u32, key.len() as u32];
+    if (0..4).any(|i| u32_at(i) != expected[i]) {
+        return None;
+    }
+    let stored = bytes[24..head].chunks_exact(8);
+    if stored
+        .zip(key)
+        .any(|(s, k)| f64::from_le_bytes(s.try_into().unwrap()) != *k)
+    {
+        return None;
+    }
+    let c: Vec<f32> = body[head..]
+        .chunks_exact(4)
+        .map(|s| f32::from_le_bytes(s.try_into().unwrap()))
+        .collect();
+    c.iter().all(|v| v.is_finite()).then_some(c)
+}
+
+pub fn load(path: &Path, resolution: usize, samples: usize, key: &[f64]) -> Option<Vec<f32>> {
+    decode(&std::fs::read(path).ok()?, resolution, samples, key)
+}
+
+/// Writes `bytes` to a unique temporary file beside `path` and renames it into place, so a
+/// reader never sees a half-written table.
+pub fn save(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    let dir = path.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir)?;
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("table");
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let tmp = dir.join(format!(".{name}.{}-{n}.tmp", std::process::id()));
+    let written = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
+}

@@ -1,0 +1,14 @@
+//! `metamer report`: how every method trades error against run time, and how every solver holds up
+//! on stiff and extreme targets.
+//!
+//! | file | what it holds |
+//! |------|---------------|
+//! | [`method_report`] | every reference method on the same test sets, timed |
+//! | [`error_plot`] | the error-against-time plot |
+//! | [`stress`] | the stress suite: its cases and what each solver reported |
+//! | [`stress_report`] | the stress suite as CSV and Markdown tables |
+
+pub mod error_plot;
+pub mod method_report;
+pub mod stress;
+pub mod stress_report;

@@ -1,0 +1,179 @@
+//! The stress suite as tables: one row per case and solver (`stress.csv`), and a summary per group
+//! and solver (`stress.md`, the README's table). Made by `metamer report --out DIR`.
+
+use crate::core::error::Result;
+use crate::core::report::stress::{cases, check, run, solvers_for, StressRun};
+use crate::core::solve::cycle::Status;
+
+/// Runs every case with every solver that applies; `progress(done, total)` after each case.
+pub fn run_suite(progress: &dyn Fn(usize, usize)) -> Result<Vec<StressRun>> {
+    let cases = cases()?;
+    let mut out = Vec::new();
+    for (i, case) in cases.iter().enumerate() {
+        for solver in solvers_for(case) {
+            out.push(run(case, solver)?);
+        }
+        progress(i + 1, cases.len());
+    }
+    Ok(out)
+}
+
+fn relative(r: &StressRun) -> f64 {
+    let n = r.case.target.norm();
+    if n > 0.0 {
+        r.solution.residual / n
+    } else {
+        r.solution.residual
+    }
+}
+
+/// One CSV row per run: group, case, solver, status, steps, relative residual, distance to the
+/// reachable set (lower bound and nearest found, where decided), seconds, and any broken promise.
+pub fn to_csv(runs: &[StressRun]) -> String {
+    let mut s = String::from(
+        "group,case,solver,status,steps,relative_residual,distance_lower_bound,distance_nearest,time_s,problem\n",
+    );
+    for r in runs {
+        let (lb, d) =
+            r.solution
+                .reachability
+                .as_ref()
+                .map_or((String::new(), String::new()), |x| {
+                    (
+                        format!("{:e}", x.distance_lower_bound),
+                        format!("{:e}", x.distance),
+                    )
+                });
+        s.push_str(&format!(
+            "{},\"{}\",{},{},{},{:e},{},{},{:e},{}\n",
+            r.case.group,
+            r.case.name,
+            r.solver,
+            r.solution.status.name(),
+            r.solution.steps,
+            relative(r),
+            lb,
+            d,
+            r.solution.elapsed.as_secs_f64(),
+            check(r).unwrap_or_default()
+        ));
+    }
+    s
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v[v.len() / 2]
+    }
+}
+
+/// The summary table in Markdown: per group and solver, the count per status, the median and
+/// largest steps, the median and largest time per colour, and the number of broken promises.
+pub fn summary_markdown(runs: &[StressRun]) -> String {
+    let mut keys: Vec<(&str, &str)> = Vec::new();
+    for r in runs {
+        let k = (r.case.group, r.solver);
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    let mut s = String::from(
+        "| group | solver | cases | converged | stalled | step cap | infeasible | steps median / max | time median / max | broken promises |\n| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
+    );
+    for (group, solver) in keys {
+        let rs: Vec<&StressRun> = runs
+            .iter()
+            .filter(|r| r.case.group == group && r.solver == solver)
+            .collect();
+        let count = |st: Status| rs.iter().filter(|r| r.solution.status == st).count();
+        let mut steps: Vec<f64> = rs.iter().map(|r| r.solution.steps as f64).collect();
+        let mut times: Vec<f64> = rs
+            .iter()
+            .map(|r| r.solution.elapsed.as_secs_f64())
+            .collect();
+        let max_steps = steps.iter().cloned().fold(0.0, f64::max);
+        let max_time = times.iter().cloned().fold(0.0, f64::max);
+        let broken = rs.iter().filter(|r| check(r).is_some()).count();
+        s.push_str(&format!(
+            "| {group} | {solver} | {} | {} | {} | {} | {} | {:.0} / {:.0} | {} / {} | {broken} |\n",
+            rs.len(),
+            count(Status::Converged),
+            count(Status::Stalled),
+            count(Status::StepCap),
+            count(Status::Infeasible),
+            median(&mut steps),
+            max_steps,
+            human_time(median(&mut times)),
+            human_time(max_time),
+        ));
+    }
+    s
+}
+
+/// The inputs the suite must refuse (ε = 0, ε < 0, NaN and ∞ targets), each with the error the
+/// core gives, as a Markdown table. A refused input that was accepted is listed as such.
+pub fn refused_markdown() -> String {
+    use crate::core::solve::reconstruct::{reconstruct, Settings};
+    use crate::core::spectra::space::Target;
+    let mut s = String::from("| input | outcome |\n| --- | --- |\n");
+    let settings_cases = [
+        (
+            "absolute ε = 0",
+            Settings {
+                eps: Some(0.0),
+                ..Settings::default()
+            },
+        ),
+        (
+            "relative ε = 0",
+            Settings {
+                rel_eps: Some(0.0),
+                ..Settings::default()
+            },
+        ),
+        (
+            "relative ε = −1e-6",
+            Settings {
+                rel_eps: Some(-1e-6),
+                ..Settings::default()
+            },
+        ),
+    ];
+    for (name, settings) in settings_cases {
+        let outcome = match settings.prepare() {
+            Err(e) => format!("refused: {e}"),
+            Ok(_) => "ACCEPTED (should be refused)".into(),
+        };
+        s.push_str(&format!("| {name} | {outcome} |\n"));
+    }
+    for solver in ["cycle", "newton"] {
+        let Ok(setup) = (Settings {
+            solver: solver.into(),
+            ..Settings::default()
+        })
+        .prepare() else {
+            continue;
+        };
+        for (name, bad) in [("NaN", f64::NAN), ("+∞", f64::INFINITY)] {
+            let outcome = match reconstruct(&Target(vec![0.2, bad, 0.1]), &setup) {
+                Err(e) => format!("refused: {e}"),
+                Ok(_) => "ACCEPTED (should be refused)".into(),
+            };
+            s.push_str(&format!(
+                "| {name} target component, {solver} | {outcome} |\n"
+            ));
+        }
+    }
+    s
+}
+
+fn human_time(s: f64) -> String {
+    if s < 1e-3 {
+        format!("{:.0} µs", s * 1e6)
+    } else {
+        format!("{:.1} ms", s * 1e3)
+    }
+}

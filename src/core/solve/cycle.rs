@@ -1,0 +1,556 @@
+//! The paper's iterative method, as a step-by-step iterator.
+//!
+//! ```text
+//!     S₀ := 0
+//!     repeat, with c cycling over the channels 0, 1, …, N−1, 0, 1, …:
+//!         diff := t_c − ∫ S(λ) c(λ) dλ                 (the channel's error)
+//!         k    := diff / ∫ Base_c(λ) c(λ) dλ            (makes that error zero)
+//!         S    := Constrain(S + k · Base_c)
+//!     until ‖t − RGB(S)‖ ≤ ε
+//! ```
+//!
+//! Integrals are the piecewise-constant sums of [`crate::core::spectra::grid`]. The denominator
+//! ∫ Base_c·c is checked to be non-zero when the [`System`] is built. With no constraint and
+//! Base = the response curves this is Kaczmarz's method on T·S = t from S₀ = 0, which converges to
+//! the minimum-norm solution Tᵀ(TTᵀ)⁻¹t (the paper's equivalence with its ref. [1]); with a
+//! constraint, convergence is not guaranteed, which is why the run also stops on a step cap and on
+//! a stall, and says which.
+//!
+//! A [`Run`] performs one step per [`Run::advance`]; as an [`Iterator`] it yields a [`StepReport`]
+//! per step, so a caller (the explorer, a test) can watch it. [`Run::finish`] runs it out and
+//! returns a [`Solution`] whose colour and residual are recomputed from the returned spectrum.
+
+use crate::core::error::{Error, Result};
+use crate::core::solve::system::{Reachability, System};
+use crate::core::spectra::grid::{integrate, integrate_rows, MAX_FUSED_CHANNELS};
+use crate::core::spectra::space::{Achieved, Target};
+use serde::{Deserialize, Serialize};
+use std::borrow::Borrow;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// When a colour counts as matched: ‖t − achieved‖ ≤ max(abs, rel·‖t‖), over the parts given.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Tolerance {
+    /// An absolute bound on ‖t − achieved‖, in the units of the target.
+    pub abs: Option<f64>,
+    /// A bound relative to ‖t‖.
+    pub rel: Option<f64>,
+}
+
+impl Default for Tolerance {
+    /// Relative 1e-6: far below any visible difference (ΔE₀₀ ≈ 1e-4 for mid colours).
+    fn default() -> Self {
+        Self {
+            abs: None,
+            rel: Some(1e-6),
+        }
+    }
+}
+
+impl Tolerance {
+    /// A tolerance from an absolute and/or a relative bound; each given one must be finite and > 0,
+    /// and at least one must be given.
+    pub fn new(abs: Option<f64>, rel: Option<f64>) -> Result<Self> {
+        for (name, v) in [("eps", abs), ("rel-eps", rel)] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(Error::BadTolerance { name, value: v });
+                }
+            }
+        }
+        if abs.is_none() && rel.is_none() {
+            return Err(Error::BadArgument(
+                "a tolerance needs an absolute or a relative bound".into(),
+            ));
+        }
+        Ok(Self { abs, rel })
+    }
+
+    /// The bound on ‖t − achieved‖ for a target of norm `target_norm`.
+    pub fn threshold(&self, target_norm: f64) -> f64 {
+        let abs = self.abs.unwrap_or(0.0);
+        let rel = self.rel.map_or(0.0, |r| r * target_norm);
+        abs.max(rel)
+    }
+}
+
+/// Which channel each step corrects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ChannelOrder {
+    /// 0, 1, …, N−1, 0, 1, … (the paper's R, G, B, R, G, B, …).
+    #[default]
+    Cyclic,
+    /// The channel with the largest |t_c − C_c(S)| (greedy; ties go to the lowest channel).
+    LargestResidual,
+}
+
+impl ChannelOrder {
+    /// The valid spellings.
+    pub const NAMES: &'static [&'static str] = &["cyclic", "largest-residual"];
+
+    /// Reads `cyclic` or `largest-residual`.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "cyclic" => Ok(Self::Cyclic),
+            "largest-residual" => Ok(Self::LargestResidual),
+            _ => Err(Error::UnknownName {
+                kind: "channel order",
+                name: s.into(),
+                valid: Self::NAMES.join(", "),
+            }),
+        }
+    }
+
+    /// The spelling [`ChannelOrder::parse`] reads back.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Cyclic => "cyclic",
+            Self::LargestResidual => "largest-residual",
+        }
+    }
+}
+
+/// How long a run may go and when it has stopped making progress.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SolverSettings {
+    /// When to stop as converged.
+    pub tolerance: Tolerance,
+    /// The most correction steps (one step corrects one channel).
+    pub max_steps: usize,
+    /// Which channel each step corrects.
+    pub order: ChannelOrder,
+    /// The stall window, in sweeps (a sweep is N steps).
+    pub stall_window_sweeps: usize,
+    /// The least relative decrease of the best residual over a window that counts as progress.
+    pub stall_min_progress: f64,
+    /// ω, the relaxation factor: each step adds ω·k·Base_c. 1 is the paper's method; 1 < ω < 2
+    /// over-relaxes (successive over-relaxation), which often needs fewer steps.
+    pub relaxation: f64,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            tolerance: Tolerance::default(),
+            max_steps: 100_000,
+            order: ChannelOrder::Cyclic,
+            stall_window_sweeps: 20,
+            stall_min_progress: 1e-3,
+            relaxation: 1.0,
+        }
+    }
+}
+
+impl SolverSettings {
+    /// Errors unless the step cap is ≥ 1, the window ≥ 1 and the progress threshold in [0, 1).
+    pub fn validate(&self) -> Result<()> {
+        if self.max_steps == 0 {
+            return Err(Error::BadArgument("max-steps must be at least 1".into()));
+        }
+        if self.stall_window_sweeps == 0 {
+            return Err(Error::BadArgument(
+                "the stall window must be at least 1 sweep".into(),
+            ));
+        }
+        if !(self.relaxation > 0.0 && self.relaxation < 2.0) {
+            return Err(Error::BadArgument(format!(
+                "the relaxation factor ω = {} must be in (0, 2)",
+                self.relaxation
+            )));
+        }
+        if !(0.0..1.0).contains(&self.stall_min_progress) {
+            return Err(Error::BadArgument(format!(
+                "the stall progress threshold {} must be in [0, 1)",
+                self.stall_min_progress
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// ‖t − achieved‖ ≤ the tolerance.
+    Converged,
+    /// The step cap was reached while still making progress.
+    StepCap,
+    /// Progress stopped: the best residual did not improve by the required fraction over the stall
+    /// window, or at its observed rate it could not reach the tolerance within the step cap.
+    Stalled,
+    /// The constraint cannot reach the target: its distance to the reachable colours exceeds the
+    /// tolerance (decided exactly for bound constraints; see [`Reachability`]).
+    Infeasible,
+}
+
+impl Status {
+    /// The name used in outputs: `converged`, `step_cap`, `stalled`, `infeasible`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Converged => "converged",
+            Self::StepCap => "step_cap",
+            Self::Stalled => "stalled",
+            Self::Infeasible => "infeasible",
+        }
+    }
+}
+
+/// What one step did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepReport {
+    /// 1-based step number.
+    pub step: usize,
+    /// The channel corrected.
+    pub channel: usize,
+    /// The multiple of Base_channel added (before the constraint).
+    pub k: f64,
+    /// t − achieved after the step and the constraint.
+    pub residual: Vec<f64>,
+    /// ‖residual‖.
+    pub residual_norm: f64,
+    /// Time since the run started.
+    pub elapsed: Duration,
+}
+
+/// The outcome of a run; `achieved` and `residual` are recomputed from `values`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// The spectrum, one value per grid sample.
+    pub values: Vec<f64>,
+    /// The colour asked for.
+    pub target: Target,
+    /// The colour `values` gives, recomputed.
+    pub achieved: Achieved,
+    /// ‖target − achieved‖.
+    pub residual: f64,
+    /// The bound the residual was held to.
+    pub threshold: f64,
+    /// Correction steps taken.
+    pub steps: usize,
+    /// How the run ended.
+    pub status: Status,
+    /// Wall time of the run.
+    pub elapsed: Duration,
+    /// Where it was decided: the reachable colour nearest the target and the distance to it.
+    pub reachability: Option<Reachability>,
+}
+
+/// A run of the paper's cycle on one target (module doc).
+///
+/// `S` is how the run holds its [`System`]: borrowed (`&System`, from [`System::run`], for batch
+/// work) or shared (`Arc<System>`, from [`Run::shared`], for a run that outlives a stack frame,
+/// such as the explorer's live view).
+#[derive(Debug, Clone)]
+pub struct Run<S: Borrow<System>> {
+    system: S,
+    target: Target,
+    settings: SolverSettings,
+    threshold: f64,
+    values: Vec<f64>,
+    residual: Vec<f64>,
+    norm: f64,
+    steps: usize,
+    last: Option<(usize, f64)>,
+    sweep_norms: Vec<f64>,
+    best_before_window: f64,
+    status: Option<Status>,
+    started: Instant,
+    kernel: Kernel,
+}
+
+/// How a step applies the constraint. The plain bounds are applied in the same pass as the
+/// update, S := clamp(S + k·Base_c), which is the same arithmetic as an update followed by
+/// [`Chain::apply`](crate::core::solve::constraint::Chain::apply) for that one link (bit for bit), in one
+/// pass over S instead of two; any other chain is applied after the update.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kernel {
+    /// No constraint.
+    Free,
+    /// S ≥ 0 alone: max(0, ·), as [`crate::core::solve::constraint::nonneg`] does.
+    NonNegative,
+    /// One box: clamp(·, lo, hi), as the box constraint does.
+    Box(f64, f64),
+    /// Anything else: the chain itself.
+    Chain,
+}
+
+impl Kernel {
+    fn of(system: &System) -> Self {
+        match system.constraint.links() {
+            [] => Kernel::Free,
+            // (By its bounds, not its spelling: no allocation per run. A single plain bound is
+            // S ≥ 0 or a box; for finite values max(0, ·) and clamp(·, 0, ∞) agree.)
+            [only] => match only.bounds() {
+                Some((lo, hi)) if lo == 0.0 && hi == f64::INFINITY => Kernel::NonNegative,
+                Some((lo, hi)) => Kernel::Box(lo, hi),
+                None => Kernel::Chain,
+            },
+            _ => Kernel::Chain,
+        }
+    }
+}
+
+impl System {
+    /// Starts a run toward `target` (errors: a non-finite target, a wrong channel count, bad settings).
+    pub fn run(&self, target: &Target, settings: &SolverSettings) -> Result<Run<&System>> {
+        Run::start(self, target, settings)
+    }
+
+    /// Runs the cycle toward `target` to its end.
+    pub fn solve(&self, target: &Target, settings: &SolverSettings) -> Result<Solution> {
+        Ok(self.run(target, settings)?.finish())
+    }
+}
+
+impl Run<Arc<System>> {
+    /// A run that shares ownership of its system.
+    pub fn shared(system: Arc<System>, target: &Target, settings: &SolverSettings) -> Result<Self> {
+        Run::start(system, target, settings)
+    }
+}
+
+impl<S: Borrow<System>> Run<S> {
+    fn start(system: S, target: &Target, settings: &SolverSettings) -> Result<Self> {
+        target.validate()?;
+        settings.validate()?;
+        let channels = system.borrow().channels();
+        let samples = system.borrow().samples();
+        if target.0.len() != channels {
+            return Err(Error::Mismatch {
+                what: "target components (one per response channel)".into(),
+                expected: channels,
+                found: target.0.len(),
+            });
+        }
+        let threshold = settings.tolerance.threshold(target.norm());
+        let kernel = Kernel::of(system.borrow());
+        let mut run = Run {
+            system,
+            target: target.clone(),
+            settings: *settings,
+            threshold,
+            values: vec![0.0; samples],
+            residual: target.0.clone(),
+            norm: target.norm(),
+            steps: 0,
+            last: None,
+            sweep_norms: vec![target.norm()],
+            best_before_window: f64::INFINITY,
+            status: None,
+            started: Instant::now(),
+            kernel,
+        };
+        // S₀ = 0 passes through the constraint too (a box with LO > 0 does not contain 0), so
+        // that even a run that is converged at the start returns an allowed spectrum.
+        let sys: &System = run.system.borrow();
+        if !sys.constraint.is_empty() {
+            sys.constraint.apply(&mut run.values, sys.grid());
+            let achieved = sys.response.response(&run.values);
+            for (r, (t, a)) in run.residual.iter_mut().zip(target.0.iter().zip(&achieved)) {
+                *r = t - a;
+            }
+            run.norm = run.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
+            run.sweep_norms = vec![run.norm];
+        }
+        if run.norm <= threshold {
+            run.status = Some(Status::Converged);
+        }
+        Ok(run)
+    }
+
+    /// Performs one correction step; false (and nothing done) once the run has ended.
+    pub fn advance(&mut self) -> bool {
+        if self.status.is_some() {
+            return false;
+        }
+        let sys: &System = self.system.borrow();
+        let (n, l) = (sys.channels(), sys.samples());
+        let step = sys.grid().step_nm();
+        let c = match self.settings.order {
+            ChannelOrder::Cyclic => self.steps % n,
+            ChannelOrder::LargestResidual => (0..n)
+                .max_by(|&a, &b| {
+                    self.residual[a]
+                        .abs()
+                        .total_cmp(&self.residual[b].abs())
+                        .then(b.cmp(&a))
+                })
+                .unwrap_or(0),
+        };
+        // k = diff / ∫Base_c·c dλ (times ω, 1 in the paper); S := Constrain(S + k·Base_c).
+        let k = self.settings.relaxation * self.residual[c] / sys.denominators[c];
+        let basis = &sys.basis_flat[c * l..(c + 1) * l];
+        let update = self.values.iter_mut().zip(basis);
+        match self.kernel {
+            Kernel::Free => update.for_each(|(s, b)| *s += k * b),
+            Kernel::NonNegative => update.for_each(|(s, b)| *s = (*s + k * b).max(0.0)),
+            Kernel::Box(lo, hi) => update.for_each(|(s, b)| *s = (*s + k * b).clamp(lo, hi)),
+            Kernel::Chain => {
+                update.for_each(|(s, b)| *s += k * b);
+                sys.constraint.apply(&mut self.values, sys.grid());
+            }
+        }
+        // The whole residual is recomputed: a constraint changes S everywhere, not along Base_c.
+        // (All channels in one pass over S: the same sums as one `integrate` per channel.)
+        if n <= MAX_FUSED_CHANNELS {
+            let mut sums = [0.0f64; MAX_FUSED_CHANNELS];
+            integrate_rows(&self.values, &sys.response_flat, step, &mut sums[..n]);
+            for (i, r) in self.residual.iter_mut().enumerate() {
+                *r = self.target.0[i] - sums[i];
+            }
+        } else {
+            for (i, r) in self.residual.iter_mut().enumerate() {
+                let curve = &sys.response_flat[i * l..(i + 1) * l];
+                *r = self.target.0[i] - integrate(&self.values, curve, step);
+            }
+        }
+        self.norm = self.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
+        self.steps += 1;
+        self.last = Some((c, k));
+        self.status = self.stop_reason();
+        true
+    }
+
+    /// Why the run should stop after the current step, if it should.
+    fn stop_reason(&mut self) -> Option<Status> {
+        if !self.norm.is_finite() {
+            // Only reachable through a constraint that produced non-finite values; the spectrum is
+            // then no answer, and progress has certainly stopped.
+            return Some(Status::Stalled);
+        }
+        if self.norm <= self.threshold {
+            return Some(Status::Converged);
+        }
+        if self.steps >= self.settings.max_steps {
+            return Some(Status::StepCap);
+        }
+        let n = self.system.borrow().channels();
+        if self.steps.is_multiple_of(n) {
+            // Stall test at the end of each sweep: compare the best residual of the last window
+            // with the best before it.
+            // The best before the window is kept as a running minimum (O(1) per sweep); the window
+            // itself is scanned (O(w)).
+            let w = self.settings.stall_window_sweeps;
+            self.sweep_norms.push(self.norm);
+            let len = self.sweep_norms.len();
+            if len > w {
+                self.best_before_window =
+                    self.best_before_window.min(self.sweep_norms[len - 1 - w]);
+                let recent = self.sweep_norms[len - w..]
+                    .iter()
+                    .fold(f64::INFINITY, |m, &v| m.min(v));
+                if recent > self.best_before_window * (1.0 - self.settings.stall_min_progress) {
+                    return Some(Status::Stalled);
+                }
+                // Progress, but how much is left? At the window's geometric rate ρ per sweep the
+                // tolerance needs log(threshold/‖r‖)/log ρ more sweeps; more than the cap allows
+                // means the cap would be reached with the target still missed: stop now.
+                let rate = (recent / self.best_before_window).powf(1.0 / w as f64);
+                if self.threshold > 0.0 && rate < 1.0 {
+                    let sweeps_needed = (self.threshold / recent).ln() / rate.ln();
+                    let sweeps_left = (self.settings.max_steps - self.steps) as f64 / n as f64;
+                    if sweeps_needed > sweeps_left {
+                        return Some(Status::Stalled);
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// The report of the last step (step 0 with no channel before the first step).
+    pub fn report(&self) -> StepReport {
+        let (channel, k) = self.last.unwrap_or((0, 0.0));
+        StepReport {
+            step: self.steps,
+            channel,
+            k,
+            residual: self.residual.clone(),
+            residual_norm: self.norm,
+            elapsed: self.started.elapsed(),
+        }
+    }
+
+    /// The current spectrum Sᵢ.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// The last correction: the channel and k (k·Base_channel was added), if a step was made.
+    pub fn last_correction(&self) -> Option<(usize, f64)> {
+        self.last
+    }
+
+    /// How the run ended, or `None` while it goes on.
+    pub fn status(&self) -> Option<Status> {
+        self.status
+    }
+
+    /// The target of the run.
+    pub fn target(&self) -> &Target {
+        &self.target
+    }
+
+    /// The bound on ‖t − achieved‖ that counts as converged.
+    pub fn threshold(&self) -> f64 {
+        self.threshold
+    }
+
+    /// Steps taken so far.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The system being solved.
+    pub fn system(&self) -> &System {
+        self.system.borrow()
+    }
+
+    /// Runs to the end and returns the solution, its colour and residual recomputed from the spectrum.
+    pub fn finish(mut self) -> Solution {
+        while self.advance() {}
+        let status = self.status.unwrap_or(Status::StepCap);
+        let achieved = Achieved(self.system.borrow().response.response(&self.values));
+        let residual = self.target.distance(&achieved);
+        // The status rests on the recomputed residual: never claim a match the spectrum lacks.
+        let mut status = match status {
+            // (`is_nan` too: a NaN residual is no match.)
+            Status::Converged if residual > self.threshold || residual.is_nan() => Status::Stalled,
+            s => s,
+        };
+        // A run that did not converge under bounds: was the target reachable at all?
+        let reachability = if status != Status::Converged {
+            self.system.borrow().reachability(&self.target)
+        } else {
+            None
+        };
+        if let Some(r) = &reachability {
+            if r.distance_lower_bound > self.threshold {
+                status = Status::Infeasible;
+            }
+        }
+        Solution {
+            values: self.values,
+            target: self.target,
+            achieved,
+            residual,
+            threshold: self.threshold,
+            steps: self.steps,
+            status,
+            elapsed: self.started.elapsed(),
+            reachability,
+        }
+    }
+}
+
+impl<S: Borrow<System>> Iterator for Run<S> {
+    type Item = StepReport;
+
+    /// One step and its report; `None` once the run has ended.
+    fn next(&mut self) -> Option<StepReport> {
+        self.advance().then(|| self.report())
+    }
+}

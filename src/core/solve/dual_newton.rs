@@ -1,0 +1,106 @@
+//! An exact solver for the same problem under bounds: the minimum-norm spectrum that matches the
+//! colour,   min ½‖S‖²  subject to  A·S = t,  lo ≤ S ≤ hi   (lo = 0, hi = ∞ for S ≥ 0),
+//! by a semismooth Newton method on its dual (N unknowns, one per channel).
+//!
+//! With the Lagrangian ½‖S‖² − yᵀ(A·S − t), the minimising S for a given y is the projection
+//! S(y) = clip(Aᵀy, lo, hi), and the dual g(y) = ½‖S(y)‖² − yᵀ(A·S(y) − t) is concave with gradient
+//! ∇g(y) = t − A·S(y), the colour error. A zero of F(y) = A·S(y) − t is a solution. F is piecewise
+//! smooth; its generalised Jacobian is J = A·D·Aᵀ with D = diag(1 where lo < (Aᵀy)ᵢ < hi, else 0).
+//! Each iteration solves (J + μI)·Δ = −F (μ = 1e-12·trace(AAᵀ) guards a singular J when few samples
+//! are free) and backtracks on g (Armijo) — Qi & Sun, "A nonsmooth version of Newton's method",
+//! Math. Programming 58, 1993; the dual view is Malick's, SIAM J. Matrix Anal. Appl. 26, 2004.
+//!
+//! It starts from the unconstrained solution y₀ = (AAᵀ)⁻¹t. Where it cannot finish (targets near
+//! the long-wavelength end of the spectral locus, where many samples have nearly the same
+//! chromaticity and J is nearly singular) the caller falls back to bounded least squares
+//! ([`crate::core::solve::bvls`]), which reaches an exact, sparser solution or proves the target unreachable.
+
+use nalgebra::{DMatrix, DVector};
+
+/// The outcome of the Newton iteration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewtonResult {
+    /// S(y) at the last iterate.
+    pub values: Vec<f64>,
+    /// Iterations made.
+    pub iterations: usize,
+    /// ‖A·S − t‖ at the end.
+    pub residual: f64,
+    /// Whether the residual reached the threshold.
+    pub converged: bool,
+}
+
+/// Runs the dual Newton method (module doc) until ‖A·S − t‖ ≤ `threshold` or `max_iterations`.
+/// `a` is N×L row-major, already including Δλ.
+pub fn dual_newton(
+    a: &[Vec<f64>],
+    t: &[f64],
+    lo: f64,
+    hi: f64,
+    threshold: f64,
+    max_iterations: usize,
+) -> NewtonResult {
+    let n = a.len();
+    let l = a.first().map_or(0, Vec::len);
+    let am = DMatrix::from_fn(n, l, |c, i| a[c][i]);
+    let tv = DVector::from_column_slice(t);
+    let project =
+        |y: &DVector<f64>| -> DVector<f64> { (am.transpose() * y).map(|v| v.clamp(lo, hi)) };
+    let dual =
+        |y: &DVector<f64>, s: &DVector<f64>| 0.5 * s.norm_squared() - y.dot(&(&am * s - &tv));
+    let gram = &am * am.transpose();
+    let mut y = gram
+        .clone()
+        .try_inverse()
+        .map(|g| g * &tv)
+        .unwrap_or_else(|| DVector::zeros(n));
+    let mut s = project(&y);
+    let mut f = &am * &s - &tv;
+    let mut iterations = 0;
+    while f.norm() > threshold && iterations < max_iterations {
+        iterations += 1;
+        let z = am.transpose() * &y;
+        let mut j = DMatrix::zeros(n, n);
+        for i in 0..l {
+            if z[i] > lo && z[i] < hi {
+                let col = am.column(i);
+                j += col * col.transpose();
+            }
+        }
+        let mu = 1e-12 * gram.trace().max(f64::MIN_POSITIVE);
+        let jr = &j + DMatrix::identity(n, n) * mu;
+        let Some(delta) = jr.lu().solve(&(-&f)) else {
+            break;
+        };
+        // Backtracking on the concave dual: accept when g rises by a fraction of the prediction.
+        let g0 = dual(&y, &s);
+        let slope = -f.dot(&delta); // ∇g·Δ = −F·Δ
+        let mut alpha = 1.0;
+        let mut accepted = false;
+        for _ in 0..40 {
+            let y1 = &y + &delta * alpha;
+            let s1 = project(&y1);
+            if dual(&y1, &s1) >= g0 + 1e-4 * alpha * slope.max(0.0) {
+                y = y1;
+                s = s1;
+                accepted = true;
+                break;
+            }
+            alpha *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+        f = &am * &s - &tv;
+        if !f.norm().is_finite() {
+            break;
+        }
+    }
+    let residual = f.norm();
+    NewtonResult {
+        values: s.iter().copied().collect(),
+        iterations,
+        residual,
+        converged: residual <= threshold,
+    }
+}

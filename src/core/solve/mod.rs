@@ -1,0 +1,19 @@
+//! Solving one colour: the fixed system, the paper's cycle, the exact solvers and the constraints.
+//!
+//! | file | what it holds |
+//! |------|---------------|
+//! | [`system`] | the response, basis and constraint checked once, and the reachability of a target |
+//! | [`cycle`] | the paper's iterative method as a step-by-step iterator, its settings and statuses |
+//! | [`bvls`] | bounded-variable least squares: the nearest colour a constraint can reach |
+//! | [`dual_newton`] | the minimum-norm spectrum under bounds, by Newton's method on the dual |
+//! | [`constraint`] | the constraints applied after each step, and their chains |
+//! | [`reconstruct`] | the dispatcher: settings → setup → the chosen solver |
+//! | [`control`] | progress and cancel for long work |
+
+pub mod bvls;
+pub mod constraint;
+pub mod control;
+pub mod cycle;
+pub mod dual_newton;
+pub mod reconstruct;
+pub mod system;

@@ -1,0 +1,253 @@
+//! One entry point for a reconstruction: [`Settings`] name every choice, [`Setup`] is what they
+//! build, and [`reconstruct`] dispatches to the chosen solver. The CLI and the explorer both go
+//! through here, so the same settings give the same spectrum in both.
+
+use crate::core::error::{Error, Result};
+use crate::core::solve::bvls::{bvls, distance_lower_bound};
+use crate::core::solve::constraint::Chain;
+use crate::core::solve::cycle::{ChannelOrder, Solution, SolverSettings, Status, Tolerance};
+use crate::core::solve::dual_newton::dual_newton;
+use crate::core::solve::system::{Reachability, System};
+use crate::core::spectra::basis::BasisSpec;
+use crate::core::spectra::grid::WavelengthGrid;
+use crate::core::spectra::space::{load_response, Mode, ResponseSpace, Target};
+use serde::{Deserialize, Serialize};
+
+/// The solvers, by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SolverKind {
+    /// The paper's per-channel cycle, exactly as published (the default).
+    #[default]
+    Cycle,
+    /// The same cycle over-relaxed: each step adds ω·k·Base_c with ω = [`SOR_OMEGA`].
+    CycleSor,
+    /// The minimum-norm spectrum under bounds by semismooth Newton on the dual, with bounded
+    /// least squares as the fallback (none, nonneg and box constraints only).
+    Newton,
+}
+
+/// The relaxation factor of `cycle-sor`.
+/// (1.1: on the monochromatic sweep it needs the fewest steps of 0.8–1.7; under the S ≥ 0 clamp
+/// over-relaxation is no faster on the ColorChecker, which `metamer report` shows.)
+pub const SOR_OMEGA: f64 = 1.1;
+
+/// The built-in solvers, with a one-line description each.
+pub const SOLVERS: &[(&str, &str)] = &[
+    (
+        "cycle",
+        "the paper's cycle: S += k·Base_c per channel, then Constrain(S) (default)",
+    ),
+    (
+        "cycle-sor",
+        "the cycle over-relaxed: S += 1.1·k·Base_c (any constraint)",
+    ),
+    (
+        "newton",
+        "exact minimum-norm spectrum under bounds: dual semismooth Newton, then bounded least squares (none, nonneg, box)",
+    ),
+];
+
+impl SolverKind {
+    /// A solver by name; an unknown name lists the valid ones.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "cycle" => Ok(Self::Cycle),
+            "cycle-sor" => Ok(Self::CycleSor),
+            "newton" => Ok(Self::Newton),
+            _ => Err(Error::UnknownName {
+                kind: "solver",
+                name: name.into(),
+                valid: SOLVERS
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            }),
+        }
+    }
+
+    /// The name [`SolverKind::parse`] reads back.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Cycle => "cycle",
+            Self::CycleSor => "cycle-sor",
+            Self::Newton => "newton",
+        }
+    }
+}
+
+/// Every choice of a reconstruction, by name: what is saved, printed and compared.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    /// A built-in response set or a CSV path.
+    pub response: String,
+    /// A basis spelling ([`BasisSpec::parse`]).
+    pub basis: String,
+    /// Constraint spellings, applied in order.
+    pub constraints: Vec<String>,
+    /// `emission` or `reflectance:ILLUMINANT`.
+    pub mode: String,
+    /// Absolute tolerance on ‖t − achieved‖, if any.
+    pub eps: Option<f64>,
+    /// Relative tolerance on ‖t − achieved‖ / ‖t‖, if any.
+    pub rel_eps: Option<f64>,
+    /// The step cap.
+    pub max_steps: usize,
+    /// `cyclic` or `largest-residual`.
+    pub order: String,
+    /// The solver's name.
+    pub solver: String,
+    /// The wavelength grid.
+    pub grid: WavelengthGrid,
+}
+
+impl Default for Settings {
+    /// Linear-sRGB curves, Base = those curves, the paper's S ≥ 0, emission, relative ε = 1e-6.
+    fn default() -> Self {
+        let solver = SolverSettings::default();
+        Self {
+            response: "srgb".into(),
+            basis: "response".into(),
+            constraints: vec!["nonneg".into()],
+            mode: "emission".into(),
+            eps: solver.tolerance.abs,
+            rel_eps: solver.tolerance.rel,
+            max_steps: solver.max_steps,
+            order: solver.order.name().into(),
+            solver: SolverKind::default().name().into(),
+            grid: WavelengthGrid::default(),
+        }
+    }
+}
+
+/// What [`Settings`] build: the response space, the checked system and the solver's parameters.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    /// The settings this was built from.
+    pub settings: Settings,
+    /// Curves, mode and the pixel mapping.
+    pub space: ResponseSpace,
+    /// Response, basis and constraint, validated.
+    pub system: System,
+    /// Tolerance, step cap, order, stall rule.
+    pub solver: SolverSettings,
+    /// The solver to use.
+    pub kind: SolverKind,
+}
+
+impl Settings {
+    /// Loads and checks everything the settings name; every problem is an error here, before solving.
+    pub fn prepare(&self) -> Result<Setup> {
+        let kind = SolverKind::parse(&self.solver)?;
+        let mode = Mode::parse(&self.mode)?;
+        let space = ResponseSpace::new(&load_response(&self.response)?, &self.grid, mode)?;
+        // Base = response means the curves the solver integrates against: in reflectance mode the
+        // illuminant-weighted ones, so that the unconstrained cycle is still the minimum-norm solution.
+        let basis = BasisSpec::parse(&self.basis)?.build(&space.effective)?;
+        let system = System::new(&space.effective, &basis, Chain::parse(&self.constraints)?)?;
+        let solver = SolverSettings {
+            tolerance: Tolerance::new(self.eps, self.rel_eps)?,
+            max_steps: self.max_steps,
+            order: ChannelOrder::parse(&self.order)?,
+            relaxation: if kind == SolverKind::CycleSor {
+                SOR_OMEGA
+            } else {
+                1.0
+            },
+            ..SolverSettings::default()
+        };
+        solver.validate()?;
+        if kind == SolverKind::Newton && system.constraint.bounds().is_none() {
+            return Err(Error::BadArgument(format!(
+                "solver `newton` handles the constraints none, nonneg and box:LO,HI; got {}",
+                system.constraint.specs().join(" ")
+            )));
+        }
+        Ok(Setup {
+            settings: self.clone(),
+            space,
+            system,
+            solver,
+            kind,
+        })
+    }
+}
+
+/// Reconstructs a spectrum for `target` with the solver `setup` names.
+pub fn reconstruct(target: &Target, setup: &Setup) -> Result<Solution> {
+    match setup.kind {
+        SolverKind::Cycle | SolverKind::CycleSor => setup.system.solve(target, &setup.solver),
+        SolverKind::Newton => solve_newton(target, setup),
+    }
+}
+
+/// The exact path: dual Newton for the minimum-norm spectrum; where it does not finish, bounded
+/// least squares, which either reaches the target exactly (a sparser spectrum) or shows it is
+/// unreachable and gives the nearest reachable colour.
+fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
+    target.validate()?;
+    let system = &setup.system;
+    if target.0.len() != system.channels() {
+        return Err(Error::Mismatch {
+            what: "target components (one per response channel)".into(),
+            expected: system.channels(),
+            found: target.0.len(),
+        });
+    }
+    let started = std::time::Instant::now();
+    // (`prepare` refuses other constraints; this guards a `Setup` assembled by hand.)
+    let (lo, hi) = system.constraint.bounds().ok_or_else(|| {
+        Error::BadArgument(format!(
+            "solver `newton` handles the constraints none, nonneg and box:LO,HI; got {}",
+            system.constraint.specs().join(" ")
+        ))
+    })?;
+    let threshold = setup.solver.tolerance.threshold(target.norm());
+    let a = system.response_matrix();
+    let residual_of = |v: &[f64]| target.distance(&setup.space.achieved(v));
+    // Aim a little below the threshold; accept whatever the recomputed residual says holds.
+    let iterations = setup.solver.max_steps.min(100);
+    let newton = dual_newton(&a, &target.0, lo, hi, 0.5 * threshold, iterations);
+    let (values, steps, reachability) = if residual_of(&newton.values) <= threshold {
+        (newton.values, newton.iterations, None)
+    } else {
+        let r = bvls(&a, &target.0, lo, hi);
+        let reach = Reachability {
+            distance_lower_bound: distance_lower_bound(&a, &target.0, &r.nearest, lo, hi),
+            nearest: r.nearest.clone(),
+            distance: r.distance,
+            spectrum: r.x.clone(),
+        };
+        // Keep whichever is nearer the target.
+        let values = if residual_of(&r.x) <= residual_of(&newton.values) {
+            r.x
+        } else {
+            newton.values
+        };
+        (values, newton.iterations + r.iterations, Some(reach))
+    };
+    let achieved = setup.space.achieved(&values);
+    let residual = target.distance(&achieved);
+    let status = if residual <= threshold {
+        Status::Converged
+    } else if reachability
+        .as_ref()
+        .is_some_and(|r| r.distance_lower_bound > threshold)
+    {
+        Status::Infeasible
+    } else {
+        Status::Stalled
+    };
+    Ok(Solution {
+        values,
+        target: target.clone(),
+        achieved,
+        residual,
+        threshold,
+        steps,
+        status,
+        elapsed: started.elapsed(),
+        reachability,
+    })
+}

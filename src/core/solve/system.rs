@@ -1,0 +1,168 @@
+//! The fixed part of a reconstruction problem: response curves, basis and constraint, checked once.
+//!
+//! Solving many colours with the same settings (a region, an image, a batch file) shares one
+//! [`System`]; only the target changes. Everything that can be wrong with the settings is found
+//! here, before any solve starts, so the hot loop needs no checks.
+
+use crate::core::error::{Error, Result};
+use crate::core::solve::bvls::{bvls, distance_lower_bound};
+use crate::core::solve::constraint::Chain;
+use crate::core::spectra::curve_set::Curves;
+use crate::core::spectra::grid::WavelengthGrid;
+use crate::core::spectra::space::Target;
+use nalgebra::DMatrix;
+
+/// A basis function whose ⟨Base_c, c⟩ is below this fraction of ‖Base_c‖·‖c‖ counts as orthogonal.
+const ORTHOGONAL_RELATIVE: f64 = 1e-12;
+/// Two basis functions whose |cos angle| is within this of 1 count as collinear.
+const COLLINEAR_GAP: f64 = 1e-12;
+/// A coupling matrix ⟨c_i, Base_j⟩ with a condition number above this counts as singular.
+const MAX_CONDITION: f64 = 1e12;
+
+/// Response curves, basis functions and constraint chain, validated against each other.
+#[derive(Debug, Clone)]
+pub struct System {
+    /// The curves the solver integrates against (the effective response of the mode).
+    pub response: Curves,
+    /// Base_c, one per channel.
+    pub basis: Curves,
+    /// Constrain(S), applied after every correction.
+    pub constraint: Chain,
+    /// Row-major N×L copy of `response.values`, for the hot loop.
+    pub(crate) response_flat: Vec<f64>,
+    /// Row-major N×L copy of `basis.values`.
+    pub(crate) basis_flat: Vec<f64>,
+    /// d_c = ∫ Base_c(λ)·c(λ) dλ, the denominator of the paper's k.
+    pub(crate) denominators: Vec<f64>,
+}
+
+impl System {
+    /// Checks and assembles a system (errors: sizes, non-finite samples, a basis function
+    /// orthogonal to its channel or zero, two collinear basis functions, a singular coupling).
+    pub fn new(response: &Curves, basis: &Curves, constraint: Chain) -> Result<Self> {
+        let grid = response.grid;
+        let n = response.len();
+        if n == 0 {
+            return Err(Error::BadArgument("the response set has no curves".into()));
+        }
+        response.check_shape(&grid, n, "response")?;
+        if basis.grid != grid {
+            return Err(Error::BadArgument(format!(
+                "the basis `{}` is on a different wavelength grid from the response curves",
+                basis.name
+            )));
+        }
+        basis.check_shape(&grid, n, "basis")?;
+
+        let norm = |v: &[f64]| grid.integrate(v, v).sqrt();
+        let mut denominators = Vec::with_capacity(n);
+        for c in 0..n {
+            let (b, r) = (&basis.values[c], &response.values[c]);
+            let d = grid.integrate(b, r);
+            let scale = norm(b) * norm(r);
+            if scale == 0.0 || d.abs() <= ORTHOGONAL_RELATIVE * scale {
+                return Err(Error::DegenerateBasis {
+                    channel: c,
+                    label: basis.labels[c].clone(),
+                    why: if norm(b) == 0.0 {
+                        "zero, hence orthogonal"
+                    } else {
+                        "orthogonal"
+                    },
+                    integral: d,
+                });
+            }
+            denominators.push(d);
+        }
+        for a in 0..n {
+            for b in a + 1..n {
+                let (u, v) = (&basis.values[a], &basis.values[b]);
+                let cos = grid.integrate(u, v) / (norm(u) * norm(v));
+                if cos.abs() >= 1.0 - COLLINEAR_GAP {
+                    return Err(Error::CollinearBasis {
+                        a,
+                        b,
+                        label_a: basis.labels[a].clone(),
+                        label_b: basis.labels[b].clone(),
+                    });
+                }
+            }
+        }
+        let coupling = DMatrix::from_fn(n, n, |i, j| {
+            grid.integrate(&response.values[i], &basis.values[j])
+        });
+        let sv = coupling.singular_values();
+        let condition = sv.max() / sv.min();
+        if condition.is_nan() || condition > MAX_CONDITION {
+            return Err(Error::SingularBasis { condition });
+        }
+
+        Ok(Self {
+            response: response.clone(),
+            basis: basis.clone(),
+            constraint,
+            response_flat: response.values.concat(),
+            basis_flat: basis.values.concat(),
+            denominators,
+        })
+    }
+
+    /// The response as the matrix A of A·S = colour: `A[c][i]` = c(λᵢ)·Δλ.
+    pub fn response_matrix(&self) -> Vec<Vec<f64>> {
+        let step = self.grid().step_nm();
+        self.response
+            .values
+            .iter()
+            .map(|row| row.iter().map(|v| v * step).collect())
+            .collect()
+    }
+
+    /// For a chain of bounds only (none, S ≥ 0, boxes): the reachable colour nearest `target`
+    /// and the distance to it, by bounded least squares. `None` for other constraints, where
+    /// reachability is not decided.
+    pub fn reachability(&self, target: &Target) -> Option<Reachability> {
+        let (lo, hi) = self.constraint.bounds()?;
+        if lo == f64::NEG_INFINITY && hi == f64::INFINITY {
+            // No bound: every colour is reachable when the coupling is regular, which new() checked.
+            return None;
+        }
+        let a = self.response_matrix();
+        let r = bvls(&a, &target.0, lo, hi);
+        Some(Reachability {
+            distance_lower_bound: distance_lower_bound(&a, &target.0, &r.nearest, lo, hi),
+            nearest: r.nearest,
+            distance: r.distance,
+            spectrum: r.x,
+        })
+    }
+
+    /// The wavelength grid.
+    pub fn grid(&self) -> &WavelengthGrid {
+        &self.response.grid
+    }
+
+    /// The number of channels N.
+    pub fn channels(&self) -> usize {
+        self.denominators.len()
+    }
+
+    /// The number of wavelength samples L.
+    pub fn samples(&self) -> usize {
+        self.response.grid.len()
+    }
+}
+
+/// The reachable colour nearest to a target, for bound constraints (by [`crate::core::solve::bvls`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reachability {
+    /// The nearest colour the constraint allows.
+    pub nearest: Vec<f64>,
+    /// ‖target − nearest‖: 0 (to rounding) when the target is reachable.
+    pub distance: f64,
+    /// A proven lower bound on the distance (a separating-plane certificate,
+    /// [`crate::core::solve::bvls::distance_lower_bound`]); a target is `infeasible` only when this
+    /// exceeds the tolerance.
+    pub distance_lower_bound: f64,
+    /// A spectrum within the constraint that gives `nearest`.
+    pub spectrum: Vec<f64>,
+}

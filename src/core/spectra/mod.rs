@@ -1,0 +1,21 @@
+//! Spectra and the curves that see them: the bottom layer, which every other group reads.
+//!
+//! | file | what it holds |
+//! |------|---------------|
+//! | [`grid`] | uniform wavelength grids and the paper's integration rule Σ S(λᵢ)·c(λᵢ)·Δλ |
+//! | [`curve_set`] | named curves at any wavelengths ([`curve_set::CurveSet`]) and on a grid ([`curve_set::Curves`]) |
+//! | [`csv_curves`] | curve sets read from CSV, every problem reported with its file and line |
+//! | [`builtin`] | the built-in response sets, illuminants and reflectances (`assets/curves/`) |
+//! | [`basis`] | the basis functions the solver moves along |
+//! | [`space`] | response spaces: curves, emission or reflectance mode, the mapping of pixels and XYZ into them |
+//! | [`colorimetry`] | XYZ, xyY, CIELAB and ΔE2000 |
+//! | [`srgb`] | the sRGB transfer function and matrix |
+
+pub mod basis;
+pub mod builtin;
+pub mod colorimetry;
+pub mod csv_curves;
+pub mod curve_set;
+pub mod grid;
+pub mod space;
+pub mod srgb;

@@ -1,0 +1,297 @@
+//! The response space a target lives in: the curves, the mode (emission or reflectance under an
+//! illuminant), and the stated mapping from pixels and XYZ into it.
+//!
+//! **Emission.** A spectrum S is light; its colour on channel c is ∫ S(λ) c(λ) dλ, unnormalised
+//! (so XYZ are the CIE's with k = 1).
+//!
+//! **Reflectance under an illuminant I.** A spectrum ρ is a reflectance; its colour is
+//! ∫ ρ(λ) I(λ) c(λ) dλ / N with N = ∫ I(λ) ȳ(λ) dλ, so the perfect reflector ρ ≡ 1 has luminance
+//! Y = 1 and its colour is the illuminant's white point. The solver sees the *effective* curves
+//! c'(λ) = I(λ)·c(λ)/N, and nothing else changes.
+//!
+//! **Pixels.** A pixel is linear sRGB (after decoding), hence XYZ by the sRGB matrix. It reaches a
+//! response space through the N×3 matrix M that best expresses the effective response curves R
+//! (N×L) as combinations of the effective CIE 1931 curves X̄ (3×L): M = R·X̄ᵀ·(X̄·X̄ᵀ)⁻¹, the least
+//! squares fit. For a set that is a linear transform of XYZ (sRGB, XYZ) the fit is exact and M is
+//! that transform; for others (cone fundamentals, cameras) it is the best linear approximation,
+//! and [`PixelMapping::fit_residual`] says how good. In reflectance mode under an illuminant other
+//! than D65 the pixel is first adapted by scaling XYZ by the ratio of the whites (the "XYZ
+//! scaling" chromatic adaptation), so that pixel white means the perfect reflector.
+
+use crate::core::error::{Error, Result};
+use crate::core::spectra::builtin;
+use crate::core::spectra::colorimetry::{delta_e_2000, Xyz};
+use crate::core::spectra::csv_curves::load_csv_path;
+use crate::core::spectra::curve_set::{CurveSet, Curves};
+use crate::core::spectra::grid::WavelengthGrid;
+use crate::core::spectra::srgb::{srgb_to_xyz_matrix, xy_to_xyz_unit, LinearSrgb, SRGB_WHITE_XY};
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// How a spectrum is read: as light, or as a reflectance lit by an illuminant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Mode {
+    /// The spectrum is emitted light (≥ 0, unbounded).
+    Emission,
+    /// The spectrum is a reflectance under the named illuminant (a built-in name or a CSV path).
+    Reflectance { illuminant: String },
+}
+
+impl Mode {
+    /// Reads `emission`, `reflectance` (under D65) or `reflectance:ILLUMINANT`.
+    pub fn parse(spec: &str) -> Result<Self> {
+        match spec.trim() {
+            "emission" => Ok(Self::Emission),
+            "reflectance" => Ok(Self::Reflectance {
+                illuminant: "d65".into(),
+            }),
+            s => match s.strip_prefix("reflectance:") {
+                Some(ill) if !ill.is_empty() => Ok(Self::Reflectance {
+                    illuminant: ill.to_string(),
+                }),
+                _ => Err(Error::UnknownName {
+                    kind: "mode",
+                    name: s.to_string(),
+                    valid: "emission, reflectance, reflectance:ILLUMINANT".into(),
+                }),
+            },
+        }
+    }
+
+    /// The spelling [`Mode::parse`] reads back.
+    pub fn spec(&self) -> String {
+        match self {
+            Self::Emission => "emission".into(),
+            Self::Reflectance { illuminant } => format!("reflectance:{illuminant}"),
+        }
+    }
+}
+
+/// A colour to reach, in the space of the chosen response curves (one value per channel).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Target(pub Vec<f64>);
+
+/// The colour a spectrum actually gives, recomputed from the spectrum, in the same space.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Achieved(pub Vec<f64>);
+
+impl Target {
+    /// Errors if any component is NaN or infinite.
+    pub fn validate(&self) -> Result<()> {
+        match self.0.iter().position(|v| !v.is_finite()) {
+            Some(channel) => Err(Error::NonFiniteTarget {
+                channel,
+                value: self.0[channel],
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// The Euclidean norm ‖t‖.
+    pub fn norm(&self) -> f64 {
+        self.0.iter().map(|v| v * v).sum::<f64>().sqrt()
+    }
+
+    /// ‖t − achieved‖, the residual every solver reports.
+    pub fn distance(&self, achieved: &Achieved) -> f64 {
+        self.0
+            .iter()
+            .zip(&achieved.0)
+            .map(|(t, a)| (t - a) * (t - a))
+            .sum::<f64>()
+            .sqrt()
+    }
+}
+
+/// The stated map from XYZ into a response space (module doc).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PixelMapping {
+    /// M, N×3: target = M · XYZ.
+    pub from_xyz: DMatrix<f64>,
+    /// The pseudo-inverse of M, 3×N: XYZ ≈ M⁺ · target (exact inverse when N = 3).
+    pub to_xyz: DMatrix<f64>,
+    /// ‖R − M·X̄‖ / ‖R‖ (Frobenius): 0 for a set linearly related to XYZ.
+    pub fit_residual: f64,
+}
+
+impl PixelMapping {
+    /// True when the response set is a linear transform of XYZ, to rounding of the data.
+    pub fn is_exact(&self) -> bool {
+        self.fit_residual < 1e-9
+    }
+}
+
+/// Response curves in a mode, on a grid: everything needed to turn spectra into targets and back.
+#[derive(Debug, Clone)]
+pub struct ResponseSpace {
+    /// The response curves as loaded (an observer's or camera's own curves).
+    pub raw: Curves,
+    /// The curves the solver integrates against: `raw` in emission mode, I·c/N in reflectance mode.
+    pub effective: Curves,
+    /// The CIE 1931 x̄ȳz̄ in the same mode, for reporting XYZ and CIELAB.
+    pub xyz: Curves,
+    /// Emission or reflectance.
+    pub mode: Mode,
+    /// The white that CIELAB is relative to: the illuminant's (Y = 1) in reflectance mode, D65 (Y = 1) in emission mode.
+    pub white: Xyz,
+    /// XYZ → target.
+    pub mapping: PixelMapping,
+}
+
+/// A response set by built-in name or CSV path.
+pub fn load_response(spec: &str) -> Result<CurveSet> {
+    if spec.to_ascii_lowercase().ends_with(".csv") {
+        Ok(load_csv_path(Path::new(spec))?)
+    } else {
+        builtin::response(spec)
+    }
+}
+
+/// An illuminant by built-in name or CSV path (its first curve column).
+pub fn load_illuminant(spec: &str) -> Result<CurveSet> {
+    if spec.to_ascii_lowercase().ends_with(".csv") {
+        let set = load_csv_path(Path::new(spec))?;
+        Ok(set.select(&[0]))
+    } else {
+        builtin::illuminant(spec)
+    }
+}
+
+impl ResponseSpace {
+    /// The response curves `raw` (any set, resampled onto `grid`) read in `mode`.
+    pub fn new(raw: &CurveSet, grid: &WavelengthGrid, mode: Mode) -> Result<Self> {
+        let raw = raw.on_grid(grid);
+        raw.check_shape(grid, raw.len(), "response")?;
+        if raw.is_empty() {
+            return Err(Error::BadArgument("the response set has no curves".into()));
+        }
+        let xyz_raw = builtin::cie1931_xyz().on_grid(grid);
+        let (effective, xyz, white) = match &mode {
+            Mode::Emission => {
+                let white = Xyz(xy_to_xyz_unit(SRGB_WHITE_XY).into());
+                (raw.clone(), xyz_raw, white)
+            }
+            Mode::Reflectance { illuminant } => {
+                let ill = load_illuminant(illuminant)?.on_grid(grid);
+                let power = &ill.values[0];
+                if let Some(bad) = power.iter().find(|p| !p.is_finite() || **p < 0.0) {
+                    return Err(Error::BadArgument(format!(
+                        "illuminant `{illuminant}` has the invalid power {bad}: it must be finite and ≥ 0"
+                    )));
+                }
+                let norm = grid.integrate(power, &xyz_raw.values[1]);
+                if norm.is_nan() || norm <= 0.0 {
+                    return Err(Error::BadArgument(format!(
+                        "illuminant `{illuminant}` has no luminance on {}–{} nm",
+                        grid.start_nm(),
+                        grid.end_nm()
+                    )));
+                }
+                let weigh = |c: &Curves| Curves {
+                    values: c
+                        .values
+                        .iter()
+                        .map(|v| v.iter().zip(power).map(|(x, p)| x * p / norm).collect())
+                        .collect(),
+                    ..c.clone()
+                };
+                let xyz = weigh(&xyz_raw);
+                let ones = vec![1.0; grid.len()];
+                let w = xyz.response(&ones);
+                (weigh(&raw), xyz, Xyz([w[0], w[1], w[2]]))
+            }
+        };
+        let mapping = fit_mapping(&effective, &xyz)?;
+        Ok(Self {
+            raw,
+            effective,
+            xyz,
+            mode,
+            white,
+            mapping,
+        })
+    }
+
+    /// The grid everything is sampled on.
+    pub fn grid(&self) -> &WavelengthGrid {
+        &self.effective.grid
+    }
+
+    /// The number of channels N.
+    pub fn channels(&self) -> usize {
+        self.effective.len()
+    }
+
+    /// The colour of spectrum `s` in this space: Σᵢ s(λᵢ)·c'(λᵢ)·Δλ per channel.
+    pub fn achieved(&self, s: &[f64]) -> Achieved {
+        Achieved(self.effective.response(s))
+    }
+
+    /// The target colour of a known spectrum (e.g. a measured reflectance in reflectance mode).
+    pub fn target_of(&self, s: &[f64]) -> Target {
+        Target(self.effective.response(s))
+    }
+
+    /// The target for a linear-sRGB pixel (module doc: through XYZ and M, adapted in reflectance mode).
+    pub fn target_from_linear_srgb(&self, rgb: LinearSrgb) -> Target {
+        let xyz = srgb_to_xyz_matrix() * nalgebra::Vector3::from(rgb.0);
+        let d65 = xy_to_xyz_unit(SRGB_WHITE_XY);
+        let mut adapted = DVector::from_column_slice(xyz.as_slice());
+        if matches!(self.mode, Mode::Reflectance { .. }) {
+            for k in 0..3 {
+                adapted[k] *= self.white.0[k] / d65[k];
+            }
+        }
+        Target((&self.mapping.from_xyz * adapted).iter().copied().collect())
+    }
+
+    /// The linear-sRGB pixel of a colour of this space: the inverse of
+    /// [`ResponseSpace::target_from_linear_srgb`] (through M⁺, exact when the set is linear in XYZ).
+    pub fn linear_srgb_of(&self, colour: &[f64]) -> LinearSrgb {
+        let mut xyz = self.xyz_of(colour).0;
+        if matches!(self.mode, Mode::Reflectance { .. }) {
+            let d65 = xy_to_xyz_unit(SRGB_WHITE_XY);
+            for k in 0..3 {
+                xyz[k] *= d65[k] / self.white.0[k];
+            }
+        }
+        let rgb = crate::core::spectra::srgb::xyz_to_srgb_matrix() * nalgebra::Vector3::from(xyz);
+        LinearSrgb([rgb[0], rgb[1], rgb[2]])
+    }
+
+    /// XYZ of a colour in this space, through M⁺ (exact when the set is linear in XYZ and N = 3).
+    pub fn xyz_of(&self, colour: &[f64]) -> Xyz {
+        let v = &self.mapping.to_xyz * DVector::from_column_slice(colour);
+        Xyz([v[0], v[1], v[2]])
+    }
+
+    /// ΔE₀₀ between two colours of this space, both taken to XYZ by M⁺ and to CIELAB against [`ResponseSpace::white`].
+    pub fn delta_e(&self, a: &[f64], b: &[f64]) -> f64 {
+        let la = self.xyz_of(a).to_lab(self.white);
+        let lb = self.xyz_of(b).to_lab(self.white);
+        delta_e_2000(la, lb)
+    }
+}
+
+/// The least-squares M with R ≈ M·X̄, its pseudo-inverse and the relative fit residual.
+fn fit_mapping(response: &Curves, xyz: &Curves) -> Result<PixelMapping> {
+    let l = response.grid.len();
+    let r = DMatrix::from_fn(response.len(), l, |c, i| response.values[c][i]);
+    let x = DMatrix::from_fn(3, l, |c, i| xyz.values[c][i]);
+    let gram = &x * x.transpose();
+    let gram_inv = gram.try_inverse().ok_or_else(|| {
+        Error::BadArgument("the CIE 1931 curves are degenerate on this grid".into())
+    })?;
+    let m = &r * x.transpose() * gram_inv;
+    let fit_residual = (&r - &m * &x).norm() / r.norm().max(f64::MIN_POSITIVE);
+    let to_xyz = m
+        .clone()
+        .pseudo_inverse(1e-12)
+        .map_err(|e| Error::BadArgument(format!("cannot invert the pixel mapping: {e}")))?;
+    Ok(PixelMapping {
+        from_xyz: m,
+        to_xyz,
+        fit_residual,
+    })
+}
