@@ -226,7 +226,7 @@ impl Programme {
     /// refinement (twice as fast) clarabel reported `Solved` 1e-4 (relative) short of the
     /// optimum on ill-scaled programmes (S ≥ 0 alone in reflectance, bounds of 1e5) and let a
     /// near-black colour move bounds by 3e-5; either change alone fixed only one of the two
-    /// (tests/envelope.rs: `large_bounds_…`, `near_black_…`).
+    /// (tests/core/envelope.rs: `large_bounds_…`, `near_black_…`).
     fn settings() -> DefaultSettings<f64> {
         Self::settings_with(TOLERANCE, true)
     }

@@ -761,3 +761,67 @@ fn envelope_refusals_are_one_line() {
     assert_one_line_error(&metamer(&["envelope", "--rgb", "0.2,nan,0.2"]), "finite");
     assert_one_line_error(&metamer(&["envelope", "--rgb", "0.2,0.2"]), "expected 3");
 }
+
+#[test]
+fn malformed_pixels_regions_and_grids_name_their_flag_once() {
+    for (args, flag) in [
+        (
+            vec!["cube", "--image", "x.png", "--out", "a.csv", "--pixel", "3"],
+            "--pixel",
+        ),
+        (
+            vec![
+                "cube", "--image", "x.png", "--out", "a.csv", "--region", "0,0,x,2",
+            ],
+            "--region",
+        ),
+        (vec!["--pick", "1,2,3"], "--pick"),
+        (vec!["--region", "1"], "--region"),
+        (vec!["--view", "sideways"], "--view"),
+        (
+            vec!["reconstruct", "--rgb", "0.1,0.1,0.1", "--grid", "380,780"],
+            "--grid",
+        ),
+        (
+            vec![
+                "reconstruct",
+                "--rgb",
+                "0.1,0.1,0.1",
+                "--order",
+                "backwards",
+            ],
+            "--order",
+        ),
+    ] {
+        let o = metamer(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: a bad command line");
+        let e = stderr(&o);
+        assert_one_line_error(&o, flag);
+        assert!(
+            !e.contains("---"),
+            "{args:?}: the flag's dashes doubled: {e}"
+        );
+    }
+}
+
+#[test]
+fn every_subcommand_is_listed_where_subcommands_are_named() {
+    // `curves` lists the commands, and a mistyped one is answered with the same list.
+    let listed = stdout(&metamer(&["curves"]));
+    let e = stderr(&metamer(&["envelop"]));
+    for name in [
+        "reconstruct",
+        "curves",
+        "report",
+        "slices",
+        "cube",
+        "envelope",
+        "scene",
+    ] {
+        assert!(
+            listed.contains(&format!("\n  {name} ")),
+            "curves lacks {name}"
+        );
+        assert!(e.contains(name), "the error lacks {name}: {e}");
+    }
+}

@@ -10,7 +10,7 @@ use metamer::app::{Explorer, StartOptions};
 
 fn render(start: StartOptions, name: &str) {
     // The envelope's caption prints its computation time, which differs from run to run; the
-    // envelope has its own UI tests (tests/ui_metamers.rs).
+    // envelope has its own UI tests (tests/ui/metamers.rs).
     let mut saved = Saved::default();
     saved.view.show_envelope = false;
     let mut h = Harness::builder()

@@ -5,7 +5,7 @@ use metamer::core::spectra::colorimetry::{delta_e_2000, Lab};
 
 #[test]
 fn matches_the_reference_pairs() {
-    let text = include_str!("data/ciede2000_reference.csv");
+    let text = include_str!("../data/ciede2000_reference.csv");
     let mut rows = 0;
     for line in text.lines().skip(1).filter(|l| !l.trim().is_empty()) {
         let v: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();

@@ -1,9 +1,7 @@
 //! The metamer-set views driven as a person would: the envelope band, the mismatch view, the xy
 //! diagram, A/B, sessions and plot files.
-#![cfg(feature = "gui")]
 
-mod common_ui;
-use common_ui::*;
+use super::common::*;
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;

@@ -1,9 +1,7 @@
 //! The explorer driven as a person would, through egui_kittest: clicks and drags on the real app.
 //! Jobs run inline (synchronously) unless a test needs real background threads.
-#![cfg(feature = "gui")]
 
-mod common_ui;
-use common_ui::*;
+use super::common::*;
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;

@@ -1,0 +1,357 @@
+//! The command line's grammar: every subcommand and flag as clap types. Values with a syntax of
+//! their own (pixels, rectangles, grids, views, channel orders, solvers) are parsed here, by clap's
+//! `value_parser`, so a malformed one is refused with the flag's name before any work starts.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use metamer::core::image::region::PixelRect;
+use metamer::core::solve::cycle::ChannelOrder;
+use metamer::core::solve::reconstruct::SolverKind;
+use metamer::core::spectra::grid::WavelengthGrid;
+use std::path::PathBuf;
+
+/// Reconstruct light spectra from RGB colours with the paper's iterative per-channel method.
+#[derive(Debug, Parser)]
+#[command(name = "metamer", version, about, long_about = None, args_conflicts_with_subcommands = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    #[command(flatten)]
+    pub explorer: ExplorerArgs,
+}
+
+/// With no subcommand: open the explorer.
+#[derive(Debug, Args)]
+pub struct ExplorerArgs {
+    /// An image to open (PNG, JPEG, TIFF, OpenEXR, HDR) instead of the built-in scene.
+    #[arg(value_name = "IMAGE")]
+    pub image: Option<PathBuf>,
+    /// Render a few frames once everything is computed, save the window as this PNG, and quit.
+    #[arg(long, value_name = "FILE")]
+    pub screenshot: Option<PathBuf>,
+    /// Pick this pixel at start.
+    #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
+    pub pick: Option<(usize, usize)>,
+    /// Solve this region at start.
+    #[arg(long, value_name = "X,Y,W,H", value_parser = parse_rect)]
+    pub region: Option<PixelRect>,
+    /// The view to start on.
+    #[arg(long, value_enum, value_name = "VIEW")]
+    pub view: Option<View>,
+    /// Open a saved session (JSON): its image, settings, view, selection and A.
+    #[arg(long, value_name = "FILE.json", conflicts_with_all = ["image", "pick", "region"])]
+    pub session: Option<PathBuf>,
+    /// Print how long the UI thread spent per frame (median, p95, max) when the window closes.
+    #[arg(long)]
+    pub frame_stats: bool,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Reconstruct a spectrum for one colour (--rgb) or for every row of a CSV (--rgb-file).
+    Reconstruct(Box<ReconstructArgs>),
+    /// List the built-in response curves, bases, constraints, illuminants and solvers.
+    Curves,
+    /// Measure error against run time for every method (report.csv, report.md, error_vs_time_*.svg)
+    /// and run the stress suite (stress.csv, stress.md), writing into DIR.
+    Report {
+        /// The folder to write into.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Also measure the distinct colours of this image (at most 2000 of them).
+        #[arg(long, value_name = "FILE")]
+        image: Option<PathBuf>,
+        /// Only these methods, comma-separated (default: all; `metamer curves` lists them).
+        #[arg(long, value_name = "LIST", value_delimiter = ',')]
+        methods: Option<Vec<String>>,
+        /// Which parts to run.
+        #[arg(long, value_enum, default_value_t = Suite::All)]
+        suite: Suite,
+    },
+    /// Monochromatic slices of a whole image, one greyscale PNG per wavelength (slice_<λ>nm.png).
+    Slices(Box<SlicesArgs>),
+    /// The spectral cube of a whole image (.exr: spectral OpenEXR, .hdr: ENVI with .raw), or the
+    /// spectra of a pixel or region (.csv, with --pixel or --region).
+    Cube(Box<CubeArgs>),
+    /// The metamer envelope of one colour: the lowest and highest value at each wavelength over
+    /// every spectrum with that colour under the constraints (linear programmes, exact).
+    Envelope(Box<EnvelopeArgs>),
+    /// Render the built-in scene from its spectra: writes spectra.csv, layout.csv and chart.exr to DIR.
+    Scene {
+        /// The folder to write into (assets/scene in a checkout).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+}
+
+/// The flags of `envelope`.
+#[derive(Debug, Args)]
+pub struct EnvelopeArgs {
+    /// The colour, one comma-separated value per channel, in the response space.
+    #[arg(long, value_name = "R,G,B", allow_hyphen_values = true)]
+    pub rgb: String,
+    /// The problem (only the response, constraints, mode and grid matter here).
+    #[command(flatten)]
+    pub solve: SolverFlags,
+    /// Bound the mean over windows of this width, nm, centred on each wavelength, instead of
+    /// single samples (under a box alone single samples can reach the box almost everywhere).
+    #[arg(long, value_name = "NM", allow_hyphen_values = true)]
+    pub band: Option<f64>,
+    /// What the --rgb numbers are: a target in the response space, or an sRGB pixel to map into it.
+    #[arg(long, value_enum, default_value_t = RgbSpace::Target)]
+    pub rgb_space: RgbSpace,
+    /// The output format: json, or csv (wavelength_nm,lower,upper; empty where unbounded; the header alone when infeasible).
+    #[arg(long, value_enum, default_value_t = Format::Json)]
+    pub format: Format,
+}
+
+/// The flags of `slices`.
+#[derive(Debug, Args)]
+pub struct SlicesArgs {
+    /// The image (PNG, JPEG, TIFF: sRGB-encoded; EXR, HDR: linear).
+    #[arg(long, value_name = "FILE")]
+    pub image: PathBuf,
+    /// The wavelengths, nm, comma-separated.
+    #[arg(long, value_name = "NM,NM,...", value_delimiter = ',', default_values_t = vec![450.0, 550.0, 650.0])]
+    pub wavelengths: Vec<f64>,
+    /// The folder to write into (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Bits per sample of the PNGs: 8 or 16.
+    #[arg(long, value_name = "BITS", default_value_t = 16)]
+    pub bits: u32,
+    /// The value written as full scale (default: the 99th percentile of the slice values).
+    #[arg(long, value_name = "W", allow_hyphen_values = true)]
+    pub white: Option<f32>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// The problem and the solver.
+    #[command(flatten)]
+    pub solve: SolverFlags,
+}
+
+/// The flags of `cube`.
+#[derive(Debug, Args)]
+pub struct CubeArgs {
+    /// The image (PNG, JPEG, TIFF: sRGB-encoded; EXR, HDR: linear).
+    #[arg(long, value_name = "FILE")]
+    pub image: PathBuf,
+    /// The output: FILE.exr (spectral OpenEXR), FILE.hdr (ENVI, data in FILE.raw) or FILE.csv
+    /// (with --pixel or --region).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Only this pixel, to a CSV.
+    #[arg(long, value_name = "X,Y", conflicts_with = "region", value_parser = parse_pixel)]
+    pub pixel: Option<(usize, usize)>,
+    /// Only this rectangle, to a CSV with one column per pixel.
+    #[arg(long, value_name = "X,Y,W,H", value_parser = parse_rect)]
+    pub region: Option<PixelRect>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// The problem and the solver.
+    #[command(flatten)]
+    pub solve: SolverFlags,
+}
+
+/// Output formats of `reconstruct`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// One JSON object per colour (one per line with --rgb-file).
+    Json,
+    /// `wavelength_nm` then one column per colour.
+    Csv,
+}
+
+/// What the numbers of `--rgb` / `--rgb-file` are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RgbSpace {
+    /// Already a target in the space of the response curves (one value per channel).
+    Target,
+    /// Linear sRGB, mapped into the response space by the stated matrix (see `src/core/spectra/space.rs`).
+    LinearSrgb,
+    /// sRGB-encoded (0–1, as in an 8-bit file divided by 255): decoded, then as linear-srgb.
+    Srgb,
+}
+
+/// The flags that choose the problem and the solver, shared by `reconstruct`, `slices`, `cube`.
+#[derive(Debug, Args)]
+pub struct SolverFlags {
+    /// Response curves: a built-in name (see `metamer curves`) or a CSV file.
+    #[arg(long, value_name = "NAME|FILE.csv", default_value = "srgb")]
+    pub response: String,
+    /// Basis functions: response, phosphors, glassner, gaussian:C/W,…, least-slope:L or a CSV file.
+    #[arg(long, value_name = "NAME|FILE.csv", default_value = "response")]
+    pub basis: String,
+    /// A constraint; repeat to chain them in order (none, nonneg, box:LO,HI, slope:D, smooth:S, band:LO,HI).
+    #[arg(long = "constraint", value_name = "SPEC", default_values_t = vec!["nonneg".to_string()])]
+    pub constraints: Vec<String>,
+    /// emission, or reflectance:ILLUMINANT (d65, a, e, f2, f7, f11 or a CSV file).
+    #[arg(long, value_name = "MODE", default_value = "emission")]
+    pub mode: String,
+    /// Absolute tolerance on ‖target − achieved‖.
+    #[arg(long, value_name = "E", allow_hyphen_values = true)]
+    pub eps: Option<f64>,
+    /// Relative tolerance on ‖target − achieved‖ / ‖target‖ (default 1e-6 when --eps is not given).
+    #[arg(long, value_name = "E", allow_hyphen_values = true)]
+    pub rel_eps: Option<f64>,
+    /// The most correction steps (one step corrects one channel).
+    #[arg(long, value_name = "N", default_value_t = 100_000)]
+    pub max_steps: usize,
+    /// The solver (see `metamer curves`).
+    #[arg(long, value_name = "NAME", default_value = "cycle", value_parser = parse_solver)]
+    pub solver: SolverKind,
+    /// The channel order: cyclic (the paper's) or largest-residual.
+    #[arg(long, value_name = "ORDER", default_value = "cyclic", value_parser = parse_order)]
+    pub order: ChannelOrder,
+    /// The wavelength grid START,END,STEP in nm.
+    #[arg(long, value_name = "START,END,STEP", default_value = "380,780,5", value_parser = parse_grid)]
+    pub grid: WavelengthGrid,
+}
+
+/// The flags of `reconstruct`.
+#[derive(Debug, Args)]
+pub struct ReconstructArgs {
+    /// The target, one comma-separated value per channel, in the response space (e.g. 0.2,0.4,0.1).
+    #[arg(
+        long,
+        value_name = "R,G,B",
+        allow_hyphen_values = true,
+        required_unless_present = "rgb_file",
+        conflicts_with = "rgb_file"
+    )]
+    pub rgb: Option<String>,
+    /// A CSV of targets, one `r,g,b` row each (optional header line, `#` comments); solved in parallel.
+    #[arg(long, value_name = "FILE")]
+    pub rgb_file: Option<PathBuf>,
+    /// The problem and the solver.
+    #[command(flatten)]
+    pub solve: SolverFlags,
+    /// What the --rgb numbers are: a target in the response space, or an sRGB pixel to map into it.
+    #[arg(long, value_enum, default_value_t = RgbSpace::Target)]
+    pub rgb_space: RgbSpace,
+    /// The output format.
+    #[arg(long, value_enum, default_value_t = Format::Json)]
+    pub format: Format,
+    /// A reference method instead of the solver (see `metamer curves`; the explorer's Compare
+    /// view runs the same). It works in its own frame, reflectance under D65 with linear-sRGB
+    /// curves, so the flags that choose another problem are refused with it; --rel-eps applies to
+    /// iterative methods, each keeps its own iteration cap.
+    #[arg(
+        long,
+        value_name = "NAME",
+        conflicts_with_all = ["response", "basis", "constraints", "mode", "solver", "order", "grid", "eps", "max_steps"]
+    )]
+    pub method: Option<String>,
+}
+
+/// The parts of `metamer report`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum Suite {
+    /// The methods' error against time and the stress suite.
+    All,
+    /// Only the methods' error against time.
+    Methods,
+    /// Only the stress suite.
+    Stress,
+}
+
+/// The subcommands' names, as clap knows them (for messages that list them).
+pub fn subcommand_names() -> Vec<String> {
+    use clap::CommandFactory;
+    Cli::command()
+        .get_subcommands()
+        .map(|c| c.get_name().to_string())
+        .collect()
+}
+
+/// The subcommands with their one-line descriptions, as clap knows them (for `metamer curves`).
+pub fn subcommand_summaries() -> Vec<(String, String)> {
+    use clap::CommandFactory;
+    Cli::command()
+        .get_subcommands()
+        .map(|c| {
+            let about = c.get_about().map(|a| a.to_string()).unwrap_or_default();
+            let first = about
+                .split(". ")
+                .next()
+                .unwrap_or_default()
+                .trim_end_matches('.');
+            (c.get_name().to_string(), first.to_string())
+        })
+        .collect()
+}
+
+/// The views the explorer can start on (`--view`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum View {
+    /// The picked pixel's spectrum and its convergence.
+    Explore,
+    /// Monochromatic slices of the image.
+    Slices,
+    /// The reference methods on the picked colour.
+    Compare,
+    /// Metamer mismatch under a second illuminant and observer.
+    Mismatch,
+    /// The xy chromaticity diagram.
+    Xy,
+    /// A and B side by side.
+    Ab,
+}
+
+/// Whole numbers separated by commas, exactly `n` of them (clap names the flag in its message).
+fn parse_numbers(text: &str, n: usize) -> Result<Vec<usize>, String> {
+    let v: Vec<usize> = text
+        .split(',')
+        .map(|p| p.trim().parse::<usize>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("expected {n} whole numbers separated by commas"))?;
+    if v.len() != n {
+        return Err(format!("expected {n} numbers, found {}", v.len()));
+    }
+    Ok(v)
+}
+
+/// `X,Y`: a pixel.
+pub fn parse_pixel(text: &str) -> Result<(usize, usize), String> {
+    let v = parse_numbers(text, 2)?;
+    Ok((v[0], v[1]))
+}
+
+/// `X,Y,W,H`: a rectangle of pixels.
+pub fn parse_rect(text: &str) -> Result<PixelRect, String> {
+    let v = parse_numbers(text, 4)?;
+    Ok(PixelRect {
+        x: v[0],
+        y: v[1],
+        width: v[2],
+        height: v[3],
+    })
+}
+
+/// `START,END,STEP` in nm: a uniform wavelength grid.
+pub fn parse_grid(spec: &str) -> Result<WavelengthGrid, String> {
+    let bad = || format!("`{spec}` is not START,END,STEP in nm");
+    let parts: Vec<f64> = spec
+        .split(',')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad())?;
+    match parts.as_slice() {
+        [start, end, step] => {
+            WavelengthGrid::from_range(*start, *end, *step).map_err(|e| e.to_string())
+        }
+        _ => Err(bad()),
+    }
+}
+
+/// A solver by name (`metamer curves` lists them).
+fn parse_solver(name: &str) -> Result<SolverKind, String> {
+    SolverKind::parse(name).map_err(|e| e.to_string())
+}
+
+/// A channel order by name.
+fn parse_order(name: &str) -> Result<ChannelOrder, String> {
+    ChannelOrder::parse(name).map_err(|e| e.to_string())
+}

@@ -1,0 +1,48 @@
+//! No subcommand: open the explorer (or, built without the `gui` feature, print the help).
+
+use super::args::ExplorerArgs;
+use metamer::core::error::Error;
+
+/// No subcommand: the explorer (or, built without it, the help).
+#[cfg(feature = "gui")]
+pub(super) fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
+    use super::args::View;
+    use metamer::app::session::Tab;
+    let tab = args.view.map(|v| match v {
+        View::Explore => Tab::Explore,
+        View::Slices => Tab::Slices,
+        View::Compare => Tab::Compare,
+        View::Mismatch => Tab::Mismatch,
+        View::Xy => Tab::Chromaticity,
+        View::Ab => Tab::AB,
+    });
+    let start = metamer::app::StartOptions {
+        image: args.image.clone(),
+        pick: args.pick,
+        region: args.region,
+        tab,
+        screenshot: args.screenshot.clone(),
+        frame_stats: args.frame_stats,
+        session: args.session.clone(),
+    };
+    metamer::app::run(start)
+        .map_err(|e| Error::BadArgument(format!("the explorer could not start: {e}")))
+}
+
+#[cfg(not(feature = "gui"))]
+pub(super) fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
+    if args.image.is_some() || args.screenshot.is_some() || args.session.is_some() {
+        return Err(Error::BadArgument(
+            "this build has no explorer (built without the `gui` feature)".into(),
+        ));
+    }
+    print_help();
+    Ok(())
+}
+
+/// Prints the top-level help.
+#[cfg(not(feature = "gui"))]
+pub(super) fn print_help() {
+    use clap::CommandFactory;
+    let _ = Cli::command().print_help();
+}

@@ -1,0 +1,178 @@
+//! `metamer slices` and `metamer cube`: whole images, with a progress bar and Ctrl-C to cancel.
+
+use super::args::{CubeArgs, SlicesArgs};
+use super::reconstruct::settings_from;
+use metamer::core::error::Error;
+use metamer::core::image::linear::LinearImage;
+use metamer::core::solve::control::Control;
+
+/// `metamer slices`.
+pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
+    use metamer::core::export::slice_png::{check_wavelengths, write_slice_pngs, Depth};
+    let setup = settings_from(&args.solve)?.prepare()?;
+    let depth = Depth::parse(args.bits)?;
+    check_wavelengths(&setup, &args.wavelengths)?;
+    let started = std::time::Instant::now();
+    let image = load_image(&args.image)?;
+    let done = with_progress(args.quiet, "slices", |control| {
+        write_slice_pngs(
+            &setup,
+            &image,
+            &args.wavelengths,
+            &args.out,
+            depth,
+            args.white,
+            control,
+        )
+    })?;
+    if !args.quiet {
+        eprintln!("{}", summary(&done.counts, done.colours, started.elapsed()));
+        eprintln!("white (full scale) = {}", done.white);
+    }
+    if let Some(note) = invalid_note(&done.counts, &done.invalid_pixels) {
+        eprintln!("metamer: {note}");
+    }
+    for f in &done.files {
+        println!("{}", f.display());
+    }
+    Ok(())
+}
+
+/// `metamer cube`.
+pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
+    use metamer::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
+    use metamer::core::export::cube_file::CubeFormat;
+    use metamer::core::image::region::PixelRect;
+    let setup = settings_from(&args.solve)?.prepare()?;
+    let rect = match (args.pixel, args.region) {
+        (Some((x, y)), _) => Some(PixelRect {
+            x,
+            y,
+            width: 1,
+            height: 1,
+        }),
+        (None, region) => region,
+    };
+    let is_csv = args
+        .out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+    match (rect.is_some(), is_csv) {
+        (true, false) => {
+            return Err(Error::BadArgument(format!(
+                "{}: --pixel and --region write a .csv",
+                args.out.display()
+            )))
+        }
+        (false, true) => {
+            return Err(Error::BadArgument(format!(
+                "{}: a .csv holds the spectra of --pixel X,Y or --region X,Y,W,H",
+                args.out.display()
+            )))
+        }
+        (false, false) => {
+            CubeFormat::from_path(&args.out)?;
+        }
+        (true, true) => {}
+    }
+    let started = std::time::Instant::now();
+    let image = load_image(&args.image)?;
+    if let Some(rect) = rect {
+        let (columns, invalid) = with_progress(args.quiet, "cube", |control| {
+            region_spectra(&setup, &image, rect, control)
+        })?;
+        if invalid > 0 {
+            eprintln!("metamer: {invalid} pixel(s) hold NaN or ±∞ and were left out");
+        }
+        write_spectra_csv(&args.out, &setup.settings.grid.wavelengths_nm(), &columns)?;
+    } else {
+        let done = with_progress(args.quiet, "cube", |control| {
+            export_cube(&setup, &image, &args.out, control)
+        })?;
+        if !args.quiet {
+            eprintln!(
+                "{}",
+                summary(&done.counts, done.colours_solved, started.elapsed())
+            );
+        }
+        if let Some(note) = invalid_note(&done.counts, &done.invalid_pixels) {
+            eprintln!("metamer: {note}");
+        }
+    }
+    println!("{}", args.out.display());
+    Ok(())
+}
+
+/// A progress bar on stderr (hidden with `quiet` or when stderr is not a terminal), driven by a
+/// fraction 0–1.
+fn fraction_bar(quiet: bool, what: &str) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    indicatif::ProgressBar::new(1000)
+        .with_style(
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:30}] {percent:>3} % {msg}",
+            )
+            .expect("a valid template")
+            .progress_chars("=> "),
+        )
+        .with_message(what.to_string())
+}
+
+/// The cancel flag of the whole-image commands, set by Ctrl-C (SIGINT): the work stops at its next
+/// check, the temporaries are removed, and the command ends with `metamer: cancelled`.
+fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
+    static FLAG: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    static HANDLER: std::sync::Once = std::sync::Once::new();
+    HANDLER.call_once(|| {
+        // (If a handler cannot be installed, Ctrl-C keeps its default: the process ends.)
+        let _ = ctrlc::set_handler(|| FLAG.store(true, std::sync::atomic::Ordering::Relaxed));
+    });
+    &FLAG
+}
+
+/// Runs `work` with the Ctrl-C cancel flag and, unless `quiet`, a progress bar on stderr that is
+/// cleared when it returns.
+fn with_progress<T>(quiet: bool, what: &str, work: impl FnOnce(&Control) -> T) -> T {
+    let bar = fraction_bar(quiet, what);
+    let progress = |f: f32| bar.set_position((f * 1000.0) as u64);
+    let control = Control {
+        cancel: interrupt_flag(),
+        progress: &progress,
+    };
+    let out = work(&control);
+    bar.finish_and_clear();
+    out
+}
+
+/// Loads an image for a headless command, as one-line errors.
+fn load_image(path: &std::path::Path) -> Result<LinearImage, Error> {
+    LinearImage::load(path).map_err(|e| Error::BadArgument(e.to_string()))
+}
+
+/// The line about pixels that could not be targets, if any.
+fn invalid_note(counts: &[usize; 5], first: &[(usize, usize)]) -> Option<String> {
+    (counts[4] > 0).then(|| {
+        let at: Vec<String> = first.iter().map(|(x, y)| format!("({x}, {y})")).collect();
+        format!(
+            "{} pixel(s) hold NaN or ±∞ and were written as 0; first at {}",
+            counts[4],
+            at.join(", ")
+        )
+    })
+}
+
+/// The one-line summary of a whole-image run on stderr.
+fn summary(counts: &[usize; 5], colours: usize, elapsed: std::time::Duration) -> String {
+    format!(
+        "{} pixels, {colours} colours solved in {:.2} s: {} converged, {} step cap, {} stalled, {} infeasible, {} invalid",
+        counts.iter().sum::<usize>(),
+        elapsed.as_secs_f64(),
+        counts[0],
+        counts[1],
+        counts[2],
+        counts[3],
+        counts[4]
+    )
+}

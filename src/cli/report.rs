@@ -1,0 +1,212 @@
+//! `metamer report`, `metamer scene` and `metamer curves`: the measured report, the built-in
+//! scene's files, and the list of everything that can be named on the command line.
+
+use super::args::Suite;
+use super::output::write_whole;
+use metamer::core::error::Error;
+use metamer::core::image::linear::LinearImage;
+use metamer::core::methods::{Frame, Method, Preparation, METHODS};
+use metamer::core::solve::constraint::CONSTRAINT_FORMS;
+use metamer::core::solve::reconstruct::SOLVERS;
+use metamer::core::spectra::basis::BASES;
+use metamer::core::spectra::builtin::{ILLUMINANTS, REFLECTANCES, RESPONSES};
+
+/// The command line as typed, for the record in report.md: `metamer` and the arguments, each
+/// quoted where it holds a space or a quote.
+pub(super) fn command_line(args: &[String]) -> String {
+    let quote = |a: &String| {
+        if a.contains([' ', '"', '\'']) {
+            format!("'{}'", a.replace('\'', "'\\''"))
+        } else {
+            a.clone()
+        }
+    };
+    std::iter::once("metamer".to_string())
+        .chain(args.iter().skip(1).map(quote))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// `metamer report`: the methods' error against time and the stress suite, with progress on stderr.
+pub(super) fn write_report(
+    dir: &std::path::Path,
+    image: Option<&std::path::Path>,
+    methods: Option<&[String]>,
+    suite: Suite,
+    command: &str,
+) -> Result<(), Error> {
+    // Everything that can be refused is checked before anything runs or is written.
+    let methods = match methods {
+        Some(names) => names
+            .iter()
+            .map(|n| Method::parse(n))
+            .collect::<Result<Vec<_>, _>>()?,
+        None => Method::all(),
+    };
+    let image = image
+        .map(|p| LinearImage::load(p).map_err(|e| Error::BadArgument(e.to_string())))
+        .transpose()?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Error::BadArgument(format!("{}: cannot create: {e}", dir.display())))?;
+    if suite != Suite::Stress {
+        write_method_report(dir, image.as_ref(), &methods, command)?;
+    }
+    if suite != Suite::Methods {
+        write_stress_report(dir)?;
+    }
+    Ok(())
+}
+
+/// report.csv, report.md and the error-against-time plots.
+fn write_method_report(
+    dir: &std::path::Path,
+    image: Option<&LinearImage>,
+    methods: &[Method],
+    command: &str,
+) -> Result<(), Error> {
+    use metamer::core::report::error_plot::{svg, ErrorAxis};
+    use metamer::core::report::method_report::{run, test_sets, to_csv, to_markdown};
+    let frame = Frame::new()?;
+    let sets = test_sets(&frame, image)?;
+    let bar = indicatif::ProgressBar::new(0).with_style(
+        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    // A table being generated shows its own fraction in the message.
+    let table_progress =
+        |f: f64| bar.set_message(format!("generating the Jakob table: {:.0} %", 100.0 * f));
+    let how = Preparation {
+        cache_dir: Preparation::default_cache_dir(),
+        progress: &table_progress,
+        ..Preparation::default()
+    };
+    let entries = run(&frame, &sets, methods, &how, &mut |done, total, what| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        bar.set_message(what.to_string());
+    })?;
+    bar.finish_and_clear();
+    let command = command.to_string();
+    write_whole(dir, "report.csv", &to_csv(&entries))?;
+    write_whole(dir, "report.md", &to_markdown(&entries, &sets, &command))?;
+    for set in &sets {
+        let title = format!(
+            "Error against run time: {} ({} colours)",
+            set.name,
+            set.targets.len()
+        );
+        write_whole(
+            dir,
+            &format!("error_vs_time_{}.svg", set.name),
+            &svg(&entries, &set.name, ErrorAxis::DeltaE, &title),
+        )?;
+        if set.truth.is_some() {
+            let title = format!("Spectral error against run time: {}", set.name);
+            write_whole(
+                dir,
+                &format!("rmse_vs_time_{}.svg", set.name),
+                &svg(&entries, &set.name, ErrorAxis::Rmse, &title),
+            )?;
+        }
+    }
+    eprintln!(
+        "methods: {} rows in {}",
+        entries.len(),
+        dir.join("report.csv").display()
+    );
+    Ok(())
+}
+
+/// stress.csv and stress.md, with a progress line on stderr.
+fn write_stress_report(dir: &std::path::Path) -> Result<(), Error> {
+    use metamer::core::report::stress_report::{run_suite, summary_markdown, to_csv};
+    let progress = |done: usize, total: usize| {
+        eprint!("\rstress suite: {done}/{total} cases");
+        if done == total {
+            eprintln!();
+        }
+    };
+    let runs = run_suite(&progress)?;
+    let summary = summary_markdown(&runs);
+    let md = format!(
+        "# Stress suite\n\nMade by `metamer report --out DIR`; one row per case and solver in stress.csv.\n\n{summary}\n## Refused inputs\n\n{}",
+        metamer::core::report::stress_report::refused_markdown()
+    );
+    write_whole(dir, "stress.csv", &to_csv(&runs))?;
+    write_whole(dir, "stress.md", &md)?;
+    print!("{summary}");
+    Ok(())
+}
+
+/// `metamer scene`: the built-in scene's spectra, layout and image, each written whole or not at all.
+pub(super) fn write_scene(dir: &std::path::Path) -> Result<(), Error> {
+    use metamer::core::image::scene::{generate_patches, render, to_csv};
+    let patches = generate_patches();
+    let image = render(&patches)?;
+    let (spectra, layout) = to_csv(&patches);
+    let fail =
+        |what: &str, e: String| Error::BadArgument(format!("{}: {what}: {e}", dir.display()));
+    std::fs::create_dir_all(dir).map_err(|e| fail("cannot create", e.to_string()))?;
+    let flat: Vec<f32> = image.linear_pixels().flatten().collect();
+    let buffer = image::Rgb32FImage::from_raw(image.width as u32, image.height as u32, flat)
+        .ok_or_else(|| fail("image", "size mismatch".into()))?;
+    // Each file goes to a temporary name first and is renamed into place once complete.
+    let tmp_exr = dir.join(".chart.tmp.exr");
+    buffer
+        .save(&tmp_exr)
+        .map_err(|e| fail("cannot write chart.exr", e.to_string()))?;
+    for (name, text) in [("spectra.csv", &spectra), ("layout.csv", &layout)] {
+        let tmp = dir.join(format!(".{name}.tmp"));
+        std::fs::write(&tmp, text).map_err(|e| fail(name, e.to_string()))?;
+        std::fs::rename(&tmp, dir.join(name)).map_err(|e| fail(name, e.to_string()))?;
+    }
+    std::fs::rename(&tmp_exr, dir.join("chart.exr"))
+        .map_err(|e| fail("chart.exr", e.to_string()))?;
+    eprintln!(
+        "wrote {} patches, {}×{} pixels, to {}",
+        patches.len(),
+        image.width,
+        image.height,
+        dir.display()
+    );
+    Ok(())
+}
+
+/// `metamer curves`: everything that can be named on the command line.
+pub(super) fn curves() -> Result<(), Error> {
+    let mut out = String::new();
+    let mut section = |title: &str, rows: &[(&str, &str)]| {
+        out.push_str(title);
+        out.push('\n');
+        for (name, what) in rows {
+            out.push_str(&format!("  {name:<18} {what}\n"));
+        }
+        out.push('\n');
+    };
+    section("response curves (--response):", RESPONSES);
+    section("bases (--basis):", BASES);
+    section("constraints (--constraint, repeatable):", CONSTRAINT_FORMS);
+    section("illuminants (--mode reflectance:NAME):", ILLUMINANTS);
+    section("reflectance sets:", REFLECTANCES);
+    section("solvers (--solver):", SOLVERS);
+    section("reference methods (metamer report --methods):", METHODS);
+    section(
+        "channel orders (--order):",
+        &[
+            ("cyclic", "0, 1, …, N−1, 0, … (the paper's R, G, B, …)"),
+            (
+                "largest-residual",
+                "the channel with the largest |error| first",
+            ),
+        ],
+    );
+    let commands = super::args::subcommand_summaries();
+    let rows: Vec<(&str, &str)> = commands
+        .iter()
+        .map(|(n, a)| (n.as_str(), a.as_str()))
+        .collect();
+    section("commands (metamer COMMAND --help for its flags):", &rows);
+    print!("{out}");
+    Ok(())
+}

@@ -1,0 +1,16 @@
+//! Tests of the core (the science), headless and without any UI crate: one module per subject.
+
+mod colorchecker;
+mod constraints;
+mod csv_files;
+mod delta_e;
+mod envelope;
+mod errors;
+mod image_export;
+mod image_work;
+mod min_norm;
+mod reference_clarabel;
+mod scene;
+mod solver_contracts;
+mod stress;
+mod targets;

@@ -1,0 +1,9 @@
+//! Tests of the explorer (feature `gui`), driven through egui_kittest as a person would; the
+//! rendered snapshots need the `snapshots` feature.
+
+#![cfg(feature = "gui")]
+
+mod common;
+mod explore;
+mod metamers;
+mod snapshots;
