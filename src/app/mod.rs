@@ -1,42 +1,20 @@
 //! The egui explorer (feature `gui`). It draws state and sends work to background jobs; it never
-//! runs a long computation on the UI thread. One file per panel or view:
+//! runs a long computation on the UI thread. Three layers, imported in one direction
+//! (views → jobs → state; the explorer above them all):
 //!
-//! - [`explorer`]: composes the panels and applies their [`command::Command`]s between frames;
-//! - [`session`]: the one owner of the data; [`choices`]: the settings as chosen;
-//! - [`image_view`], [`spectrum_view`], [`convergence_view`], [`slices_view`], [`settings_panel`],
-//!   [`status_bar`]: the panels;
-//! - [`live_run`]: the step-by-step run in the background; [`job`]: other background work;
-//!   [`compare_jobs`], [`export_jobs`]: the comparison and the file exports as jobs;
-//! - [`envelope_jobs`], [`mismatch_jobs`]: the metamer envelope and the mismatch swatches as jobs;
-//!   [`mismatch_view`], [`chromaticity_view`], [`ab_view`]: the views of the metamer set;
-//! - [`figure_plot`]: every plot drawn from a core figure, which [`plot_png`] and
-//!   `core::figure::svg_file` save; [`session_file`]: sessions as JSON;
-//! - [`screenshot`]: `--screenshot FILE`.
+//! | folder / file | what it holds |
+//! |---------------|---------------|
+//! | [`state`] | the one [`state::session::Session`], the settings as chosen, commands, session files |
+//! | [`jobs`] | the background work of each feature: started when a view needs it, polled between frames |
+//! | [`views`] | one file per panel: draws the session and emits commands |
+//! | [`explorer`] | composes the panels and applies their commands between frames |
+//! | [`screenshot`] | `--screenshot FILE`: a frame saved once everything is computed |
 
-pub mod ab_view;
-pub mod choices;
-pub mod chromaticity_view;
-pub mod command;
-pub mod compare_jobs;
-pub mod compare_view;
-pub mod convergence_view;
-pub mod envelope_jobs;
 pub mod explorer;
-pub mod export_jobs;
-pub mod figure_plot;
-pub mod image_view;
-pub mod job;
-pub mod live_run;
-pub mod mismatch_jobs;
-pub mod mismatch_view;
-pub mod plot_png;
+pub mod jobs;
 pub mod screenshot;
-pub mod session;
-pub mod session_file;
-pub mod settings_panel;
-pub mod slices_view;
-pub mod spectrum_view;
-pub mod status_bar;
+pub mod state;
+pub mod views;
 
 pub use explorer::{Explorer, StartOptions};
 
@@ -67,7 +45,7 @@ pub fn run(start: StartOptions) -> eframe::Result {
             Ok(Box::new(Explorer::new(
                 &cc.egui_ctx,
                 saved,
-                job::Exec::Threads,
+                jobs::job::Exec::Threads,
                 start,
             )))
         }),

@@ -7,7 +7,7 @@ use metamer::core::error::Error;
 #[cfg(feature = "gui")]
 pub(super) fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
     use super::args::View;
-    use metamer::app::session::Tab;
+    use metamer::app::state::session::Tab;
     let tab = args.view.map(|v| match v {
         View::Explore => Tab::Explore,
         View::Slices => Tab::Slices,

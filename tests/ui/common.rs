@@ -3,8 +3,8 @@
 
 use egui::{Event, Modifiers, PointerButton, Pos2};
 use egui_kittest::Harness;
-use metamer::app::job::Exec;
-use metamer::app::session::Saved;
+use metamer::app::jobs::job::Exec;
+use metamer::app::state::session::Saved;
 use metamer::app::{Explorer, StartOptions};
 
 pub fn harness_with(exec: Exec, start: StartOptions) -> Harness<'static, Explorer> {

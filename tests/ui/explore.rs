@@ -5,8 +5,8 @@ use super::common::*;
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
-use metamer::app::job::Exec;
-use metamer::app::session::{Saved, Selection, Tab};
+use metamer::app::jobs::job::Exec;
+use metamer::app::state::session::{Saved, Selection, Tab};
 use metamer::app::{Explorer, StartOptions};
 use metamer::core::solve::cycle::Status;
 
@@ -179,7 +179,7 @@ fn the_slices_are_shown() {
     );
     // A large image's slices are computed at most 1024 (the large one) or 512 (the tiles) pixels
     // along the longer side; exports write it whole.
-    use metamer::app::explorer::{view_stride, SLICE_GRID_SIDE, SLICE_VIEW_SIDE};
+    use metamer::app::jobs::slices::{view_stride, SLICE_GRID_SIDE, SLICE_VIEW_SIDE};
     assert_eq!(view_stride(4096, 2048, SLICE_VIEW_SIDE), 4);
     assert_eq!(view_stride(4096, 2048, SLICE_GRID_SIDE), 8);
     assert_eq!(view_stride(1024, 700, SLICE_VIEW_SIDE), 1);
@@ -240,13 +240,13 @@ fn a_bad_file_gives_a_message_and_the_image_stays() {
 fn a_bad_setting_is_shown_and_nothing_panics() {
     let mut h = harness();
     h.state_mut().session.saved.choices.basis =
-        metamer::app::choices::BasisChoice::Gaussians(vec![
+        metamer::app::state::choices::BasisChoice::Gaussians(vec![
             (600.0, 30.0),
             (550.0, 30.0),
             (550.0, 30.0),
         ]);
     h.state_mut()
-        .command(metamer::app::command::Command::SettingsChanged);
+        .command(metamer::app::state::command::Command::SettingsChanged);
     h.run();
     let s = &h.state().session;
     assert!(s.setup.is_err());
@@ -261,7 +261,7 @@ fn settings_persist_as_json() {
     saved
         .choices
         .constraints
-        .push(metamer::app::choices::ConstraintChoice::Smooth { sigma_nm: 12.0 });
+        .push(metamer::app::state::choices::ConstraintChoice::Smooth { sigma_nm: 12.0 });
     saved.view.slice_wavelengths = vec![450.0, 550.0];
     let text = serde_json::to_string(&saved).unwrap();
     let back: Saved = serde_json::from_str(&text).unwrap();
@@ -299,9 +299,9 @@ fn an_unreachable_pick_says_infeasible_and_shows_the_nearest_colour() {
     let mut h = harness();
     // A [0, 1] reflectance cannot send back the light of a narrow 450 nm band at this luminance.
     h.state_mut().session.saved.choices.constraints =
-        vec![metamer::app::choices::ConstraintChoice::Box { lo: 0.0, hi: 1.0 }];
+        vec![metamer::app::state::choices::ConstraintChoice::Box { lo: 0.0, hi: 1.0 }];
     h.state_mut()
-        .command(metamer::app::command::Command::SettingsChanged);
+        .command(metamer::app::state::command::Command::SettingsChanged);
     h.run();
     let (x, y) = patch_centre(&h, "narrow 450 nm");
     click_pixel(&mut h, x, y);
@@ -391,7 +391,7 @@ fn compare_overlays_every_method_for_the_pick() {
 
 #[test]
 fn cancelling_the_preparation_waits_for_the_next_pick() {
-    use metamer::app::command::Command;
+    use metamer::app::state::command::Command;
     let mut h = harness_with(Exec::Threads, StartOptions::default());
     h.state_mut().session.compare.cache_dir = None;
     // A large table: its generation is still running when the cancel comes.
@@ -451,8 +451,8 @@ fn the_plausible_preset_is_one_click() {
 
 #[test]
 fn the_export_menu_writes_slices_cubes_and_the_selection() {
-    use metamer::app::command::Command;
-    use metamer::app::export_jobs::ExportKind;
+    use metamer::app::state::command::Command;
+    use metamer::app::state::features::ExportKind;
     let mut h = harness();
     // The menu lists every export; the CSV needs a selection first.
     h.get_by_label("💾 Export").click();
@@ -562,8 +562,8 @@ fn the_export_menu_writes_slices_cubes_and_the_selection() {
 
 #[test]
 fn an_export_shows_progress_and_cancel_leaves_nothing() {
-    use metamer::app::command::Command;
-    use metamer::app::export_jobs::ExportKind;
+    use metamer::app::state::command::Command;
+    use metamer::app::state::features::ExportKind;
     let dir = out_dir("export-cancel");
     let path = dir.join("noise.png");
     let codes = metamer::core::image::synthetic::photo_like_codes(512, 512, 40, 1);

@@ -5,9 +5,9 @@ use super::common::*;
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
-use metamer::app::choices::ConstraintChoice;
-use metamer::app::command::Command;
-use metamer::app::session::{Selection, Tab};
+use metamer::app::state::choices::ConstraintChoice;
+use metamer::app::state::command::Command;
+use metamer::app::state::session::{Selection, Tab};
 use metamer::app::Explorer;
 use metamer::core::figure::data::SeriesKind;
 use metamer::core::metamers::envelope::{envelope, EnvelopeStatus};
@@ -58,7 +58,7 @@ fn the_envelope_is_shaded_behind_the_pick_with_its_time() {
     // Drawn behind the spectrum, with its computation time.
     h.get_by_label("metamer envelope");
     h.get_by_label_contains("162 linear programmes in");
-    let fig = metamer::app::spectrum_view::figure(&h.state().session)
+    let fig = metamer::app::views::spectrum::figure(&h.state().session)
         .unwrap()
         .0;
     assert_eq!(fig.series[0].name, "metamer envelope");
@@ -107,7 +107,7 @@ fn an_infeasible_envelope_says_so_and_draws_no_band() {
     assert_eq!(e.status, EnvelopeStatus::Infeasible);
     assert!(e.lower.is_empty() && e.upper.is_empty());
     h.get_by_label_contains("metamer envelope: infeasible");
-    let fig = metamer::app::spectrum_view::figure(&h.state().session)
+    let fig = metamer::app::views::spectrum::figure(&h.state().session)
         .unwrap()
         .0;
     assert!(fig.series.iter().all(|s| !s.name.contains("envelope")));
@@ -219,7 +219,7 @@ fn the_chromaticity_diagram_marks_unreachable_targets() {
     };
     let r = s.region.clone().unwrap();
     assert!(r.counts[3] > 0, "some pixels infeasible: {:?}", r.counts);
-    let fig = metamer::app::chromaticity_view::figure(s);
+    let fig = metamer::app::views::chromaticity::figure(s);
     let unreachable = fig
         .series
         .iter()
@@ -269,10 +269,10 @@ fn a_b_compares_two_settings_for_one_pick() {
     h.get_by_label("box:0,1 slope:0.01");
     // Both times come from live runs, and say so.
     assert_eq!(h.get_all_by_label_contains("µs (live run)").count(), 2);
-    let b = metamer::app::ab_view::Pinned::current(&h.state().session).unwrap();
+    let b = metamer::app::state::features::Pinned::current(&h.state().session).unwrap();
     assert_ne!(a.values, b.values);
     // The same colour, two metamers.
-    let de = metamer::app::ab_view::delta_e(&h.state().session, &a, &b).unwrap();
+    let de = metamer::app::views::ab::delta_e(&h.state().session, &a, &b).unwrap();
     assert!(de < 0.01, "{de}");
     // Another pick is B too.
     let (x2, y2) = patch_centre(&h, "orange");
@@ -308,7 +308,7 @@ fn a_b_compares_two_settings_for_one_pick() {
     h.get_by_label("xy").click();
     settle(&mut h);
     assert_eq!(h.state().session.saved.view.tab, Tab::Chromaticity);
-    let fig = metamer::app::chromaticity_view::figure(&h.state().session);
+    let fig = metamer::app::views::chromaticity::figure(&h.state().session);
     let point = fig
         .series
         .iter()
@@ -431,7 +431,7 @@ fn every_plot_saves_as_svg_and_png() {
     settle(&mut h);
     h.get_by_label("Save as SVG…");
     h.get_by_label("Save as PNG…");
-    let (fig, _) = metamer::app::spectrum_view::figure(&h.state().session).unwrap();
+    let (fig, _) = metamer::app::views::spectrum::figure(&h.state().session).unwrap();
     let svg = dir.join("spectrum.svg");
     let png = dir.join("spectrum.png");
     for p in [&svg, &png] {
@@ -466,8 +466,8 @@ fn every_plot_saves_as_svg_and_png() {
         h.state_mut().session.saved.view.tab = tab;
         settle(&mut h);
         let fig = match tab {
-            Tab::Chromaticity => metamer::app::chromaticity_view::figure(&h.state().session),
-            _ => metamer::app::mismatch_view::figure(&h.state().session).unwrap(),
+            Tab::Chromaticity => metamer::app::views::chromaticity::figure(&h.state().session),
+            _ => metamer::app::views::mismatch::figure(&h.state().session).unwrap(),
         };
         h.state_mut()
             .command(Command::ExportPlotTo(Box::new(fig), dir.join(name)));
@@ -476,7 +476,7 @@ fn every_plot_saves_as_svg_and_png() {
     }
     // The convergence plot keeps its log scale in the file.
     let live = h.state().session.live.as_ref().unwrap().state.clone();
-    let conv = metamer::app::convergence_view::figure(&live, false);
+    let conv = metamer::app::views::convergence::figure(&live, false);
     let path = dir.join("convergence.svg");
     h.state_mut()
         .command(Command::ExportPlotTo(Box::new(conv), path.clone()));

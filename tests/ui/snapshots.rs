@@ -4,8 +4,8 @@
 #![cfg(feature = "snapshots")]
 
 use egui_kittest::Harness;
-use metamer::app::job::Exec;
-use metamer::app::session::{Saved, Tab};
+use metamer::app::jobs::job::Exec;
+use metamer::app::state::session::{Saved, Tab};
 use metamer::app::{Explorer, StartOptions};
 
 fn render(start: StartOptions, name: &str) {

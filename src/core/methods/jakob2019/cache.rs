@@ -4,7 +4,7 @@
 //! The fingerprint (grid, table accuracy, XYZ and target of fixed spectra) detects a file made
 //! for another frame or by another version; the length and checksum detect a damaged one.
 
-use super::table::TABLE_ACCURACY;
+use super::TABLE_ACCURACY;
 use crate::core::methods::Frame;
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -24,6 +24,8 @@
 //! then returns the nearest spectrum it found with `converged = false`, its coefficients growing
 //! towards ±[`MAX_COEFFICIENT`] where the optimum lies at infinity.
 
+use crate::core::methods::Accuracy;
+
 mod cache;
 mod fit;
 mod table;
@@ -32,3 +34,9 @@ mod tests;
 
 pub use fit::{Jakob2019Fit, MAX_COEFFICIENT};
 pub use table::Jakob2019Table;
+
+/// The accuracy the table is filled with: tight, so the table's error is its interpolation's.
+const TABLE_ACCURACY: Accuracy = Accuracy {
+    rel_tolerance: 1e-8,
+    max_iterations: 100,
+};

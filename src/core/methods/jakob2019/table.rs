@@ -1,18 +1,13 @@
 //! The coefficient table of [`super`]: 3×res³ fits, trilinear look-up, kept in the cache.
 
-use super::cache;
 use super::fit::Sigmoid;
+use super::{cache, TABLE_ACCURACY};
 use crate::core::error::{Error, Result};
 use crate::core::methods::linear::check_target;
-use crate::core::methods::{Accuracy, Frame, Preparation, Recover, Recovery};
+use crate::core::methods::{Frame, Preparation, Recover, Recovery};
 use crate::core::spectra::space::Target;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
-/// The accuracy the table is filled with: tight, so the table's error is its interpolation's.
-pub(super) const TABLE_ACCURACY: Accuracy = Accuracy {
-    rel_tolerance: 1e-8,
-    max_iterations: 100,
-};
 
 /// Jakob & Hanika 2019 by a precomputed coefficient table, as in the paper.
 ///

@@ -5,10 +5,10 @@
 //! settings joins them as `paper-settings` when those settings are in that frame and are not one
 //! of the presets. The comparison comes from the session.
 
-use super::command::Command;
-use super::compare_jobs::Shown;
-use super::figure_plot::rgb;
-use super::session::Session;
+use crate::app::state::command::Command;
+use crate::app::state::features::Shown;
+use crate::app::state::session::Session;
+use crate::app::views::figure_plot::rgb;
 use crate::core::figure::data::{Figure, Series};
 use egui::Color32;
 
@@ -91,11 +91,11 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, cancel: &mut bool, out: &mut
         (c.rows.len() as f32 + 1.5) * (ui.text_style_height(&egui::TextStyle::Body) + 6.0);
     let plot_h = (ui.available_height() - table_h).max(160.0);
     let fig = figure(c);
-    super::figure_plot::export_menu(ui, &fig, out);
-    super::figure_plot::spectra_plot("compare", &fig, 4)
+    crate::app::views::figure_plot::export_menu(ui, &fig, out);
+    crate::app::views::figure_plot::spectra_plot("compare", &fig, 4)
         .height(plot_h)
         .include_y(1.0)
-        .show(ui, |plot| super::figure_plot::draw(plot, &fig));
+        .show(ui, |plot| crate::app::views::figure_plot::draw(plot, &fig));
     table_ui(ui, c);
 }
 

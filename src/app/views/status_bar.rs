@@ -1,7 +1,7 @@
 //! The top bar: open an image, switch views, and the one place errors and notices are shown.
 
-use super::command::Command;
-use super::session::{Session, Tab};
+use crate::app::state::command::Command;
+use crate::app::state::session::{Session, Tab};
 use egui::Color32;
 
 /// The bar.
@@ -53,7 +53,7 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
                 ui.close();
             }
         });
-        super::export_jobs::ui(ui, session, out);
+        crate::app::jobs::export::ui(ui, session, out);
         ui.separator();
         if let Some(job) = &session.load_job {
             ui.spinner();

@@ -1,5 +1,5 @@
 //! What the panels ask for. A panel never changes shared state in the middle of a frame: it emits a
-//! [`Command`], and [`super::explorer::Explorer`] applies all of them in one place between frames.
+//! [`Command`], and [`crate::app::explorer::Explorer`] applies all of them in one place between frames.
 
 use crate::core::image::region::PixelRect;
 use std::path::PathBuf;
@@ -36,9 +36,9 @@ pub enum Command {
     /// Stop the method comparison.
     CancelCompare,
     /// Ask for a path (native dialog), then export there.
-    Export(super::export_jobs::ExportKind),
+    Export(crate::app::state::features::ExportKind),
     /// Export to this path.
-    ExportTo(super::export_jobs::ExportKind, PathBuf),
+    ExportTo(crate::app::state::features::ExportKind, PathBuf),
     /// Stop the export (nothing is left half-written).
     CancelExport,
     /// Ask for a path (native dialog), then save the plot there ("svg" or "png").
@@ -62,5 +62,5 @@ pub enum Command {
     /// Open this session file: its image, then its settings, view, selection and A.
     LoadSession(PathBuf),
     /// Apply a checked session file to the image now loaded.
-    RestoreSession(Box<super::session_file::SessionFile>),
+    RestoreSession(Box<crate::app::state::session_file::SessionFile>),
 }

@@ -3,9 +3,9 @@
 //! the settings' own viewing, and the swatches show how far apart they land under a second
 //! illuminant and for a second observer or camera, with CIEDE2000 against the first spectrum.
 
-use super::command::Command;
-use super::figure_plot::rgb;
-use super::session::{Selection, Session};
+use crate::app::state::command::Command;
+use crate::app::state::session::{Selection, Session};
+use crate::app::views::figure_plot::rgb;
 use crate::core::figure::data::{Figure, Series};
 use crate::core::metamers::mismatch::Viewing;
 use crate::core::spectra::builtin::{ILLUMINANTS, RESPONSES};
@@ -92,7 +92,7 @@ fn controls(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
                                 .on_hover_text(*what);
                         }
                     });
-                super::settings_panel::path_ui(
+                crate::app::views::settings_panel::path_ui(
                     ui,
                     "mismatch_illuminant_csv",
                     &mut view.mismatch_illuminant,
@@ -112,7 +112,7 @@ fn controls(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
                             .on_hover_text(*what);
                     }
                 });
-            super::settings_panel::path_ui(
+            crate::app::views::settings_panel::path_ui(
                 ui,
                 "mismatch_observer_csv",
                 &mut view.mismatch_observer,
@@ -151,8 +151,8 @@ fn controls(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
 }
 
 fn swatch(ui: &mut egui::Ui, rgb8: [u8; 3], tip: String) {
-    let colour = super::figure_plot::colour(rgb8);
-    super::spectrum_view::swatch_sized(ui, colour, egui::vec2(44.0, 24.0), &tip);
+    let colour = crate::app::views::figure_plot::colour(rgb8);
+    crate::app::views::spectrum::swatch_sized(ui, colour, egui::vec2(44.0, 24.0), &tip);
 }
 
 /// A column heading: `reference`, `under ILLUMINANT` or the other observer's name.
@@ -316,10 +316,10 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     if let Some(fig) = figure(session) {
         ui.horizontal(|ui| {
             ui.strong("The spectra");
-            super::figure_plot::export_menu(ui, &fig, out);
+            crate::app::views::figure_plot::export_menu(ui, &fig, out);
         });
-        super::figure_plot::spectra_plot("mismatch_spectra", &fig, 4)
+        crate::app::views::figure_plot::spectra_plot("mismatch_spectra", &fig, 4)
             .height(360.0)
-            .show(ui, |plot| super::figure_plot::draw(plot, &fig));
+            .show(ui, |plot| crate::app::views::figure_plot::draw(plot, &fig));
     }
 }

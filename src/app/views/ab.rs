@@ -2,141 +2,12 @@
 //! spectrum view ("📌 Pin as A"): the pick, its settings and its result, frozen. B is whatever is
 //! picked and set now, so changing a setting or clicking another pixel compares against A.
 
-use super::choices::Choices;
-use super::command::Command;
-use super::figure_plot::rgb;
-use super::session::{Selection, Session};
+use crate::app::state::command::Command;
+use crate::app::state::features::Pinned;
+use crate::app::state::session::Session;
+use crate::app::views::figure_plot::rgb;
 use crate::core::figure::data::{Figure, Series};
-use crate::core::image::linear::LinearImage;
-use crate::core::solve::cycle::Status;
-use crate::core::solve::reconstruct::{reconstruct, Settings};
-use crate::core::spectra::colorimetry::Xyz;
-use crate::core::spectra::srgb::LinearSrgb;
 use egui::{Color32, RichText};
-
-/// Spectrum A: a finished reconstruction and everything it was made from.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Pinned {
-    /// The pixel.
-    pub pixel: (usize, usize),
-    /// The image it was picked on.
-    pub image: String,
-    /// The settings panel's choices.
-    pub choices: Choices,
-    /// The core settings they built.
-    pub settings: Settings,
-    /// The spectrum.
-    pub values: Vec<f64>,
-    /// Its colour.
-    pub achieved: Vec<f64>,
-    /// The target in XYZ, through A's own response space (for the xy diagram: the current
-    /// settings may read colours in another space, even with another channel count).
-    pub target_xyz: Xyz,
-    /// The achieved colour as linear sRGB, through A's own space (its swatch).
-    pub achieved_linear_srgb: LinearSrgb,
-    /// How the run ended.
-    pub status: Status,
-    /// ‖t − achieved‖.
-    pub residual: f64,
-    /// Steps taken.
-    pub steps: usize,
-    /// Solver time, s.
-    pub elapsed_s: f64,
-    /// How that time was taken: a live run is driven a step at a time and records a trace point
-    /// per step, so its time is not comparable with one uninterrupted solve.
-    pub timed: Timing,
-}
-
-/// Where a [`Pinned`] solver time comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Timing {
-    /// The convergence view's step-by-step run, with its per-step trace.
-    LiveRun,
-    /// One uninterrupted solve by the core (an A restored from a session).
-    OneSolve,
-}
-
-impl Timing {
-    /// A short label for the table.
-    fn label(self) -> &'static str {
-        match self {
-            Timing::LiveRun => "live run",
-            Timing::OneSolve => "one solve",
-        }
-    }
-}
-
-impl Pinned {
-    /// One line: the pixel and the settings that matter most.
-    pub fn summary(&self) -> String {
-        format!(
-            "({}, {}) {} {}",
-            self.pixel.0,
-            self.pixel.1,
-            self.settings.solver,
-            self.settings.constraints.join(" ")
-        )
-    }
-
-    /// A solved afresh from its inputs (a session file keeps only those): the pixel of `image`
-    /// under `choices`, by the core's [`reconstruct`], as the CLI would.
-    pub fn solve(
-        image: &LinearImage,
-        pixel: (usize, usize),
-        choices: &Choices,
-    ) -> Result<Pinned, String> {
-        let setup = choices.to_settings().prepare().map_err(|e| e.to_string())?;
-        let rgb = image.pixel(pixel.0, pixel.1).ok_or_else(|| {
-            format!(
-                "A's pixel ({}, {}) is outside the {}×{} image",
-                pixel.0, pixel.1, image.width, image.height
-            )
-        })?;
-        let target = setup.space.target_from_linear_srgb(rgb);
-        let s = reconstruct(&target, &setup).map_err(|e| e.to_string())?;
-        Ok(Pinned {
-            pixel,
-            image: image.name.clone(),
-            choices: choices.clone(),
-            settings: setup.settings.clone(),
-            target_xyz: setup.space.xyz_of(&target.0),
-            achieved_linear_srgb: setup.space.linear_srgb_of(&s.achieved.0),
-            achieved: s.achieved.0.clone(),
-            residual: s.residual,
-            steps: s.steps,
-            elapsed_s: s.elapsed.as_secs_f64(),
-            timed: Timing::OneSolve,
-            status: s.status,
-            values: s.values,
-        })
-    }
-
-    /// B: the current pick and settings, if its run has finished.
-    pub fn current(session: &Session) -> Option<Pinned> {
-        let Selection::Pixel { x, y } = session.selection else {
-            return None;
-        };
-        let setup = session.setup.as_ref().ok()?;
-        let s = &session.live.as_ref()?.state;
-        let status = s.status?;
-        let achieved = setup.space.achieved(&s.values).0;
-        Some(Pinned {
-            pixel: (x, y),
-            image: session.image.name.clone(),
-            choices: session.saved.choices.clone(),
-            settings: setup.settings.clone(),
-            target_xyz: setup.space.xyz_of(&s.target.0),
-            values: s.values.clone(),
-            achieved_linear_srgb: setup.space.linear_srgb_of(&achieved),
-            achieved,
-            status,
-            residual: s.residual_norm(),
-            steps: s.steps(),
-            elapsed_s: s.trace.last().map_or(0.0, |p| p.elapsed_s),
-            timed: Timing::LiveRun,
-        })
-    }
-}
 
 const A_COLOUR: Color32 = Color32::from_rgb(255, 200, 80);
 const B_COLOUR: Color32 = Color32::from_rgb(110, 200, 255);
@@ -292,8 +163,8 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             ui.horizontal(|ui| {
                 // Each in its own space, so A and B show as they are whatever their settings.
                 for (label, p) in [("A", &*a), ("B", b)] {
-                    let c = super::spectrum_view::display_colour(p.achieved_linear_srgb.0);
-                    super::spectrum_view::swatch_sized(
+                    let c = crate::app::views::spectrum::display_colour(p.achieved_linear_srgb.0);
+                    crate::app::views::spectrum::swatch_sized(
                         ui,
                         c,
                         egui::vec2(56.0, 32.0),
@@ -319,8 +190,8 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     }
     ui.horizontal(|ui| {
         ui.strong("Spectra");
-        super::figure_plot::export_menu(ui, &fig, out);
+        crate::app::views::figure_plot::export_menu(ui, &fig, out);
     });
-    super::figure_plot::spectra_plot("ab_spectra", &fig, 4)
-        .show(ui, |plot| super::figure_plot::draw(plot, &fig));
+    crate::app::views::figure_plot::spectra_plot("ab_spectra", &fig, 4)
+        .show(ui, |plot| crate::app::views::figure_plot::draw(plot, &fig));
 }

@@ -7,7 +7,7 @@
 //! In [`Exec::Inline`] the run is stepped on the calling thread: `Step` makes one step and
 //! `Play` runs to the end, which makes tests deterministic.
 
-use super::job::Exec;
+use crate::app::jobs::job::Exec;
 use crate::core::solve::cycle::{Run, SolverSettings, Status};
 use crate::core::solve::reconstruct::{reconstruct, Setup};
 use crate::core::solve::system::System;

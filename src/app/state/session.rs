@@ -1,10 +1,10 @@
 //! The one owner of the explorer's data: image, truth, settings, selection, results and jobs.
-//! Panels borrow from it; only [`super::explorer::Explorer::apply`] changes it, between frames.
+//! Panels borrow from it; only [`crate::app::explorer::Explorer::apply`] changes it, between frames.
 
-use super::choices::Choices;
-pub use super::compare_jobs::CompareState;
-use super::job::Job;
-use super::live_run::LiveRun;
+use crate::app::jobs::job::Job;
+use crate::app::jobs::live_run::LiveRun;
+use crate::app::state::choices::Choices;
+use crate::app::state::features::CompareState;
 use crate::core::image::linear::{ImageError, LinearImage};
 use crate::core::image::region::{PixelRect, RegionResult};
 use crate::core::image::scene::Scene;
@@ -182,15 +182,15 @@ pub struct Session {
     /// The "Compare" view's methods and result.
     pub compare: CompareState,
     /// The export under way.
-    pub export: super::export_jobs::ExportState,
+    pub export: crate::app::state::features::ExportState,
     /// The pick's metamer envelope.
-    pub envelope: super::envelope_jobs::EnvelopeState,
+    pub envelope: crate::app::state::features::EnvelopeState,
     /// The mismatch view's swatches.
-    pub mismatch: super::mismatch_jobs::MismatchState,
+    pub mismatch: crate::app::state::features::MismatchState,
     /// Spectrum A of the A/B view.
-    pub pinned: Option<Arc<super::ab_view::Pinned>>,
+    pub pinned: Option<Arc<crate::app::state::features::Pinned>>,
     /// A being solved again from a session file.
-    pub pin_job: Option<Job<Result<super::ab_view::Pinned, String>>>,
+    pub pin_job: Option<Job<Result<crate::app::state::features::Pinned, String>>>,
     /// A plot being written to a file.
     pub plot_export: Option<Job<Result<std::path::PathBuf, String>>>,
     /// An image being loaded, with its display form.
@@ -209,7 +209,10 @@ impl Session {
             .prepare()
             .map(Arc::new)
             .map_err(|e| e.to_string());
-        let display = Arc::new(super::image_view::display_image(&scene.image, 2048));
+        let display = Arc::new(crate::app::state::display::display_image(
+            &scene.image,
+            2048,
+        ));
         Self {
             saved,
             display,

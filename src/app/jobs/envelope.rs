@@ -1,29 +1,12 @@
 //! The pick's metamer envelope as a background job: started when the pick, its settings or the
 //! window change and the view wants it, dropped when it is no longer wanted.
 
-use super::job::{Exec, Job};
-use super::session::{Selection, Session};
+use crate::app::jobs::job::{Exec, Job};
+use crate::app::state::features::EnvelopeKey;
+use crate::app::state::session::{Selection, Session};
 use crate::core::error::Error;
-use crate::core::metamers::envelope::{envelope_with, Envelope};
+use crate::core::metamers::envelope::envelope_with;
 use std::sync::Arc;
-
-/// What an envelope is of: settings generation, target (bit patterns) and window (bit pattern).
-pub type EnvelopeKey = (u64, Vec<u64>, u64);
-
-/// The envelope shown or under way.
-#[derive(Default)]
-pub struct EnvelopeState {
-    /// What the latest envelope (shown or under way) is of.
-    pub key: Option<EnvelopeKey>,
-    /// The computation under way (`Err` inside: it failed or was cancelled, with why).
-    pub job: Option<Job<Result<Envelope, String>>>,
-    /// The latest finished envelope.
-    pub shown: Option<Arc<Envelope>>,
-    /// Why there is none, when the last computation failed.
-    pub error: Option<String>,
-    /// Bumped whenever `shown` changes.
-    pub generation: u64,
-}
 
 /// The window the view asks for: `None` for single samples.
 pub fn window(session: &Session) -> Option<f64> {
@@ -33,8 +16,8 @@ pub fn window(session: &Session) -> Option<f64> {
 
 /// Starts the envelope of the pick if it is wanted and missing or stale; forgets it otherwise.
 pub fn ensure(session: &mut Session, exec: Exec, ctx: &egui::Context) {
-    let wanted =
-        session.saved.view.show_envelope || session.saved.view.tab == super::session::Tab::Mismatch;
+    let wanted = session.saved.view.show_envelope
+        || session.saved.view.tab == crate::app::state::session::Tab::Mismatch;
     let (Selection::Pixel { .. }, true, Ok(setup), Some(live)) =
         (session.selection, wanted, &session.setup, &session.live)
     else {

@@ -1,10 +1,10 @@
 //! A [`Figure`] drawn with egui_plot, and the menu that exports it.
 //!
 //! Every plot of the explorer is first described as a core [`Figure`] and then drawn from it
-//! here, so what is exported (SVG by `core::figure::svg_file`, PNG by [`super::plot_png`]) is exactly the
+//! here, so what is exported (SVG by `core::figure::svg_file`, PNG by [`crate::app::views::plot_png`]) is exactly the
 //! data on screen: there is no second copy of any plot's logic.
 
-use super::command::Command;
+use crate::app::state::command::Command;
 use crate::core::figure::data::{Figure, Marker, SeriesKind};
 use egui::Color32;
 use egui_plot::{
@@ -21,7 +21,7 @@ pub fn spectra_plot(id: &str, fig: &Figure, digits: usize) -> Plot<'static> {
         .x_axis_label(fig.x_label.clone())
         .y_axis_label(fig.y_label.clone())
         .include_y(0.0)
-        .label_formatter(move |pos| super::spectrum_view::spectrum_hover(pos, digits))
+        .label_formatter(move |pos| spectrum_hover(pos, digits))
 }
 
 /// The points that can be drawn: both coordinates finite (a gap in a series is a NaN).
@@ -197,4 +197,22 @@ pub fn for_print(figure: &Figure) -> Figure {
         }
     }
     f
+}
+
+/// The hover text of a plot over wavelength: the series' name near one, then `λ nm: value` with
+/// `decimals` places (the spectrum and the Compare plots share it).
+pub fn spectrum_hover(pos: &egui_plot::HoverPosition, decimals: usize) -> Option<String> {
+    match pos {
+        egui_plot::HoverPosition::NearDataPoint {
+            plot_name,
+            position,
+            ..
+        } => Some(format!(
+            "{plot_name}\n{:.0} nm: {:.decimals$}",
+            position.x, position.y
+        )),
+        egui_plot::HoverPosition::Elsewhere { position } => {
+            Some(format!("{:.0} nm: {:.decimals$}", position.x, position.y))
+        }
+    }
 }

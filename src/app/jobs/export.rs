@@ -6,85 +6,15 @@
 //! A button asks for a path ([`Command::Export`] opens the native dialog) and then sends
 //! [`Command::ExportTo`] with it; the UI tests send that second command directly.
 
-use super::command::Command;
-use super::job::{Exec, Job};
-use super::session::{Selection, Session};
+use crate::app::jobs::job::{Exec, Job};
+use crate::app::state::command::Command;
+use crate::app::state::features::ExportKind;
+use crate::app::state::session::{Selection, Session};
 use crate::core::error::Error;
 use crate::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
 use crate::core::export::slice_png::{write_slice_pngs, Depth};
 use crate::core::image::region::PixelRect;
 use std::path::PathBuf;
-
-/// What to export.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ExportKind {
-    /// One greyscale PNG per wavelength of the Slices view, at this depth, into a folder.
-    SlicesPng { sixteen: bool },
-    /// The whole image's spectra as spectral OpenEXR (Fichet et al. 2021 layout).
-    CubeExr,
-    /// The whole image's spectra as ENVI (.hdr + .raw, float32, BSQ).
-    CubeEnvi,
-    /// The picked pixel's or the region's spectra, one CSV column each.
-    SelectionCsv,
-}
-
-impl ExportKind {
-    /// The menu label.
-    pub fn label(&self) -> &'static str {
-        match self {
-            Self::SlicesPng { sixteen: false } => "Slices as 8-bit PNGs…",
-            Self::SlicesPng { sixteen: true } => "Slices as 16-bit PNGs…",
-            Self::CubeExr => "Spectral cube as OpenEXR…",
-            Self::CubeEnvi => "Spectral cube as ENVI…",
-            Self::SelectionCsv => "Selection's spectra as CSV…",
-        }
-    }
-
-    /// The tooltip.
-    pub fn help(&self) -> &'static str {
-        match self {
-            Self::SlicesPng { .. } => "One greyscale PNG per wavelength of the Slices view, at full resolution, into a folder. Values are S(λ) / white, linear, with a common white (the 99th percentile); the wavelength and white are in each file's text chunks.",
-            Self::CubeExr => "Every pixel's spectrum at every grid wavelength, in the spectral OpenEXR layout of Fichet et al. 2021 (channels S0.<λ>nm for emission, T.<λ>nm for reflectance, plus an RGB preview). Written block by block; never held whole in memory.",
-            Self::CubeEnvi => "Every pixel's spectrum as ENVI: a .hdr text header with the wavelength list and a .raw file of float32, band-sequential (BSQ).",
-            Self::SelectionCsv => "The picked pixel's spectrum, or one column per pixel of the region: wavelength_nm, then x<X>_y<Y> columns.",
-        }
-    }
-
-    /// The default file name offered by the dialog.
-    fn default_name(&self) -> &'static str {
-        match self {
-            Self::SlicesPng { .. } => "slices",
-            Self::CubeExr => "cube.exr",
-            Self::CubeEnvi => "cube.hdr",
-            Self::SelectionCsv => "spectra.csv",
-        }
-    }
-
-    /// Every kind, in menu order.
-    pub const ALL: [ExportKind; 5] = [
-        Self::SlicesPng { sixteen: false },
-        Self::SlicesPng { sixteen: true },
-        Self::CubeExr,
-        Self::CubeEnvi,
-        Self::SelectionCsv,
-    ];
-}
-
-/// The export under way, and what it is.
-#[derive(Default)]
-pub struct ExportState {
-    /// The running export: its result is the line to show when it ends.
-    pub job: Option<Job<Result<String, Error>>>,
-    /// What it writes, for the status bar.
-    pub what: String,
-}
-
-impl ExportState {
-    /// True while an export runs.
-    pub fn busy(&self) -> bool {
-        self.job.is_some()
-    }
-}
 
 /// Asks for a path with the native dialog, then exports there.
 pub fn ask_path(kind: ExportKind) -> Option<PathBuf> {

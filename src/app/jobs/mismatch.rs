@@ -1,53 +1,14 @@
 //! The data of the mismatch view: which spectra of the pick are compared, and their swatches
 //! under the three viewings, computed in the background whenever any of them changes.
 
-use super::job::{Exec, Job};
-use super::session::{Selection, Session};
-use crate::core::metamers::mismatch::{mismatch, Viewing, ViewingRow};
-use crate::core::spectra::grid::WavelengthGrid;
+use crate::app::jobs::job::{Exec, Job};
+use crate::app::state::features::{Metamers, MismatchShown};
+use crate::app::state::session::{Selection, Session};
+use crate::core::metamers::mismatch::{mismatch, Viewing};
 use crate::core::spectra::space::Mode;
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
-
-/// The spectra of one pick that the view compares.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Metamers {
-    /// A name per spectrum (the first is the reference of every ΔE).
-    pub names: Vec<String>,
-    /// The spectra, on `grid`.
-    pub spectra: Vec<Vec<f64>>,
-    /// Their grid.
-    pub grid: WavelengthGrid,
-    /// The wavelength whose envelope extremes are among them, if any.
-    pub extremes_at_nm: Option<f64>,
-    /// Spectra that could not join, with why (e.g. methods in another frame).
-    pub left_out: Vec<String>,
-}
-
-/// The swatches of [`Metamers`] under each viewing.
-#[derive(Debug, Clone)]
-pub struct MismatchShown {
-    /// What was compared.
-    pub metamers: Metamers,
-    /// One row per viewing.
-    pub rows: Vec<ViewingRow>,
-    /// Why the relit row is missing, if it is (emission mode).
-    pub relit_note: Option<String>,
-}
-
-/// The view's computation.
-#[derive(Default)]
-pub struct MismatchState {
-    /// A hash of what the shown (or running) result is of.
-    pub key: Option<u64>,
-    /// The computation under way.
-    pub job: Option<Job<Result<MismatchShown, String>>>,
-    /// The latest result.
-    pub shown: Option<Arc<MismatchShown>>,
-    /// Why the latest computation failed.
-    pub error: Option<String>,
-}
 
 /// The pick's spectra: this reconstruction, A when it is of the same pixel, the reference
 /// methods when they ran in this frame, and the envelope's two extremes at one wavelength.

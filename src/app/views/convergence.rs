@@ -1,9 +1,9 @@
 //! The convergence view: play, pause, single step, reset and speed; the residual on a log scale
 //! against step or time; the final status and residual, plainly. For a region: its summary.
 
-use super::command::Command;
-use super::live_run::MAX_SPEED;
-use super::session::{Selection, Session};
+use crate::app::jobs::live_run::MAX_SPEED;
+use crate::app::state::command::Command;
+use crate::app::state::session::{Selection, Session};
 use crate::core::figure::data::{Figure, Series};
 use crate::core::solve::cycle::Status;
 use egui::{Color32, RichText};
@@ -113,7 +113,7 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     }
     let time_axis = session.saved.view.time_axis;
     let fig = figure(s, time_axis);
-    super::figure_plot::export_menu(ui, &fig, out);
+    crate::app::views::figure_plot::export_menu(ui, &fig, out);
     Plot::new("convergence")
         .legend(Legend::default())
         .x_axis_label(fig.x_label.clone())
@@ -132,12 +132,12 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             };
             Some(format!("{x}\nresidual {:.3e}", 10f64.powf(p.y)))
         })
-        .show(ui, |plot| super::figure_plot::draw(plot, &fig));
+        .show(ui, |plot| crate::app::views::figure_plot::draw(plot, &fig));
 }
 
 /// The residual against step or solver time, on a log scale, as a figure (drawn, and saved by
 /// "💾 plot"). Very long traces are thinned to about 4000 points; the last point is always kept.
-pub fn figure(s: &super::live_run::LiveState, time_axis: bool) -> Figure {
+pub fn figure(s: &crate::app::jobs::live_run::LiveState, time_axis: bool) -> Figure {
     let every = (s.trace.len() / 4000).max(1);
     let pts: Vec<[f64; 2]> = s
         .trace

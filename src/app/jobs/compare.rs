@@ -2,85 +2,15 @@
 //! the Jakob table is generated, or loaded from the cache), then each pick is compared (short).
 //! A new pick never restarts the preparation, and a cancelled preparation waits for the next pick.
 
-use super::job::{Exec, Job};
-use super::session::{Selection, Session};
+use crate::app::jobs::job::{Exec, Job};
+use crate::app::state::features::{CompareKey, CompareState, Shown};
+use crate::app::state::session::{Selection, Session};
 use crate::core::image::scene::PatchKind;
-use crate::core::methods::compare::{compare_with, Comparison, PreparedMethods};
+use crate::core::methods::compare::{compare_with, PreparedMethods};
 use crate::core::methods::paper::PaperMethod;
-use crate::core::methods::{Method, Preparation, Recover};
+use crate::core::methods::{Method, Recover};
 use crate::core::spectra::srgb::LinearSrgb;
 use std::sync::Arc;
-
-/// What a comparison is of: (image generation, x, y, settings generation).
-pub type CompareKey = (u64, usize, usize, u64);
-
-/// A finished comparison with what it is of, so the header always describes the plot below it.
-#[derive(Debug, Clone)]
-pub struct Shown {
-    /// The pixel compared.
-    pub pixel: (usize, usize),
-    /// The name of the true reflectance, where the scene has one.
-    pub truth_name: Option<String>,
-    /// Why the paper's method at the panel's settings is not among the rows, if it is not.
-    pub settings_note: Option<String>,
-    /// The rows.
-    pub comparison: Comparison,
-}
-
-/// The "Compare" view's data.
-pub struct CompareState {
-    /// The methods to compare (all by default; tests may shorten the list).
-    pub methods: Vec<Method>,
-    /// Where generated tables are cached (the user's cache directory; `None`: in memory only).
-    pub cache_dir: Option<std::path::PathBuf>,
-    /// The methods, once prepared.
-    pub prepared: Option<Arc<PreparedMethods>>,
-    /// Methods that could not be prepared, with why.
-    pub failures: Vec<(String, String)>,
-    /// The preparation under way (`None` inside: cancelled).
-    pub prepare_job: Option<Job<Result<Option<PreparedMethods>, String>>>,
-    /// A preparation was cancelled or failed: not retried until the user picks again.
-    pub declined: bool,
-    /// The pick the latest comparison (shown or under way) is of.
-    pub key: Option<CompareKey>,
-    /// The comparison under way (`None` inside: cancelled).
-    pub job: Option<Job<Result<Option<Shown>, String>>>,
-    /// The latest finished comparison.
-    pub shown: Option<Arc<Shown>>,
-}
-
-impl Default for CompareState {
-    fn default() -> Self {
-        Self {
-            methods: Method::all(),
-            cache_dir: Preparation::default_cache_dir(),
-            prepared: None,
-            failures: Vec::new(),
-            prepare_job: None,
-            declined: false,
-            key: None,
-            job: None,
-            shown: None,
-        }
-    }
-}
-
-impl CompareState {
-    /// True while either job runs.
-    pub fn busy(&self) -> bool {
-        self.prepare_job.is_some() || self.job.is_some()
-    }
-
-    /// Asks both jobs to stop.
-    pub fn cancel(&self) {
-        if let Some(j) = &self.prepare_job {
-            j.cancel();
-        }
-        if let Some(j) = &self.job {
-            j.cancel();
-        }
-    }
-}
 
 /// The pick's key, pixel and colour, if a pixel is picked.
 fn pick(session: &Session) -> Option<(CompareKey, (usize, usize), LinearSrgb)> {

@@ -10,8 +10,8 @@
 //! (status infeasible: no spectrum under the constraint has that colour) and *not reached* when
 //! it stalled or hit the step cap without a proof either way.
 
-use super::command::Command;
-use super::session::{Selection, Session};
+use crate::app::state::command::Command;
+use crate::app::state::session::{Selection, Session};
 use crate::core::figure::data::{Figure, Marker, Series};
 use crate::core::solve::cycle::Status;
 use crate::core::spectra::builtin::cie1931_xyz;
@@ -182,7 +182,7 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     let fig = figure(session);
     ui.horizontal(|ui| {
         ui.strong("Chromaticity (CIE 1931 xy)");
-        super::figure_plot::export_menu(ui, &fig, out);
+        crate::app::views::figure_plot::export_menu(ui, &fig, out);
     });
     ui.weak("Pick a pixel or drag a region on the image; red crosses are targets no spectrum under the current constraint reaches.");
     Plot::new("chromaticity")
@@ -205,5 +205,5 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             };
             Some(format!("{name}x {:.4}, y {:.4}", p.x, p.y))
         })
-        .show(ui, |plot| super::figure_plot::draw(plot, &fig));
+        .show(ui, |plot| crate::app::views::figure_plot::draw(plot, &fig));
 }

@@ -3,9 +3,9 @@
 //! intensity or tinted with the wavelength's colour, on a scale shared by all slices.
 //! The slices come from the session's caches; this view only draws them and shows progress.
 
-use super::command::Command;
-use super::image_view::{CachedTexture, ImageView};
-use super::session::{Session, SliceCache};
+use crate::app::state::command::Command;
+use crate::app::state::session::{Session, SliceCache};
+use crate::app::views::image::{CachedTexture, ImageView};
 use crate::core::image::slices::{wavelength_colour, Slices};
 use crate::core::spectra::srgb::srgb_encode;
 use egui::{Color32, ColorImage, Pos2, Rect, Vec2};
@@ -163,10 +163,10 @@ pub fn ui(
         "Shared scale: white = {peak:.4} (99th percentile; the highest value, {top:.4}, clips){}",
         match session.slices.slices.as_ref().map(|s| s.stride) {
             Some(s)
-                if s > super::explorer::view_stride(
+                if s > crate::app::jobs::slices::view_stride(
                     session.image.width,
                     session.image.height,
-                    super::explorer::SLICE_GRID_SIDE
+                    crate::app::jobs::slices::SLICE_GRID_SIDE
                 ) =>
             {
                 format!(" · preview at 1/{s} resolution, refining…")

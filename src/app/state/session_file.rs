@@ -15,8 +15,8 @@
 //! need only say what differs. A file is written through [`PartialFile`] (never half-written) and checked in
 //! full before anything of the running session changes.
 
-use super::choices::Choices;
-use super::session::{Selection, Session, ViewOptions};
+use crate::app::state::choices::Choices;
+use crate::app::state::session::{Selection, Session, ViewOptions};
 use crate::core::export::partial_file::write_bytes;
 use crate::core::image::region::PixelRect;
 use crate::core::solve::reconstruct::Settings;

@@ -2,11 +2,11 @@
 //! response curves and basis functions. Edits change [`Choices`] in place and emit
 //! [`Command::SettingsChanged`], which re-solves what is shown.
 
-use super::choices::{BasisChoice, Choices, ConstraintChoice};
-use super::command::Command;
-use super::figure_plot::rgb;
-use super::session::Session;
-use super::spectrum_view::channel_colour;
+use crate::app::state::choices::{BasisChoice, Choices, ConstraintChoice};
+use crate::app::state::command::Command;
+use crate::app::state::session::Session;
+use crate::app::views::figure_plot::rgb;
+use crate::app::views::spectrum::channel_colour;
 use crate::core::figure::data::{Figure, Series};
 use crate::core::spectra::builtin::{ILLUMINANTS, RESPONSES};
 use egui::{Color32, DragValue};
@@ -378,14 +378,14 @@ fn curves_ui(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {
         }
         ui.horizontal(|ui| {
             ui.label(title);
-            super::figure_plot::export_menu(ui, &fig, out);
+            crate::app::views::figure_plot::export_menu(ui, &fig, out);
         });
         Plot::new(id)
             .height(140.0)
             .legend(Legend::default())
             .x_axis_label("nm")
             .allow_scroll(false)
-            .show(ui, |plot| super::figure_plot::draw(plot, &fig));
+            .show(ui, |plot| crate::app::views::figure_plot::draw(plot, &fig));
     }
     if setup.space.raw.resampled {
         ui.weak("The response curves were resampled onto the 5 nm grid.");

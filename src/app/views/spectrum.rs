@@ -2,9 +2,9 @@
 //! or the region's mean with its spread; the true spectrum where the scene has one; the response
 //! curves on request; values on hover. Below: target and achieved colour as swatches and numbers.
 
-use super::command::Command;
-use super::figure_plot::rgb;
-use super::session::{Selection, Session, Spread};
+use crate::app::state::command::Command;
+use crate::app::state::session::{Selection, Session, Spread};
+use crate::app::views::figure_plot::rgb;
 use crate::core::figure::data::{Figure, Series};
 use crate::core::image::scene::truth_in_mode;
 use crate::core::metamers::envelope::EnvelopeStatus;
@@ -25,24 +25,6 @@ const CHANNELS: [Color32; 4] = [
 /// The colour of channel `c` in plots.
 pub fn channel_colour(c: usize) -> Color32 {
     CHANNELS[c % CHANNELS.len()]
-}
-
-/// The hover text of a plot over wavelength: the series' name near one, then `λ nm: value` with
-/// `decimals` places (the spectrum and the Compare plots share it).
-pub fn spectrum_hover(pos: &egui_plot::HoverPosition, decimals: usize) -> Option<String> {
-    match pos {
-        egui_plot::HoverPosition::NearDataPoint {
-            plot_name,
-            position,
-            ..
-        } => Some(format!(
-            "{plot_name}\n{:.0} nm: {:.decimals$}",
-            position.x, position.y
-        )),
-        egui_plot::HoverPosition::Elsewhere { position } => {
-            Some(format!("{:.0} nm: {:.decimals$}", position.x, position.y))
-        }
-    }
 }
 
 /// The true spectrum of the selection in the current mode, if the scene knows it.
@@ -306,7 +288,7 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             out.push(Command::PinA);
         }
         if let Some((fig, _)) = &built {
-            super::figure_plot::export_menu(ui, fig, out);
+            crate::app::views::figure_plot::export_menu(ui, fig, out);
         }
     });
     let Some((fig, clipped)) = built else {
@@ -323,9 +305,9 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     let row = ui.text_style_height(&egui::TextStyle::Body);
     let swatch_h = 3.2 * row + lines * row;
     let plot_h = (ui.available_height() - swatch_h).max(120.0);
-    super::figure_plot::spectra_plot("spectrum", &fig, 5)
+    crate::app::views::figure_plot::spectra_plot("spectrum", &fig, 5)
         .height(plot_h)
-        .show(ui, |plot| super::figure_plot::draw(plot, &fig));
+        .show(ui, |plot| crate::app::views::figure_plot::draw(plot, &fig));
     if let Some((text, colour)) = caption {
         ui.colored_label(colour, text);
     }
