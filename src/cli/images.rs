@@ -4,6 +4,7 @@ use super::args::{CubeArgs, SlicesArgs};
 use super::reconstruct::settings_from;
 use metamer::core::error::Error;
 use metamer::core::image::linear::LinearImage;
+use metamer::core::image::pixel::StatusCounts;
 use metamer::core::solve::control::Control;
 
 /// `metamer slices`.
@@ -152,27 +153,27 @@ fn load_image(path: &std::path::Path) -> Result<LinearImage, Error> {
 }
 
 /// The line about pixels that could not be targets, if any.
-fn invalid_note(counts: &[usize; 5], first: &[(usize, usize)]) -> Option<String> {
-    (counts[4] > 0).then(|| {
+fn invalid_note(counts: &StatusCounts, first: &[(usize, usize)]) -> Option<String> {
+    (counts.invalid > 0).then(|| {
         let at: Vec<String> = first.iter().map(|(x, y)| format!("({x}, {y})")).collect();
         format!(
             "{} pixel(s) hold NaN or ±∞ and were written as 0; first at {}",
-            counts[4],
+            counts.invalid,
             at.join(", ")
         )
     })
 }
 
 /// The one-line summary of a whole-image run on stderr.
-fn summary(counts: &[usize; 5], colours: usize, elapsed: std::time::Duration) -> String {
+fn summary(counts: &StatusCounts, colours: usize, elapsed: std::time::Duration) -> String {
     format!(
         "{} pixels, {colours} colours solved in {:.2} s: {} converged, {} step cap, {} stalled, {} infeasible, {} invalid",
-        counts.iter().sum::<usize>(),
+        counts.total(),
         elapsed.as_secs_f64(),
-        counts[0],
-        counts[1],
-        counts[2],
-        counts[3],
-        counts[4]
+        counts.converged,
+        counts.step_cap,
+        counts.stalled,
+        counts.infeasible,
+        counts.invalid
     )
 }

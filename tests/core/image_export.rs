@@ -4,7 +4,9 @@
 
 use metamer::core::error::Error;
 use metamer::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
-use metamer::core::export::slice_png::{write_slice_pngs, write_slice_pngs_within, Depth};
+use metamer::core::export::slice_png::{
+    write_slice_pngs, write_slice_pngs_within, Depth, SliceRequest,
+};
 use metamer::core::image::distinct::View;
 use metamer::core::image::engine::{solve_view, Reading};
 use metamer::core::image::linear::{LinearImage, PixelData};
@@ -219,7 +221,7 @@ fn slice_pngs_hold_the_slice_values_at_8_and_16_bits() {
     for (depth, max) in [(Depth::Eight, 255.0f64), (Depth::Sixteen, 65535.0)] {
         let dir = fresh_dir(&format!("png{max}"));
         let done = write_slice_pngs(&setup, &image, &wl, &dir, depth, None, &control()).unwrap();
-        assert_eq!(done.counts[0], image.len());
+        assert_eq!(done.counts.converged, image.len());
         assert!(done.white > 0.0);
         let names: Vec<_> = std::fs::read_dir(&dir)
             .unwrap()
@@ -355,7 +357,7 @@ fn the_exr_cube_integrates_back_to_the_image_colours() {
     let dir = fresh_dir("exr");
     let path = dir.join("cube.exr");
     let done = export_cube(&setup, &image, &path, &control()).unwrap();
-    assert_eq!(done.counts[0], image.len());
+    assert_eq!(done.counts.converged, image.len());
     let (bands, rgb, attrs) = read_exr(&path);
     assert_eq!(bands.len(), 81);
     assert_eq!(bands[0].0, 380.0);
@@ -550,24 +552,28 @@ fn slices_solved_by_blocks_are_the_slices_solved_at_once() {
     let wl = [420.0, 500.0, 640.0];
     let (a, b) = (fresh_dir("whole"), fresh_dir("blocks"));
     let whole = write_slice_pngs_within(
-        &setup,
-        &image,
-        &wl,
-        &a,
-        Depth::Sixteen,
-        None,
-        usize::MAX,
+        &SliceRequest {
+            setup: &setup,
+            image: &image,
+            wavelengths_nm: &wl,
+            dir: &a,
+            depth: Depth::Sixteen,
+            white: None,
+            budget: usize::MAX,
+        },
         &control(),
     )
     .unwrap();
     let blocks = write_slice_pngs_within(
-        &setup,
-        &image,
-        &wl,
-        &b,
-        Depth::Sixteen,
-        Some(whole.white),
-        0,
+        &SliceRequest {
+            setup: &setup,
+            image: &image,
+            wavelengths_nm: &wl,
+            dir: &b,
+            depth: Depth::Sixteen,
+            white: Some(whole.white),
+            budget: 0,
+        },
         &control(),
     )
     .unwrap();
@@ -582,8 +588,19 @@ fn slices_solved_by_blocks_are_the_slices_solved_at_once() {
     }
     // Without a given white, the block path estimates it from a strided preview.
     let c = fresh_dir("blocks-white");
-    let est = write_slice_pngs_within(&setup, &image, &wl, &c, Depth::Eight, None, 0, &control())
-        .unwrap();
+    let est = write_slice_pngs_within(
+        &SliceRequest {
+            setup: &setup,
+            image: &image,
+            wavelengths_nm: &wl,
+            dir: &c,
+            depth: Depth::Eight,
+            white: None,
+            budget: 0,
+        },
+        &control(),
+    )
+    .unwrap();
     assert!(
         (est.white / whole.white - 1.0).abs() < 0.2,
         "{} vs {}",

@@ -38,7 +38,7 @@ fn a_region_over_two_patches_has_their_statistics() {
     assert!(calls.load(Ordering::Relaxed) >= 1);
     assert_eq!(r.unique, 2);
     assert_eq!(r.outcomes.len(), 600);
-    assert_eq!(r.counts.iter().sum::<usize>(), 600);
+    assert_eq!(r.counts.total(), 600);
     let a = reconstruct(
         &pixel_target(
             &setup.space,

@@ -107,7 +107,7 @@ fn a_region_is_solved_and_summarised() {
     assert!(rect.width >= 55 && rect.height >= 18, "{rect:?}");
     let r = s.region.as_ref().expect("the region was solved");
     assert_eq!(r.outcomes.len(), rect.area());
-    assert_eq!(r.counts.iter().sum::<usize>(), rect.area());
+    assert_eq!(r.counts.total(), rect.area());
     h.get_by_label("region mean");
     h.get_by_label("region min–max");
     h.get_by_label_contains("distinct colours");

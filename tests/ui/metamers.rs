@@ -218,7 +218,11 @@ fn the_chromaticity_diagram_marks_unreachable_targets() {
         panic!("no region")
     };
     let r = s.region.clone().unwrap();
-    assert!(r.counts[3] > 0, "some pixels infeasible: {:?}", r.counts);
+    assert!(
+        r.counts.infeasible > 0,
+        "some pixels infeasible: {:?}",
+        r.counts
+    );
     let fig = metamer::app::views::chromaticity::figure(s);
     let unreachable = fig
         .series

@@ -103,7 +103,7 @@ pub fn start(
                         done.files.len(),
                         path.display(),
                         done.white,
-                        invalid_note(done.counts[4])
+                        invalid_note(done.counts.invalid)
                     ))
                 }
                 ExportKind::CubeExr | ExportKind::CubeEnvi => {
@@ -111,7 +111,7 @@ pub fn start(
                     Ok(format!(
                         "wrote {}{}",
                         path.display(),
-                        invalid_note(done.counts[4])
+                        invalid_note(done.counts.invalid)
                     ))
                 }
                 ExportKind::SelectionCsv => {

@@ -208,20 +208,20 @@ fn region_ui(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {
                 r.rect.width, r.rect.height, r.rect.x, r.rect.y, r.unique
             ));
             ui.end_row();
-            let rows = [
-                ("converged", Some(Status::Converged)),
-                ("step cap", Some(Status::StepCap)),
-                ("stalled", Some(Status::Stalled)),
-                ("infeasible", Some(Status::Infeasible)),
-                ("not a colour (NaN/∞)", None),
-            ];
-            for (i, (name, status)) in rows.iter().enumerate() {
-                let (_, colour) = status_text(*status);
-                ui.colored_label(colour, *name);
+            for (status, count) in r.counts.rows() {
+                let name = match status {
+                    Some(Status::Converged) => "converged",
+                    Some(Status::StepCap) => "step cap",
+                    Some(Status::Stalled) => "stalled",
+                    Some(Status::Infeasible) => "infeasible",
+                    None => "not a colour (NaN/∞)",
+                };
+                let (_, colour) = status_text(status);
+                ui.colored_label(colour, name);
                 ui.label(format!(
                     "{} ({:.1} %)",
-                    r.counts[i],
-                    100.0 * r.counts[i] as f64 / n as f64
+                    count,
+                    100.0 * count as f64 / n as f64
                 ));
                 ui.end_row();
             }
@@ -232,7 +232,7 @@ fn region_ui(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {
             ui.label(format!("max {:.2e}", r.residual_max));
             ui.end_row();
         });
-    if r.counts[1..].iter().any(|&c| c > 0) {
+    if r.counts.not_converged() > 0 {
         ui.colored_label(
             Color32::from_rgb(255, 0, 255),
             "Pixels that did not converge are marked in magenta on the image.",

@@ -28,7 +28,27 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     });
 }
 
+/// Every choice, top to bottom: the preset, the problem (curves, mode, basis), the basis's own
+/// parameters, the constraint chain, the solver and its tolerances, and the defaults button.
 fn choices_ui(ui: &mut egui::Ui, c: &mut Choices) {
+    header_ui(ui, c);
+    problem_ui(ui, c);
+    basis_parameters_ui(ui, c);
+    ui.separator();
+    constraints_ui(ui, c);
+    ui.separator();
+    solver_ui(ui, c);
+    if ui
+        .button("Restore defaults")
+        .on_hover_text("The paper's settings on linear sRGB under D65")
+        .clicked()
+    {
+        *c = Choices::default();
+    }
+}
+
+/// The heading and the plausible preset.
+fn header_ui(ui: &mut egui::Ui, c: &mut Choices) {
     ui.horizontal(|ui| {
         ui.heading("Settings");
         if ui
@@ -44,6 +64,10 @@ fn choices_ui(ui: &mut egui::Ui, c: &mut Choices) {
             c.apply_plausible_preset();
         }
     });
+}
+
+/// What is matched: the response curves, the mode (and illuminant), and the basis.
+fn problem_ui(ui: &mut egui::Ui, c: &mut Choices) {
     egui::Grid::new("settings_grid").num_columns(2).show(ui, |ui| {
         ui.label("Response").on_hover_text("The curves that turn a spectrum into the colour to match (one per channel)");
         egui::ComboBox::from_id_salt("response")
@@ -119,6 +143,10 @@ fn choices_ui(ui: &mut egui::Ui, c: &mut Choices) {
         });
         ui.end_row();
     });
+}
+
+/// The parameters of a basis that has them: Gaussian bumps, the kernel's length, a CSV path.
+fn basis_parameters_ui(ui: &mut egui::Ui, c: &mut Choices) {
     match &mut c.basis {
         BasisChoice::Gaussians(bumps) => {
             egui::Grid::new("gaussians").show(ui, |ui| {
@@ -153,8 +181,10 @@ fn choices_ui(ui: &mut egui::Ui, c: &mut Choices) {
         }
         _ => {}
     }
+}
 
-    ui.separator();
+/// The constraint chain: each with its parameters, moved up or down, removed, or added.
+fn constraints_ui(ui: &mut egui::Ui, c: &mut Choices) {
     ui.label("Constraints, applied in order after every step")
         .on_hover_text(
         "Constrain(S): moves the spectrum toward what is allowed. Several are chained in order.",
@@ -237,8 +267,10 @@ fn choices_ui(ui: &mut egui::Ui, c: &mut Choices) {
             }
         }
     });
+}
 
-    ui.separator();
+/// The tolerances, the step cap, the solver and the channel order.
+fn solver_ui(ui: &mut egui::Ui, c: &mut Choices) {
     egui::Grid::new("solver_grid")
         .num_columns(2)
         .show(ui, |ui| {
@@ -309,13 +341,6 @@ fn choices_ui(ui: &mut egui::Ui, c: &mut Choices) {
                 });
             ui.end_row();
         });
-    if ui
-        .button("Restore defaults")
-        .on_hover_text("The paper's settings on linear sRGB under D65")
-        .clicked()
-    {
-        *c = Choices::default();
-    }
 }
 
 /// A path field with a browse button. What is typed is kept as the field's own state and becomes

@@ -16,8 +16,9 @@ use crate::core::error::{Error, Result};
 use crate::core::export::cube_file::{write_cube, CubeHeader, RowBlock, SpectrumKind};
 use crate::core::export::partial_file::{write_error, PartialFile};
 use crate::core::image::distinct::View;
-use crate::core::image::engine::{solve_view, status_slot, Reading};
+use crate::core::image::engine::{solve_view, Reading};
 use crate::core::image::linear::LinearImage;
+use crate::core::image::pixel::StatusCounts;
 use crate::core::image::region::PixelRect;
 use crate::core::solve::control::Control;
 use crate::core::solve::reconstruct::Setup;
@@ -28,7 +29,7 @@ use std::path::Path;
 #[derive(Debug, Clone, PartialEq)]
 pub struct CubeExport {
     /// Pixels per status: converged, step cap, stalled, infeasible, invalid (written as 0).
-    pub counts: [usize; 5],
+    pub counts: StatusCounts,
     /// The first few invalid pixels (x, y).
     pub invalid_pixels: Vec<(usize, usize)>,
     /// Distinct colours solved, summed over blocks.
@@ -66,7 +67,7 @@ pub fn export_cube(
     };
     let reading = Reading::all_bands(&setup.settings.grid);
     let mut report = CubeExport {
-        counts: [0; 5],
+        counts: StatusCounts::default(),
         invalid_pixels: Vec::new(),
         colours_solved: 0,
     };
@@ -80,7 +81,7 @@ pub fn export_cube(
             let (x, r) = (j % view.width, j / view.width);
             let spectrum = &mut block.spectra[j * bands..(j + 1) * bands];
             let outcome = solved.read_pixel(setup, image, j, spectrum);
-            report.counts[status_slot(outcome.status)] += 1;
+            report.counts.add(outcome.status);
             let preview = &mut block.preview[j * 3..(j + 1) * 3];
             if outcome.status.is_none() {
                 if report.invalid_pixels.len() < 10 {

@@ -25,6 +25,7 @@ use crate::core::export::partial_file::{write_error, PartialFile};
 use crate::core::image::distinct::{Palette, View};
 use crate::core::image::engine::{scale_invariant, solve_palette, solve_view, Reading, Solved};
 use crate::core::image::linear::LinearImage;
+use crate::core::image::pixel::StatusCounts;
 use crate::core::solve::control::Control;
 use crate::core::solve::reconstruct::Setup;
 use rayon::prelude::*;
@@ -73,7 +74,7 @@ pub struct SliceExport {
     /// True when the palette would have exceeded [`palette_budget`] and rows were solved by blocks.
     pub by_blocks: bool,
     /// Pixels per status: converged, step cap, stalled, infeasible, invalid (written as 0).
-    pub counts: [usize; 5],
+    pub counts: StatusCounts,
     /// The first few invalid pixels (x, y), for the message.
     pub invalid_pixels: Vec<(usize, usize)>,
 }
@@ -176,6 +177,25 @@ fn sampled_white(setup: &Setup, image: &LinearImage, solved: &Solved) -> f32 {
         .unwrap_or(1.0)
 }
 
+/// What to write: the slices of one image at some wavelengths, into a folder.
+#[derive(Clone, Copy)]
+pub struct SliceRequest<'a> {
+    /// The problem each pixel is solved under.
+    pub setup: &'a Setup,
+    /// The whole image.
+    pub image: &'a LinearImage,
+    /// One PNG per wavelength, nm, in this order.
+    pub wavelengths_nm: &'a [f64],
+    /// The folder (created if missing).
+    pub dir: &'a Path,
+    /// 8 or 16 bits per sample.
+    pub depth: Depth,
+    /// The value written as full scale; `None`: the 99th percentile of the slice values.
+    pub white: Option<f32>,
+    /// Bytes of kept palette values ([`palette_budget`]); 0 always solves by blocks of rows.
+    pub budget: usize,
+}
+
 /// Writes one PNG per wavelength of the whole `image` into `dir`; `white` fixes the full scale
 /// (else the 99th percentile). Progress: solving to 90 %, writing the rest.
 pub fn write_slice_pngs(
@@ -187,34 +207,25 @@ pub fn write_slice_pngs(
     white: Option<f32>,
     control: &Control,
 ) -> Result<SliceExport> {
-    let budget = palette_budget(image);
-    write_slice_pngs_within(
+    let request = SliceRequest {
         setup,
         image,
         wavelengths_nm,
         dir,
         depth,
         white,
-        budget,
-        control,
-    )
+        budget: palette_budget(image),
+    };
+    write_slice_pngs_within(&request, control)
 }
 
-/// [`write_slice_pngs`] with the palette budget given (bytes of kept values; 0 always solves by
-/// blocks of rows).
-#[allow(clippy::too_many_arguments)]
-pub fn write_slice_pngs_within(
-    setup: &Setup,
-    image: &LinearImage,
-    wavelengths_nm: &[f64],
-    dir: &Path,
-    depth: Depth,
-    white: Option<f32>,
-    budget: usize,
-    control: &Control,
-) -> Result<SliceExport> {
-    check_wavelengths(setup, wavelengths_nm)?;
-    if let Some(w) = white {
+/// [`write_slice_pngs`] with the palette budget given in the request. In four steps: every file
+/// opened (so an unwritable folder fails before any solving), the palette solved whole when it fits
+/// the budget, the full scale chosen, then the rows solved (by blocks if not solved whole), encoded
+/// and written; the files are placed only when all of them are complete.
+pub fn write_slice_pngs_within(r: &SliceRequest, control: &Control) -> Result<SliceExport> {
+    check_wavelengths(r.setup, r.wavelengths_nm)?;
+    if let Some(w) = r.white {
         if !(w.is_finite() && w > 0.0) {
             return Err(Error::BadTolerance {
                 name: "white",
@@ -222,100 +233,192 @@ pub fn write_slice_pngs_within(
             });
         }
     }
-    std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
-    let files: Vec<PathBuf> = wavelengths_nm
+    std::fs::create_dir_all(r.dir).map_err(|e| write_error(r.dir, e))?;
+    let files: Vec<PathBuf> = r
+        .wavelengths_nm
         .iter()
-        .map(|&nm| dir.join(slice_file_name(nm)))
+        .map(|&nm| r.dir.join(slice_file_name(nm)))
         .collect();
-    // Open every temporary first: an unwritable folder or a folder target fails before any
-    // solving.
-    let mut partials = Vec::with_capacity(files.len());
-    let mut sinks = Vec::with_capacity(files.len());
-    let mut errors = Vec::with_capacity(files.len());
-    for file in &files {
-        let (partial, f) = PartialFile::create(file)?;
-        partials.push(partial);
-        let error = std::sync::Arc::new(std::sync::Mutex::new(None));
-        errors.push(error.clone());
-        sinks.push(Some(CheckedFile {
-            file: BufWriter::new(f),
-            error,
-        }));
+    let mut outputs = Outputs::open(&files)?;
+    let reading = Reading::at_wavelengths(&r.setup.settings.grid, r.wavelengths_nm);
+    let whole = solve_whole_within_budget(r, &reading, control)?;
+    let white = match (r.white, &whole) {
+        (Some(w), _) => w,
+        (None, Some(solved)) => sampled_white(r.setup, r.image, solved),
+        (None, None) => preview_white(r, &reading, control)?,
+    };
+    let mut writers = outputs.png_writers(r, white, &files)?;
+    let written = write_rows(
+        r,
+        &reading,
+        whole.as_ref(),
+        white,
+        &mut writers,
+        &files,
+        control,
+    )?;
+    for (i, writer) in writers.into_iter().enumerate() {
+        writer.finish().map_err(|e| write_error(&files[i], e))?;
+    }
+    outputs.place(&files)?;
+    Ok(SliceExport {
+        files,
+        white,
+        colours: written.colours,
+        by_blocks: whole.is_none(),
+        counts: written.counts,
+        invalid_pixels: written.invalid_pixels,
+    })
+}
+
+/// The temporaries of an export, each with the first write error its encoder saw.
+struct Outputs {
+    partials: Vec<PartialFile>,
+    sinks: Vec<Option<CheckedFile>>,
+    errors: Vec<std::sync::Arc<std::sync::Mutex<Option<String>>>>,
+}
+
+/// A PNG stream writer over a checked temporary.
+type SliceWriter = png::StreamWriter<'static, CheckedFile>;
+
+impl Outputs {
+    /// Opens every temporary: an unwritable folder or a folder target fails here, before any solving.
+    fn open(files: &[PathBuf]) -> Result<Self> {
+        let mut out = Outputs {
+            partials: Vec::with_capacity(files.len()),
+            sinks: Vec::with_capacity(files.len()),
+            errors: Vec::with_capacity(files.len()),
+        };
+        for file in files {
+            let (partial, f) = PartialFile::create(file)?;
+            out.partials.push(partial);
+            let error = std::sync::Arc::new(std::sync::Mutex::new(None));
+            out.errors.push(error.clone());
+            out.sinks.push(Some(CheckedFile {
+                file: BufWriter::new(f),
+                error,
+            }));
+        }
+        Ok(out)
+    }
+
+    /// One greyscale PNG encoder per file, its header and text chunks written.
+    fn png_writers(
+        &mut self,
+        r: &SliceRequest,
+        white: f32,
+        files: &[PathBuf],
+    ) -> Result<Vec<SliceWriter>> {
+        let mut writers = Vec::with_capacity(self.sinks.len());
+        for (i, sink) in self.sinks.iter_mut().enumerate() {
+            let mut enc = png::Encoder::new(
+                sink.take().expect("each sink is taken once"),
+                r.image.width as u32,
+                r.image.height as u32,
+            );
+            enc.set_color(png::ColorType::Grayscale);
+            enc.set_depth(match r.depth {
+                Depth::Eight => png::BitDepth::Eight,
+                Depth::Sixteen => png::BitDepth::Sixteen,
+            });
+            enc.set_compression(png::Compression::Fast);
+            enc.set_source_gamma(png::ScaledFloat::new(1.0));
+            let err = |e: png::EncodingError| write_error(&files[i], e);
+            enc.add_text_chunk("wavelength_nm".into(), r.wavelengths_nm[i].to_string())
+                .map_err(err)?;
+            enc.add_text_chunk("white".into(), white.to_string())
+                .map_err(err)?;
+            enc.add_text_chunk(
+                "Software".into(),
+                format!(
+                    "metamer {}: S(lambda) / white, linear",
+                    env!("CARGO_PKG_VERSION")
+                ),
+            )
+            .map_err(err)?;
+            let w = enc.write_header().map_err(err)?;
+            writers.push(w.into_stream_writer().map_err(err)?);
+        }
+        Ok(writers)
+    }
+
+    /// Every encoder and its file are dropped by now (flushed, IEND written, synced): any write
+    /// error they saw fails the export, else every file is renamed into place.
+    fn place(self, files: &[PathBuf]) -> Result<()> {
+        for (i, error) in self.errors.iter().enumerate() {
+            if let Some(why) = error.lock().ok().and_then(|e| e.clone()) {
+                return Err(write_error(&files[i], why));
+            }
+        }
+        for partial in self.partials {
+            partial.place_closed()?;
+        }
+        Ok(())
+    }
+}
+
+/// The whole image's palette solved once, if its values fit the request's budget (progress to 90 %).
+fn solve_whole_within_budget(
+    r: &SliceRequest,
+    reading: &Reading,
+    control: &Control,
+) -> Result<Option<Solved>> {
+    let palette = Palette::of(r.image, View::whole(r.image), scale_invariant(r.setup));
+    if palette.len() * reading.len() * 4 > r.budget {
+        return Ok(None);
     }
     let solve_control = Control {
         cancel: control.cancel,
         progress: &|p| (control.progress)(0.9 * p),
     };
-    let reading = Reading::at_wavelengths(&setup.settings.grid, wavelengths_nm);
-    let palette = Palette::of(image, View::whole(image), scale_invariant(setup));
-    let whole = if palette.len() * reading.len() * 4 <= budget {
-        Some(solve_palette(
-            setup,
-            palette,
-            reading.clone(),
-            false,
-            &solve_control,
-        )?)
-    } else {
-        drop(palette);
-        None
-    };
-    let white = match (white, &whole) {
-        (Some(w), _) => w,
-        (None, Some(solved)) => sampled_white(setup, image, solved),
-        (None, None) => {
-            // A strided preview of about 100 000 pixels gives the percentile before any row is written.
-            let stride = ((image.len() as f64 / 1e5).sqrt().ceil() as usize).max(1);
-            let preview = solve_view(
-                setup,
-                image,
-                View::strided(image, stride),
-                reading.clone(),
-                false,
-                &control.silent(),
-            )?;
-            sampled_white(setup, image, &preview)
-        }
-    };
+    Ok(Some(solve_palette(
+        r.setup,
+        palette,
+        reading.clone(),
+        false,
+        &solve_control,
+    )?))
+}
 
-    let mut writers = Vec::with_capacity(files.len());
-    for (i, sink) in sinks.iter_mut().enumerate() {
-        let mut enc = png::Encoder::new(
-            sink.take().unwrap(),
-            image.width as u32,
-            image.height as u32,
-        );
-        enc.set_color(png::ColorType::Grayscale);
-        enc.set_depth(match depth {
-            Depth::Eight => png::BitDepth::Eight,
-            Depth::Sixteen => png::BitDepth::Sixteen,
-        });
-        enc.set_compression(png::Compression::Fast);
-        enc.set_source_gamma(png::ScaledFloat::new(1.0));
-        let err = |e: png::EncodingError| write_error(&files[i], e);
-        enc.add_text_chunk("wavelength_nm".into(), wavelengths_nm[i].to_string())
-            .map_err(err)?;
-        enc.add_text_chunk("white".into(), white.to_string())
-            .map_err(err)?;
-        enc.add_text_chunk(
-            "Software".into(),
-            format!(
-                "metamer {}: S(lambda) / white, linear",
-                env!("CARGO_PKG_VERSION")
-            ),
-        )
-        .map_err(err)?;
-        let w = enc.write_header().map_err(err)?;
-        writers.push(w.into_stream_writer().map_err(err)?);
-    }
+/// The full scale from a strided preview of about 100 000 pixels, for an image solved by blocks:
+/// the percentile is known before any row is written.
+fn preview_white(r: &SliceRequest, reading: &Reading, control: &Control) -> Result<f32> {
+    let stride = ((r.image.len() as f64 / 1e5).sqrt().ceil() as usize).max(1);
+    let preview = solve_view(
+        r.setup,
+        r.image,
+        View::strided(r.image, stride),
+        reading.clone(),
+        false,
+        &control.silent(),
+    )?;
+    Ok(sampled_white(r.setup, r.image, &preview))
+}
 
-    let (w, h, k) = (image.width, image.height, wavelengths_nm.len());
+/// What the rows of an export held.
+struct Written {
+    colours: usize,
+    counts: StatusCounts,
+    invalid_pixels: Vec<(usize, usize)>,
+}
+
+/// Solves (by blocks of 32 rows unless `whole` is given), encodes and writes every row.
+fn write_rows(
+    r: &SliceRequest,
+    reading: &Reading,
+    whole: Option<&Solved>,
+    white: f32,
+    writers: &mut [SliceWriter],
+    files: &[PathBuf],
+    control: &Control,
+) -> Result<Written> {
+    let (setup, image, depth) = (r.setup, r.image, r.depth);
+    let (w, h, k) = (image.width, image.height, r.wavelengths_nm.len());
     let bytes_per = if depth == Depth::Eight { 1 } else { 2 };
     let full = depth.max();
     const ROWS: usize = 32;
-    let whole_colours = whole.as_ref().map(Solved::colours);
     let mut block_colours = 0usize;
-    let mut counts = [0usize; 5];
+    let mut counts = StatusCounts::default();
     let mut invalid_pixels = Vec::new();
     for y0 in (0..h).step_by(ROWS) {
         if control.cancelled() {
@@ -323,7 +426,7 @@ pub fn write_slice_pngs_within(
         }
         let rows = ROWS.min(h - y0);
         let block_solved;
-        let solved = match &whole {
+        let solved = match whole {
             Some(s) => s,
             None => {
                 block_solved = solve_view(
@@ -334,27 +437,25 @@ pub fn write_slice_pngs_within(
                     false,
                     &control.silent(),
                 )?;
+                block_colours += block_solved.colours();
                 &block_solved
             }
         };
-        if whole.is_none() {
-            block_colours += solved.colours();
-        }
         // View pixel of image pixel (x, y): the whole image's, or the block's.
         let first_row = solved.palette.view.y0;
-        // Rows in parallel: each gives its bytes per wavelength and its status counts.
-        // Per row: its bytes per wavelength, its status counts, the x of its first invalid pixels.
-        type Row = (Vec<Vec<u8>>, [usize; 5], Vec<usize>);
+        // Rows in parallel. Per row: its bytes per wavelength, its status counts, the x of its
+        // first invalid pixels.
+        type Row = (Vec<Vec<u8>>, StatusCounts, Vec<usize>);
         let block: Vec<Row> = (y0..y0 + rows)
             .into_par_iter()
             .map(|y| {
                 let mut out = vec![Vec::with_capacity(w * bytes_per); k];
                 let mut values = vec![0.0f32; k];
-                let mut counts = [0usize; 5];
+                let mut counts = StatusCounts::default();
                 let mut invalid = Vec::new();
                 for x in 0..w {
                     let o = solved.read_pixel(setup, image, (y - first_row) * w + x, &mut values);
-                    counts[crate::core::image::engine::status_slot(o.status)] += 1;
+                    counts.add(o.status);
                     if o.status.is_none() && invalid.len() < 10 {
                         invalid.push(x);
                     }
@@ -371,18 +472,16 @@ pub fn write_slice_pngs_within(
                 (out, counts, invalid)
             })
             .collect();
-        for (r, (planes, c, invalid)) in block.into_iter().enumerate() {
-            for (s, n) in counts.iter_mut().zip(c) {
-                *s += n;
-            }
+        for (row, (planes, c, invalid)) in block.into_iter().enumerate() {
+            counts += c;
             for x in invalid {
                 if invalid_pixels.len() < 10 {
-                    invalid_pixels.push((x, y0 + r));
+                    invalid_pixels.push((x, y0 + row));
                 }
             }
-            for (i, (writer, row)) in writers.iter_mut().zip(planes).enumerate() {
+            for (i, (writer, bytes)) in writers.iter_mut().zip(planes).enumerate() {
                 writer
-                    .write_all(&row)
+                    .write_all(&bytes)
                     .map_err(|e| write_error(&files[i], e))?;
             }
         }
@@ -393,23 +492,8 @@ pub fn write_slice_pngs_within(
             done
         });
     }
-    for (i, writer) in writers.into_iter().enumerate() {
-        writer.finish().map_err(|e| write_error(&files[i], e))?;
-    }
-    // (Every encoder and its file are dropped by now: flushed, IEND written, synced.)
-    for (i, error) in errors.iter().enumerate() {
-        if let Some(why) = error.lock().ok().and_then(|e| e.clone()) {
-            return Err(write_error(&files[i], why));
-        }
-    }
-    for partial in partials {
-        partial.place_closed()?;
-    }
-    Ok(SliceExport {
-        files,
-        white,
-        colours: whole_colours.unwrap_or(block_colours),
-        by_blocks: whole_colours.is_none(),
+    Ok(Written {
+        colours: whole.map_or(block_colours, Solved::colours),
         counts,
         invalid_pixels,
     })

@@ -298,14 +298,3 @@ impl Solved {
         }
     }
 }
-
-/// The index of a status in the count arrays: converged, step cap, stalled, infeasible, invalid.
-pub fn status_slot(status: Option<Status>) -> usize {
-    match status {
-        Some(Status::Converged) => 0,
-        Some(Status::StepCap) => 1,
-        Some(Status::Stalled) => 2,
-        Some(Status::Infeasible) => 3,
-        None => 4,
-    }
-}

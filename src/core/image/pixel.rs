@@ -72,6 +72,65 @@ impl PixelOutcome {
     }
 }
 
+/// How many pixels ended each way: the five outcomes of a whole-image solve.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct StatusCounts {
+    /// Matched to the tolerance (the recomputed residual holds).
+    pub converged: usize,
+    /// Stopped at the step limit.
+    pub step_cap: usize,
+    /// Stopped making progress short of the tolerance.
+    pub stalled: usize,
+    /// Proven out of the constraint's reach.
+    pub infeasible: usize,
+    /// Not a colour at all (NaN or ±∞): never solved.
+    pub invalid: usize,
+}
+
+impl StatusCounts {
+    /// Counts one pixel; `None` is a pixel that could not be a target.
+    pub fn add(&mut self, status: Option<Status>) {
+        match status {
+            Some(Status::Converged) => self.converged += 1,
+            Some(Status::StepCap) => self.step_cap += 1,
+            Some(Status::Stalled) => self.stalled += 1,
+            Some(Status::Infeasible) => self.infeasible += 1,
+            None => self.invalid += 1,
+        }
+    }
+
+    /// Every pixel counted.
+    pub fn total(&self) -> usize {
+        self.converged + self.step_cap + self.stalled + self.infeasible + self.invalid
+    }
+
+    /// The pixels that did not converge (step cap, stalled, infeasible or invalid).
+    pub fn not_converged(&self) -> usize {
+        self.total() - self.converged
+    }
+
+    /// Each outcome with its count, in the order the summaries print them.
+    pub fn rows(&self) -> [(Option<Status>, usize); 5] {
+        [
+            (Some(Status::Converged), self.converged),
+            (Some(Status::StepCap), self.step_cap),
+            (Some(Status::Stalled), self.stalled),
+            (Some(Status::Infeasible), self.infeasible),
+            (None, self.invalid),
+        ]
+    }
+}
+
+impl std::ops::AddAssign for StatusCounts {
+    fn add_assign(&mut self, other: Self) {
+        self.converged += other.converged;
+        self.step_cap += other.step_cap;
+        self.stalled += other.stalled;
+        self.infeasible += other.infeasible;
+        self.invalid += other.invalid;
+    }
+}
+
 /// The target of a linear-sRGB pixel in `space`.
 pub fn pixel_target(space: &ResponseSpace, p: [f32; 3]) -> crate::core::spectra::space::Target {
     space.target_from_linear_srgb(LinearSrgb(p.map(f64::from)))

@@ -7,9 +7,8 @@
 use crate::core::image::distinct::View;
 use crate::core::image::engine::{solve_view, Reading};
 use crate::core::image::linear::LinearImage;
-use crate::core::image::pixel::{pixel_target, PixelOutcome};
+use crate::core::image::pixel::{pixel_target, PixelOutcome, StatusCounts};
 use crate::core::solve::control::{Cancelled, Control};
-use crate::core::solve::cycle::Status;
 use crate::core::solve::reconstruct::Setup;
 
 /// A pixel rectangle: left, top, width, height (clipped to the image when used).
@@ -65,7 +64,7 @@ pub struct RegionResult {
     /// Per pixel of the rectangle, row by row.
     pub outcomes: Vec<PixelOutcome>,
     /// Pixels per status: converged, step cap, stalled, infeasible, invalid (non-finite).
-    pub counts: [usize; 5],
+    pub counts: StatusCounts,
     /// The median of the steps over solved pixels.
     pub steps_median: u32,
     /// The most steps any pixel took.
@@ -132,18 +131,11 @@ pub fn solve_region(
         min.fill(0.0);
         max.fill(0.0);
     }
-    let mut counts = [0usize; 5];
+    let mut counts = StatusCounts::default();
     let mut steps: Vec<u32> = Vec::with_capacity(outcomes.len());
     let mut residual_max = 0.0f32;
     for o in &outcomes {
-        let k = match o.status {
-            Some(Status::Converged) => 0,
-            Some(Status::StepCap) => 1,
-            Some(Status::Stalled) => 2,
-            Some(Status::Infeasible) => 3,
-            None => 4,
-        };
-        counts[k] += 1;
+        counts.add(o.status);
         if o.status.is_some() {
             steps.push(o.steps);
             residual_max = residual_max.max(o.relative_residual);
