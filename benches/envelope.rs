@@ -3,6 +3,9 @@
 //! 162 linear programmes per envelope. Under box:0,1 + slope:0.05 (the case), box:0,1
 //! alone, and box:0,1 with 40 nm window means.
 
+// criterion_group! defines an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use metamer::core::metamers::envelope::envelope;
 use metamer::core::solve::reconstruct::Settings;

@@ -9,6 +9,9 @@
 //! distinct colours solved is printed before each group, so colours per second is that number
 //! over the median time.
 
+// criterion_group! defines an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use metamer::core::export::cube_export::export_cube;
 use metamer::core::export::slice_png::{write_slice_pngs, Depth};

@@ -3,6 +3,9 @@
 //! Criterion reports the time for all 24; divide by 24 for the time per colour. The Jakob table is
 //! built in memory (not from the cache) before its measurement.
 
+// criterion_group! defines an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use metamer::core::methods::{Frame, Method, Preparation};
 use metamer::core::spectra::builtin::reflectances;

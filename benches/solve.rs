@@ -3,6 +3,9 @@
 //! Criterion reports the time for all 24; divide by 24 for the time per colour. Also: the exact
 //! solver on the 379 colours of the monochromatic stress sweep.
 
+// criterion_group! defines an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use metamer::core::solve::reconstruct::{reconstruct, Settings};
 use metamer::core::spectra::builtin::reflectances;

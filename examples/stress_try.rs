@@ -1,3 +1,5 @@
+//! The stress suite's cases, run once each and printed: a quick look without the whole report.
+
 use metamer::core::report::stress::*;
 fn main() {
     let cases = cases().unwrap();

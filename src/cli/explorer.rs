@@ -44,5 +44,5 @@ pub(super) fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
 #[cfg(not(feature = "gui"))]
 pub(super) fn print_help() {
     use clap::CommandFactory;
-    let _ = Cli::command().print_help();
+    let _ = super::args::Cli::command().print_help();
 }

@@ -149,7 +149,7 @@ fn with_progress<T>(quiet: bool, what: &str, work: impl FnOnce(&Control) -> T) -
 
 /// Loads an image for a headless command, as one-line errors.
 fn load_image(path: &std::path::Path) -> Result<LinearImage, Error> {
-    LinearImage::load(path).map_err(|e| Error::BadArgument(e.to_string()))
+    Ok(LinearImage::load(path)?)
 }
 
 /// The line about pixels that could not be targets, if any.

@@ -33,10 +33,7 @@ pub(super) fn spectra_csv(spectra: &[&[f64]], grid: &WavelengthGrid) -> String {
     out
 }
 
-/// Writes `text` to `dir/name` through a temporary file, so a file is whole or absent.
+/// Writes `text` to `dir/name` whole or not at all (through [`metamer::core::partial_file`]).
 pub(super) fn write_whole(dir: &std::path::Path, name: &str, text: &str) -> Result<(), Error> {
-    let fail = |e: std::io::Error| Error::BadArgument(format!("{}: {name}: {e}", dir.display()));
-    let tmp = dir.join(format!(".{name}.tmp"));
-    std::fs::write(&tmp, text).map_err(fail)?;
-    std::fs::rename(&tmp, dir.join(name)).map_err(fail)
+    metamer::core::partial_file::write_bytes(&dir.join(name), text.as_bytes())
 }

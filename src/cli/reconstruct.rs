@@ -133,7 +133,7 @@ pub(super) fn settings_from(args: &SolverFlags) -> Result<Settings, Error> {
         max_steps: args.max_steps,
         order: args.order.name().to_string(),
         solver: args.solver.name().to_string(),
-        grid: args.grid.clone(),
+        grid: args.grid,
     })
 }
 
@@ -182,8 +182,7 @@ pub(super) fn parse_target(
 
 /// Every target of a CSV file, with the file and line named in any error.
 fn read_targets(path: &PathBuf, setup: &Setup, space: RgbSpace) -> Result<Vec<Target>, Error> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::BadArgument(format!("{}: cannot read: {e}", path.display())))?;
+    let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
     let mut targets = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line_no = i + 1;

@@ -6,6 +6,7 @@ use super::output::write_whole;
 use metamer::core::error::Error;
 use metamer::core::image::linear::LinearImage;
 use metamer::core::methods::{Frame, Method, Preparation, METHODS};
+use metamer::core::partial_file::{write_bytes, write_error};
 use metamer::core::solve::constraint::CONSTRAINT_FORMS;
 use metamer::core::solve::reconstruct::SOLVERS;
 use metamer::core::spectra::basis::BASES;
@@ -43,11 +44,8 @@ pub(super) fn write_report(
             .collect::<Result<Vec<_>, _>>()?,
         None => Method::all(),
     };
-    let image = image
-        .map(|p| LinearImage::load(p).map_err(|e| Error::BadArgument(e.to_string())))
-        .transpose()?;
-    std::fs::create_dir_all(dir)
-        .map_err(|e| Error::BadArgument(format!("{}: cannot create: {e}", dir.display())))?;
+    let image = image.map(LinearImage::load).transpose()?;
+    std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
     if suite != Suite::Stress {
         write_method_report(dir, image.as_ref(), &methods, command)?;
     }
@@ -145,24 +143,19 @@ pub(super) fn write_scene(dir: &std::path::Path) -> Result<(), Error> {
     let patches = generate_patches();
     let image = render(&patches)?;
     let (spectra, layout) = to_csv(&patches);
-    let fail =
-        |what: &str, e: String| Error::BadArgument(format!("{}: {what}: {e}", dir.display()));
-    std::fs::create_dir_all(dir).map_err(|e| fail("cannot create", e.to_string()))?;
+    std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
     let flat: Vec<f32> = image.linear_pixels().flatten().collect();
+    let exr_path = dir.join("chart.exr");
     let buffer = image::Rgb32FImage::from_raw(image.width as u32, image.height as u32, flat)
-        .ok_or_else(|| fail("image", "size mismatch".into()))?;
-    // Each file goes to a temporary name first and is renamed into place once complete.
-    let tmp_exr = dir.join(".chart.tmp.exr");
+        .ok_or_else(|| write_error(&exr_path, "the pixels do not fill the image"))?;
+    let mut exr = std::io::Cursor::new(Vec::new());
     buffer
-        .save(&tmp_exr)
-        .map_err(|e| fail("cannot write chart.exr", e.to_string()))?;
-    for (name, text) in [("spectra.csv", &spectra), ("layout.csv", &layout)] {
-        let tmp = dir.join(format!(".{name}.tmp"));
-        std::fs::write(&tmp, text).map_err(|e| fail(name, e.to_string()))?;
-        std::fs::rename(&tmp, dir.join(name)).map_err(|e| fail(name, e.to_string()))?;
-    }
-    std::fs::rename(&tmp_exr, dir.join("chart.exr"))
-        .map_err(|e| fail("chart.exr", e.to_string()))?;
+        .write_to(&mut exr, image::ImageFormat::OpenExr)
+        .map_err(|e| write_error(&exr_path, e))?;
+    // Each file is written whole or not at all (core::partial_file).
+    write_bytes(&dir.join("spectra.csv"), spectra.as_bytes())?;
+    write_bytes(&dir.join("layout.csv"), layout.as_bytes())?;
+    write_bytes(&exr_path, exr.get_ref())?;
     eprintln!(
         "wrote {} patches, {}×{} pixels, to {}",
         patches.len(),

@@ -14,19 +14,45 @@ pub enum CsvProblem {
     /// The header has only a wavelength column: there is no curve to read.
     NoCurveColumns,
     /// Fewer than two data rows: a curve needs at least two samples to be interpolated.
-    TooFewRows { rows: usize },
+    TooFewRows {
+        /// The data rows found.
+        rows: usize,
+    },
     /// A row has a different number of cells than the header.
-    Ragged { expected: usize, found: usize },
+    Ragged {
+        /// The header's cells.
+        expected: usize,
+        /// This row's cells.
+        found: usize,
+    },
     /// A cell is not a number.
-    NonNumeric { column: String, cell: String },
+    NonNumeric {
+        /// The column's header.
+        column: String,
+        /// The cell as written.
+        cell: String,
+    },
     /// A cell is NaN or infinite.
-    NotFinite { column: String, cell: String },
+    NotFinite {
+        /// The column's header.
+        column: String,
+        /// The cell as written.
+        cell: String,
+    },
     /// The wavelength cell of a row is empty.
     MissingWavelength,
     /// Wavelengths must increase down the file.
-    Unsorted { previous_nm: f64, this_nm: f64 },
+    Unsorted {
+        /// The row above's wavelength, nm.
+        previous_nm: f64,
+        /// This row's wavelength, nm.
+        this_nm: f64,
+    },
     /// The same wavelength appears twice.
-    Duplicate { wavelength_nm: f64 },
+    Duplicate {
+        /// The repeated wavelength, nm.
+        wavelength_nm: f64,
+    },
     /// The file could not be read at all (the OS error text).
     Io(String),
     /// The CSV itself is malformed (e.g. bad quoting or invalid UTF-8).
@@ -102,40 +128,67 @@ pub enum Error {
     /// A built-in name that does not exist; `valid` lists the ones that do.
     #[error("unknown {kind} `{name}`; valid: {valid}")]
     UnknownName {
+        /// What was named (`response`, `basis`, `solver`, …).
         kind: &'static str,
+        /// The name given.
         name: String,
+        /// The valid names, comma-separated.
         valid: String,
     },
     /// A target component that is NaN or infinite.
     #[error("target channel {channel} is {value}: every component must be a finite number")]
-    NonFiniteTarget { channel: usize, value: f64 },
+    NonFiniteTarget {
+        /// The channel, from 0.
+        channel: usize,
+        /// The value given.
+        value: f64,
+    },
     /// A tolerance that is not a finite number > 0.
     #[error("{name} must be a finite number > 0, got {value}")]
-    BadTolerance { name: &'static str, value: f64 },
+    BadTolerance {
+        /// The tolerance's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// ∫Base_c·c dλ = 0: the correction k = diff / ∫Base_c·c is undefined for this channel.
     #[error("basis function {channel} (`{label}`) is {why} to its channel's response curve (∫Base·c dλ = {integral:e}): k is undefined")]
     DegenerateBasis {
+        /// The channel, from 0.
         channel: usize,
+        /// The basis function's name.
         label: String,
+        /// How it fails (`orthogonal`, …).
         why: &'static str,
+        /// ∫Base_c·c dλ.
         integral: f64,
     },
     /// Two basis functions are (numerically) the same direction, so the cycle cannot separate their channels.
     #[error("basis functions {a} (`{label_a}`) and {b} (`{label_b}`) are collinear")]
     CollinearBasis {
+        /// The first function's index.
         a: usize,
+        /// The second function's index.
         b: usize,
+        /// The first function's name.
         label_a: String,
+        /// The second function's name.
         label_b: String,
     },
     /// The N×N matrix ⟨c_i, Base_j⟩ is singular: some colours cannot be reached by any combination of the basis.
     #[error("the basis spans too few colours: the matrix of ∫c_i·Base_j dλ is singular (condition {condition:e})")]
-    SingularBasis { condition: f64 },
+    SingularBasis {
+        /// The matrix's condition number.
+        condition: f64,
+    },
     /// Two inputs that must agree in size do not.
     #[error("{what}: expected {expected}, found {found}")]
     Mismatch {
+        /// What was counted.
         what: String,
+        /// How many were needed.
         expected: usize,
+        /// How many were given.
         found: usize,
     },
     /// A wavelength grid that is not uniform, finite and at least two samples long.
@@ -143,7 +196,12 @@ pub enum Error {
     BadGrid(String),
     /// A constraint spelled wrong or with parameters out of range.
     #[error("bad constraint `{spec}`: {why}")]
-    BadConstraint { spec: String, why: String },
+    BadConstraint {
+        /// The constraint as written.
+        spec: String,
+        /// What is wrong with it.
+        why: String,
+    },
     /// Any other argument out of its range.
     #[error("{0}")]
     BadArgument(String),
@@ -153,7 +211,33 @@ pub enum Error {
     /// An output file could not be created, written or put in place (the OS error text, or what
     /// the file's encoder refused); `file` is the path the user asked for, not a temporary.
     #[error("{file}: cannot write: {why}")]
-    Write { file: String, why: String },
+    Write {
+        /// The path asked for.
+        file: String,
+        /// The OS error text, or what the encoder refused.
+        why: String,
+    },
+    /// An input file could not be read (the OS error text); `file` is the path as given.
+    #[error("{file}: cannot read: {why}")]
+    Read {
+        /// The path as given.
+        file: String,
+        /// The OS error text.
+        why: String,
+    },
+    /// An image could not be opened or decoded, or has no pixels.
+    #[error(transparent)]
+    Image(#[from] crate::core::image::linear::ImageError),
+}
+
+impl Error {
+    /// A read failure, as one line naming the file.
+    pub fn read(file: &std::path::Path, why: impl fmt::Display) -> Self {
+        Error::Read {
+            file: file.display().to_string(),
+            why: why.to_string(),
+        }
+    }
 }
 
 /// The core's result type.

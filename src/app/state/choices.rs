@@ -29,13 +29,29 @@ pub enum ConstraintChoice {
     /// S ≥ 0.
     NonNegative,
     /// lo ≤ S ≤ hi.
-    Box { lo: f64, hi: f64 },
+    Box {
+        /// The lower bound.
+        lo: f64,
+        /// The upper bound.
+        hi: f64,
+    },
     /// |ΔS| ≤ d per grid step.
-    Slope { d: f64 },
+    Slope {
+        /// The largest change between neighbouring samples.
+        d: f64,
+    },
     /// Gaussian blur, σ nm.
-    Smooth { sigma_nm: f64 },
+    Smooth {
+        /// The blur's standard deviation, nm.
+        sigma_nm: f64,
+    },
     /// S = 0 outside [lo, hi] nm.
-    Band { lo_nm: f64, hi_nm: f64 },
+    Band {
+        /// The band's lower edge, nm.
+        lo_nm: f64,
+        /// The band's upper edge, nm.
+        hi_nm: f64,
+    },
 }
 
 impl ConstraintChoice {

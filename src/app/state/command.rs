@@ -14,7 +14,12 @@ pub enum Command {
     /// Go back to the built-in scene.
     LoadBuiltin,
     /// Pick one pixel and watch its reconstruction converge.
-    Pick { x: usize, y: usize },
+    Pick {
+        /// The pixel's column.
+        x: usize,
+        /// The pixel's row.
+        y: usize,
+    },
     /// Solve every pixel of a rectangle.
     SelectRegion(PixelRect),
     /// A setting changed: rebuild the problem and re-run what is shown.

@@ -114,7 +114,10 @@ pub struct EnvelopeState {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ExportKind {
     /// One greyscale PNG per wavelength of the Slices view, at this depth, into a folder.
-    SlicesPng { sixteen: bool },
+    SlicesPng {
+        /// 16 bits per sample rather than 8.
+        sixteen: bool,
+    },
     /// The whole image's spectra as spectral OpenEXR (Fichet et al. 2021 layout).
     CubeExr,
     /// The whole image's spectra as ENVI (.hdr + .raw, float32, BSQ).

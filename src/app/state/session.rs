@@ -113,7 +113,12 @@ pub enum Selection {
     /// Nothing.
     None,
     /// One pixel.
-    Pixel { x: usize, y: usize },
+    Pixel {
+        /// The pixel's column.
+        x: usize,
+        /// The pixel's row.
+        y: usize,
+    },
     /// A rectangle.
     Region(PixelRect),
 }

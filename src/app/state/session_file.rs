@@ -17,8 +17,8 @@
 
 use crate::app::state::choices::Choices;
 use crate::app::state::session::{Selection, Session, ViewOptions};
-use crate::core::export::partial_file::write_bytes;
 use crate::core::image::region::PixelRect;
+use crate::core::partial_file::write_bytes;
 use crate::core::solve::reconstruct::Settings;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -35,12 +35,21 @@ pub enum SavedSelection {
     /// Nothing selected.
     None,
     /// One pixel.
-    Pixel { x: usize, y: usize },
+    Pixel {
+        /// The pixel's column.
+        x: usize,
+        /// The pixel's row.
+        y: usize,
+    },
     /// A rectangle.
     Region {
+        /// The left column.
         x: usize,
+        /// The top row.
         y: usize,
+        /// Columns.
         width: usize,
+        /// Rows.
         height: usize,
     },
 }

@@ -5,9 +5,9 @@
 //! [`PartialFile`]: a failure leaves nothing behind.
 
 use crate::core::error::{Error, Result};
-use crate::core::export::partial_file::write_bytes;
 use crate::core::figure::data::Figure;
 use crate::core::figure::svg_file::{to_svg, DEFAULT_HEIGHT_PX, DEFAULT_WIDTH_PX};
+use crate::core::partial_file::write_bytes;
 use std::path::Path;
 use std::sync::Arc;
 

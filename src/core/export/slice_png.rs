@@ -17,15 +17,15 @@
 //! `wavelength_nm` and `white` in tEXt chunks, which make the codes values again.
 //!
 //! Nothing is half-written: every file goes to a hidden temporary name beside its target and is
-//! renamed only when all of them are complete ([`crate::core::export::partial_file`]); on any error or
+//! renamed only when all of them are complete ([`crate::core::partial_file`]); on any error or
 //! cancel the temporaries are removed.
 
 use crate::core::error::{Error, Result};
-use crate::core::export::partial_file::{write_error, PartialFile};
 use crate::core::image::distinct::{Palette, View};
 use crate::core::image::engine::{scale_invariant, solve_palette, solve_view, Reading, Solved};
 use crate::core::image::linear::LinearImage;
 use crate::core::image::pixel::StatusCounts;
+use crate::core::partial_file::{write_error, PartialFile};
 use crate::core::solve::control::Control;
 use crate::core::solve::reconstruct::Setup;
 use rayon::prelude::*;

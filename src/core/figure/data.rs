@@ -48,23 +48,30 @@ pub struct Series {
 pub enum SeriesKind {
     /// A polyline through the points in order; a non-finite point breaks it into pieces.
     Line {
+        /// The vertices, in data units.
         points: Vec<[f64; 2]>,
         /// Stroke width, px.
         width: f32,
+        /// Drawn dashed rather than solid.
         dashed: bool,
     },
     /// A marker at each point; non-finite points are skipped.
     Points {
+        /// The marker positions, in data units.
         points: Vec<[f64; 2]>,
         /// Marker radius, px.
         radius: f32,
+        /// The marker's shape.
         marker: Marker,
     },
     /// The area between two curves sampled at the same `x` (the shorter of the three vectors
     /// sets the length); a sample with any non-finite value breaks the band into pieces.
     Band {
+        /// The abscissae.
         x: Vec<f64>,
+        /// The lower curve at each `x`.
         lower: Vec<f64>,
+        /// The upper curve at each `x`.
         upper: Vec<f64>,
         /// Fill opacity, 0 to 1.
         opacity: f32,
@@ -72,13 +79,25 @@ pub enum SeriesKind {
     /// A closed outline through the points, filled at `fill_opacity` (0: outline only);
     /// non-finite points are skipped.
     Polygon {
+        /// The vertices, in order.
         points: Vec<[f64; 2]>,
+        /// Fill opacity, 0 to 1.
         fill_opacity: f32,
     },
     /// A horizontal line across the whole plot at `y`.
-    HLine { y: f64, dashed: bool },
+    HLine {
+        /// Where, in data units.
+        y: f64,
+        /// Drawn dashed rather than solid.
+        dashed: bool,
+    },
     /// A vertical line across the whole plot at `x`.
-    VLine { x: f64, dashed: bool },
+    VLine {
+        /// Where, in data units.
+        x: f64,
+        /// Drawn dashed rather than solid.
+        dashed: bool,
+    },
 }
 
 /// The shape drawn at each point of a [`SeriesKind::Points`].

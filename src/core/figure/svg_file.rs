@@ -49,8 +49,8 @@ use layout::{
 use ticks::tick_label;
 
 use crate::core::error::Result;
-use crate::core::export::partial_file::write_bytes;
 use crate::core::figure::data::{Figure, Marker, Series, SeriesKind};
+use crate::core::partial_file::write_bytes;
 use std::path::Path;
 use svg::node::element::path::Data;
 use svg::node::element::{

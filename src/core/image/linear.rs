@@ -17,7 +17,10 @@ use std::path::Path;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Encoding {
     /// sRGB-encoded integers of this many bits (8 or 16).
-    Srgb { bits: u8 },
+    Srgb {
+        /// 8 or 16 bits per sample.
+        bits: u8,
+    },
     /// Linear floating point (EXR, HDR).
     LinearFloat,
 }
@@ -93,12 +96,20 @@ fn srgb16_table() -> &'static [f32] {
 pub enum ImageError {
     /// The file could not be opened or decoded.
     #[error("{file}: cannot read the image: {why}")]
-    Unreadable { file: String, why: String },
+    Unreadable {
+        /// The path as given.
+        file: String,
+        /// What the decoder said.
+        why: String,
+    },
     /// The image has no pixels.
     #[error("{file}: the image is {width}×{height}: it has no pixels")]
     Empty {
+        /// The path as given.
         file: String,
+        /// The width the file states.
         width: u32,
+        /// The height the file states.
         height: u32,
     },
 }

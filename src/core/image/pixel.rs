@@ -46,6 +46,7 @@ pub struct PixelOutcome {
 }
 
 impl PixelOutcome {
+    /// The outcome of a finished solve.
     pub fn of(s: &Solution) -> Self {
         let norm = s.target.norm();
         Self {

@@ -126,17 +126,18 @@ impl Default for Preparation<'_> {
 }
 
 impl Preparation<'_> {
-    /// The user's cache directory for generated tables: `$METAMER_CACHE_DIR`, else
-    /// `$XDG_CACHE_HOME/metamer`, else `$HOME/.cache/metamer`; `None` when none is set.
+    /// The user's cache directory for generated tables: `$METAMER_CACHE_DIR`, else the platform's
+    /// own (by `directories`: `$XDG_CACHE_HOME/metamer` or `~/.cache/metamer` on Linux,
+    /// `~/Library/Caches/metamer` on macOS, `%LOCALAPPDATA%\metamer\cache` on Windows); `None`
+    /// when there is no home folder.
     pub fn default_cache_dir() -> Option<PathBuf> {
-        let var = |k: &str| {
-            std::env::var_os(k)
-                .filter(|v| !v.is_empty())
-                .map(PathBuf::from)
-        };
-        var("METAMER_CACHE_DIR")
-            .or_else(|| var("XDG_CACHE_HOME").map(|d| d.join("metamer")))
-            .or_else(|| var("HOME").map(|d| d.join(".cache").join("metamer")))
+        std::env::var_os("METAMER_CACHE_DIR")
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+            .or_else(|| {
+                directories::ProjectDirs::from("", "", "metamer")
+                    .map(|d| d.cache_dir().to_path_buf())
+            })
     }
 }
 
@@ -162,7 +163,10 @@ pub enum Method {
     /// Mallett & Yuksel 2019: three fixed sRGB basis reflectances.
     Mallett2019,
     /// Otsu et al. 2018: clustered PCA bases; `clip` clips the result to [0, 1] as published.
-    Otsu2018 { clip: bool },
+    Otsu2018 {
+        /// Clip the reconstruction to [0, 1] (the method itself can leave it).
+        clip: bool,
+    },
 }
 
 /// The method names [`Method::parse`] reads, with a one-line description each.

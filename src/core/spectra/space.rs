@@ -35,7 +35,10 @@ pub enum Mode {
     /// The spectrum is emitted light (≥ 0, unbounded).
     Emission,
     /// The spectrum is a reflectance under the named illuminant (a built-in name or a CSV path).
-    Reflectance { illuminant: String },
+    Reflectance {
+        /// A built-in illuminant's name or a CSV file.
+        illuminant: String,
+    },
 }
 
 impl Mode {

@@ -3,10 +3,11 @@
 
 use super::{envi_data_path, CubeHeader, RowBlock, ROWS_PER_BLOCK};
 use crate::core::error::{Error, Result};
-use crate::core::export::partial_file::{write_error, PartialFile};
+use crate::core::partial_file::{write_error, PartialFile};
 use std::io::{Seek, SeekFrom, Write};
 use std::path::Path;
 
+/// The text of the ENVI header (the layout is in the parent module's documentation).
 pub fn envi_header_text(header: &CubeHeader) -> String {
     let description: String = header
         .description

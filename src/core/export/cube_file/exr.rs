@@ -6,7 +6,7 @@ use super::{
     EXR_EMISSIVE_UNITS_ATTRIBUTE, EXR_LAYOUT_VERSION_ATTRIBUTE,
 };
 use crate::core::error::{Error, Result};
-use crate::core::export::partial_file::{write_error, PartialFile};
+use crate::core::partial_file::{write_error, PartialFile};
 use std::io::BufWriter;
 use std::path::Path;
 

@@ -5,7 +5,9 @@
 //! for another frame or by another version; the length and checksum detect a damaged one.
 
 use super::TABLE_ACCURACY;
+use crate::core::error::Result;
 use crate::core::methods::Frame;
+use crate::core::partial_file::{write_error, PartialFile};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -88,24 +90,12 @@ pub fn load(path: &Path, resolution: usize, samples: usize, key: &[f64]) -> Opti
     decode(&std::fs::read(path).ok()?, resolution, samples, key)
 }
 
-/// Writes `bytes` to a unique temporary file beside `path` and renames it into place, so a
-/// reader never sees a half-written table.
-pub fn save(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+/// Writes the table file whole through a temporary of its own (several processes may fill the same
+/// cache at once), creating the cache folder if needed.
+pub fn save(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("table");
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let tmp = dir.join(format!(".{name}.{}-{n}.tmp", std::process::id()));
-    let written = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    written
+    std::fs::create_dir_all(dir).map_err(|e| write_error(path, e))?;
+    let (partial, mut file) = PartialFile::create_unique(path)?;
+    file.write_all(bytes).map_err(|e| write_error(path, e))?;
+    partial.place(file)
 }

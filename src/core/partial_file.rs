@@ -1,15 +1,18 @@
 //! A file written under a temporary name beside its target and renamed over it only when
-//! complete, so that no reader ever sees it half-written: every export (slices, cubes, CSV) goes
-//! through here.
+//! complete, so that no reader ever sees it half-written: every file Metamer writes (slices,
+//! cubes, CSV, plots, sessions, the report, the built-in scene, the Jakob table cache) goes through
+//! here.
 //!
 //! The temporary is `.<file name>.partial` in the target's own folder (so the rename stays on one
-//! file system). It is removed when the [`PartialFile`] is dropped unplaced: on any error, a
+//! file system); a file that several processes may write at once (a shared cache) takes a name of
+//! its own, `.<file name>.<process>-<n>.partial` ([`PartialFile::create_unique`]). It is removed when the [`PartialFile`] is dropped unplaced: on any error, a
 //! cancel, or a panic that unwinds. A target that is a folder, or in a folder that does not exist,
 //! is refused when the temporary is created, before any work.
 
 use crate::core::error::{Error, Result};
 use std::fs::{self, File};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A write failure, as one line naming the file.
 pub fn write_error(file: &Path, why: impl std::fmt::Display) -> Error {
@@ -29,6 +32,16 @@ pub struct PartialFile {
 impl PartialFile {
     /// Checks that `target` can be replaced and creates (or truncates) its temporary.
     pub fn create(target: &Path) -> Result<(PartialFile, File)> {
+        Self::create_named(target, false)
+    }
+
+    /// [`PartialFile::create`] with a temporary no other writer uses (process id and a counter in
+    /// its name), for a file that several processes may write at the same moment.
+    pub fn create_unique(target: &Path) -> Result<(PartialFile, File)> {
+        Self::create_named(target, true)
+    }
+
+    fn create_named(target: &Path, unique: bool) -> Result<(PartialFile, File)> {
         let name = target
             .file_name()
             .ok_or_else(|| write_error(target, "the path does not end in a file name"))?;
@@ -45,7 +58,15 @@ impl PartialFile {
         if target.is_dir() {
             return Err(write_error(target, "it is a folder"));
         }
-        let temp = folder.join(format!(".{}.partial", name.to_string_lossy()));
+        let temp = match unique {
+            false => folder.join(format!(".{}.partial", name.to_string_lossy())),
+            true => {
+                static COUNTER: AtomicUsize = AtomicUsize::new(0);
+                let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+                let pid = std::process::id();
+                folder.join(format!(".{}.{pid}-{n}.partial", name.to_string_lossy()))
+            }
+        };
         let file = File::create(&temp).map_err(|e| write_error(target, e))?;
         Ok((
             PartialFile {
