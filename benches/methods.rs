@@ -18,7 +18,7 @@ fn methods(c: &mut Criterion) {
         .on_grid(frame.grid())
         .values
         .iter()
-        .map(|r| frame.colour_of(r))
+        .map(|r| frame.target_of(r))
         .collect();
     let mut group = c.benchmark_group("colorchecker_24");
     for method in Method::all() {

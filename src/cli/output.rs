@@ -11,26 +11,26 @@ pub(super) fn write_stdout(text: &str) -> Result<(), Error> {
         .map_err(|e| Error::BadArgument(format!("cannot write the output: {e}")))
 }
 
-/// `wavelength_nm` then one column per solution.
+/// `wavelength_nm` then one column per solution (`value` for one, `row1`, `row2`, … for several).
 pub(super) fn spectra_csv(spectra: &[&[f64]], grid: &WavelengthGrid) -> String {
-    let mut out = String::from("wavelength_nm");
-    for i in 0..spectra.len() {
-        if spectra.len() == 1 {
-            out.push_str(",value");
-        } else {
-            out.push_str(&format!(",row{}", i + 1));
-        }
-    }
-    out.push('\n');
+    let names: Vec<String> = match spectra.len() {
+        1 => vec!["value".into()],
+        n => (1..=n).map(|i| format!("row{i}")).collect(),
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    // Writing to a Vec cannot fail.
+    w.write_record(std::iter::once("wavelength_nm".to_string()).chain(names))
+        .expect("in-memory CSV");
     for (i, nm) in grid.wavelengths_nm().into_iter().enumerate() {
-        out.push_str(&nm.to_string());
-        for s in spectra {
-            out.push(',');
-            out.push_str(&s[i].to_string());
-        }
-        out.push('\n');
+        let row = std::iter::once(nm.to_string()).chain(spectra.iter().map(|s| s[i].to_string()));
+        w.write_record(row).expect("in-memory CSV");
     }
-    out
+    csv_text(w)
+}
+
+/// The text of an in-memory CSV writer.
+pub(super) fn csv_text(w: csv::Writer<Vec<u8>>) -> String {
+    String::from_utf8(w.into_inner().expect("in-memory CSV")).expect("UTF-8 cells")
 }
 
 /// Writes `text` to `dir/name` whole or not at all (through [`metamer::core::partial_file`]).

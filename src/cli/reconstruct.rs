@@ -4,13 +4,13 @@
 use super::args::{Format, ReconstructArgs, RgbSpace, SolverFlags};
 use super::output::{spectra_csv, write_stdout};
 use metamer::core::error::Error;
+use metamer::core::methods::record::MethodRecord;
 use metamer::core::methods::{Frame, Method, Preparation};
-use metamer::core::solve::cycle::Solution;
 use metamer::core::solve::reconstruct::{reconstruct, Settings, Setup};
+use metamer::core::solve::record::SolutionRecord;
 use metamer::core::spectra::space::Target;
 use metamer::core::spectra::srgb::{EncodedSrgb, LinearSrgb};
 use rayon::prelude::*;
-use serde_json::json;
 use std::path::PathBuf;
 
 pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
@@ -32,7 +32,10 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
     let text = match args.format {
         Format::Json => solutions
             .iter()
-            .map(|s| solution_json(s, &setup).to_string() + "\n")
+            .map(|s| {
+                serde_json::to_string(&SolutionRecord::of(s, &setup)).expect("a record serialises")
+                    + "\n"
+            })
             .collect::<String>(),
         Format::Csv => {
             let spectra: Vec<&[f64]> = solutions.iter().map(|s| s.values.as_slice()).collect();
@@ -87,23 +90,8 @@ fn run_method(args: &ReconstructArgs, name: &str) -> Result<(), Error> {
         Format::Json => results
             .iter()
             .map(|(t, r, secs)| {
-                let achieved = frame.colour_of(&r.values);
-                json!({
-                    "method": method.name(),
-                    "settings": method.settings(),
-                    "frame": format!("{MODE}, {RESPONSE}"),
-                    "wavelengths_nm": frame.grid().wavelengths_nm(),
-                    "values": r.values,
-                    "target": t.0,
-                    "achieved": achieved.0,
-                    "residual": t.distance(&metamer::core::spectra::space::Achieved(achieved.0.clone())),
-                    "de2000": frame.delta_e(t, &r.values),
-                    "iterations": r.iterations,
-                    "converged": r.converged,
-                    "elapsed_s": secs,
-                })
-                .to_string()
-                    + "\n"
+                let record = MethodRecord::of(&method, &frame, t, r, *secs);
+                serde_json::to_string(&record).expect("a record serialises") + "\n"
             })
             .collect::<String>(),
         Format::Csv => {
@@ -144,13 +132,24 @@ pub(super) fn parse_target(
     space: RgbSpace,
     line: Option<usize>,
 ) -> Result<Target, Error> {
+    let cells: Vec<&str> = text.split(',').collect();
+    target_of_cells(&cells, setup, space, line)
+}
+
+/// A target from its cells (see [`parse_target`]); `line` is named in any error.
+fn target_of_cells(
+    cells: &[&str],
+    setup: &Setup,
+    space: RgbSpace,
+    line: Option<usize>,
+) -> Result<Target, Error> {
     let channels = match space {
         RgbSpace::Target => setup.space.channels(),
         RgbSpace::LinearSrgb | RgbSpace::Srgb => 3,
     };
     let at = line.map_or(String::new(), |l| format!("line {l}: "));
-    let values: Vec<f64> = text
-        .split(',')
+    let values: Vec<f64> = cells
+        .iter()
         .map(|p| {
             p.trim()
                 .parse::<f64>()
@@ -180,24 +179,32 @@ pub(super) fn parse_target(
     })
 }
 
-/// Every target of a CSV file, with the file and line named in any error.
+/// Every target of a CSV file (rows `r,g,b`; an optional header line; blank lines and `#` comments
+/// skipped), with the file and line named in any error.
 fn read_targets(path: &PathBuf, setup: &Setup, space: RgbSpace) -> Result<Vec<Target>, Error> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
     let mut targets = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line_no = i + 1;
-        let trimmed = line.trim();
-        if trimmed.is_empty() || trimmed.starts_with('#') {
+    for record in reader.records() {
+        let record = record.map_err(|e| Error::BadArgument(format!("{}: {e}", path.display())))?;
+        let line_no = record.position().map_or(0, |p| p.line() as usize);
+        let cells: Vec<&str> = record.iter().collect();
+        if cells.iter().all(|c| c.is_empty()) || cells[0].starts_with('#') {
             continue;
         }
         let is_header = line_no == 1
-            && trimmed
-                .split(',')
-                .all(|c| c.trim().chars().next().is_some_and(char::is_alphabetic));
+            && cells
+                .iter()
+                .all(|c| c.chars().next().is_some_and(char::is_alphabetic));
         if is_header {
             continue;
         }
-        let t = parse_target(trimmed, setup, space, Some(line_no))
+        let t = target_of_cells(&cells, setup, space, Some(line_no))
             .map_err(|e| Error::BadArgument(format!("{}: {e}", path.display())))?;
         targets.push(t);
     }
@@ -208,55 +215,4 @@ fn read_targets(path: &PathBuf, setup: &Setup, space: RgbSpace) -> Result<Vec<Ta
         )));
     }
     Ok(targets)
-}
-
-/// The JSON object of DESIGN.md's contract for one solution.
-fn solution_json(s: &Solution, setup: &Setup) -> serde_json::Value {
-    let space = &setup.space;
-    let norm = s.target.norm();
-    let de = (space.channels() == 3).then(|| space.delta_e(&s.target.0, &s.achieved.0));
-    json!({
-        "wavelengths_nm": setup.settings.grid.wavelengths_nm(),
-        "values": s.values,
-        "target": s.target.0,
-        "achieved": s.achieved.0,
-        "residual": s.residual,
-        "relative_residual": if norm > 0.0 { s.residual / norm } else { s.residual },
-        "de2000": de,
-        "steps": s.steps,
-        "status": s.status.name(),
-        "nearest_reachable": s.reachability.as_ref().map(|r| r.nearest.clone()),
-        "distance_to_reachable": s.reachability.as_ref().map(|r| r.distance),
-        "distance_lower_bound": s.reachability.as_ref().map(|r| r.distance_lower_bound),
-        "elapsed_s": s.elapsed.as_secs_f64(),
-        "settings": setup.settings,
-        "notes": notes(setup),
-    })
-}
-
-/// What the user should know about how the settings were read (e.g. curves resampled).
-fn notes(setup: &Setup) -> Vec<String> {
-    let grid = &setup.settings.grid;
-    let mut notes = Vec::new();
-    for (what, curves) in [
-        ("response curves", &setup.space.raw),
-        ("basis", &setup.system.basis),
-    ] {
-        if curves.resampled {
-            notes.push(format!(
-                "{what} `{}` resampled onto {}–{} nm at {} nm (linear, zero outside their range)",
-                curves.name,
-                grid.start_nm(),
-                grid.end_nm(),
-                grid.step_nm()
-            ));
-        }
-    }
-    if !setup.space.mapping.is_exact() {
-        notes.push(format!(
-            "pixels map into `{}` by least squares (fit residual {:.1e})",
-            setup.settings.response, setup.space.mapping.fit_residual
-        ));
-    }
-    notes
 }

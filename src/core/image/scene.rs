@@ -219,29 +219,34 @@ pub fn render(patches: &[Patch]) -> Result<LinearImage> {
 /// `spectra.csv` and `layout.csv` for `patches`.
 pub fn to_csv(patches: &[Patch]) -> (String, String) {
     let grid = WavelengthGrid::default();
-    let mut spectra = String::from("wavelength_nm");
-    for p in patches {
-        spectra.push(',');
-        spectra.push_str(&p.name);
-    }
-    spectra.push('\n');
+    // Writing to a Vec cannot fail.
+    let mut spectra = csv::Writer::from_writer(Vec::new());
+    let header =
+        std::iter::once("wavelength_nm".to_string()).chain(patches.iter().map(|p| p.name.clone()));
+    spectra.write_record(header).expect("in-memory CSV");
     for (i, nm) in grid.wavelengths_nm().iter().enumerate() {
-        spectra.push_str(&nm.to_string());
-        for p in patches {
-            spectra.push_str(&format!(",{}", p.spectrum[i]));
-        }
-        spectra.push('\n');
+        let row = std::iter::once(nm.to_string())
+            .chain(patches.iter().map(|p| p.spectrum[i].to_string()));
+        spectra.write_record(row).expect("in-memory CSV");
     }
-    let mut layout = String::from("name,kind,x,y,width,height\n");
+    let mut layout = csv::Writer::from_writer(Vec::new());
+    layout
+        .write_record(["name", "kind", "x", "y", "width", "height"])
+        .expect("in-memory CSV");
     for p in patches {
         let kind = match p.kind {
             PatchKind::Reflectance => "reflectance",
             PatchKind::Emission => "emission",
         };
-        let [x, y, w, h] = p.rect;
-        layout.push_str(&format!("{},{kind},{x},{y},{w},{h}\n", p.name));
+        let [x, y, w, h] = p.rect.map(|v| v.to_string());
+        layout
+            .write_record([p.name.as_str(), kind, &x, &y, &w, &h])
+            .expect("in-memory CSV");
     }
-    (spectra, layout)
+    let text = |w: csv::Writer<Vec<u8>>| {
+        String::from_utf8(w.into_inner().expect("in-memory CSV")).expect("UTF-8 cells")
+    };
+    (text(spectra), text(layout))
 }
 
 /// Reads patches from the two CSV texts of [`to_csv`].
@@ -250,10 +255,15 @@ pub fn patches_from_csv(spectra: &str, layout: &str) -> Result<Vec<Patch>> {
     let grid = WavelengthGrid::default();
     let curves = set.on_grid(&grid);
     let mut patches = Vec::new();
-    for (i, line) in layout.lines().enumerate().skip(1) {
-        let bad =
-            |why: &str| Error::BadArgument(format!("scene/layout.csv: line {}: {why}", i + 1));
-        let cells: Vec<&str> = line.split(',').collect();
+    let mut reader = csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_reader(layout.as_bytes());
+    for record in reader.records() {
+        let record = record
+            .map_err(|e| Error::BadArgument(format!("scene/layout.csv: malformed CSV: {e}")))?;
+        let line = record.position().map_or(0, |p| p.line());
+        let bad = |why: &str| Error::BadArgument(format!("scene/layout.csv: line {line}: {why}"));
+        let cells: Vec<&str> = record.iter().collect();
         if cells.len() != 6 {
             return Err(bad("expected name,kind,x,y,width,height"));
         }

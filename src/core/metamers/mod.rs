@@ -3,7 +3,9 @@
 //! | file | what it holds |
 //! |------|---------------|
 //! | [`envelope`] | per wavelength, the lowest and highest value any metamer can take |
+//! | [`envelope_record`] | the record `metamer envelope` prints, and why an envelope is empty |
 //! | [`mismatch`] | how metamers under one viewing look under another (ΔE2000 tables) |
 
 pub mod envelope;
+pub mod envelope_record;
 pub mod mismatch;

@@ -178,7 +178,7 @@ mod tests {
             .unwrap();
         assert!(p.failures.is_empty());
         let rho = p.frame.colorchecker()[2].clone();
-        let rgb = p.frame.space.linear_srgb_of(&p.frame.colour_of(&rho).0);
+        let rgb = p.frame.space.linear_srgb_of(&p.frame.achieved_by(&rho).0);
         let c = compare(&p, rgb, Some(rho.clone())).unwrap();
         assert_eq!(c.rows.len(), 4);
         for row in &c.rows {

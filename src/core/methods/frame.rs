@@ -12,7 +12,7 @@
 use crate::core::error::Result;
 use crate::core::spectra::colorimetry::{Lab, Xyz};
 use crate::core::spectra::grid::WavelengthGrid;
-use crate::core::spectra::space::{load_response, Mode, ResponseSpace, Target};
+use crate::core::spectra::space::{load_response, Achieved, Mode, ResponseSpace, Target};
 use crate::core::spectra::srgb::LinearSrgb;
 
 /// Reflectance under D65, linear sRGB, default grid (module doc).
@@ -54,9 +54,15 @@ impl Frame {
         self.space.target_from_linear_srgb(rgb)
     }
 
-    /// The colour of a reflectance, as a target: A·ρ.
-    pub fn colour_of(&self, rho: &[f64]) -> Target {
+    /// The colour of a known reflectance, to be matched: A·ρ as a [`Target`] (the test sets'
+    /// targets are the colours of their true spectra).
+    pub fn target_of(&self, rho: &[f64]) -> Target {
         self.space.target_of(rho)
+    }
+
+    /// The colour a recovered reflectance gives: A·ρ as an [`Achieved`].
+    pub fn achieved_by(&self, rho: &[f64]) -> Achieved {
+        self.space.achieved(rho)
     }
 
     /// XYZ of a reflectance under D65 (Y = 1 for ρ ≡ 1).
@@ -77,7 +83,7 @@ impl Frame {
 
     /// ΔE₀₀ between the target and the colour of `rho`.
     pub fn delta_e(&self, target: &Target, rho: &[f64]) -> f64 {
-        self.space.delta_e(&target.0, &self.colour_of(rho).0)
+        self.space.delta_e(&target.0, &self.achieved_by(rho).0)
     }
 
     /// The 24 measured ColorChecker reflectances on the frame's grid (the truth of the report's
@@ -114,7 +120,7 @@ mod tests {
     #[test]
     fn white_is_one_and_srgb_pixels_are_targets() {
         let f = Frame::new().unwrap();
-        let white = f.colour_of(&vec![1.0; f.samples()]);
+        let white = f.target_of(&vec![1.0; f.samples()]);
         for c in &white.0 {
             assert!((c - 1.0).abs() < 2e-3, "{white:?}");
         }
@@ -128,7 +134,7 @@ mod tests {
             .collect();
         for (c, row) in rows.iter().enumerate() {
             let dot: f64 = row.iter().zip(&rho).map(|(a, b)| a * b).sum();
-            assert!((dot - f.colour_of(&rho).0[c]).abs() < 1e-12);
+            assert!((dot - f.target_of(&rho).0[c]).abs() < 1e-12);
         }
     }
 }

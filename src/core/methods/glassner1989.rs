@@ -36,13 +36,13 @@ mod tests {
         let f = Frame::new().unwrap();
         let m = prepare(&f).unwrap();
         // A neutral target: the constant alone reproduces it to the white's rounding.
-        let white = f.colour_of(&vec![0.5; f.samples()]);
+        let white = f.target_of(&vec![0.5; f.samples()]);
         let r = m.recover(&white).unwrap();
         for v in &r.values {
             assert!((v - 0.5).abs() < 1e-9, "{v}");
         }
         let t = Target(vec![0.3, 0.2, 0.6]);
-        let got = f.colour_of(&m.recover(&t).unwrap().values);
+        let got = f.achieved_by(&m.recover(&t).unwrap().values);
         for c in 0..3 {
             assert!((got.0[c] - t.0[c]).abs() < 1e-12);
         }

@@ -29,7 +29,7 @@ pub struct LinearCombination {
 impl LinearCombination {
     /// The combination of `basis` around `mean` in `frame`; errors when A·B is singular.
     pub fn new(frame: &Frame, mean: Vec<f64>, basis: [Vec<f64>; 3]) -> Result<Self> {
-        let colours: Vec<Vec<f64>> = basis.iter().map(|b| frame.colour_of(b).0).collect();
+        let colours: Vec<Vec<f64>> = basis.iter().map(|b| frame.target_of(b).0).collect();
         let ab = Matrix3::from_fn(|r, k| colours[k][r]);
         let svd = ab.svd(false, false);
         let (max, min) = (svd.singular_values.max(), svd.singular_values.min());
@@ -38,7 +38,7 @@ impl LinearCombination {
             return Err(Error::SingularBasis { condition });
         }
         let inverse = ab.try_inverse().ok_or(Error::SingularBasis { condition })?;
-        let m = frame.colour_of(&mean).0;
+        let m = frame.target_of(&mean).0;
         Ok(Self {
             mean_colour: Vector3::new(m[0], m[1], m[2]),
             mean,

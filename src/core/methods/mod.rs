@@ -16,6 +16,9 @@
 //! | `burns2020-llss`, `burns2020-illss` | [`burns2020`] | Newton, positive / bounded |
 //! | `mallett2019` | [`mallett2019`] | closed form, bounded inside the sRGB cube |
 //! | `otsu2018` | [`otsu2018`] | closed form, data-driven |
+//!
+//! Beside them: [`frame`] (the common frame), [`linear`] (what the closed forms share),
+//! [`compare`] (every method on one colour) and [`record`] (what the CLI prints per colour).
 
 pub mod burns2020;
 pub mod compare;
@@ -27,6 +30,7 @@ pub mod mallett2019;
 pub mod otsu2018;
 pub mod paper;
 pub mod phosphors;
+pub mod record;
 pub mod smits1999;
 
 pub use frame::{rmse, Frame};

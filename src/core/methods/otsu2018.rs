@@ -179,7 +179,7 @@ mod tests {
         assert!(seen.iter().all(|s| *s), "{seen:?}");
         // The colour of a cluster's own mean gives w = 0: the mean itself.
         for c in &o.clusters {
-            let w = c.weights(&f.colour_of(&c.mean));
+            let w = c.weights(&f.target_of(&c.mean));
             assert!(w.iter().all(|x| x.abs() < 1e-9), "{w:?}");
         }
     }
@@ -191,10 +191,10 @@ mod tests {
         let clipped = Otsu2018::new(&f, true).unwrap();
         let mut total = 0.0;
         for rho in f.colorchecker() {
-            let t = f.colour_of(&rho);
+            let t = f.target_of(&rho);
             let r = exact.recover(&t).unwrap().values;
-            let got = f.colour_of(&r);
-            assert!(t.distance(&crate::core::spectra::space::Achieved(got.0)) < 1e-12);
+            let got = f.achieved_by(&r);
+            assert!(t.distance(&got) < 1e-12);
             let c = clipped.recover(&t).unwrap().values;
             assert!(c.iter().all(|v| (0.0..=1.0).contains(v)));
             total += rmse(&c, &rho);
@@ -211,7 +211,7 @@ mod tests {
         // A one-sample reflectance at 520 nm: far outside what the clusters' components span.
         let mut rho = vec![0.0; f.samples()];
         rho[28] = 1.0;
-        let t = f.colour_of(&rho);
+        let t = f.target_of(&rho);
         let r = o.recover(&t).unwrap().values;
         assert!(r.iter().all(|v| (0.0..=1.0).contains(v)));
         assert!(f.delta_e(&t, &r) > 1.0);

@@ -220,7 +220,7 @@ mod tests {
         ] {
             let p = m.prepare(&f).unwrap();
             for rho in f.colorchecker() {
-                let t = f.colour_of(&rho);
+                let t = f.target_of(&rho);
                 let r = p.recover(&t).unwrap();
                 assert!(r.converged, "{} did not converge", m.name);
                 let residual = t.distance(&f.space.achieved(&r.values));
@@ -244,7 +244,7 @@ mod tests {
         let mean = |m: &dyn Recover| {
             f.colorchecker()
                 .iter()
-                .map(|rho| rmse(&m.recover(&f.colour_of(rho)).unwrap().values, rho))
+                .map(|rho| rmse(&m.recover(&f.target_of(rho)).unwrap().values, rho))
                 .sum::<f64>()
                 / 24.0
         };
@@ -252,7 +252,7 @@ mod tests {
         assert!(p <= 1.02 * s, "plausible {p} vs Smits {s}");
         assert!(p < d / 2.0, "plausible {p} vs the default {d}");
         let r = plausible
-            .recover(&f.colour_of(&f.colorchecker()[0]))
+            .recover(&f.target_of(&f.colorchecker()[0]))
             .unwrap();
         assert!(r.values.iter().all(|v| (0.0..=1.0).contains(v)));
     }
@@ -262,7 +262,7 @@ mod tests {
         // Brighter than the perfect white: no reflectance in [0, 1] has this colour.
         let f = Frame::new().unwrap();
         let p = PaperMethod::plausible().prepare(&f).unwrap();
-        let t = f.colour_of(&vec![1.3; f.samples()]);
+        let t = f.target_of(&vec![1.3; f.samples()]);
         let r = p.recover(&t).unwrap();
         assert!(!r.converged);
         assert!(r.values.iter().all(|v| (0.0..=1.0).contains(v)));

@@ -43,7 +43,7 @@ mod tests {
             [0.9, 0.05, 0.1],
         ] {
             let r = m.recover(&Target(t.to_vec())).unwrap();
-            let got = f.colour_of(&r.values);
+            let got = f.target_of(&r.values);
             for c in 0..3 {
                 assert!((got.0[c] - t[c]).abs() < 1e-12, "{t:?} → {got:?}");
             }

@@ -187,7 +187,7 @@ mod tests {
         for (b, (name, c)) in s.basis.iter().zip(BASIS_COLOURS) {
             assert!(b.iter().all(|v| (0.0..=1.0).contains(v)), "{name}");
             let t = f.target_of_srgb(LinearSrgb(c));
-            let got = f.colour_of(b);
+            let got = f.target_of(b);
             assert!(
                 t.distance(&crate::core::spectra::space::Achieved(got.0)) < 1e-6,
                 "{name}"

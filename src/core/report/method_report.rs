@@ -52,7 +52,7 @@ impl TestSet {
     fn of_spectra(name: &str, frame: &Frame, spectra: Vec<Vec<f64>>) -> Self {
         Self {
             name: name.into(),
-            targets: spectra.iter().map(|s| frame.colour_of(s)).collect(),
+            targets: spectra.iter().map(|s| frame.target_of(s)).collect(),
             truth: Some(spectra),
         }
     }

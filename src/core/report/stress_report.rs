@@ -30,35 +30,38 @@ fn relative(r: &StressRun) -> f64 {
 /// One CSV row per run: group, case, solver, status, steps, relative residual, distance to the
 /// reachable set (lower bound and nearest found, where decided), seconds, and any broken promise.
 pub fn to_csv(runs: &[StressRun]) -> String {
-    let mut s = String::from(
-        "group,case,solver,status,steps,relative_residual,distance_lower_bound,distance_nearest,time_s,problem\n",
-    );
+    let mut w = csv::Writer::from_writer(Vec::new());
+    // Writing to a Vec cannot fail.
+    w.write_record([
+        "group",
+        "case",
+        "solver",
+        "status",
+        "steps",
+        "relative_residual",
+        "distance_lower_bound",
+        "distance_nearest",
+        "time_s",
+        "problem",
+    ])
+    .expect("in-memory CSV");
     for r in runs {
-        let (lb, d) =
-            r.solution
-                .reachability
-                .as_ref()
-                .map_or((String::new(), String::new()), |x| {
-                    (
-                        format!("{:e}", x.distance_lower_bound),
-                        format!("{:e}", x.distance),
-                    )
-                });
-        s.push_str(&format!(
-            "{},\"{}\",{},{},{},{:e},{},{},{:e},{}\n",
-            r.case.group,
-            r.case.name,
-            r.solver,
-            r.solution.status.name(),
-            r.solution.steps,
-            relative(r),
-            lb,
-            d,
-            r.solution.elapsed.as_secs_f64(),
-            check(r).unwrap_or_default()
-        ));
+        let reach = r.solution.reachability.as_ref();
+        w.write_record([
+            r.case.group.to_string(),
+            r.case.name.clone(),
+            r.solver.to_string(),
+            r.solution.status.name().to_string(),
+            r.solution.steps.to_string(),
+            format!("{:e}", relative(r)),
+            reach.map_or(String::new(), |x| format!("{:e}", x.distance_lower_bound)),
+            reach.map_or(String::new(), |x| format!("{:e}", x.distance)),
+            format!("{:e}", r.solution.elapsed.as_secs_f64()),
+            check(r).unwrap_or_default(),
+        ])
+        .expect("in-memory CSV");
     }
-    s
+    String::from_utf8(w.into_inner().expect("in-memory CSV")).expect("UTF-8 cells")
 }
 
 fn median(v: &mut [f64]) -> f64 {

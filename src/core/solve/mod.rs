@@ -8,6 +8,7 @@
 //! | [`dual_newton`] | the minimum-norm spectrum under bounds, by Newton's method on the dual |
 //! | [`constraint`] | the constraints applied after each step, and their chains |
 //! | [`reconstruct`] | the dispatcher: settings → setup → the chosen solver |
+//! | [`record`] | the record `reconstruct` prints per colour, as a type |
 //! | [`control`] | progress and cancel for long work |
 
 pub mod bvls;
@@ -16,4 +17,5 @@ pub mod control;
 pub mod cycle;
 pub mod dual_newton;
 pub mod reconstruct;
+pub mod record;
 pub mod system;

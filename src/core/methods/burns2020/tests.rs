@@ -26,7 +26,7 @@ fn illss_stays_within_its_range_even_when_it_stops_short() {
     for i in [54, 55] {
         let mut rho = vec![0.0; f.samples()];
         rho[i] = 1.0;
-        let r = illss.recover(&f.colour_of(&rho)).unwrap();
+        let r = illss.recover(&f.target_of(&rho)).unwrap();
         short += usize::from(!r.converged);
         assert!(r.values.iter().all(|v| *v > 0.0 && *v <= 1.0), "sample {i}");
     }
@@ -41,7 +41,7 @@ fn colorchecker_round_trips_positive_and_bounded() {
     let patches = f.colorchecker();
     let (mut err_l, mut err_i) = (0.0, 0.0);
     for truth in &patches {
-        let t = f.colour_of(truth);
+        let t = f.target_of(truth);
         let (rl, ri) = (llss.recover(&t).unwrap(), illss.recover(&t).unwrap());
         for (name, r) in [("llss", &rl), ("illss", &ri)] {
             assert!(r.converged && r.iterations <= 50, "{name} {t:?} {r:?}");
@@ -65,7 +65,7 @@ fn colorchecker_round_trips_positive_and_bounded() {
 #[test]
 fn a_neutral_gives_a_constant() {
     let f = Frame::new().unwrap();
-    let t = f.colour_of(&vec![0.4; f.samples()]);
+    let t = f.target_of(&vec![0.4; f.samples()]);
     let r = Llss::new(&f, accuracy()).unwrap().recover(&t).unwrap();
     assert!(r.converged);
     for v in &r.values {

@@ -33,7 +33,7 @@ pub fn fingerprint(frame: &Frame) -> Vec<f64> {
     for p in 0..3 {
         let rho: Vec<f64> = (0..g.len()).map(|i| (i as f64 / last).powi(p)).collect();
         key.extend(frame.xyz_of_spectrum(&rho).0);
-        key.extend(frame.colour_of(&rho).0);
+        key.extend(frame.target_of(&rho).0);
     }
     key
 }

@@ -51,7 +51,7 @@ fn srgb_grid(n: usize, lo: f64, hi: f64) -> Vec<Target> {
 }
 
 fn residual(f: &Frame, t: &Target, rho: &[f64]) -> f64 {
-    let got = f.colour_of(rho);
+    let got = f.target_of(rho);
     (0..3)
         .map(|k| (t.0[k] - got.0[k]).powi(2))
         .sum::<f64>()
@@ -90,7 +90,7 @@ fn lab_and_its_jacobian_match_the_formula_and_finite_differences() {
         }
         // And A·ρ is the frame's colour of the spectrum.
         let rho = m.spectrum(c);
-        let want = f.colour_of(&rho);
+        let want = f.target_of(&rho);
         for k in 0..3 {
             assert!((e.colour[k] - want.0[k]).abs() < 1e-12);
         }
@@ -151,7 +151,7 @@ fn colorchecker_round_trips() {
     let patches = f.colorchecker();
     let mut worst = 0.0f64;
     for rho in &patches {
-        let t = f.colour_of(rho);
+        let t = f.target_of(rho);
         let r = fit.recover(&t).unwrap();
         assert!(r.converged, "{t:?}");
         worst = worst.max(f.delta_e(&t, &r.values));
@@ -168,7 +168,7 @@ fn a_monochromatic_target_is_out_of_reach() {
     let at = f.grid().nearest_index(520.0).unwrap();
     let mut line = vec![0.0; f.samples()];
     line[at] = 1.0;
-    let t = f.colour_of(&line);
+    let t = f.target_of(&line);
     assert!(
         t.0.iter().any(|v| *v < 0.0),
         "520 nm lies outside the sRGB cube: {t:?}"
@@ -185,7 +185,7 @@ fn a_monochromatic_target_is_out_of_reach() {
     let r = fit.recover(&black).unwrap();
     assert!(!r.converged && r.values.iter().all(|v| *v > 0.0 && *v < 1e-3));
     // So is the sRGB white, by a hair: ρ ≡ 1 has b < 1, and ρ < 1 cannot make (1, 1, 1).
-    let ones = f.colour_of(&vec![1.0; f.samples()]);
+    let ones = f.target_of(&vec![1.0; f.samples()]);
     assert!(ones.0[2] < 1.0, "{ones:?}");
     let white = Target(vec![1.0; 3]);
     let r = fit.recover(&white).unwrap();

@@ -1,0 +1,100 @@
+//! The record `metamer reconstruct` prints for each colour (DESIGN.md's command-line contract), as a
+//! type: the CLI serialises it, the tests read its fields, and any other front end that reports a
+//! solution uses the same one, so the contract is written down once.
+
+use crate::core::solve::cycle::{Solution, Status};
+use crate::core::solve::reconstruct::{Settings, Setup};
+use serde::{Deserialize, Serialize};
+
+/// One solution as the contract's JSON object, field by field in the printed order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SolutionRecord {
+    /// The grid, nm.
+    pub wavelengths_nm: Vec<f64>,
+    /// The spectrum, one value per wavelength.
+    pub values: Vec<f64>,
+    /// The colour asked for, in the response space.
+    pub target: Vec<f64>,
+    /// The colour the spectrum gives, recomputed from it.
+    pub achieved: Vec<f64>,
+    /// ‖target − achieved‖.
+    pub residual: f64,
+    /// ‖target − achieved‖ / ‖target‖ (the residual itself for black).
+    pub relative_residual: f64,
+    /// ΔE2000 between target and achieved, for three-channel spaces.
+    pub de2000: Option<f64>,
+    /// Correction steps taken.
+    pub steps: usize,
+    /// How the run ended.
+    pub status: Status,
+    /// The reachable colour nearest the target, where reachability was decided.
+    pub nearest_reachable: Option<Vec<f64>>,
+    /// ‖target − nearest reachable‖.
+    pub distance_to_reachable: Option<f64>,
+    /// A proven lower bound on that distance.
+    pub distance_lower_bound: Option<f64>,
+    /// Solver time, s.
+    pub elapsed_s: f64,
+    /// Every setting, as given.
+    pub settings: Settings,
+    /// How the settings were read (curves resampled, an inexact pixel mapping).
+    pub notes: Vec<String>,
+}
+
+impl SolutionRecord {
+    /// The record of `s`, solved under `setup`.
+    pub fn of(s: &Solution, setup: &Setup) -> Self {
+        let space = &setup.space;
+        let norm = s.target.norm();
+        let reach = s.reachability.as_ref();
+        SolutionRecord {
+            wavelengths_nm: setup.settings.grid.wavelengths_nm(),
+            values: s.values.clone(),
+            target: s.target.0.clone(),
+            achieved: s.achieved.0.clone(),
+            residual: s.residual,
+            relative_residual: if norm > 0.0 {
+                s.residual / norm
+            } else {
+                s.residual
+            },
+            de2000: (space.channels() == 3).then(|| space.delta_e(&s.target.0, &s.achieved.0)),
+            steps: s.steps,
+            status: s.status,
+            nearest_reachable: reach.map(|r| r.nearest.clone()),
+            distance_to_reachable: reach.map(|r| r.distance),
+            distance_lower_bound: reach.map(|r| r.distance_lower_bound),
+            elapsed_s: s.elapsed.as_secs_f64(),
+            settings: setup.settings.clone(),
+            notes: setup_notes(setup),
+        }
+    }
+}
+
+/// What the user should know about how the settings were read (e.g. curves resampled).
+/// What the user should know about how the settings were read (e.g. curves resampled).
+pub fn setup_notes(setup: &Setup) -> Vec<String> {
+    let grid = &setup.settings.grid;
+    let mut notes = Vec::new();
+    for (what, curves) in [
+        ("response curves", &setup.space.raw),
+        ("basis", &setup.system.basis),
+    ] {
+        if curves.resampled {
+            notes.push(format!(
+                "{what} `{}` resampled onto {}–{} nm at {} nm (linear, zero outside their range)",
+                curves.name,
+                grid.start_nm(),
+                grid.end_nm(),
+                grid.step_nm()
+            ));
+        }
+    }
+    if !setup.space.mapping.is_exact() {
+        notes.push(format!(
+            "pixels map into `{}` by least squares (fit residual {:.1e})",
+            setup.settings.response, setup.space.mapping.fit_residual
+        ));
+    }
+    notes
+}
