@@ -3,7 +3,7 @@
 //! `value_parser`, so a malformed one is refused with the flag's name before any work starts.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use metamer::core::image::region::PixelRect;
+use metamer::core::image::pixel::PixelRect;
 use metamer::core::solve::cycle::ChannelOrder;
 use metamer::core::solve::reconstruct::SolverKind;
 use metamer::core::spectra::grid::WavelengthGrid;

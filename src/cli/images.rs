@@ -43,7 +43,7 @@ pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
 pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
     use metamer::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
     use metamer::core::export::cube_file::CubeFormat;
-    use metamer::core::image::region::PixelRect;
+    use metamer::core::image::pixel::PixelRect;
     let setup = settings_from(&args.solve)?.prepare()?;
     let rect = match (args.pixel, args.region) {
         (Some((x, y)), _) => Some(PixelRect {

@@ -11,7 +11,7 @@ use metamer::core::image::distinct::View;
 use metamer::core::image::engine::{solve_view, Reading};
 use metamer::core::image::linear::{LinearImage, PixelData};
 use metamer::core::image::pixel::pixel_target;
-use metamer::core::image::region::PixelRect;
+use metamer::core::image::pixel::PixelRect;
 use metamer::core::image::synthetic::{photo_like, photo_like_float};
 use metamer::core::solve::control::Control;
 use metamer::core::solve::cycle::Status;

@@ -1,7 +1,8 @@
 //! Regions and slices over the built-in scene: what they report agrees with single solves.
 
 use metamer::core::image::pixel::pixel_target;
-use metamer::core::image::region::{solve_region, PixelRect};
+use metamer::core::image::pixel::PixelRect;
+use metamer::core::image::region::solve_region;
 use metamer::core::image::scene::Scene;
 use metamer::core::image::slices::compute_slices;
 use metamer::core::solve::control::{Cancelled, Control};

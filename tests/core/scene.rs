@@ -1,6 +1,7 @@
 //! The built-in scene: the shipped image is the rendering of the shipped spectra, and every patch's
 //! pixel maps back to the colour of its true spectrum.
 
+use metamer::core::image::pixel::PixelRect;
 use metamer::core::image::scene::{generate_patches, render, truth_in_mode, PatchKind, Scene};
 use metamer::core::solve::cycle::Status;
 use metamer::core::solve::reconstruct::{reconstruct, Settings};
@@ -46,7 +47,12 @@ fn each_patch_pixel_is_the_colour_of_its_truth_and_is_reconstructed() {
         .unwrap();
         let m = Mode::parse(mode).unwrap();
         for patch in &scene.patches {
-            let [x, y, w, h] = patch.rect;
+            let (x, y, w, h) = (
+                patch.rect.x,
+                patch.rect.y,
+                patch.rect.width,
+                patch.rect.height,
+            );
             let (cx, cy) = (x + w / 2, y + h / 2);
             assert_eq!(scene.patch_at(cx, cy).unwrap().name, patch.name);
             let target = setup
@@ -86,21 +92,33 @@ fn each_patch_pixel_is_the_colour_of_its_truth_and_is_reconstructed() {
 fn a_rectangle_has_a_patch_only_when_one_covers_it() {
     let scene = Scene::builtin();
     let orange = scene.patches.iter().find(|p| p.name == "orange").unwrap();
-    let [x, y, w, h] = orange.rect;
+    let (x, y, w, h) = (
+        orange.rect.x,
+        orange.rect.y,
+        orange.rect.width,
+        orange.rect.height,
+    );
     assert_eq!(
         scene
-            .patch_covering([x + 5, y + 5, w - 10, h - 10])
+            .patch_covering(PixelRect::new(x + 5, y + 5, w - 10, h - 10))
             .unwrap()
             .name,
         "orange"
     );
     // Corners in the background, but patches inside: no single truth.
-    assert!(scene.patch_covering([0, 0, 300, 300]).is_none());
+    assert!(scene
+        .patch_covering(PixelRect::new(0, 0, 300, 300))
+        .is_none());
     // Only background: the background.
     assert_eq!(
-        scene.patch_covering([0, 0, 15, 15]).unwrap().name,
+        scene
+            .patch_covering(PixelRect::new(0, 0, 15, 15))
+            .unwrap()
+            .name,
         "background"
     );
     // Half on a patch, half on the gap.
-    assert!(scene.patch_covering([x + w - 5, y, 10, 10]).is_none());
+    assert!(scene
+        .patch_covering(PixelRect::new(x + w - 5, y, 10, 10))
+        .is_none());
 }

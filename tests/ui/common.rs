@@ -48,7 +48,7 @@ pub fn patch_centre(h: &Harness<'_, Explorer>, name: &str) -> (usize, usize) {
         .iter()
         .find(|p| p.name == name)
         .expect("patch");
-    let [x, y, w, hh] = p.rect;
+    let (x, y, w, hh) = (p.rect.x, p.rect.y, p.rect.width, p.rect.height);
     (x + w / 2, y + hh / 2)
 }
 

@@ -25,7 +25,7 @@ pub struct StartOptions {
     /// A pixel to pick at start (default: a ColorChecker patch of the built-in scene).
     pub pick: Option<(usize, usize)>,
     /// A region to solve at start.
-    pub region: Option<crate::core::image::region::PixelRect>,
+    pub region: Option<crate::core::image::pixel::PixelRect>,
     /// The view to start on.
     pub tab: Option<Tab>,
     /// Save a screenshot here once everything is computed, then quit.
@@ -119,7 +119,7 @@ impl Explorer {
             (None, None, None) => {
                 // Start on a pick so the first view already shows a spectrum converging.
                 if let Some(p) = app.session.scene.as_ref().and_then(|s| s.patches.get(7)) {
-                    let [x, y, w, h] = p.rect;
+                    let (x, y, w, h) = (p.rect.x, p.rect.y, p.rect.width, p.rect.height);
                     app.commands.push(Command::Pick {
                         x: x + w / 2,
                         y: y + h / 2,

@@ -13,7 +13,7 @@ use crate::app::state::session::{Selection, Session};
 use crate::core::error::Error;
 use crate::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
 use crate::core::export::slice_png::{write_slice_pngs, Depth};
-use crate::core::image::region::PixelRect;
+use crate::core::image::pixel::PixelRect;
 use std::path::PathBuf;
 
 /// Asks for a path with the native dialog, then exports there.

@@ -1,7 +1,7 @@
 //! What the panels ask for. A panel never changes shared state in the middle of a frame: it emits a
 //! [`Command`], and [`crate::app::explorer::Explorer`] applies all of them in one place between frames.
 
-use crate::core::image::region::PixelRect;
+use crate::core::image::pixel::PixelRect;
 use std::path::PathBuf;
 
 /// A request from the UI.

@@ -17,7 +17,7 @@
 
 use crate::app::state::choices::Choices;
 use crate::app::state::session::{Selection, Session, ViewOptions};
-use crate::core::image::region::PixelRect;
+use crate::core::image::pixel::PixelRect;
 use crate::core::partial_file::write_bytes;
 use crate::core::solve::reconstruct::Settings;
 use serde::{Deserialize, Serialize};
@@ -41,17 +41,9 @@ pub enum SavedSelection {
         /// The pixel's row.
         y: usize,
     },
-    /// A rectangle.
-    Region {
-        /// The left column.
-        x: usize,
-        /// The top row.
-        y: usize,
-        /// Columns.
-        width: usize,
-        /// Rows.
-        height: usize,
-    },
+    /// A rectangle (its fields beside the tag: `{"kind": "region", "x": …, "y": …, "width": …,
+    /// "height": …}`).
+    Region(PixelRect),
 }
 
 /// A pick with its own settings: spectrum A of the A/B view.
@@ -102,12 +94,7 @@ impl SessionFile {
             selection: match session.selection {
                 Selection::None => SavedSelection::None,
                 Selection::Pixel { x, y } => SavedSelection::Pixel { x, y },
-                Selection::Region(r) => SavedSelection::Region {
-                    x: r.x,
-                    y: r.y,
-                    width: r.width,
-                    height: r.height,
-                },
+                Selection::Region(r) => SavedSelection::Region(r),
             },
             pinned: session.pinned.as_ref().map(|a| SavedPick {
                 x: a.pixel.0,
@@ -120,17 +107,7 @@ impl SessionFile {
     /// The region of a saved region selection.
     pub fn region(&self) -> Option<PixelRect> {
         match self.selection {
-            SavedSelection::Region {
-                x,
-                y,
-                width,
-                height,
-            } => Some(PixelRect {
-                x,
-                y,
-                width,
-                height,
-            }),
+            SavedSelection::Region(r) => Some(r),
             _ => None,
         }
     }
@@ -237,5 +214,20 @@ mod tests {
         );
         assert!(stored_image_path(&image, &sub.join("s.json")).is_absolute());
         std::fs::remove_dir_all(&root).unwrap();
+    }
+
+    /// A region is stored as its four numbers beside the tag, as sessions have always stored it.
+    #[test]
+    fn a_region_is_stored_flat_beside_its_tag() {
+        let saved = SavedSelection::Region(PixelRect::new(1, 2, 3, 4));
+        let text = serde_json::to_string(&saved).unwrap();
+        assert_eq!(
+            text,
+            r#"{"kind":"region","x":1,"y":2,"width":3,"height":4}"#
+        );
+        assert_eq!(
+            serde_json::from_str::<SavedSelection>(&text).unwrap(),
+            saved
+        );
     }
 }

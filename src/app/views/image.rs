@@ -6,7 +6,7 @@
 
 use crate::app::state::command::Command;
 use crate::app::state::session::{Selection, Session};
-use crate::core::image::region::PixelRect;
+use crate::core::image::pixel::PixelRect;
 use egui::{Color32, ColorImage, Pos2, Rect, Sense, Stroke, StrokeKind, TextureHandle, Vec2};
 
 /// Image pixels ↔ UI points: `pos_in_ui = origin + scale · pos_in_image`.

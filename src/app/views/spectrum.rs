@@ -34,7 +34,7 @@ fn truth(session: &Session) -> Option<(String, Vec<f64>)> {
     let patch = match session.selection {
         Selection::Pixel { x, y } => scene.patch_at(x, y)?,
         // Only when one patch covers the whole region.
-        Selection::Region(r) => scene.patch_covering([r.x, r.y, r.width, r.height])?,
+        Selection::Region(r) => scene.patch_covering(r)?,
         Selection::None => return None,
     };
     let mode = Mode::parse(&setup.settings.mode).ok()?;

@@ -17,8 +17,8 @@ use crate::core::export::cube_file::{write_cube, CubeHeader, RowBlock, SpectrumK
 use crate::core::image::distinct::View;
 use crate::core::image::engine::{solve_view, Reading};
 use crate::core::image::linear::LinearImage;
+use crate::core::image::pixel::PixelRect;
 use crate::core::image::pixel::StatusCounts;
-use crate::core::image::region::PixelRect;
 use crate::core::partial_file::{write_error, PartialFile};
 use crate::core::solve::control::Control;
 use crate::core::solve::reconstruct::Setup;

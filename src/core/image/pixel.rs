@@ -1,5 +1,5 @@
-//! What solving many pixels shares: the per-pixel outcome ([`PixelOutcome`]), the target of a
-//! pixel, and a plain list of distinct colours ([`UniqueColours`], for the report's test sets).
+//! What solving many pixels shares: the one rectangle type for pixel regions ([`PixelRect`]), the
+//! per-pixel outcome ([`PixelOutcome`]), the target of a pixel, and a plain list of distinct colours ([`UniqueColours`], for the report's test sets).
 //! The image engine itself is [`crate::core::image::engine`]; progress and cancel are
 //! [`crate::core::solve::control`].
 
@@ -135,4 +135,68 @@ impl std::ops::AddAssign for StatusCounts {
 /// The target of a linear-sRGB pixel in `space`.
 pub fn pixel_target(space: &ResponseSpace, p: [f32; 3]) -> crate::core::spectra::space::Target {
     space.target_from_linear_srgb(LinearSrgb(p.map(f64::from)))
+}
+
+/// A pixel rectangle: left, top, width, height (clipped to the image when used).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct PixelRect {
+    /// Left column.
+    pub x: usize,
+    /// Top row.
+    pub y: usize,
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+}
+
+impl PixelRect {
+    /// The rectangle with left column `x`, top row `y`, `width` columns and `height` rows.
+    pub const fn new(x: usize, y: usize, width: usize, height: usize) -> Self {
+        Self {
+            x,
+            y,
+            width,
+            height,
+        }
+    }
+
+    /// Whether pixel (x, y) is inside.
+    pub fn contains(&self, x: usize, y: usize) -> bool {
+        x >= self.x && x < self.x + self.width && y >= self.y && y < self.y + self.height
+    }
+
+    /// Whether `other` lies wholly inside this rectangle.
+    pub fn contains_rect(&self, other: &PixelRect) -> bool {
+        other.x >= self.x
+            && other.y >= self.y
+            && other.x + other.width <= self.x + self.width
+            && other.y + other.height <= self.y + self.height
+    }
+
+    /// Whether the two rectangles share a pixel.
+    pub fn overlaps(&self, other: &PixelRect) -> bool {
+        other.x < self.x + self.width
+            && self.x < other.x + other.width
+            && other.y < self.y + self.height
+            && self.y < other.y + other.height
+    }
+
+    /// This rectangle clipped to an image of `width` × `height`; `None` if nothing is left.
+    pub fn clipped(&self, width: usize, height: usize) -> Option<Self> {
+        let x1 = self.x.saturating_add(self.width).min(width);
+        let y1 = self.y.saturating_add(self.height).min(height);
+        // (`then`, not `then_some`: the widths must not be computed when the rectangle is outside.)
+        (self.x < x1 && self.y < y1).then(|| Self {
+            x: self.x,
+            y: self.y,
+            width: x1 - self.x,
+            height: y1 - self.y,
+        })
+    }
+
+    /// The number of pixels.
+    pub fn area(&self) -> usize {
+        self.width * self.height
+    }
 }

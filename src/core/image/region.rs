@@ -7,42 +7,9 @@
 use crate::core::image::distinct::View;
 use crate::core::image::engine::{solve_view, Reading};
 use crate::core::image::linear::LinearImage;
-use crate::core::image::pixel::{pixel_target, PixelOutcome, StatusCounts};
+use crate::core::image::pixel::{pixel_target, PixelOutcome, PixelRect, StatusCounts};
 use crate::core::solve::control::{Cancelled, Control};
 use crate::core::solve::reconstruct::Setup;
-
-/// A pixel rectangle: left, top, width, height (clipped to the image when used).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct PixelRect {
-    /// Left column.
-    pub x: usize,
-    /// Top row.
-    pub y: usize,
-    /// Width in pixels.
-    pub width: usize,
-    /// Height in pixels.
-    pub height: usize,
-}
-
-impl PixelRect {
-    /// This rectangle clipped to an image of `width` × `height`; `None` if nothing is left.
-    pub fn clipped(&self, width: usize, height: usize) -> Option<Self> {
-        let x1 = self.x.saturating_add(self.width).min(width);
-        let y1 = self.y.saturating_add(self.height).min(height);
-        // (`then`, not `then_some`: the widths must not be computed when the rectangle is outside.)
-        (self.x < x1 && self.y < y1).then(|| Self {
-            x: self.x,
-            y: self.y,
-            width: x1 - self.x,
-            height: y1 - self.y,
-        })
-    }
-
-    /// The number of pixels.
-    pub fn area(&self) -> usize {
-        self.width * self.height
-    }
-}
 
 /// The solved region.
 #[derive(Debug, Clone, PartialEq)]

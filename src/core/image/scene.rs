@@ -20,6 +20,7 @@
 
 use crate::core::error::{Error, Result};
 use crate::core::image::linear::LinearImage;
+use crate::core::image::pixel::PixelRect;
 use crate::core::spectra::basis::gaussian;
 use crate::core::spectra::builtin;
 use crate::core::spectra::csv_curves::parse_csv;
@@ -45,8 +46,8 @@ pub struct Patch {
     pub name: String,
     /// Reflectance or emission.
     pub kind: PatchKind,
-    /// Left, top, width, height in pixels.
-    pub rect: [usize; 4],
+    /// Where it is drawn.
+    pub rect: PixelRect,
     /// The true spectrum on [`WavelengthGrid::default`].
     pub spectrum: Vec<f64>,
 }
@@ -131,17 +132,17 @@ pub fn generate_patches() -> Vec<Patch> {
     let mut patches = vec![Patch {
         name: "background".into(),
         kind: PatchKind::Reflectance,
-        rect: [0, 0, WIDTH, HEIGHT],
+        rect: PixelRect::new(0, 0, WIDTH, HEIGHT),
         spectrum: vec![BACKGROUND_REFLECTANCE; grid.len()],
     }];
     let rect = |i: usize| {
         let (col, row) = (i % COLUMNS, i / COLUMNS);
-        [
+        PixelRect::new(
             GAP + col * (PATCH + GAP),
             GAP + row * (PATCH + GAP),
             PATCH,
             PATCH,
-        ]
+        )
     };
     let chart = builtin::reflectances("colorchecker")
         .expect("built in")
@@ -201,7 +202,12 @@ pub fn render(patches: &[Patch]) -> Result<LinearImage> {
     let mut pixels = vec![[0.0f32; 3]; WIDTH * HEIGHT];
     for p in patches {
         let colour = patch_colour(p)?;
-        let [x0, y0, w, h] = p.rect;
+        let PixelRect {
+            x: x0,
+            y: y0,
+            width: w,
+            height: h,
+        } = p.rect;
         for y in y0..(y0 + h).min(HEIGHT) {
             for x in x0..(x0 + w).min(WIDTH) {
                 pixels[y * WIDTH + x] = colour;
@@ -238,7 +244,8 @@ pub fn to_csv(patches: &[Patch]) -> (String, String) {
             PatchKind::Reflectance => "reflectance",
             PatchKind::Emission => "emission",
         };
-        let [x, y, w, h] = p.rect.map(|v| v.to_string());
+        let r = p.rect;
+        let [x, y, w, h] = [r.x, r.y, r.width, r.height].map(|v| v.to_string());
         layout
             .write_record([p.name.as_str(), kind, &x, &y, &w, &h])
             .expect("in-memory CSV");
@@ -272,8 +279,8 @@ pub fn patches_from_csv(spectra: &str, layout: &str) -> Result<Vec<Patch>> {
             "emission" => PatchKind::Emission,
             _ => return Err(bad("kind must be reflectance or emission")),
         };
-        let mut rect = [0usize; 4];
-        for (r, c) in rect.iter_mut().zip(&cells[2..]) {
+        let mut v = [0usize; 4];
+        for (r, c) in v.iter_mut().zip(&cells[2..]) {
             *r = c
                 .parse()
                 .map_err(|_| bad("a rectangle value is not a whole number"))?;
@@ -286,7 +293,7 @@ pub fn patches_from_csv(spectra: &str, layout: &str) -> Result<Vec<Patch>> {
         patches.push(Patch {
             name: cells[0].to_string(),
             kind,
-            rect,
+            rect: PixelRect::new(v[0], v[1], v[2], v[3]),
             spectrum: curves.values[column].clone(),
         });
     }
@@ -302,27 +309,20 @@ impl Scene {
         Self { image, patches }
     }
 
-    /// The one patch that covers every pixel of the rectangle `[x, y, w, h]`, if there is one:
-    /// the rectangle lies inside that patch and no patch drawn over it touches the rectangle.
-    pub fn patch_covering(&self, rect: [usize; 4]) -> Option<&Patch> {
-        let [x, y, w, h] = rect;
-        let overlaps = |p: &Patch| {
-            let [px, py, pw, ph] = p.rect;
-            x < px + pw && px < x + w && y < py + ph && py < y + h
-        };
-        let i = self.patches.iter().rposition(|p| {
-            let [px, py, pw, ph] = p.rect;
-            x >= px && y >= py && x + w <= px + pw && y + h <= py + ph
-        })?;
-        (!self.patches[i + 1..].iter().any(overlaps)).then_some(&self.patches[i])
+    /// The one patch that covers every pixel of `rect`, if there is one: the rectangle lies inside
+    /// that patch and no patch drawn over it touches the rectangle.
+    pub fn patch_covering(&self, rect: PixelRect) -> Option<&Patch> {
+        let i = self
+            .patches
+            .iter()
+            .rposition(|p| p.rect.contains_rect(&rect))?;
+        let covered = self.patches[i + 1..].iter().any(|p| p.rect.overlaps(&rect));
+        (!covered).then_some(&self.patches[i])
     }
 
     /// The patch under pixel (x, y): the last one whose rectangle holds it.
     pub fn patch_at(&self, x: usize, y: usize) -> Option<&Patch> {
-        self.patches.iter().rev().find(|p| {
-            let [x0, y0, w, h] = p.rect;
-            x >= x0 && x < x0 + w && y >= y0 && y < y0 + h
-        })
+        self.patches.iter().rev().find(|p| p.rect.contains(x, y))
     }
 }
 
