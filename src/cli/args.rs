@@ -4,6 +4,7 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use metamer::core::image::pixel::PixelRect;
+use metamer::core::names::Choice;
 use metamer::core::solve::cycle::ChannelOrder;
 use metamer::core::solve::reconstruct::SolverKind;
 use metamer::core::spectra::grid::WavelengthGrid;

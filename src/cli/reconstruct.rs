@@ -6,6 +6,7 @@ use super::output::{spectra_csv, write_stdout};
 use metamer::core::error::Error;
 use metamer::core::methods::record::MethodRecord;
 use metamer::core::methods::{Frame, Method, Preparation};
+use metamer::core::names::Choice;
 use metamer::core::solve::reconstruct::{reconstruct, Settings, Setup};
 use metamer::core::solve::record::SolutionRecord;
 use metamer::core::spectra::space::Target;

@@ -6,9 +6,11 @@ use super::output::write_whole;
 use metamer::core::error::Error;
 use metamer::core::image::linear::LinearImage;
 use metamer::core::methods::{Frame, Method, Preparation, METHODS};
+use metamer::core::names::Choice;
 use metamer::core::partial_file::{write_bytes, write_error};
 use metamer::core::solve::constraint::CONSTRAINT_FORMS;
-use metamer::core::solve::reconstruct::SOLVERS;
+use metamer::core::solve::cycle::ChannelOrder;
+use metamer::core::solve::reconstruct::SolverKind;
 use metamer::core::spectra::basis::BASES;
 use metamer::core::spectra::builtin::{ILLUMINANTS, REFLECTANCES, RESPONSES};
 
@@ -182,18 +184,9 @@ pub(super) fn curves() -> Result<(), Error> {
     section("constraints (--constraint, repeatable):", CONSTRAINT_FORMS);
     section("illuminants (--mode reflectance:NAME):", ILLUMINANTS);
     section("reflectance sets:", REFLECTANCES);
-    section("solvers (--solver):", SOLVERS);
+    section("solvers (--solver):", &SolverKind::rows());
     section("reference methods (metamer report --methods):", METHODS);
-    section(
-        "channel orders (--order):",
-        &[
-            ("cyclic", "0, 1, …, N−1, 0, … (the paper's R, G, B, …)"),
-            (
-                "largest-residual",
-                "the channel with the largest |error| first",
-            ),
-        ],
-    );
+    section("channel orders (--order):", &ChannelOrder::rows());
     let commands = super::args::subcommand_summaries();
     let rows: Vec<(&str, &str)> = commands
         .iter()

@@ -2,12 +2,13 @@
 //!
 //! No UI crate is imported anywhere below this module: `cargo test --no-default-features` builds
 //! and tests it alone. The groups, bottom layer first; each imports only from the groups above it
-//! in this list (and from the foundation, [`error`] and [`partial_file`]):
+//! in this list (and from the foundation: [`error`], [`partial_file`], [`names`]):
 //!
 //! | group        | what it holds |
 //! |--------------|---------------|
 //! | [`error`]    | the one error type every fallible call returns |
 //! | [`partial_file`] | every file written whole or not at all: a temporary renamed into place |
+//! | [`names`]    | one table per named choice: spelling and help of each variant |
 //! | [`spectra`]  | wavelength grids, curve sets and their CSV files, built-in data, bases, response spaces, colorimetry, sRGB |
 //! | [`solve`]    | the system, the paper's cycle, the exact solvers, constraints, the solver dispatcher, progress and cancel |
 //! | [`methods`]  | the reference methods, one module per author + year, and their common frame |
@@ -23,6 +24,7 @@ pub mod figure;
 pub mod image;
 pub mod metamers;
 pub mod methods;
+pub mod names;
 pub mod partial_file;
 pub mod report;
 pub mod solve;

@@ -8,6 +8,9 @@ use crate::app::state::session::Session;
 use crate::app::views::figure_plot::rgb;
 use crate::app::views::spectrum::channel_colour;
 use crate::core::figure::data::{Figure, Series};
+use crate::core::names::Choice;
+use crate::core::solve::cycle::ChannelOrder;
+use crate::core::solve::reconstruct::SolverKind;
 use crate::core::spectra::builtin::{ILLUMINANTS, RESPONSES};
 use egui::{Color32, DragValue};
 use egui_plot::{Legend, Plot};
@@ -319,9 +322,9 @@ fn solver_ui(ui: &mut egui::Ui, c: &mut Choices) {
             egui::ComboBox::from_id_salt("solver")
                 .selected_text(c.solver.clone())
                 .show_ui(ui, |ui| {
-                    for (name, what) in crate::core::solve::reconstruct::SOLVERS {
-                        ui.selectable_value(&mut c.solver, name.to_string(), *name)
-                            .on_hover_text(*what);
+                    for (name, what) in SolverKind::rows() {
+                        ui.selectable_value(&mut c.solver, name.to_string(), name)
+                            .on_hover_text(what);
                     }
                 });
             ui.end_row();
@@ -330,14 +333,10 @@ fn solver_ui(ui: &mut egui::Ui, c: &mut Choices) {
             egui::ComboBox::from_id_salt("order")
                 .selected_text(c.order.clone())
                 .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut c.order, "cyclic".to_string(), "cyclic")
-                        .on_hover_text("R, G, B, R, G, B, … (the paper's)");
-                    ui.selectable_value(
-                        &mut c.order,
-                        "largest-residual".to_string(),
-                        "largest-residual",
-                    )
-                    .on_hover_text("The channel with the largest error first");
+                    for (name, what) in ChannelOrder::rows() {
+                        ui.selectable_value(&mut c.order, name.to_string(), name)
+                            .on_hover_text(what);
+                    }
                 });
             ui.end_row();
         });

@@ -19,6 +19,7 @@
 
 use super::{Accuracy, Frame, Recover, Recovery};
 use crate::core::error::Result;
+use crate::core::names::Choice;
 use crate::core::solve::cycle::Status;
 use crate::core::solve::reconstruct::{reconstruct, Settings, Setup, SolverKind};
 use crate::core::spectra::space::Target;

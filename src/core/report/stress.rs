@@ -12,6 +12,7 @@
 //! Errors (ε = 0, NaN, ∞) are not runs; the tests check them separately.
 
 use crate::core::error::Result;
+use crate::core::names::Choice;
 use crate::core::solve::cycle::{Solution, Status};
 use crate::core::solve::reconstruct::{reconstruct, Settings, SolverKind};
 use crate::core::spectra::builtin::{self, RESPONSES};

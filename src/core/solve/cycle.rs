@@ -21,6 +21,7 @@
 //! returns a [`Solution`] whose colour and residual are recomputed from the returned spectrum.
 
 use crate::core::error::{Error, Result};
+use crate::core::names::{Choice, Named};
 use crate::core::solve::system::{Reachability, System};
 use crate::core::spectra::grid::{integrate, integrate_rows, MAX_FUSED_CHANNELS};
 use crate::core::spectra::space::{Achieved, Target};
@@ -86,30 +87,20 @@ pub enum ChannelOrder {
     LargestResidual,
 }
 
-impl ChannelOrder {
-    /// The valid spellings.
-    pub const NAMES: &'static [&'static str] = &["cyclic", "largest-residual"];
-
-    /// Reads `cyclic` or `largest-residual`.
-    pub fn parse(s: &str) -> Result<Self> {
-        match s {
-            "cyclic" => Ok(Self::Cyclic),
-            "largest-residual" => Ok(Self::LargestResidual),
-            _ => Err(Error::UnknownName {
-                kind: "channel order",
-                name: s.into(),
-                valid: Self::NAMES.join(", "),
-            }),
-        }
-    }
-
-    /// The spelling [`ChannelOrder::parse`] reads back.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::Cyclic => "cyclic",
-            Self::LargestResidual => "largest-residual",
-        }
-    }
+impl Choice for ChannelOrder {
+    const KIND: &'static str = "channel order";
+    const TABLE: &'static [Named<Self>] = &[
+        Named {
+            value: Self::Cyclic,
+            name: "cyclic",
+            help: "0, 1, …, N−1, 0, … (the paper's R, G, B, …)",
+        },
+        Named {
+            value: Self::LargestResidual,
+            name: "largest-residual",
+            help: "the channel with the largest |error| first",
+        },
+    ];
 }
 
 /// How long a run may go and when it has stopped making progress.

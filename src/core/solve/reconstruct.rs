@@ -3,6 +3,7 @@
 //! through here, so the same settings give the same spectrum in both.
 
 use crate::core::error::{Error, Result};
+use crate::core::names::{Choice, Named};
 use crate::core::solve::bvls::{bvls, distance_lower_bound};
 use crate::core::solve::constraint::Chain;
 use crate::core::solve::cycle::{ChannelOrder, Solution, SolverSettings, Status, Tolerance};
@@ -32,49 +33,25 @@ pub enum SolverKind {
 /// over-relaxation is no faster on the ColorChecker, which `metamer report` shows.)
 pub const SOR_OMEGA: f64 = 1.1;
 
-/// The built-in solvers, with a one-line description each.
-pub const SOLVERS: &[(&str, &str)] = &[
-    (
-        "cycle",
-        "the paper's cycle: S += k·Base_c per channel, then Constrain(S) (default)",
-    ),
-    (
-        "cycle-sor",
-        "the cycle over-relaxed: S += 1.1·k·Base_c (any constraint)",
-    ),
-    (
-        "newton",
-        "exact minimum-norm spectrum under bounds: dual semismooth Newton, then bounded least squares (none, nonneg, box)",
-    ),
-];
-
-impl SolverKind {
-    /// A solver by name; an unknown name lists the valid ones.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "cycle" => Ok(Self::Cycle),
-            "cycle-sor" => Ok(Self::CycleSor),
-            "newton" => Ok(Self::Newton),
-            _ => Err(Error::UnknownName {
-                kind: "solver",
-                name: name.into(),
-                valid: SOLVERS
-                    .iter()
-                    .map(|(n, _)| *n)
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            }),
-        }
-    }
-
-    /// The name [`SolverKind::parse`] reads back.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::Cycle => "cycle",
-            Self::CycleSor => "cycle-sor",
-            Self::Newton => "newton",
-        }
-    }
+impl Choice for SolverKind {
+    const KIND: &'static str = "solver";
+    const TABLE: &'static [Named<Self>] = &[
+        Named {
+            value: Self::Cycle,
+            name: "cycle",
+            help: "the paper's cycle: S += k·Base_c per channel, then Constrain(S) (default)",
+        },
+        Named {
+            value: Self::CycleSor,
+            name: "cycle-sor",
+            help: "the cycle over-relaxed: S += 1.1·k·Base_c (any constraint)",
+        },
+        Named {
+            value: Self::Newton,
+            name: "newton",
+            help: "exact minimum-norm spectrum under bounds: dual semismooth Newton, then bounded least squares (none, nonneg, box)",
+        },
+    ];
 }
 
 /// Every choice of a reconstruction, by name: what is saved, printed and compared.
