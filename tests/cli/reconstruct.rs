@@ -463,9 +463,10 @@ fn report_of_methods_agrees_between_csv_markdown_and_plot() {
                 assert_eq!(row["n"], "16");
             }
             // The plot has this row's point with the CSV's own numbers.
+            // (The SVG writer orders a marker's attributes by name.)
             let point = format!(
-                "data-method=\"{}\" data-settings=\"{}\" data-time=\"{}\" data-error=\"{}\"",
-                row["method"], row["settings"], row["time_per_colour_median_s"], row["de2000_mean"]
+                "data-error=\"{}\" data-method=\"{}\" data-settings=\"{}\" data-time=\"{}\"",
+                row["de2000_mean"], row["method"], row["settings"], row["time_per_colour_median_s"]
             );
             assert!(plot.contains(&point), "{set}: no point {point}");
             // The markdown has the whole row, every number of the CSV rounded for reading.

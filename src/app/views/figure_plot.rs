@@ -78,7 +78,7 @@ pub fn draw(plot: &mut PlotUi, figure: &Figure) {
             } => {
                 let pts = finite(points);
                 let shape = match marker {
-                    Marker::Circle => MarkerShape::Circle,
+                    Marker::Circle | Marker::Ring => MarkerShape::Circle,
                     Marker::Cross => MarkerShape::Cross,
                     Marker::Square => MarkerShape::Square,
                 };
@@ -87,7 +87,7 @@ pub fn draw(plot: &mut PlotUi, figure: &Figure) {
                         .color(c)
                         .radius(*radius)
                         .shape(shape)
-                        .filled(true),
+                        .filled(*marker != Marker::Ring),
                 );
             }
             SeriesKind::Band {

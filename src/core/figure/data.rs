@@ -23,11 +23,16 @@ pub struct Figure {
     /// The y values are already log10: the axis is drawn linear in them and the tick labels read
     /// the powers of ten (1e-3, 1e0, …).
     pub y_log10: bool,
+    /// The x values are already log10: the axis is drawn linear in them and the tick labels read
+    /// the powers of ten (the report's time axis).
+    pub x_log10: bool,
     /// The same scale on both axes (the xy chromaticity diagram): one unit of x is as many pixels
     /// as one unit of y, the range of one axis being widened to make it so.
     pub equal_aspect: bool,
     /// What is drawn, in order.
     pub series: Vec<Series>,
+    /// Lines of text under the legend, saying what the marks mean.
+    pub notes: Vec<String>,
 }
 
 /// One named, coloured thing drawn in a figure.
@@ -41,6 +46,19 @@ pub struct Series {
     pub kind: SeriesKind,
     /// Whether the legend lists it.
     pub in_legend: bool,
+    /// For a [`SeriesKind::Points`]: what each point is, in the points' order (none, or one per
+    /// point). An exported SVG gives each marker its note's values as `data-*` attributes and its
+    /// title as a tooltip, so the file can be checked against the numbers it was drawn from.
+    pub notes: Vec<PointNote>,
+}
+
+/// What one point of a series is: a tooltip and named values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointNote {
+    /// The tooltip.
+    pub title: String,
+    /// Named values, e.g. `("method", "paper")`; names are lowercase ASCII words.
+    pub data: Vec<(&'static str, String)>,
 }
 
 /// The geometry of a series, in data units (y in log10 units on a `y_log10` figure).
@@ -109,6 +127,8 @@ pub enum Marker {
     Cross,
     /// A filled square.
     Square,
+    /// A hollow disc (white inside), for a point drawn where it would not otherwise show.
+    Ring,
 }
 
 /// The defaults of the builders, which are egui_plot's look at the explorer's usual sizes.
@@ -132,8 +152,10 @@ impl Figure {
             x_range: None,
             y_range: None,
             y_log10: false,
+            x_log10: false,
             equal_aspect: false,
             series: Vec::new(),
+            notes: Vec::new(),
         }
     }
 
@@ -152,6 +174,18 @@ impl Figure {
     /// Marks the y values as already log10.
     pub fn y_log10(mut self) -> Figure {
         self.y_log10 = true;
+        self
+    }
+
+    /// Marks the x values as already log10.
+    pub fn x_log10(mut self) -> Figure {
+        self.x_log10 = true;
+        self
+    }
+
+    /// Adds a line of text under the legend.
+    pub fn note(mut self, text: impl Into<String>) -> Figure {
+        self.notes.push(text.into());
         self
     }
 
@@ -175,7 +209,14 @@ impl Series {
             colour,
             kind,
             in_legend: true,
+            notes: Vec::new(),
         }
+    }
+
+    /// Gives each point its note (see [`Series::notes`]).
+    pub fn with_notes(mut self, notes: Vec<PointNote>) -> Series {
+        self.notes = notes;
+        self
     }
 
     /// A solid line of [`DEFAULT_LINE_WIDTH`].

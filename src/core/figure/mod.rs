@@ -1,4 +1,13 @@
-//! Plots as data, and their SVG: what the explorer draws on screen and what any plot exports.
+//! Plots as data, and their SVG: what the explorer draws on screen and what any plot exports,
+//! including the report's error-against-time plots.
+//!
+//! Why a layer of our own rather than a plotting crate's SVG backend (plotters and others write SVG
+//! without any font backend, so that is not the reason): the exported file must be the picture on
+//! screen, exact to the data — geometry clipped exactly to the plot area (a `clipPath` plus our
+//! own segment and ring clipping, so the file holds only what is visible), sub-pixel coordinates
+//! rather than whole pixels, filled bands between two curves (the envelope) with breaks at
+//! missing samples, log axes whose ticks read powers of ten, and per-point notes as `data-*`
+//! attributes that tests compare with the CSV the plot was drawn from.
 //!
 //! | file | what it holds |
 //! |------|---------------|

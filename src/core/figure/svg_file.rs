@@ -49,14 +49,15 @@ use layout::{
 use ticks::tick_label;
 
 use crate::core::error::Result;
-use crate::core::figure::data::{Figure, Marker, Series, SeriesKind};
+use crate::core::figure::data::{Figure, Marker, PointNote, Series, SeriesKind};
 use crate::core::partial_file::write_bytes;
 use std::path::Path;
 use svg::node::element::path::Data;
 use svg::node::element::{
-    Circle, ClipPath, Definitions, Group, Line as SvgLine, Path as SvgPath, Rectangle, Text, Title,
+    Circle, ClipPath, Definitions, Element, Group, Line as SvgLine, Path as SvgPath, Rectangle,
+    Text, Title,
 };
-use svg::Document;
+use svg::{Document, Node};
 
 /// The width of [`write_svg`]'s image, px.
 pub const DEFAULT_WIDTH_PX: u32 = 900;
@@ -196,29 +197,39 @@ fn series_svg(series: &Series, map: &Mapping) -> Option<Group> {
                     .set("stroke", colour)
                     .set("stroke-width", 1.5),
                 Marker::Circle | Marker::Square => group.set("fill", colour),
+                Marker::Ring => group
+                    .set("fill", "white")
+                    .set("stroke", colour)
+                    .set("stroke-width", 1.5),
             };
             let mut any = false;
-            for c in points.iter().filter(|p| finite(**p)).map(|&p| map.px(p)) {
+            for (i, p) in points.iter().enumerate() {
+                if !finite(*p) {
+                    continue;
+                }
+                let c = map.px(*p);
                 if !visible.contains(c) {
                     continue;
                 }
                 any = true;
-                group = match marker {
-                    Marker::Circle => group.add(
-                        Circle::new()
-                            .set("cx", r(c[0]))
-                            .set("cy", r(c[1]))
-                            .set("r", radius),
-                    ),
-                    Marker::Square => group.add(
-                        Rectangle::new()
-                            .set("x", r(c[0] - f))
-                            .set("y", r(c[1] - f))
-                            .set("width", 2.0 * radius)
-                            .set("height", 2.0 * radius),
-                    ),
-                    Marker::Cross => group.add(SvgPath::new().set("d", cross_data(c, f))),
+                let mark: Element = match marker {
+                    Marker::Circle | Marker::Ring => Circle::new()
+                        .set("cx", r(c[0]))
+                        .set("cy", r(c[1]))
+                        .set("r", radius)
+                        .into(),
+                    Marker::Square => Rectangle::new()
+                        .set("x", r(c[0] - f))
+                        .set("y", r(c[1] - f))
+                        .set("width", 2.0 * radius)
+                        .set("height", 2.0 * radius)
+                        .into(),
+                    Marker::Cross => SvgPath::new().set("d", cross_data(c, f)).into(),
                 };
+                group = group.add(match series.notes.get(i) {
+                    Some(note) => annotated(mark, note),
+                    None => mark,
+                });
             }
             if !any {
                 return None;
@@ -362,6 +373,15 @@ fn swatch(series: &Series, x: f64, y: f64) -> Group {
                         .set("r", radius)
                         .set("fill", colour),
                 ),
+                Marker::Ring => g.add(
+                    Circle::new()
+                        .set("cx", r(c[0]))
+                        .set("cy", r(c[1]))
+                        .set("r", radius)
+                        .set("fill", "white")
+                        .set("stroke", colour)
+                        .set("stroke-width", 1.5),
+                ),
                 Marker::Square => g.add(
                     Rectangle::new()
                         .set("x", r(c[0] - radius))
@@ -445,7 +465,7 @@ pub fn to_svg(figure: &Figure, width_px: u32, height_px: u32) -> String {
         let px = r(map.px([v, map.y.lo])[0]);
         grid = grid.add(rule_plain([px, plot.top], [px, plot.bottom()]));
         ticks = ticks.add(rule_plain([px, plot.bottom()], [px, plot.bottom() + 5.0]));
-        let text = tick_label(v, lay.x_ticks.step, false);
+        let text = tick_label(v, lay.x_ticks.step, figure.x_log10);
         tick_labels = tick_labels.add(label(px, plot.bottom() + 18.0, TICK_SIZE, "middle", &text));
     }
     for &v in &lay.y_ticks.values {
@@ -521,7 +541,27 @@ pub fn to_svg(figure: &Figure, width_px: u32, height_px: u32) -> String {
                 )),
         );
     }
+    let entries = legend_entries(figure).count();
+    for (i, note) in figure.notes.iter().enumerate() {
+        let y = plot.top + 4.0 + 20.0 * (entries + i) as f64 + 16.0;
+        legend = legend.add(
+            label(lay.legend_left, y, LEGEND_SIZE, "start", &legend_name(note))
+                .set("class", "legend-note")
+                .set("fill", "#555"),
+        );
+    }
     doc.add(legend).to_string()
+}
+
+/// A marker with its note: each named value as a `data-NAME` attribute (a `"` in a value is
+/// written as `'`, since the `svg` crate escapes only `&`, `<` and `>` in attributes), and the
+/// title as a `<title>` child, which viewers show as a tooltip.
+fn annotated(mut mark: Element, note: &PointNote) -> Element {
+    for (name, value) in &note.data {
+        mark.assign(format!("data-{name}"), xml_text(value).replace('"', "'"));
+    }
+    mark.append(Title::new(xml_text(&note.title)));
+    mark
 }
 
 fn rule_plain(a: [f64; 2], b: [f64; 2]) -> SvgLine {

@@ -1,11 +1,12 @@
-//! The error-against-time plot of `metamer report`, as SVG: x is the median time per colour, y an
-//! error (ΔE00 mean or RMSE mean), both on log scales, one curve per method through its ladder.
-//!
-//! Written by hand rather than with a plotting crate: an SVG of lines, circles and `<text>` needs no
-//! font files or system libraries (the plotting crates measure text with a font backend), and the
-//! file stays readable. Each point carries its numbers as `data-*` attributes, the same values as
-//! the CSV row it comes from, so the three outputs can be checked against each other.
+//! The error-against-time plot of `metamer report`: x is the median time per colour, y an error
+//! (ΔE00 mean or RMSE mean), both on log scales, one curve per method through its ladder. It is a
+//! [`Figure`] like every other plot, written by [`crate::core::figure::svg_file`]. Each point
+//! carries its numbers as a note (`data-method`, `data-settings`, `data-time`, `data-error` in the
+//! SVG, with the same values as the CSV row it comes from), so the outputs can be checked against
+//! each other.
 
+use crate::core::figure::data::{Figure, Marker, PointNote, Series};
+use crate::core::figure::svg_file::to_svg;
 use crate::core::report::method_report::Entry;
 
 /// Which error the y axis shows.
@@ -38,24 +39,24 @@ impl ErrorAxis {
 pub const FLOOR: f64 = 1e-10;
 
 /// Distinct colours for up to 12 methods (then they repeat).
-const PALETTE: [&str; 12] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
-    "#bcbd22", "#17becf", "#000000", "#aec7e8",
+const PALETTE: [[u8; 3]; 12] = [
+    [0x1f, 0x77, 0xb4],
+    [0xd6, 0x27, 0x28],
+    [0x2c, 0xa0, 0x2c],
+    [0xff, 0x7f, 0x0e],
+    [0x94, 0x67, 0xbd],
+    [0x8c, 0x56, 0x4b],
+    [0xe3, 0x77, 0xc2],
+    [0x7f, 0x7f, 0x7f],
+    [0xbc, 0xbd, 0x22],
+    [0x17, 0xbe, 0xcf],
+    [0x00, 0x00, 0x00],
+    [0xae, 0xc7, 0xe8],
 ];
 
-const W: f64 = 1000.0;
-const H: f64 = 600.0;
-const LEFT: f64 = 80.0;
-const RIGHT: f64 = 290.0;
-const TOP: f64 = 40.0;
-const BOTTOM: f64 = 60.0;
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
+/// The size of the written SVG, px.
+const WIDTH_PX: u32 = 1000;
+const HEIGHT_PX: u32 = 600;
 
 /// The decades [10^a, 10^b] that cover the positive values.
 fn decades(values: impl Iterator<Item = f64>) -> (i32, i32) {
@@ -71,8 +72,14 @@ fn decades(values: impl Iterator<Item = f64>) -> (i32, i32) {
     (a, b.max(a + 1))
 }
 
-/// The plot of `axis` against time for the entries of `test_set`, one curve per method.
-pub fn svg(entries: &[Entry], test_set: &str, axis: ErrorAxis, title: &str) -> String {
+/// The plot of `axis` against time for the entries of `test_set`, one curve per method, as a
+/// figure on log10 axes.
+///
+/// Per method: its tolerance rungs as circles on a solid line, in ladder order; its step-budget
+/// rungs (the error after a fixed number of steps) as squares on a dashed line of their own, since
+/// a run stopped short also decides whether its target is reachable and so costs more. A point
+/// below [`FLOOR`] is a hollow ring on the floor.
+pub fn figure(entries: &[Entry], test_set: &str, axis: ErrorAxis, title: &str) -> Figure {
     let rows: Vec<&Entry> = entries
         .iter()
         .filter(|e| e.test_set == test_set && axis.of(e).is_some())
@@ -85,131 +92,89 @@ pub fn svg(entries: &[Entry], test_set: &str, axis: ErrorAxis, title: &str) -> S
     }
     let (xa, xb) = decades(rows.iter().map(|e| e.time_per_colour_median_s));
     let (ya, yb) = decades(rows.iter().map(|e| axis.of(e).unwrap_or(0.0).max(FLOOR)));
-    let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
-    let x_of = |v: f64| LEFT + (v.max(1e-300).log10() - xa as f64) / (xb - xa) as f64 * pw;
-    let y_of = |v: f64| TOP + ph - (v.max(FLOOR).log10() - ya as f64) / (yb - ya) as f64 * ph;
-
-    let mut s = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" viewBox=\"0 0 {W} {H}\" \
-         font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
-         <text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">{}</text>\n",
-        LEFT + pw / 2.0,
-        escape(title)
-    );
-    // Grid and decade labels.
-    for d in xa..=xb {
-        let x = x_of(10f64.powi(d));
-        s.push_str(&format!(
-            "<line x1=\"{x:.1}\" y1=\"{TOP}\" x2=\"{x:.1}\" y2=\"{:.1}\" stroke=\"#ddd\"/>\n\
-             <text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\">1e{d}</text>\n",
-            TOP + ph,
-            TOP + ph + 18.0
-        ));
-    }
-    for d in ya..=yb {
-        let y = y_of(10f64.powi(d));
-        s.push_str(&format!(
-            "<line x1=\"{LEFT}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\" stroke=\"#ddd\"/>\n\
-             <text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">1e{d}</text>\n",
-            LEFT + pw,
-            LEFT - 6.0,
-            y + 4.0
-        ));
-    }
-    s.push_str(&format!(
-        "<rect x=\"{LEFT}\" y=\"{TOP}\" width=\"{pw}\" height=\"{ph}\" fill=\"none\" stroke=\"#333\"/>\n\
-         <text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">median time per colour (s, log scale)</text>\n\
-         <text transform=\"translate(20 {:.1}) rotate(-90)\" text-anchor=\"middle\">{} (log scale)</text>\n",
-        LEFT + pw / 2.0,
-        H - 15.0,
-        TOP + ph / 2.0,
-        axis.label()
-    ));
-    // One curve per method through its tolerance rungs, in ladder order; its step-budget rungs
-    // (the error after a fixed number of steps) on a dashed line of squares of their own, since a
-    // run stopped short also decides whether its target is reachable and so costs more.
+    let mut fig = Figure::new(
+        title,
+        "median time per colour (s, log scale)",
+        format!("{} (log scale)", axis.label()),
+    )
+    .x_log10()
+    .y_log10()
+    .x_range(f64::from(xa), f64::from(xb))
+    .y_range(f64::from(ya), f64::from(yb));
+    let at = |e: &Entry| {
+        let v = axis.of(e).unwrap_or(0.0);
+        [
+            e.time_per_colour_median_s.max(1e-300).log10(),
+            v.max(FLOOR).log10(),
+        ]
+    };
+    let note = |e: &Entry| {
+        let v = axis.of(e).unwrap_or(0.0);
+        PointNote {
+            title: format!(
+                "{} {}: {v:.3e} at {:.3e} s",
+                e.method, e.settings, e.time_per_colour_median_s
+            ),
+            data: vec![
+                ("method", e.method.clone()),
+                ("settings", e.settings.clone()),
+                ("time", format!("{:e}", e.time_per_colour_median_s)),
+                ("error", format!("{v:e}")),
+            ],
+        }
+    };
     for (k, m) in methods.iter().enumerate() {
         let colour = PALETTE[k % PALETTE.len()];
         let pts: Vec<&&Entry> = rows.iter().filter(|e| e.method == *m).collect();
+        let mut in_legend = false;
         for budget in [false, true] {
-            let path: Vec<String> = pts
-                .iter()
-                .filter(|e| e.budget == budget)
-                .map(|e| {
-                    format!(
-                        "{:.1},{:.1}",
-                        x_of(e.time_per_colour_median_s),
-                        y_of(axis.of(e).unwrap_or(0.0))
-                    )
-                })
-                .collect();
-            if path.len() > 1 {
-                let dash = if budget {
-                    " stroke-dasharray=\"4 3\""
+            let rung: Vec<&&Entry> = pts.iter().copied().filter(|e| e.budget == budget).collect();
+            if rung.len() > 1 {
+                let line = Series::line(*m, colour, rung.iter().map(|e| at(e)).collect());
+                let line = if budget { line.dashed() } else { line };
+                fig = fig.with(if in_legend {
+                    line.hidden_from_legend()
                 } else {
-                    ""
-                };
-                s.push_str(&format!(
-                    "<polyline points=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"1.5\"{dash}/>\n",
-                    path.join(" ")
-                ));
+                    line
+                });
+                in_legend = true;
             }
-        }
-        for e in &pts {
-            let v = axis.of(e).unwrap_or(0.0);
-            let fill = if v < FLOOR { "white" } else { colour };
-            let (cx, cy) = (x_of(e.time_per_colour_median_s), y_of(v));
-            let data = format!(
-                "fill=\"{fill}\" stroke=\"{colour}\" data-method=\"{}\" data-settings=\"{}\" \
-                 data-time=\"{:e}\" data-error=\"{v:e}\"",
-                escape(&e.method),
-                escape(&e.settings),
-                e.time_per_colour_median_s
-            );
-            let title = format!(
-                "<title>{} {}: {v:.3e} at {:.3e} s</title>",
-                escape(&e.method),
-                escape(&e.settings),
-                e.time_per_colour_median_s
-            );
-            if e.budget {
-                s.push_str(&format!(
-                    "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"7\" height=\"7\" {data}>{title}</rect>\n",
-                    cx - 3.5,
-                    cy - 3.5
-                ));
+            let (marker, radius) = if budget {
+                (Marker::Square, 3.5)
             } else {
-                s.push_str(&format!(
-                    "<circle cx=\"{cx:.1}\" cy=\"{cy:.1}\" r=\"4\" {data}>{title}</circle>\n"
-                ));
+                (Marker::Circle, 4.0)
+            };
+            for floor in [false, true] {
+                let here: Vec<&&Entry> = rung
+                    .iter()
+                    .copied()
+                    .filter(|e| (axis.of(e).unwrap_or(0.0) < FLOOR) == floor)
+                    .collect();
+                if here.is_empty() {
+                    continue;
+                }
+                let series = Series::points(*m, colour, here.iter().map(|e| at(e)).collect())
+                    .marker(if floor { Marker::Ring } else { marker }, radius)
+                    .with_notes(here.iter().map(|e| note(e)).collect());
+                // The method's first series names it in the legend.
+                let listed = !in_legend;
+                in_legend = true;
+                fig = fig.with(if listed {
+                    series
+                } else {
+                    series.hidden_from_legend()
+                });
             }
         }
-        // Legend.
-        let ly = TOP + 10.0 + 20.0 * k as f64;
-        let lx = LEFT + pw + 20.0;
-        s.push_str(&format!(
-            "<line x1=\"{lx}\" y1=\"{ly}\" x2=\"{}\" y2=\"{ly}\" stroke=\"{colour}\" stroke-width=\"2\"/>\
-             <circle cx=\"{}\" cy=\"{ly}\" r=\"4\" fill=\"{colour}\"/>\
-             <text x=\"{}\" y=\"{}\">{}</text>\n",
-            lx + 24.0,
-            lx + 12.0,
-            lx + 32.0,
-            ly + 4.0,
-            escape(m)
-        ));
     }
-    let ly = TOP + 20.0 + 20.0 * methods.len() as f64;
-    s.push_str(&format!(
-        "<text x=\"{}\" y=\"{ly}\" fill=\"#555\">hollow: below {FLOOR:e}</text>\n\
-         <text x=\"{}\" y=\"{}\" fill=\"#555\">squares, dashed: fixed step budgets</text>\n\
-         <text x=\"{}\" y=\"{}\" fill=\"#555\">circles: tolerances 1e-1 … 1e-8</text>\n</svg>\n",
-        LEFT + pw + 20.0,
-        LEFT + pw + 20.0,
-        ly + 18.0,
-        LEFT + pw + 20.0,
-        ly + 36.0
-    ));
-    s
+    fig.note(format!("hollow: below {FLOOR:e}"))
+        .note("squares, dashed: fixed step budgets")
+        .note("circles: tolerances 1e-1 … 1e-8")
+}
+
+/// [`figure`] as an SVG document.
+pub fn svg(entries: &[Entry], test_set: &str, axis: ErrorAxis, title: &str) -> String {
+    to_svg(&figure(entries, test_set, axis, title), WIDTH_PX, HEIGHT_PX)
 }
 
 #[cfg(test)]
@@ -244,14 +209,20 @@ mod tests {
             entry("b", 3e-7, 0.0),
             entry("c&d", 2e-4, 0.5),
         ];
+        let fig = figure(&e, "s", ErrorAxis::DeltaE, "test");
+        let lines = fig
+            .series
+            .iter()
+            .filter(|s| matches!(s.kind, crate::core::figure::data::SeriesKind::Line { .. }))
+            .count();
+        assert_eq!(lines, 1, "only `a` has two points");
         let svg = svg(&e, "s", ErrorAxis::DeltaE, "test");
-        assert_eq!(
-            svg.matches("<polyline").count(),
-            1,
-            "only `a` has two points"
-        );
+        assert_eq!(svg.matches("stroke-linejoin").count(), 1, "one line drawn");
         assert_eq!(svg.matches("data-method=").count(), 4);
-        assert!(svg.contains("data-time=\"1e-5\" data-error=\"1e-3\""));
+        // (The writer orders a marker's attributes by name.)
+        assert!(svg.contains(
+            "data-error=\"1e-3\" data-method=\"a\" data-settings=\"t=0.00001\" data-time=\"1e-5\""
+        ));
         assert!(svg.contains("c&amp;d") && !svg.contains("c&d"));
         // A zero error is drawn hollow on the floor, not lost.
         assert!(svg.contains("fill=\"white\" stroke=\"#d62728\""));

@@ -191,6 +191,7 @@ pub(super) fn layout(figure: &Figure, width: f64, height: f64) -> Layout {
     let base_y = Range::resolve(figure.y_range, by.0);
     let legend_chars = legend_entries(figure)
         .map(|s| legend_name(&s.name).chars().count())
+        .chain(figure.notes.iter().map(|n| legend_name(n).chars().count()))
         .max();
     let right = match legend_chars {
         Some(n) => (16.0 + 30.0 + text_width(n, LEGEND_SIZE) + 12.0).min(0.4 * width),
@@ -243,7 +244,11 @@ pub(super) fn layout(figure: &Figure, width: f64, height: f64) -> Layout {
     }
     let (map, y_ticks, _) = round(left);
     let x_count = ((map.plot.width / 90.0) as usize).max(2);
-    let x_ticks = nice_ticks(map.x.lo, map.x.hi, x_count);
+    let x_ticks = if figure.x_log10 {
+        log_ticks(map.x.lo, map.x.hi, x_count)
+    } else {
+        nice_ticks(map.x.lo, map.x.hi, x_count)
+    };
     Layout {
         width,
         height,
