@@ -7,8 +7,8 @@
 #![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use metamer::core::metamers::envelope::envelope;
-use metamer::core::solve::reconstruct::Settings;
+use metamer::core::metamers::envelope;
+use metamer::core::solve::Settings;
 use metamer::core::spectra::builtin::reflectances;
 use std::hint::black_box;
 

@@ -13,13 +13,13 @@
 #![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use metamer::core::export::cube_export::export_cube;
-use metamer::core::export::slice_png::{write_slice_pngs, Depth};
+use metamer::core::export::export_cube;
+use metamer::core::export::{write_slice_pngs, Depth};
 use metamer::core::image::distinct::{Palette, View};
-use metamer::core::image::linear::LinearImage;
 use metamer::core::image::synthetic::{photo_like_codes, photo_like_float};
-use metamer::core::solve::control::Control;
-use metamer::core::solve::reconstruct::Settings;
+use metamer::core::image::LinearImage;
+use metamer::core::solve::Control;
+use metamer::core::solve::Settings;
 use std::io::Cursor;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;

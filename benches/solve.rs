@@ -7,7 +7,7 @@
 #![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use metamer::core::solve::reconstruct::{reconstruct, Settings};
+use metamer::core::solve::{reconstruct, Settings};
 use metamer::core::spectra::builtin::reflectances;
 use std::hint::black_box;
 

@@ -3,11 +3,11 @@
 //! `value_parser`, so a malformed one is refused with the flag's name before any work starts.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use metamer::core::image::pixel::PixelRect;
+use metamer::core::image::PixelRect;
 use metamer::core::names::Choice;
-use metamer::core::solve::cycle::ChannelOrder;
-use metamer::core::solve::reconstruct::SolverKind;
-use metamer::core::spectra::grid::WavelengthGrid;
+use metamer::core::solve::ChannelOrder;
+use metamer::core::solve::SolverKind;
+use metamer::core::spectra::WavelengthGrid;
 use std::path::PathBuf;
 
 /// Reconstruct light spectra from RGB colours with the paper's iterative per-channel method.

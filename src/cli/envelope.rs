@@ -4,8 +4,8 @@ use super::args::{EnvelopeArgs, Format};
 use super::output::{csv_text, write_stdout};
 use super::reconstruct::{parse_target, settings_from};
 use metamer::core::error::Error;
-use metamer::core::metamers::envelope::{envelope, EnvelopeStatus};
 use metamer::core::metamers::envelope_record::{infeasible_reason, EnvelopeRecord};
+use metamer::core::metamers::{envelope, EnvelopeStatus};
 
 /// `envelope`: the bounds of the metamer set, printed whole once computed.
 pub(super) fn run_envelope(args: &EnvelopeArgs) -> Result<(), Error> {

@@ -3,9 +3,9 @@
 use super::args::{CubeArgs, SlicesArgs};
 use super::reconstruct::settings_from;
 use metamer::core::error::Error;
-use metamer::core::image::linear::LinearImage;
-use metamer::core::image::pixel::StatusCounts;
-use metamer::core::solve::control::Control;
+use metamer::core::image::LinearImage;
+use metamer::core::image::StatusCounts;
+use metamer::core::solve::Control;
 
 /// `metamer slices`.
 pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
@@ -42,8 +42,8 @@ pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
 /// `metamer cube`.
 pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
     use metamer::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
-    use metamer::core::export::cube_file::CubeFormat;
-    use metamer::core::image::pixel::PixelRect;
+    use metamer::core::export::CubeFormat;
+    use metamer::core::image::PixelRect;
     let setup = settings_from(&args.solve)?.prepare()?;
     let rect = match (args.pixel, args.region) {
         (Some((x, y)), _) => Some(PixelRect {

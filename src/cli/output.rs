@@ -1,7 +1,7 @@
 //! What the commands write: standard output in one piece, spectra as CSV, report files whole.
 
 use metamer::core::error::Error;
-use metamer::core::spectra::grid::WavelengthGrid;
+use metamer::core::spectra::WavelengthGrid;
 use std::io::Write;
 
 pub(super) fn write_stdout(text: &str) -> Result<(), Error> {

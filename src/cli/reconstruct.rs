@@ -7,10 +7,10 @@ use metamer::core::error::Error;
 use metamer::core::methods::record::MethodRecord;
 use metamer::core::methods::{Frame, Method, Preparation};
 use metamer::core::names::Choice;
-use metamer::core::solve::reconstruct::{reconstruct, Settings, Setup};
-use metamer::core::solve::record::SolutionRecord;
-use metamer::core::spectra::space::Target;
-use metamer::core::spectra::srgb::{EncodedSrgb, LinearSrgb};
+use metamer::core::solve::SolutionRecord;
+use metamer::core::solve::{reconstruct, Settings, Setup};
+use metamer::core::spectra::Target;
+use metamer::core::spectra::{EncodedSrgb, LinearSrgb};
 use rayon::prelude::*;
 use std::path::PathBuf;
 

@@ -4,13 +4,13 @@
 use super::args::Suite;
 use super::output::write_whole;
 use metamer::core::error::Error;
-use metamer::core::image::linear::LinearImage;
+use metamer::core::image::LinearImage;
 use metamer::core::methods::{Frame, Method, Preparation, METHODS};
 use metamer::core::names::Choice;
 use metamer::core::partial_file::{write_bytes, write_error};
 use metamer::core::solve::constraint::CONSTRAINT_FORMS;
-use metamer::core::solve::cycle::ChannelOrder;
-use metamer::core::solve::reconstruct::SolverKind;
+use metamer::core::solve::ChannelOrder;
+use metamer::core::solve::SolverKind;
 use metamer::core::spectra::basis::BASES;
 use metamer::core::spectra::builtin::{ILLUMINANTS, REFLECTANCES, RESPONSES};
 

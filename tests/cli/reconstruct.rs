@@ -1,6 +1,6 @@
 //! The command-line contract of DESIGN.md, through the real binary.
 
-use metamer::core::solve::reconstruct::Settings;
+use metamer::core::solve::Settings;
 use serde_json::Value;
 use std::process::{Command, Output};
 
@@ -547,7 +547,7 @@ fn report_refuses_bad_methods_and_images_before_writing() {
 #[test]
 fn a_reference_method_prints_what_the_core_computes() {
     use metamer::core::methods::{Frame, Method, Preparation};
-    use metamer::core::spectra::srgb::LinearSrgb;
+    use metamer::core::spectra::LinearSrgb;
     let o = metamer(&[
         "reconstruct",
         "--method",
@@ -624,7 +624,7 @@ fn a_reference_method_refuses_flags_of_another_problem() {
 
 #[test]
 fn envelope_prints_the_contract_and_matches_the_core() {
-    use metamer::core::metamers::envelope::envelope;
+    use metamer::core::metamers::envelope;
     let o = metamer(&[
         "envelope",
         "--rgb",

@@ -1,8 +1,8 @@
 //! The paper's setting on measured data: the 24 ColorChecker reflectances under D65, their
 //! linear-sRGB colours as targets, Base = the response curves, S ≥ 0.
 
-use metamer::core::solve::cycle::Status;
-use metamer::core::solve::reconstruct::{reconstruct, Settings};
+use metamer::core::solve::Status;
+use metamer::core::solve::{reconstruct, Settings};
 use metamer::core::spectra::builtin::reflectances;
 
 fn settings() -> Settings {

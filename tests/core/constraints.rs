@@ -1,10 +1,10 @@
 //! A chain's output satisfies every constraint in it; so does the solver's result.
 
-use metamer::core::solve::constraint::Chain;
-use metamer::core::solve::cycle::Status;
-use metamer::core::solve::reconstruct::{reconstruct, Settings};
-use metamer::core::spectra::grid::WavelengthGrid;
-use metamer::core::spectra::space::Target;
+use metamer::core::solve::Chain;
+use metamer::core::solve::Status;
+use metamer::core::solve::{reconstruct, Settings};
+use metamer::core::spectra::Target;
+use metamer::core::spectra::WavelengthGrid;
 use proptest::prelude::*;
 
 // Sets that share a point (the zero spectrum), so every chain of them can be satisfied.

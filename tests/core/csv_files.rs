@@ -2,7 +2,7 @@
 
 use metamer::core::error::CsvProblem;
 use metamer::core::spectra::csv_curves::{load_csv_path, parse_csv};
-use metamer::core::spectra::grid::WavelengthGrid;
+use metamer::core::spectra::WavelengthGrid;
 
 fn problem(text: &str) -> (Option<u64>, CsvProblem, String) {
     let e = parse_csv("bad.csv", text).unwrap_err();

@@ -1,7 +1,7 @@
 //! CIEDE2000 against 128 reference pairs (colour-science 0.4.7; `tests/data/ciede2000_reference.csv`),
 //! including neutral-axis and hue-wrap cases, to 1e-6.
 
-use metamer::core::spectra::colorimetry::{delta_e_2000, Lab};
+use metamer::core::spectra::{delta_e_2000, Lab};
 
 #[test]
 fn matches_the_reference_pairs() {

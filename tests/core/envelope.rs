@@ -6,10 +6,10 @@
 //! `LinearRegion`). The targets are the colours of random spectra drawn from seeds that were not
 //! used while developing the module.
 
-use metamer::core::metamers::envelope::{envelope, Envelope, EnvelopeStatus};
-use metamer::core::solve::cycle::Status;
-use metamer::core::solve::reconstruct::{reconstruct, Settings, Setup};
-use metamer::core::spectra::space::Target;
+use metamer::core::metamers::{envelope, Envelope, EnvelopeStatus};
+use metamer::core::solve::Status;
+use metamer::core::solve::{reconstruct, Settings, Setup};
+use metamer::core::spectra::Target;
 use microlp::{ComparisonOp, LinearExpr, OptimizationDirection, Problem};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -403,8 +403,8 @@ fn bad_requests_are_errors() {
 #[test]
 fn progress_reaches_one_and_cancel_stops_with_no_result() {
     use metamer::core::error::Error;
-    use metamer::core::metamers::envelope::envelope_with;
-    use metamer::core::solve::control::Control;
+    use metamer::core::metamers::envelope_with;
+    use metamer::core::solve::Control;
     use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
     use std::sync::Mutex;
     let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);

@@ -1,12 +1,12 @@
 //! Each bad input gets its own clear error, never a panic.
 
 use metamer::core::error::Error;
-use metamer::core::solve::constraint::Chain;
-use metamer::core::solve::reconstruct::{reconstruct, Settings};
-use metamer::core::solve::system::System;
-use metamer::core::spectra::curve_set::Curves;
-use metamer::core::spectra::grid::WavelengthGrid;
-use metamer::core::spectra::space::Target;
+use metamer::core::solve::Chain;
+use metamer::core::solve::System;
+use metamer::core::solve::{reconstruct, Settings};
+use metamer::core::spectra::Curves;
+use metamer::core::spectra::Target;
+use metamer::core::spectra::WavelengthGrid;
 
 fn setup() -> metamer::core::solve::reconstruct::Setup {
     Settings::default().prepare().unwrap()

@@ -10,12 +10,12 @@ use metamer::core::export::slice_png::{
 use metamer::core::image::distinct::View;
 use metamer::core::image::engine::{solve_view, Reading};
 use metamer::core::image::linear::{LinearImage, PixelData};
-use metamer::core::image::pixel::pixel_target;
-use metamer::core::image::pixel::PixelRect;
+use metamer::core::image::pixel_target;
 use metamer::core::image::synthetic::{photo_like, photo_like_float};
-use metamer::core::solve::control::Control;
-use metamer::core::solve::cycle::Status;
-use metamer::core::solve::reconstruct::{reconstruct, Settings, Setup};
+use metamer::core::image::PixelRect;
+use metamer::core::solve::Control;
+use metamer::core::solve::Status;
+use metamer::core::solve::{reconstruct, Settings, Setup};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 

@@ -1,12 +1,12 @@
 //! Regions and slices over the built-in scene: what they report agrees with single solves.
 
-use metamer::core::image::pixel::pixel_target;
-use metamer::core::image::pixel::PixelRect;
-use metamer::core::image::region::solve_region;
-use metamer::core::image::scene::Scene;
-use metamer::core::image::slices::compute_slices;
-use metamer::core::solve::control::{Cancelled, Control};
-use metamer::core::solve::reconstruct::{reconstruct, Settings};
+use metamer::core::image::compute_slices;
+use metamer::core::image::pixel_target;
+use metamer::core::image::solve_region;
+use metamer::core::image::PixelRect;
+use metamer::core::image::Scene;
+use metamer::core::solve::{reconstruct, Settings};
+use metamer::core::solve::{Cancelled, Control};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 #[test]

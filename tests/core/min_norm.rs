@@ -2,9 +2,9 @@
 //! S₀ = 0, so it must land on the minimum-norm solution S* = Tᵀ(TTᵀ)⁻¹t (the paper's equivalence
 //! with its ref. [1]). T is computed here independently with nalgebra from the raw curve values.
 
-use metamer::core::solve::reconstruct::{reconstruct, Settings};
+use metamer::core::solve::{reconstruct, Settings};
 use metamer::core::spectra::builtin::RESPONSES;
-use metamer::core::spectra::space::Target;
+use metamer::core::spectra::Target;
 use nalgebra::{DMatrix, DVector};
 
 fn settings(response: &str, mode: &str) -> Settings {

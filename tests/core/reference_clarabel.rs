@@ -7,8 +7,8 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 use metamer::core::report::stress::{cases, run, StressCase};
-use metamer::core::solve::cycle::Status;
-use metamer::core::solve::reconstruct::SolverKind;
+use metamer::core::solve::SolverKind;
+use metamer::core::solve::Status;
 
 /// clarabel's distance from `t` to {A·x : lo ≤ x ≤ hi}.
 fn reference_distance(a: &[Vec<f64>], t: &[f64], lo: f64, hi: f64) -> f64 {

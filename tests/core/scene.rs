@@ -1,11 +1,11 @@
 //! The built-in scene: the shipped image is the rendering of the shipped spectra, and every patch's
 //! pixel maps back to the colour of its true spectrum.
 
-use metamer::core::image::pixel::PixelRect;
 use metamer::core::image::scene::{generate_patches, render, truth_in_mode, PatchKind, Scene};
-use metamer::core::solve::cycle::Status;
-use metamer::core::solve::reconstruct::{reconstruct, Settings};
-use metamer::core::spectra::space::Mode;
+use metamer::core::image::PixelRect;
+use metamer::core::solve::Status;
+use metamer::core::solve::{reconstruct, Settings};
+use metamer::core::spectra::Mode;
 
 #[test]
 fn the_shipped_image_is_the_rendering_of_the_shipped_spectra() {

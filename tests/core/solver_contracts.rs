@@ -1,13 +1,13 @@
 //! Contracts of the solver loop: how it stops, what each step reports, the channel count.
 
-use metamer::core::solve::constraint::Chain;
-use metamer::core::solve::cycle::{ChannelOrder, SolverSettings, Status, Tolerance};
-use metamer::core::solve::reconstruct::{reconstruct, Settings};
-use metamer::core::solve::system::System;
+use metamer::core::solve::Chain;
+use metamer::core::solve::System;
+use metamer::core::solve::{reconstruct, Settings};
+use metamer::core::solve::{ChannelOrder, SolverSettings, Status, Tolerance};
 use metamer::core::spectra::basis::gaussian;
-use metamer::core::spectra::curve_set::Curves;
-use metamer::core::spectra::grid::WavelengthGrid;
-use metamer::core::spectra::space::Target;
+use metamer::core::spectra::Curves;
+use metamer::core::spectra::Target;
+use metamer::core::spectra::WavelengthGrid;
 
 fn gaussians(grid: &WavelengthGrid, bumps: &[(f64, f64)]) -> Curves {
     Curves {

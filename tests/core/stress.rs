@@ -3,9 +3,9 @@
 //! monochromatic colour.
 
 use metamer::core::report::stress::{cases, check, run, solvers_for};
-use metamer::core::solve::cycle::Status;
-use metamer::core::solve::reconstruct::{reconstruct, Settings, SolverKind};
-use metamer::core::spectra::space::Target;
+use metamer::core::solve::Status;
+use metamer::core::solve::{reconstruct, Settings, SolverKind};
+use metamer::core::spectra::Target;
 
 #[test]
 fn every_run_keeps_the_promises() {

@@ -1,6 +1,6 @@
 //! Targets: emission and reflectance modes, and the stated map from sRGB pixels into a response space.
 
-use metamer::core::solve::reconstruct::Settings;
+use metamer::core::solve::Settings;
 use metamer::core::spectra::builtin::RESPONSES;
 use metamer::core::spectra::srgb::{srgb_to_xyz_matrix, EncodedSrgb, LinearSrgb};
 use nalgebra::Vector3;

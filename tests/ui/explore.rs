@@ -8,7 +8,7 @@ use egui_kittest::Harness;
 use metamer::app::jobs::job::Exec;
 use metamer::app::state::session::{Saved, Selection, Tab};
 use metamer::app::{Explorer, StartOptions};
-use metamer::core::solve::cycle::Status;
+use metamer::core::solve::Status;
 
 #[test]
 fn picking_a_pixel_shows_its_spectrum() {

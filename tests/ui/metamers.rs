@@ -9,10 +9,10 @@ use metamer::app::state::choices::ConstraintChoice;
 use metamer::app::state::command::Command;
 use metamer::app::state::session::{Selection, Tab};
 use metamer::app::Explorer;
-use metamer::core::figure::data::SeriesKind;
-use metamer::core::metamers::envelope::{envelope, EnvelopeStatus};
+use metamer::core::figure::SeriesKind;
+use metamer::core::metamers::{envelope, EnvelopeStatus};
 use metamer::core::methods::Method;
-use metamer::core::solve::cycle::Status;
+use metamer::core::solve::Status;
 
 /// Sets the constraint chain as the settings panel would, and re-solves.
 fn set_constraints(h: &mut Harness<'_, Explorer>, chain: Vec<ConstraintChoice>) {

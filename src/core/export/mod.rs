@@ -10,3 +10,8 @@
 pub mod cube_export;
 pub mod cube_file;
 pub mod slice_png;
+
+// The group's entry points, so callers (the CLI, the tests) need not know which file holds them.
+pub use cube_export::export_cube;
+pub use cube_file::CubeFormat;
+pub use slice_png::{write_slice_pngs, Depth, SliceRequest};

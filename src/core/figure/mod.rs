@@ -16,3 +16,7 @@
 
 pub mod data;
 pub mod svg_file;
+
+// The group's entry points, so callers (the CLI, the tests) need not know which file holds them.
+pub use data::{Figure, Marker, PointNote, Series, SeriesKind};
+pub use svg_file::{to_svg, write_svg};

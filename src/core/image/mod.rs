@@ -19,3 +19,10 @@ pub mod region;
 pub mod scene;
 pub mod slices;
 pub mod synthetic;
+
+// The group's entry points, so callers (the CLI, the tests) need not know which file holds them.
+pub use linear::LinearImage;
+pub use pixel::{pixel_target, PixelRect, StatusCounts};
+pub use region::{solve_region, RegionResult};
+pub use scene::Scene;
+pub use slices::compute_slices;

@@ -9,3 +9,7 @@
 pub mod envelope;
 pub mod envelope_record;
 pub mod mismatch;
+
+// The group's entry points, so callers (the CLI, the tests) need not know which file holds them.
+pub use envelope::{envelope, envelope_with, Envelope, EnvelopeStatus};
+pub use envelope_record::EnvelopeRecord;

@@ -19,3 +19,11 @@ pub mod dual_newton;
 pub mod reconstruct;
 pub mod record;
 pub mod system;
+
+// The group's entry points, so callers (the CLI, the tests) need not know which file holds them.
+pub use constraint::Chain;
+pub use control::{Cancelled, Control};
+pub use cycle::{ChannelOrder, Solution, SolverSettings, Status, Tolerance};
+pub use reconstruct::{reconstruct, Settings, Setup, SolverKind};
+pub use record::SolutionRecord;
+pub use system::{Reachability, System};

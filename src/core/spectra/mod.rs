@@ -19,3 +19,10 @@ pub mod curve_set;
 pub mod grid;
 pub mod space;
 pub mod srgb;
+
+// The group's entry points, so callers (the CLI, the tests) need not know which file holds them.
+pub use colorimetry::{delta_e_2000, Lab, Xyz};
+pub use curve_set::{CurveSet, Curves};
+pub use grid::WavelengthGrid;
+pub use space::{Achieved, Mode, ResponseSpace, Target};
+pub use srgb::{EncodedSrgb, LinearSrgb};
