@@ -1,4 +1,5 @@
-//! The error types of the core: one small enum for curve files, one for everything else.
+//! The error types of the core: one small enum for curve files, one for images, one for
+//! everything else (which holds the other two).
 //!
 //! Each error is handled exactly once by the caller: the CLI prints it as one line on stderr, the
 //! explorer shows it in its status area. The `Display` text is that one line, so it names what is
@@ -119,6 +120,29 @@ impl fmt::Display for CurveFileError {
     }
 }
 
+/// Why an image could not be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ImageError {
+    /// The file could not be opened or decoded.
+    #[error("{file}: cannot read the image: {why}")]
+    Unreadable {
+        /// The path as given.
+        file: String,
+        /// What the decoder said.
+        why: String,
+    },
+    /// The image has no pixels.
+    #[error("{file}: the image is {width}×{height}: it has no pixels")]
+    Empty {
+        /// The path as given.
+        file: String,
+        /// The width the file states.
+        width: u32,
+        /// The height the file states.
+        height: u32,
+    },
+}
+
 /// Every other way a request to the core can be wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Error {
@@ -227,7 +251,7 @@ pub enum Error {
     },
     /// An image could not be opened or decoded, or has no pixels.
     #[error(transparent)]
-    Image(#[from] crate::core::image::linear::ImageError),
+    Image(#[from] ImageError),
 }
 
 impl Error {

@@ -13,10 +13,16 @@
 //! | [`solve`]    | the system, the paper's cycle, the exact solvers, constraints, the solver dispatcher, progress and cancel |
 //! | [`methods`]  | the reference methods, one module per author + year, and their common frame |
 //! | [`image`]    | the image engine: linear images, distinct colours, whole-image solves, regions, slices, the built-in scene |
-//! | [`export`]   | atomic files, spectral cubes (EXR, ENVI, CSV), slice PNGs |
+//! | [`export`]   | spectral cubes (EXR, ENVI, CSV), slice PNGs |
 //! | [`metamers`] | the metamer set: envelope, mismatch across viewings |
 //! | [`figure`]   | plots as data, and their SVG |
 //! | [`report`]   | error against run time, the stress suite and their tables and plots |
+//!
+//! Where this differs from DESIGN.md's tree, and why: atomic files ([`partial_file`]) sit beside
+//! [`error`] rather than in [`export`], because layers below `export` write files too (the Jakob
+//! table cache in [`methods`]); progress and cancel ([`solve::control`]) sit in [`solve`] because
+//! the envelope in [`metamers`] uses them without any image; one table per named choice
+//! ([`names`]) is shared by every layer that spells a choice.
 
 pub mod error;
 pub mod export;

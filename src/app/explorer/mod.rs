@@ -1,5 +1,10 @@
 //! The explorer: composes the panels, applies their commands between frames, and drains the
 //! background jobs. It draws nothing itself beyond the layout.
+//!
+//! | file | what it holds |
+//! |------|---------------|
+//! | `mod.rs` | the [`Explorer`]: start options, frame timing, the layout of the panels, polling jobs |
+//! | [`apply`](Explorer::apply) (`apply.rs`) | every command applied to the session |
 
 mod apply;
 

@@ -34,6 +34,14 @@
 //! beforehand in pixels to the plot area grown by a few pixels, so that the file carries only
 //! what can be seen and every coordinate in it is of the image's own size. Before that clip, a
 //! pixel coordinate farther than 1e9 px from the plot is clamped to 1e9 px.
+//!
+//! | file | what it holds |
+//! |------|---------------|
+//! | `svg_file.rs` | the document: grid, ticks, series, labels, legend |
+//! | `svg_file/layout.rs` | margins, ranges and the data-to-pixel mapping |
+//! | `svg_file/ticks.rs` | 1-2-5 and decade ticks, and their labels |
+//! | `svg_file/clip.rs` | segments and rings clipped to the plot area |
+//! | `svg_file/tests.rs` | the writer's tests (the document parsed back with the `svg` crate) |
 
 mod clip;
 mod layout;

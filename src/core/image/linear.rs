@@ -10,6 +10,7 @@
 //! bytes a pixel, not twelve, and is decoded through a 256-entry table when a pixel is read. That
 //! is what keeps browsing a 4096×2048 photo within a few times its decoded size.
 
+use crate::core::error::ImageError;
 use crate::core::spectra::srgb::{srgb_encode, LinearSrgb};
 use std::path::Path;
 
@@ -89,29 +90,6 @@ fn srgb16_table() -> &'static [f32] {
             .map(|v| crate::core::spectra::srgb::srgb_decode(v as f64 / 65535.0) as f32)
             .collect()
     })
-}
-
-/// Why an image could not be used.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ImageError {
-    /// The file could not be opened or decoded.
-    #[error("{file}: cannot read the image: {why}")]
-    Unreadable {
-        /// The path as given.
-        file: String,
-        /// What the decoder said.
-        why: String,
-    },
-    /// The image has no pixels.
-    #[error("{file}: the image is {width}×{height}: it has no pixels")]
-    Empty {
-        /// The path as given.
-        file: String,
-        /// The width the file states.
-        width: u32,
-        /// The height the file states.
-        height: u32,
-    },
 }
 
 impl LinearImage {

@@ -72,6 +72,13 @@
 //! preview has no place in the cube and is not written. The data file is renamed into place
 //! first, then the header, so a reader that finds the header finds its data; if the header's
 //! rename alone failed, the new `X.raw` would stay beside the old `X.hdr` (the error says so).
+//!
+//! | file | what it holds |
+//! |------|---------------|
+//! | `mod.rs` | the header, the block buffer and [`write_cube`], which picks the writer by extension |
+//! | `exr.rs` | the spectral OpenEXR writer |
+//! | `envi.rs` | the ENVI writer ([`envi_header_text`] and the band-sequential data) |
+//! | `tests/` | the round trips through independent readers, temporaries, cancel and refusals |
 
 use crate::core::error::{Error, Result};
 use std::path::{Path, PathBuf};

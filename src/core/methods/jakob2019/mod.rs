@@ -23,6 +23,12 @@
 //! itself (ρ ≡ 1 gives b = 0.99973 in this frame, so the best fit is ΔE₀₀ ≈ 5·10⁻³ away). The fit
 //! then returns the nearest spectrum it found with `converged = false`, its coefficients growing
 //! towards ±[`MAX_COEFFICIENT`] where the optimum lies at infinity.
+//!
+//! | file | what it holds |
+//! |------|---------------|
+//! | `fit.rs` | the sigmoid model and its Gauss–Newton fit per colour ([`Jakob2019Fit`]) |
+//! | `table.rs` | the 3×res³ coefficient table and its trilinear look-up ([`Jakob2019Table`]) |
+//! | `cache.rs` | the table's file in the cache folder: format, fingerprint, checksum |
 
 use crate::core::methods::Accuracy;
 

@@ -7,6 +7,13 @@
 //! Two kinds exist. *Sets* (non-negative, box, slope limit, band) have a feasible region and a
 //! [`Constraint::violation`] that is 0 inside it; `apply` maps any spectrum into the set. *Operators*
 //! (smoothing) reshape the spectrum and have no region, so their violation is always 0.
+//!
+//! | file | what it holds |
+//! |------|---------------|
+//! | `nonneg.rs`, `box_bound.rs`, `slope.rs`, `band.rs` | the sets: S ≥ 0, LO ≤ S ≤ HI, \|ΔS\| ≤ D, zero outside a band |
+//! | `smooth.rs` | the operator: a Gaussian blur |
+//! | `chain.rs` | constraints applied in order ([`Chain`]) |
+//! | `linear.rs` | a chain as linear inequalities, for the exact solvers and the envelope |
 
 mod band;
 mod box_bound;
