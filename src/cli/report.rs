@@ -181,7 +181,8 @@ pub(super) fn curves() -> Result<(), Error> {
     };
     section("response curves (--response):", RESPONSES);
     section("bases (--basis):", BASES);
-    section("constraints (--constraint, repeatable):", CONSTRAINT_FORMS);
+    let forms: Vec<(&str, &str)> = CONSTRAINT_FORMS.iter().map(|f| (f.form, f.help)).collect();
+    section("constraints (--constraint, repeatable):", &forms);
     section("illuminants (--mode reflectance:NAME):", ILLUMINANTS);
     section("reflectance sets:", REFLECTANCES);
     section("solvers (--solver):", &SolverKind::rows());

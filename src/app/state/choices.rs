@@ -1,6 +1,7 @@
 //! The explorer's editable settings, as the user chooses them, and their translation to core
 //! [`Settings`]. This is what persists between runs (serde).
 
+use crate::core::solve::constraint::ConstraintForm;
 use crate::core::solve::reconstruct::Settings;
 use crate::core::spectra::basis::BasisSpec;
 use serde::{Deserialize, Serialize};
@@ -78,26 +79,30 @@ impl ConstraintChoice {
         }
     }
 
-    /// A short name for menus.
-    pub fn kind_name(&self) -> &'static str {
+    /// The core's name of this kind (`nonneg`, `box`, …).
+    fn core_name(&self) -> &'static str {
         match self {
-            Self::NonNegative => "non-negative",
+            Self::NonNegative => "nonneg",
             Self::Box { .. } => "box",
-            Self::Slope { .. } => "slope limit",
+            Self::Slope { .. } => "slope",
             Self::Smooth { .. } => "smooth",
             Self::Band { .. } => "band",
         }
     }
 
+    /// The core's description of this kind ([`crate::core::solve::constraint::CONSTRAINT_FORMS`]).
+    fn form(&self) -> &'static ConstraintForm {
+        ConstraintForm::of(self.core_name()).expect("every kind has a form")
+    }
+
+    /// A short name for menus.
+    pub fn kind_name(&self) -> &'static str {
+        self.form().label
+    }
+
     /// What it does, for tooltips.
     pub fn help(&self) -> &'static str {
-        match self {
-            Self::NonNegative => "S(λ) ≥ 0: negative samples are set to 0 after every step (the paper's choice).",
-            Self::Box { .. } => "LO ≤ S(λ) ≤ HI: samples are clipped; [0, 1] is a physical reflectance.",
-            Self::Slope { .. } => "|S(λ[i+1]) − S(λ[i])| ≤ D per grid step: the mean of a forward and a backward clamping pass.",
-            Self::Smooth { .. } => "Gaussian blur of standard deviation σ nm. An operator, not a bound: the cycle usually settles slightly off the colour, and says so (stalled).",
-            Self::Band { .. } => "S(λ) = 0 outside LO–HI nm.",
-        }
+        self.form().help
     }
 }
 

@@ -62,29 +62,62 @@ pub trait Constraint: Debug + Send + Sync {
     }
 }
 
+/// One way to spell a constraint: the form [`parse_constraint`] reads, a short name for menus, and
+/// what it does (the CLI's `curves` list and the explorer's tooltips both read this).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ConstraintForm {
+    /// The spelling, with its parameters in capitals (`box:LO,HI`).
+    pub form: &'static str,
+    /// A short name for menus.
+    pub label: &'static str,
+    /// What it does, in a sentence.
+    pub help: &'static str,
+}
+
+impl ConstraintForm {
+    /// The name before the `:` (`box`).
+    pub fn name(&self) -> &'static str {
+        self.form.split(':').next().unwrap_or(self.form)
+    }
+
+    /// The form of the constraint called `name` (`box`, `slope`, …).
+    pub fn of(name: &str) -> Option<&'static ConstraintForm> {
+        CONSTRAINT_FORMS.iter().find(|f| f.name() == name)
+    }
+}
+
 /// The spellings [`parse_constraint`] accepts, with what each does.
-pub const CONSTRAINT_FORMS: &[(&str, &str)] = &[
-    (
-        "none",
-        "no constraint: the unconstrained cycle (minimum-norm solution)",
-    ),
-    (
-        "nonneg",
-        "S(λ) ≥ 0: negative samples set to 0 (the paper's choice)",
-    ),
-    (
-        "box:LO,HI",
-        "LO ≤ S(λ) ≤ HI: samples clipped (e.g. box:0,1 for reflectance)",
-    ),
-    (
-        "slope:D",
-        "|S(λᵢ₊₁) − S(λᵢ)| ≤ D per grid step: mean of a forward and a backward clamping pass",
-    ),
-    (
-        "smooth:SIGMA",
-        "Gaussian blur of standard deviation SIGMA nm (an operator, not a bound)",
-    ),
-    ("band:LO,HI", "S(λ) = 0 outside LO–HI nm"),
+pub const CONSTRAINT_FORMS: &[ConstraintForm] = &[
+    ConstraintForm {
+        form: "none",
+        label: "none",
+        help: "no constraint: the unconstrained cycle (minimum-norm solution)",
+    },
+    ConstraintForm {
+        form: "nonneg",
+        label: "non-negative",
+        help: "S(λ) ≥ 0: negative samples are set to 0 after every step (the paper's choice)",
+    },
+    ConstraintForm {
+        form: "box:LO,HI",
+        label: "box",
+        help: "LO ≤ S(λ) ≤ HI: samples are clipped; box:0,1 is a physical reflectance",
+    },
+    ConstraintForm {
+        form: "slope:D",
+        label: "slope limit",
+        help: "|S(λᵢ₊₁) − S(λᵢ)| ≤ D per grid step: the mean of a forward and a backward clamping pass",
+    },
+    ConstraintForm {
+        form: "smooth:SIGMA",
+        label: "smooth",
+        help: "Gaussian blur of standard deviation SIGMA nm. An operator, not a bound: the cycle usually settles slightly off the colour, and says so (stalled)",
+    },
+    ConstraintForm {
+        form: "band:LO,HI",
+        label: "band",
+        help: "S(λ) = 0 outside LO–HI nm",
+    },
 ];
 
 /// Reads one constraint from its spelling (see [`CONSTRAINT_FORMS`]); `none` gives `None`.
@@ -135,7 +168,7 @@ pub fn parse_constraint(spec: &str) -> Result<Option<Box<dyn Constraint>>> {
             Box::new(Band::new(v[0], v[1]).map_err(bad)?)
         }
         _ => {
-            let valid: Vec<&str> = CONSTRAINT_FORMS.iter().map(|(f, _)| *f).collect();
+            let valid: Vec<&str> = CONSTRAINT_FORMS.iter().map(|f| f.form).collect();
             return Err(bad(format!(
                 "unknown constraint; valid: {}",
                 valid.join(", ")
