@@ -1,4 +1,7 @@
 //! Tests of the command line: the `metamer` binary run as a user would, its output and exit codes.
 
+mod common;
+mod envelope;
 mod images;
 mod reconstruct;
+mod report;

@@ -3,7 +3,7 @@
 //! colour-science), ENVI, region CSV, cancel, NaN pixels and unwritable paths.
 
 use metamer::core::error::Error;
-use metamer::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
+use metamer::core::export::cube_export::export_cube;
 use metamer::core::export::slice_png::{
     write_slice_pngs, write_slice_pngs_within, Depth, SliceRequest,
 };
@@ -12,26 +12,25 @@ use metamer::core::image::engine::{solve_view, Reading};
 use metamer::core::image::linear::{LinearImage, PixelData};
 use metamer::core::image::pixel_target;
 use metamer::core::image::synthetic::{photo_like, photo_like_float};
-use metamer::core::image::PixelRect;
 use metamer::core::solve::Control;
 use metamer::core::solve::Status;
 use metamer::core::solve::{reconstruct, Settings, Setup};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
-fn no_cancel() -> &'static AtomicBool {
+pub(super) fn no_cancel() -> &'static AtomicBool {
     static NO: AtomicBool = AtomicBool::new(false);
     &NO
 }
 
-fn control() -> Control<'static> {
+pub(super) fn control() -> Control<'static> {
     Control {
         cancel: no_cancel(),
         progress: &|_| {},
     }
 }
 
-fn setup_with(constraints: &[&str], eps: Option<f64>) -> Setup {
+pub(super) fn setup_with(constraints: &[&str], eps: Option<f64>) -> Setup {
     Settings {
         constraints: constraints.iter().map(|s| s.to_string()).collect(),
         eps,
@@ -42,7 +41,7 @@ fn setup_with(constraints: &[&str], eps: Option<f64>) -> Setup {
     .unwrap()
 }
 
-fn fresh_dir(name: &str) -> PathBuf {
+pub(super) fn fresh_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("metamer-export-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
@@ -50,7 +49,7 @@ fn fresh_dir(name: &str) -> PathBuf {
 }
 
 /// The spectrum one pixel gets when solved on its own.
-fn alone(setup: &Setup, image: &LinearImage, i: usize) -> Vec<f64> {
+pub(super) fn alone(setup: &Setup, image: &LinearImage, i: usize) -> Vec<f64> {
     reconstruct(&pixel_target(&setup.space, image.linear(i)), setup)
         .unwrap()
         .values
@@ -307,241 +306,6 @@ fn cancel_and_unwritable_folders_leave_nothing() {
     let e = export_cube(&setup, &image, &file.join("c.exr"), &control()).unwrap_err();
     assert!(matches!(e, Error::Write { .. }), "{e}");
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
-}
-
-/// The spectral channels of an EXR by wavelength, and its R, G, B channels.
-/// An EXR read back: bands by wavelength, the R, G, B planes, and the attributes as text.
-type ExrParts = (Vec<(f64, Vec<f32>)>, [Vec<f32>; 3], Vec<(String, String)>);
-
-fn read_exr(path: &Path) -> ExrParts {
-    use exr::prelude::*;
-    let image = read_all_flat_layers_from_file(path).unwrap();
-    let layer = &image.layer_data[0];
-    let mut bands = Vec::new();
-    let mut rgb: [Vec<f32>; 3] = Default::default();
-    for ch in &layer.channel_data.list {
-        let name = ch.name.to_string();
-        let FlatSamples::F32(v) = &ch.sample_data else {
-            panic!("{name} not float")
-        };
-        match name.as_str() {
-            "R" => rgb[0] = v.clone(),
-            "G" => rgb[1] = v.clone(),
-            "B" => rgb[2] = v.clone(),
-            _ => {
-                let nm = name
-                    .split_once('.')
-                    .unwrap()
-                    .1
-                    .trim_end_matches("nm")
-                    .replace(',', ".");
-                bands.push((nm.parse::<f64>().unwrap(), v.clone()));
-            }
-        }
-    }
-    bands.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let attrs = image
-        .attributes
-        .other
-        .iter()
-        .chain(&layer.attributes.other)
-        .map(|(k, v)| (k.to_string(), format!("{v:?}")))
-        .collect();
-    (bands, rgb, attrs)
-}
-
-#[test]
-fn the_exr_cube_integrates_back_to_the_image_colours() {
-    let image = photo_like(24, 40, 6, 9);
-    let setup = setup_with(&["nonneg"], None);
-    let dir = fresh_dir("exr");
-    let path = dir.join("cube.exr");
-    let done = export_cube(&setup, &image, &path, &control()).unwrap();
-    assert_eq!(done.counts.converged, image.len());
-    let (bands, rgb, attrs) = read_exr(&path);
-    assert_eq!(bands.len(), 81);
-    assert_eq!(bands[0].0, 380.0);
-    assert!(
-        attrs
-            .iter()
-            .any(|(k, v)| k == "spectralLayoutVersion" && v.contains("1.0")),
-        "{attrs:?}"
-    );
-    assert!(attrs.iter().any(|(k, _)| k == "emissiveUnits"));
-    let mut worst = 0.0f64;
-    for i in 0..image.len() {
-        let s: Vec<f64> = bands.iter().map(|(_, v)| v[i] as f64).collect();
-        let colour = image.linear(i);
-        let target = pixel_target(&setup.space, colour);
-        let de = setup.space.delta_e(&target.0, &setup.space.achieved(&s).0);
-        worst = worst.max(de);
-        for c in 0..3 {
-            assert_eq!(rgb[c][i], colour[c]);
-        }
-    }
-    assert!(worst < 0.01, "ΔE2000 up to {worst}");
-}
-
-#[test]
-fn reflectance_cubes_use_t_channels_and_envi_matches_the_exr() {
-    let image = photo_like(20, 18, 6, 4);
-    let setup = Settings {
-        mode: "reflectance:d65".into(),
-        constraints: vec!["box:0,1".into()],
-        ..Settings::default()
-    }
-    .prepare()
-    .unwrap();
-    let dir = fresh_dir("envi");
-    export_cube(&setup, &image, &dir.join("c.exr"), &control()).unwrap();
-    export_cube(&setup, &image, &dir.join("c.hdr"), &control()).unwrap();
-    let (bands, _, attrs) = read_exr(&dir.join("c.exr"));
-    assert!(!attrs.iter().any(|(k, _)| k == "emissiveUnits"));
-    let names: Vec<String> = exr::prelude::read_all_flat_layers_from_file(dir.join("c.exr"))
-        .unwrap()
-        .layer_data[0]
-        .channel_data
-        .list
-        .iter()
-        .map(|c| c.name.to_string())
-        .collect();
-    assert!(names.contains(&"T.550,000000nm".to_string()), "{names:?}");
-    let header = std::fs::read_to_string(dir.join("c.hdr")).unwrap();
-    assert!(
-        header.contains("interleave = bsq")
-            && header.contains("bands = 81")
-            && header.contains("samples = 20")
-            && header.contains("lines = 18"),
-        "{header}"
-    );
-    let raw = std::fs::read(dir.join("c.raw")).unwrap();
-    assert_eq!(raw.len(), 20 * 18 * 81 * 4);
-    for (b, (_, v)) in bands.iter().enumerate() {
-        for (i, want) in v.iter().enumerate() {
-            let o = (b * image.len() + i) * 4;
-            let x = f32::from_le_bytes(raw[o..o + 4].try_into().unwrap());
-            assert_eq!(x, *want, "band {b} pixel {i}");
-            assert!((0.0..=1.0).contains(&x));
-        }
-    }
-}
-
-#[test]
-fn region_csv_has_a_column_per_pixel() {
-    let image = photo_like(30, 10, 6, 2);
-    let setup = setup_with(&["nonneg"], None);
-    let (cols, invalid) = region_spectra(
-        &setup,
-        &image,
-        PixelRect {
-            x: 28,
-            y: 8,
-            width: 5,
-            height: 5,
-        },
-        &control(),
-    )
-    .unwrap();
-    assert_eq!(invalid, 0);
-    assert_eq!(cols.len(), 2 * 2, "clipped to the image");
-    assert_eq!(cols[1].0, "x29_y8");
-    let want = alone(&setup, &image, 8 * 30 + 29);
-    for (a, b) in cols[1].1.iter().zip(&want) {
-        assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-9));
-    }
-    let dir = fresh_dir("csv");
-    let path = dir.join("region.csv");
-    write_spectra_csv(&path, &setup.settings.grid.wavelengths_nm(), &cols).unwrap();
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(
-        lines.next().unwrap(),
-        "wavelength_nm,x28_y8,x29_y8,x28_y9,x29_y9"
-    );
-    assert_eq!(lines.count(), 81);
-    let e = region_spectra(
-        &setup,
-        &image,
-        PixelRect {
-            x: 40,
-            y: 0,
-            width: 2,
-            height: 2,
-        },
-        &control(),
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("outside the 30×10 image"), "{e}");
-}
-
-/// colour-science's reader (through OpenImageIO) sees the values we wrote. `.ci/run` installs it
-/// and sets METAMER_REQUIRE_COLOUR=1, which makes a missing reader a failure rather than a skip.
-#[test]
-fn colour_science_reads_the_exr_back() {
-    let have = std::process::Command::new("python3")
-        .args(["-c", "import colour, OpenImageIO"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !have {
-        assert!(
-            std::env::var_os("METAMER_REQUIRE_COLOUR").is_none(),
-            "colour-science and OpenImageIO are required (METAMER_REQUIRE_COLOUR is set)"
-        );
-        eprintln!("skipped: python3 with colour-science and OpenImageIO is not installed");
-        return;
-    }
-    let image = photo_like_float(9, 5, 1);
-    for (mode, constraint, component) in [
-        ("emission", "nonneg", "S0"),
-        ("reflectance:d65", "box:0,1", "T"),
-    ] {
-        let setup = Settings {
-            mode: mode.into(),
-            constraints: vec![constraint.into()],
-            ..Settings::default()
-        }
-        .prepare()
-        .unwrap();
-        let dir = fresh_dir(&format!("colour-{component}"));
-        let path = dir.join("cube.exr");
-        export_cube(&setup, &image, &path, &control()).unwrap();
-        let json = dir.join("cube.json");
-        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/read_exr_colour.py");
-        let o = std::process::Command::new("python3")
-            .arg(script)
-            .arg(&path)
-            .arg(&json)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-        assert_eq!(v["component"], component);
-        assert_eq!(
-            (v["width"].as_u64(), v["height"].as_u64()),
-            (Some(9), Some(5))
-        );
-        let wl: Vec<f64> = v["wavelengths_nm"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_f64().unwrap())
-            .collect();
-        assert_eq!(wl, setup.settings.grid.wavelengths_nm());
-        let (bands, _, _) = read_exr(&path);
-        for y in 0..5 {
-            for x in 0..9 {
-                for (b, (_, plane)) in bands.iter().enumerate() {
-                    let theirs = v["values"][y][x][b].as_f64().unwrap();
-                    assert_eq!(
-                        theirs as f32,
-                        plane[y * 9 + x],
-                        "{component} ({x}, {y}) band {b}"
-                    );
-                }
-            }
-        }
-    }
 }
 
 #[test]

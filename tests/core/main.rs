@@ -3,6 +3,7 @@
 mod colorchecker;
 mod constraints;
 mod csv_files;
+mod cube_export;
 mod delta_e;
 mod envelope;
 mod errors;

@@ -5,5 +5,6 @@
 
 mod common;
 mod explore;
+mod exports;
 mod metamers;
 mod snapshots;
