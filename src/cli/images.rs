@@ -14,7 +14,7 @@ pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
     let depth = Depth::parse(args.bits)?;
     check_wavelengths(&setup, &args.wavelengths)?;
     let started = std::time::Instant::now();
-    let image = load_image(&args.image)?;
+    let image = LinearImage::load(&args.image)?;
     let done = with_progress(args.quiet, "slices", |control| {
         write_slice_pngs(
             &setup,
@@ -77,7 +77,7 @@ pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
         (true, true) => {}
     }
     let started = std::time::Instant::now();
-    let image = load_image(&args.image)?;
+    let image = LinearImage::load(&args.image)?;
     if let Some(rect) = rect {
         let (columns, invalid) = with_progress(args.quiet, "cube", |control| {
             region_spectra(&setup, &image, rect, control)
@@ -145,11 +145,6 @@ fn with_progress<T>(quiet: bool, what: &str, work: impl FnOnce(&Control) -> T) -
     let out = work(&control);
     bar.finish_and_clear();
     out
-}
-
-/// Loads an image for a headless command, as one-line errors.
-fn load_image(path: &std::path::Path) -> Result<LinearImage, Error> {
-    Ok(LinearImage::load(path)?)
 }
 
 /// The line about pixels that could not be targets, if any.

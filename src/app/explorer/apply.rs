@@ -5,7 +5,7 @@ use super::Explorer;
 use crate::app::jobs::job::Job;
 use crate::app::state::command::Command;
 use crate::app::state::session::Selection;
-use crate::app::state::session_file::SessionFile;
+use crate::app::state::session_file::{SavedSelection, SessionFile};
 use crate::core::figure::data::Figure;
 use crate::core::image::linear::LinearImage;
 use std::path::PathBuf;
@@ -264,8 +264,8 @@ impl Explorer {
             })
         });
         self.apply(Command::SettingsChanged);
-        match (file.selection, file.region()) {
-            (crate::app::state::session_file::SavedSelection::Pixel { x, y }, _) => {
+        match file.selection {
+            SavedSelection::Pixel { x, y } => {
                 let s = &self.session;
                 if x < s.image.width && y < s.image.height {
                     self.apply(Command::Pick { x, y });
@@ -275,8 +275,8 @@ impl Explorer {
                     ));
                 }
             }
-            (_, Some(rect)) => self.apply(Command::SelectRegion(rect)),
-            _ => {}
+            SavedSelection::Region(rect) => self.apply(Command::SelectRegion(rect)),
+            SavedSelection::None => {}
         }
         if !self.session.notice.as_ref().is_some_and(|n| n.error) {
             self.session.info("session opened");

@@ -1,6 +1,6 @@
 //! The display copy of an image: sRGB-encoded 8-bit, downsampled by a whole factor when it is
-//! larger than a texture may be. Made once per loaded image (off the UI thread) and kept in the
-//! session beside the linear image the solver reads.
+//! larger than a texture may be. Made once per image (in the loading job for a file; for the small
+//! built-in scene, when it is switched to) and kept in the session beside the linear image the solver reads.
 
 use crate::core::image::linear::LinearImage;
 use egui::ColorImage;

@@ -103,14 +103,6 @@ impl SessionFile {
             }),
         }
     }
-
-    /// The region of a saved region selection.
-    pub fn region(&self) -> Option<PixelRect> {
-        match self.selection {
-            SavedSelection::Region(r) => Some(r),
-            _ => None,
-        }
-    }
 }
 
 /// Writes `file` as pretty JSON at `path`, with its image path as [`stored_image_path`] gives it.
