@@ -226,6 +226,13 @@ pub enum Error {
         /// What is wrong with it.
         why: String,
     },
+    /// A target so large that its spectrum overflows f64 even after the solver's internal scaling.
+    #[error("a target of magnitude {magnitude:e} gives a spectrum beyond the range of 64-bit floats: scale the target down")]
+    Unrepresentable {
+        /// The largest |component| of the target.
+        magnitude: f64,
+    },
+
     /// Any other argument out of its range.
     #[error("{0}")]
     BadArgument(String),

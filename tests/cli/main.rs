@@ -5,3 +5,4 @@ mod envelope;
 mod images;
 mod reconstruct;
 mod report;
+mod trust;

@@ -7,6 +7,7 @@ mod cube_export;
 mod delta_e;
 mod envelope;
 mod errors;
+mod extreme_scales;
 mod image_export;
 mod image_work;
 mod min_norm;

@@ -22,6 +22,9 @@
 
 use crate::core::error::{Error, Result};
 use crate::core::names::{Choice, Named};
+use crate::core::solve::scale::{
+    max_abs, scale_of, scaled_settings, scaled_target, unscale, NORMAL_EXPONENT,
+};
 use crate::core::solve::system::{Reachability, System};
 use crate::core::spectra::grid::{integrate, integrate_rows, MAX_FUSED_CHANNELS};
 use crate::core::spectra::space::{Achieved, Target};
@@ -290,9 +293,21 @@ impl System {
         Run::start(self, target, settings)
     }
 
-    /// Runs the cycle toward `target` to its end.
+    /// Runs the cycle toward `target` to its end; a target of extreme magnitude is solved scaled
+    /// into the normal range ([`crate::core::solve::scale`]).
     pub fn solve(&self, target: &Target, settings: &SolverSettings) -> Result<Solution> {
-        Ok(self.run(target, settings)?.finish())
+        target.validate()?;
+        match scale_of(target) {
+            None => Ok(self.run(target, settings)?.finish()),
+            Some(s) => {
+                let threshold = settings.tolerance.threshold(target.norm());
+                let scaled = self
+                    .scaled(s)
+                    .run(&scaled_target(target, s), &scaled_settings(settings, s))?
+                    .finish();
+                unscale(scaled, s, target, self, threshold)
+            }
+        }
     }
 }
 
@@ -307,6 +322,14 @@ impl<S: Borrow<System>> Run<S> {
     fn start(system: S, target: &Target, settings: &SolverSettings) -> Result<Self> {
         target.validate()?;
         settings.validate()?;
+        if scale_of(target).is_some() {
+            // (Its squares would overflow or underflow; `System::solve` scales it first.)
+            return Err(Error::BadArgument(format!(
+                "a target of magnitude {:e} is outside the range a step-by-step run takes \
+                 (2^±{NORMAL_EXPONENT}); solve it whole, which scales it",
+                max_abs(&target.0)
+            )));
+        }
         let channels = system.borrow().channels();
         let samples = system.borrow().samples();
         if target.0.len() != channels {

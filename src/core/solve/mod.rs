@@ -8,6 +8,7 @@
 //! | [`dual_newton`] | the minimum-norm spectrum under bounds, by Newton's method on the dual |
 //! | [`constraint`] | the constraints applied after each step, and their chains |
 //! | [`reconstruct`] | the dispatcher: settings → setup → the chosen solver |
+//! | [`scale`] | targets of extreme magnitude solved in the normal range (exact power-of-two scaling) |
 //! | [`record`] | the record `reconstruct` prints per colour, as a type |
 //! | [`control`] | progress and cancel for long work |
 
@@ -18,6 +19,7 @@ pub mod cycle;
 pub mod dual_newton;
 pub mod reconstruct;
 pub mod record;
+pub mod scale;
 pub mod system;
 
 // The group's entry points, so callers (the CLI, the tests) need not know which file holds them.

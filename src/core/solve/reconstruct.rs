@@ -8,6 +8,7 @@ use crate::core::solve::bvls::{bvls, distance_lower_bound};
 use crate::core::solve::constraint::Chain;
 use crate::core::solve::cycle::{ChannelOrder, Solution, SolverSettings, Status, Tolerance};
 use crate::core::solve::dual_newton::dual_newton;
+use crate::core::solve::scale::{scale_of, scaled_settings, scaled_target, unscale};
 use crate::core::solve::system::{Reachability, System};
 use crate::core::spectra::basis::BasisSpec;
 use crate::core::spectra::grid::WavelengthGrid;
@@ -152,7 +153,20 @@ impl Settings {
 }
 
 /// Reconstructs a spectrum for `target` with the solver `setup` names.
+/// A target of extreme magnitude is solved scaled into the normal range, by either solver
+/// ([`crate::core::solve::scale`]).
 pub fn reconstruct(target: &Target, setup: &Setup) -> Result<Solution> {
+    target.validate()?;
+    if let (SolverKind::Newton, Some(s)) = (setup.kind, scale_of(target)) {
+        let threshold = setup.solver.tolerance.threshold(target.norm());
+        let scaled = Setup {
+            system: setup.system.scaled(s),
+            solver: scaled_settings(&setup.solver, s),
+            ..setup.clone()
+        };
+        let solution = solve_newton(&scaled_target(target, s), &scaled)?;
+        return unscale(solution, s, target, &setup.system, threshold);
+    }
     match setup.kind {
         SolverKind::Cycle | SolverKind::CycleSor => setup.system.solve(target, &setup.solver),
         SolverKind::Newton => solve_newton(target, setup),

@@ -72,7 +72,6 @@ impl SolutionRecord {
 }
 
 /// What the user should know about how the settings were read (e.g. curves resampled).
-/// What the user should know about how the settings were read (e.g. curves resampled).
 pub fn setup_notes(setup: &Setup) -> Vec<String> {
     let grid = &setup.settings.grid;
     let mut notes = Vec::new();

@@ -64,11 +64,19 @@ pub fn delta_e_2000(lab1: Lab, lab2: Lab) -> f64 {
     let [l1, a1, b1] = lab1.0;
     let [l2, a2, b2] = lab2.0;
     let pow7 = |x: f64| x.powi(7);
-    let twenty_five_7 = pow7(25.0);
+    // c⁷ / (c⁷ + 25⁷), written as 1 / (1 + (25/c)⁷), which neither overflows for a huge chroma nor
+    // divides 0 by 0 for black.
+    let seventh = |c: f64| {
+        if c == 0.0 {
+            0.0
+        } else {
+            1.0 / (1.0 + pow7(25.0 / c))
+        }
+    };
 
     // (2)–(5): chroma-dependent stretch of a*.
     let c_bar = ((a1.hypot(b1)) + (a2.hypot(b2))) / 2.0;
-    let g = 0.5 * (1.0 - (pow7(c_bar) / (pow7(c_bar) + twenty_five_7)).sqrt());
+    let g = 0.5 * (1.0 - seventh(c_bar).sqrt());
     let a1p = (1.0 + g) * a1;
     let a2p = (1.0 + g) * a2;
     let c1p = a1p.hypot(b1);
@@ -125,7 +133,7 @@ pub fn delta_e_2000(lab1: Lab, lab2: Lab) -> f64 {
         + 0.32 * (3.0 * hbp + 6.0).to_radians().cos()
         - 0.20 * (4.0 * hbp - 63.0).to_radians().cos();
     let d_theta = 30.0 * (-((hbp - 275.0) / 25.0).powi(2)).exp();
-    let rc = 2.0 * (pow7(cbp) / (pow7(cbp) + twenty_five_7)).sqrt();
+    let rc = 2.0 * seventh(cbp).sqrt();
     let lm50 = (lbp - 50.0).powi(2);
     let sl = 1.0 + 0.015 * lm50 / (20.0 + lm50).sqrt();
     let sc = 1.0 + 0.045 * cbp;

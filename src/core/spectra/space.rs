@@ -91,20 +91,26 @@ impl Target {
         }
     }
 
-    /// The Euclidean norm ‖t‖.
+    /// The Euclidean norm ‖t‖ ([`euclidean`]: no overflow for any finite target).
     pub fn norm(&self) -> f64 {
-        self.0.iter().map(|v| v * v).sum::<f64>().sqrt()
+        euclidean(self.0.iter().copied())
     }
 
-    /// ‖t − achieved‖, the residual every solver reports.
+    /// ‖t − achieved‖, the residual every solver reports ([`euclidean`]).
     pub fn distance(&self, achieved: &Achieved) -> f64 {
-        self.0
-            .iter()
-            .zip(&achieved.0)
-            .map(|(t, a)| (t - a) * (t - a))
-            .sum::<f64>()
-            .sqrt()
+        euclidean(self.0.iter().zip(&achieved.0).map(|(t, a)| t - a))
     }
+}
+
+/// The Euclidean norm √Σvᵢ², computed as m·√Σ(vᵢ/m)² with m = max |vᵢ|, so that the squares
+/// neither overflow (a component of 1e200) nor underflow (1e-300): finite for any finite input.
+pub fn euclidean(values: impl Iterator<Item = f64> + Clone) -> f64 {
+    let m = values.clone().fold(0.0f64, |m, v| m.max(v.abs()));
+    if m == 0.0 || !m.is_finite() {
+        // (0 for black; NaN or ∞ pass through as themselves.)
+        return if m.is_nan() { f64::NAN } else { m };
+    }
+    m * values.map(|v| (v / m) * (v / m)).sum::<f64>().sqrt()
 }
 
 /// The stated map from XYZ into a response space (module doc).
@@ -269,11 +275,20 @@ impl ResponseSpace {
         Xyz([v[0], v[1], v[2]])
     }
 
-    /// ΔE₀₀ between two colours of this space, both taken to XYZ by M⁺ and to CIELAB against [`ResponseSpace::white`].
+    /// ΔE₀₀ between two colours of this space, both taken to XYZ by M⁺ and to CIELAB against
+    /// [`ResponseSpace::white`]. CIELAB is defined for colours no brighter than its white, and
+    /// CIEDE2000's weights are not scale-free (a 1e-7 relative error reads ΔE 44 at Y = 1e200):
+    /// when `a` is brighter than the white, both colours are first divided by Y_a / Y_white, so
+    /// the difference is judged as it would be with `a` seen as the white's luminance.
     pub fn delta_e(&self, a: &[f64], b: &[f64]) -> f64 {
-        let la = self.xyz_of(a).to_lab(self.white);
-        let lb = self.xyz_of(b).to_lab(self.white);
-        delta_e_2000(la, lb)
+        let (mut xa, mut xb) = (self.xyz_of(a).0, self.xyz_of(b).0);
+        let bright = xa[1] / self.white.0[1];
+        if bright > 1.0 && bright.is_finite() {
+            xa.iter_mut()
+                .chain(xb.iter_mut())
+                .for_each(|v| *v /= bright);
+        }
+        delta_e_2000(Xyz(xa).to_lab(self.white), Xyz(xb).to_lab(self.white))
     }
 }
 

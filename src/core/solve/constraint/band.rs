@@ -2,6 +2,7 @@
 
 use super::{Constraint, LinearRegion};
 use crate::core::spectra::grid::WavelengthGrid;
+use std::sync::Arc;
 
 /// Zeroes every sample whose wavelength lies outside [lo_nm, hi_nm].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,6 +29,10 @@ impl Band {
 }
 
 impl Constraint for Band {
+    fn scaled(&self, _factor: f64) -> Arc<dyn Constraint> {
+        Arc::new(*self)
+    }
+
     fn spec(&self) -> String {
         format!("band:{},{}", self.lo_nm, self.hi_nm)
     }

@@ -2,6 +2,7 @@
 
 use super::Constraint;
 use crate::core::spectra::grid::WavelengthGrid;
+use std::sync::Arc;
 
 /// Clips every sample into [lo, hi] (the Euclidean projection onto the box).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,6 +35,13 @@ impl BoxBound {
 }
 
 impl Constraint for BoxBound {
+    fn scaled(&self, factor: f64) -> Arc<dyn Constraint> {
+        Arc::new(Self {
+            lo: self.lo * factor,
+            hi: self.hi * factor,
+        })
+    }
+
     fn spec(&self) -> String {
         format!("box:{},{}", self.lo, self.hi)
     }

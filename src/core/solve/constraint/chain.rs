@@ -45,6 +45,13 @@ impl Chain {
         Ok(Self { links })
     }
 
+    /// The chain for spectra multiplied by `factor` > 0 ([`Constraint::scaled`], link by link).
+    pub fn scaled(&self, factor: f64) -> Self {
+        Self {
+            links: self.links.iter().map(|c| c.scaled(factor)).collect(),
+        }
+    }
+
     /// The constraints in order.
     pub fn links(&self) -> &[Arc<dyn Constraint>] {
         &self.links

@@ -34,6 +34,7 @@ pub use smooth::Smooth;
 use crate::core::error::{Error, Result};
 use crate::core::spectra::grid::WavelengthGrid;
 use std::fmt::Debug;
+use std::sync::Arc;
 
 /// A step that moves a spectrum toward what is physically allowed or plausible.
 pub trait Constraint: Debug + Send + Sync {
@@ -48,6 +49,11 @@ pub trait Constraint: Debug + Send + Sync {
     fn bounds(&self) -> Option<(f64, f64)> {
         None
     }
+    /// The same constraint for spectra multiplied by `factor` > 0: S is allowed exactly when
+    /// factor·S is allowed by the scaled one. Bounds and slope limits scale with the spectrum;
+    /// S ≥ 0, bands and smoothing are homogeneous and come back unchanged. (The solvers scale a
+    /// target of extreme magnitude into the normal range and the problem with it.)
+    fn scaled(&self, factor: f64) -> Arc<dyn Constraint>;
     /// For a set constraint, intersects `region` with its set and returns `true`; `false` for an
     /// operator (smoothing), which has no set to write as linear inequalities. By default the
     /// plain [`Constraint::bounds`] at every sample, if there are any.

@@ -2,12 +2,17 @@
 
 use super::Constraint;
 use crate::core::spectra::grid::WavelengthGrid;
+use std::sync::Arc;
 
 /// Sets every negative sample to 0 (the Euclidean projection onto the non-negative orthant).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NonNegative;
 
 impl Constraint for NonNegative {
+    fn scaled(&self, _factor: f64) -> Arc<dyn Constraint> {
+        Arc::new(*self)
+    }
+
     fn spec(&self) -> String {
         "nonneg".into()
     }

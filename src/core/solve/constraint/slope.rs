@@ -8,6 +8,7 @@
 
 use super::{Constraint, LinearRegion};
 use crate::core::spectra::grid::WavelengthGrid;
+use std::sync::Arc;
 
 /// Limits the difference between neighbouring samples to `max_step` (in the spectrum's units per grid step).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,6 +27,12 @@ impl SlopeLimit {
 }
 
 impl Constraint for SlopeLimit {
+    fn scaled(&self, factor: f64) -> Arc<dyn Constraint> {
+        Arc::new(Self {
+            max_step: self.max_step * factor,
+        })
+    }
+
     fn spec(&self) -> String {
         format!("slope:{}", self.max_step)
     }

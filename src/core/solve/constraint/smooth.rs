@@ -9,6 +9,7 @@
 
 use super::Constraint;
 use crate::core::spectra::grid::WavelengthGrid;
+use std::sync::Arc;
 
 /// A Gaussian blur of standard deviation `sigma_nm`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,6 +28,10 @@ impl Smooth {
 }
 
 impl Constraint for Smooth {
+    fn scaled(&self, _factor: f64) -> Arc<dyn Constraint> {
+        Arc::new(*self)
+    }
+
     fn spec(&self) -> String {
         format!("smooth:{}", self.sigma_nm)
     }

@@ -1,0 +1,100 @@
+//! Targets of extreme magnitude, solved in the normal range of f64.
+//!
+//! The solvers sum squares: a target of 1e200 overflows ‖t‖² (1e400 > f64::MAX) and one of
+//! 1e-300 underflows it to 0, so either would "converge" at step 0. But the problem is
+//! homogeneous under a joint scaling: S satisfies A·S = t inside the constraint C exactly when
+//! S/s satisfies A·(S/s) = t/s inside C/s (bounds and slope limits divided by s,
+//! [`crate::core::solve::constraint::Constraint::scaled`]), with the tolerance's absolute part
+//! divided by s too. With s a power of two every division is exact, so the scaled problem is the
+//! same problem, bit for bit. A target whose largest |component| lies outside [2⁻¹⁰⁰, 2¹⁰⁰] is
+//! therefore solved as t/s with s = 2^⌊log₂ max|tᵢ|⌋; the spectrum is multiplied back by s, and
+//! its colour, residual and status are recomputed from that spectrum against the original target.
+//! A spectrum that overflows f64 when multiplied back is refused ([`Error::Unrepresentable`]).
+
+use crate::core::error::{Error, Result};
+use crate::core::solve::cycle::{Solution, SolverSettings, Status};
+use crate::core::solve::system::{Reachability, System};
+use crate::core::spectra::space::{Achieved, Target};
+
+/// Targets whose largest |component| is within 2^±this are solved as they are.
+pub const NORMAL_EXPONENT: i32 = 100;
+
+/// The power of two s that brings `target` into the normal range, or `None` when it is in range
+/// already (or black, or not finite: those are the callers' errors to report).
+pub fn scale_of(target: &Target) -> Option<f64> {
+    let m = max_abs(&target.0);
+    if m == 0.0 || !m.is_finite() {
+        return None;
+    }
+    let e = m.log2().floor() as i32;
+    (e.abs() > NORMAL_EXPONENT).then(|| 2f64.powi(e))
+}
+
+/// max |vᵢ|.
+pub fn max_abs(values: &[f64]) -> f64 {
+    values.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
+/// `target` / s.
+pub fn scaled_target(target: &Target, s: f64) -> Target {
+    Target(target.0.iter().map(|v| v / s).collect())
+}
+
+/// The solver settings for the scaled problem: the absolute tolerance divided by s (the relative
+/// one is scale-free).
+pub fn scaled_settings(settings: &SolverSettings, s: f64) -> SolverSettings {
+    let mut out = *settings;
+    out.tolerance.abs = settings.tolerance.abs.map(|a| a / s);
+    out
+}
+
+impl System {
+    /// The same system for spectra divided by s: the constraint divided by s, curves unchanged.
+    pub fn scaled(&self, s: f64) -> System {
+        System {
+            constraint: self.constraint.scaled(1.0 / s),
+            ..self.clone()
+        }
+    }
+}
+
+/// Takes a solution of the problem scaled by 1/s back to `target`: the spectrum (and the
+/// reachability's colours and spectrum) multiplied by s, the colour and residual recomputed with
+/// `system`'s curves, and `converged` kept only when the recomputed residual holds.
+pub fn unscale(
+    mut solution: Solution,
+    s: f64,
+    target: &Target,
+    system: &System,
+    threshold: f64,
+) -> Result<Solution> {
+    solution.values.iter_mut().for_each(|v| *v *= s);
+    if solution.values.iter().any(|v| !v.is_finite()) {
+        return Err(Error::Unrepresentable {
+            magnitude: max_abs(&target.0),
+        });
+    }
+    let achieved = Achieved(system.response.response(&solution.values));
+    let residual = target.distance(&achieved);
+    if !residual.is_finite() {
+        return Err(Error::Unrepresentable {
+            magnitude: max_abs(&target.0),
+        });
+    }
+    if solution.status == Status::Converged && residual > threshold {
+        solution.status = Status::Stalled;
+    }
+    solution.reachability = solution.reachability.map(|r| Reachability {
+        nearest: r.nearest.iter().map(|v| v * s).collect(),
+        distance: r.distance * s,
+        distance_lower_bound: r.distance_lower_bound * s,
+        spectrum: r.spectrum.iter().map(|v| v * s).collect(),
+    });
+    Ok(Solution {
+        target: target.clone(),
+        achieved,
+        residual,
+        threshold,
+        ..solution
+    })
+}

@@ -1,0 +1,89 @@
+//! Targets of extreme magnitude (1e-300 … 1e300) end honestly: a finite residual, a status that
+//! the recomputed residual bears out, and a ΔE that is a number.
+
+use metamer::core::solve::{reconstruct, Settings, Status};
+use metamer::core::spectra::Target;
+
+fn settings(constraints: &[&str], mode: &str, solver: &str) -> Settings {
+    Settings {
+        constraints: constraints.iter().map(|s| s.to_string()).collect(),
+        mode: mode.into(),
+        solver: solver.into(),
+        ..Settings::default()
+    }
+}
+
+/// Every scale from 1e-300 to 1e300, in steps of 1e50 (both ends included).
+fn scales() -> impl Iterator<Item = f64> {
+    (-6..=6).map(|e| 10f64.powi(50 * e))
+}
+
+#[test]
+fn huge_and_tiny_grey_targets_converge_with_finite_residuals_under_homogeneous_constraints() {
+    for (constraints, solver) in [
+        (&["none"][..], "cycle"),
+        (&["nonneg"][..], "cycle"),
+        (&["nonneg"][..], "newton"),
+        (&["nonneg"][..], "cycle-sor"),
+    ] {
+        let setup = settings(constraints, "emission", solver).prepare().unwrap();
+        for scale in scales() {
+            let t = Target(vec![0.3 * scale, 0.4 * scale, 0.5 * scale]);
+            let s = reconstruct(&t, &setup).unwrap();
+            let what = format!("{constraints:?} {solver} at {scale:e}");
+            assert!(s.residual.is_finite(), "{what}: residual {}", s.residual);
+            assert!(s.values.iter().all(|v| v.is_finite()), "{what}");
+            assert_eq!(s.status, Status::Converged, "{what}: {:?}", s.status);
+            // The status rests on the recomputed residual, relative to the target.
+            assert!(s.residual <= 1e-6 * t.norm(), "{what}: {}", s.residual);
+            // (Newton counts its iterations after the first solve, which is already exact here.)
+            assert!(s.steps > 0 || solver == "newton", "{what}: no step taken");
+            let de = setup.space.delta_e(&t.0, &s.achieved.0);
+            assert!(de.is_finite() && de < 0.01, "{what}: ΔE {de}");
+        }
+    }
+}
+
+#[test]
+fn a_huge_target_under_a_box_is_infeasible_at_its_true_distance() {
+    for solver in ["cycle", "newton"] {
+        let setup = settings(&["box:0,1"], "reflectance:d65", solver)
+            .prepare()
+            .unwrap();
+        for scale in [1e100, 1e200, 1e300] {
+            let t = Target(vec![scale; 3]);
+            let s = reconstruct(&t, &setup).unwrap();
+            assert_eq!(s.status, Status::Infeasible, "{solver} {scale:e}");
+            assert!(s.residual.is_finite() && s.residual > 0.9 * t.norm());
+            let r = s.reachability.as_ref().expect("decided");
+            assert!(r.distance_lower_bound.is_finite() && r.distance_lower_bound > s.threshold);
+            // The spectrum stays a reflectance.
+            assert!(s.values.iter().all(|v| (0.0..=1.0).contains(v)), "{solver}");
+        }
+    }
+}
+
+#[test]
+fn a_tiny_target_under_a_box_is_reachable_and_converges() {
+    let setup = settings(&["box:0,1"], "reflectance:d65", "cycle")
+        .prepare()
+        .unwrap();
+    for scale in [1e-100, 1e-200, 1e-300] {
+        let t = Target(vec![0.2 * scale, 0.3 * scale, 0.25 * scale]);
+        let s = reconstruct(&t, &setup).unwrap();
+        assert_eq!(s.status, Status::Converged, "{scale:e}");
+        assert!(s.residual > 0.0 || s.values.iter().any(|v| *v > 0.0));
+        assert!(s.residual <= 1e-6 * t.norm(), "{scale:e}: {}", s.residual);
+    }
+}
+
+#[test]
+fn a_step_by_step_run_refuses_an_extreme_target_instead_of_claiming_it() {
+    let setup = Settings::default().prepare().unwrap();
+    let err = setup
+        .system
+        .run(&Target(vec![1e200; 3]), &setup.solver)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("1e200"), "{err}");
+}
