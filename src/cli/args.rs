@@ -209,6 +209,14 @@ pub struct SolverFlags {
     /// The wavelength grid START,END,STEP in nm.
     #[arg(long, value_name = "START,END,STEP", default_value = "380,780,5", value_parser = parse_grid)]
     pub grid: WavelengthGrid,
+    /// Use the basis's biorthogonal dual Base′ (∫Base′_j·c_i = δ_ij): each step zeroes its channel
+    /// without disturbing the others, which cures a cycle that diverges (e.g. --basis glassner).
+    #[arg(long)]
+    pub dual_basis: bool,
+    /// Keep the cycle's own spectrum when it stalls on a reachable colour or cannot reach one
+    /// (by default bounded least squares finishes it, and `spectrum_from` says so).
+    #[arg(long)]
+    pub no_fallback: bool,
 }
 
 /// The flags of `reconstruct`.

@@ -79,13 +79,19 @@ pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
     let started = std::time::Instant::now();
     let image = LinearImage::load(&args.image)?;
     if let Some(rect) = rect {
-        let (columns, invalid) = with_progress(args.quiet, "cube", |control| {
+        let (columns, counts) = with_progress(args.quiet, "cube", |control| {
             region_spectra(&setup, &image, rect, control)
         })?;
-        if invalid > 0 {
-            eprintln!("metamer: {invalid} pixel(s) hold NaN or ±∞ and were left out");
-        }
         write_spectra_csv(&args.out, &setup.settings.grid.wavelengths_nm(), &columns)?;
+        if !args.quiet {
+            eprintln!("{}", summary(&counts, counts.total(), started.elapsed()));
+        }
+        if counts.invalid > 0 {
+            eprintln!(
+                "metamer: {} pixel(s) hold NaN or ±∞ and were left out",
+                counts.invalid
+            );
+        }
     } else {
         let done = with_progress(args.quiet, "cube", |control| {
             export_cube(&setup, &image, &args.out, control)
@@ -162,13 +168,9 @@ fn invalid_note(counts: &StatusCounts, first: &[(usize, usize)]) -> Option<Strin
 /// The one-line summary of a whole-image run on stderr.
 fn summary(counts: &StatusCounts, colours: usize, elapsed: std::time::Duration) -> String {
     format!(
-        "{} pixels, {colours} colours solved in {:.2} s: {} converged, {} step cap, {} stalled, {} infeasible, {} invalid",
+        "{} pixels, {colours} colours solved in {:.2} s: {}",
         counts.total(),
         elapsed.as_secs_f64(),
-        counts.converged,
-        counts.step_cap,
-        counts.stalled,
-        counts.infeasible,
-        counts.invalid
+        counts.summary()
     )
 }

@@ -34,8 +34,11 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
         Format::Json => solutions
             .iter()
             .map(|s| {
-                serde_json::to_string(&SolutionRecord::of(s, &setup)).expect("a record serialises")
-                    + "\n"
+                let mut v = serde_json::to_value(SolutionRecord::of(s, &setup))
+                    .expect("a record serialises");
+                // How the --rgb numbers were read, beside the settings they were solved with.
+                v["settings"]["rgb_space"] = rgb_space_name(args.rgb_space).into();
+                v.to_string() + "\n"
             })
             .collect::<String>(),
         Format::Csv => {
@@ -106,6 +109,14 @@ fn run_method(args: &ReconstructArgs, name: &str) -> Result<(), Error> {
     write_stdout(&text)
 }
 
+/// The spelling of an `--rgb-space` value.
+fn rgb_space_name(space: RgbSpace) -> String {
+    use clap::ValueEnum;
+    space
+        .to_possible_value()
+        .map_or_else(String::new, |v| v.get_name().to_string())
+}
+
 /// The core settings named by the flags.
 pub(super) fn settings_from(args: &SolverFlags) -> Result<Settings, Error> {
     let rel_eps = match (args.eps, args.rel_eps) {
@@ -123,6 +134,8 @@ pub(super) fn settings_from(args: &SolverFlags) -> Result<Settings, Error> {
         order: args.order.name().to_string(),
         solver: args.solver.name().to_string(),
         grid: args.grid,
+        dual_basis: args.dual_basis,
+        fallback: !args.no_fallback,
     })
 }
 
@@ -168,6 +181,15 @@ fn target_of_cells(
     given
         .validate()
         .map_err(|e| Error::BadArgument(format!("{at}{e}")))?;
+    if space == RgbSpace::Srgb {
+        // Encoded sRGB is 0–1; 128 is an 8-bit value, which would silently become a target of 1e5.
+        if let Some(v) = given.0.iter().find(|v| !(0.0..=1.0).contains(*v)) {
+            return Err(Error::BadArgument(format!(
+                "{at}encoded sRGB is 0–1, got {v}: divide 8-bit values by 255 (or give \
+                 --rgb-space linear-srgb for a linear value)"
+            )));
+        }
+    }
     let rgb = |v: &[f64]| [v[0], v[1], v[2]];
     Ok(match space {
         RgbSpace::Target => given,
@@ -184,6 +206,8 @@ fn target_of_cells(
 /// skipped), with the file and line named in any error.
 fn read_targets(path: &PathBuf, setup: &Setup, space: RgbSpace) -> Result<Vec<Target>, Error> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
+    // (A spreadsheet's "CSV UTF-8" starts with a byte-order mark.)
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
         .flexible(true)

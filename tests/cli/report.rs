@@ -19,7 +19,7 @@ fn report_writes_the_stress_tables() {
     );
     let csv = std::fs::read_to_string(dir.join("stress.csv")).unwrap();
     let md = std::fs::read_to_string(dir.join("stress.md")).unwrap();
-    assert!(csv.starts_with("group,case,solver,status,steps,relative_residual"));
+    assert!(csv.starts_with("group,case,solver,status,spectrum_from,steps,relative_residual"));
     let rows: Vec<&str> = csv.lines().skip(1).collect();
     assert!(rows.len() > 1000, "{} rows", rows.len());
     // The last column names a broken promise; there must be none.

@@ -130,20 +130,21 @@ fn reflectance_cubes_use_t_channels_and_envi_matches_the_exr() {
 fn region_csv_has_a_column_per_pixel() {
     let image = photo_like(30, 10, 6, 2);
     let setup = setup_with(&["nonneg"], None);
-    let (cols, invalid) = region_spectra(
+    let (cols, counts) = region_spectra(
         &setup,
         &image,
         PixelRect {
             x: 28,
             y: 8,
-            width: 5,
-            height: 5,
+            width: 2,
+            height: 2,
         },
         &control(),
     )
     .unwrap();
-    assert_eq!(invalid, 0);
-    assert_eq!(cols.len(), 2 * 2, "clipped to the image");
+    assert_eq!((counts.invalid, counts.total()), (0, 4));
+    assert_eq!(counts.converged, 4, "{}", counts.summary());
+    assert_eq!(cols.len(), 2 * 2);
     assert_eq!(cols[1].0, "x29_y8");
     let want = alone(&setup, &image, 8 * 30 + 29);
     for (a, b) in cols[1].1.iter().zip(&want) {
@@ -159,19 +160,26 @@ fn region_csv_has_a_column_per_pixel() {
         "wavelength_nm,x28_y8,x29_y8,x28_y9,x29_y9"
     );
     assert_eq!(lines.count(), 81);
-    let e = region_spectra(
-        &setup,
-        &image,
-        PixelRect {
-            x: 40,
-            y: 0,
-            width: 2,
-            height: 2,
-        },
-        &control(),
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("outside the 30×10 image"), "{e}");
+    // A rectangle reaching past the image is refused, not clipped: wholly outside, or partly.
+    for (x, y, width, height) in [(40, 0, 2, 2), (28, 8, 5, 5), (0, 0, 31, 1)] {
+        let e = region_spectra(
+            &setup,
+            &image,
+            PixelRect {
+                x,
+                y,
+                width,
+                height,
+            },
+            &control(),
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("does not lie inside the 30×10 image"),
+            "{e}"
+        );
+    }
 }
 
 /// colour-science's reader (through OpenImageIO) sees the values we wrote. `.ci/run` installs it

@@ -479,5 +479,7 @@ fn near_black_bounds_equal_the_simplex() {
     let colour = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
     let target = Target(colour.0.iter().map(|v| v * 1e-6).collect());
     let e = envelope(&s.system, &target, None).unwrap();
-    assert_matches_reference(&s, &target, limits, &e, 1e-6);
+    // Near black the set is 1e-3 wide inside a unit box, and the programmes clarabel finishes
+    // only at reduced accuracy (6 of 162 here) land within 2e-6 of the simplex, not 1e-6.
+    assert_matches_reference(&s, &target, limits, &e, 3e-6);
 }

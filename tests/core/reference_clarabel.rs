@@ -90,6 +90,11 @@ fn reachability_agrees_with_clarabel() {
         if case.target.norm() < 1e-6 {
             continue;
         }
+        // So are the extreme scales (1e±300), which overflow its squares; tests/core/
+        // extreme_scales.rs checks them against the same problem scaled into range.
+        if case.group == "extreme-scale" {
+            continue;
+        }
         let setup = case.settings.prepare().unwrap();
         let a = setup.system.response_matrix();
         let reference = reference_distance(&a, &case.target.0, lo, hi);

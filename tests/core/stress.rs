@@ -3,8 +3,8 @@
 //! monochromatic colour.
 
 use metamer::core::report::stress::{cases, check, run, solvers_for};
-use metamer::core::solve::Status;
 use metamer::core::solve::{reconstruct, Settings, SolverKind};
+use metamer::core::solve::{Finish, Status};
 use metamer::core::spectra::Target;
 
 #[test]
@@ -18,14 +18,20 @@ fn every_run_keeps_the_promises() {
             // The residual is the one of the returned spectrum, recomputed here.
             let setup = case.settings.prepare().unwrap();
             let achieved = setup.space.achieved(&r.solution.values).0;
-            let residual = case
+            // (Scaled by the largest difference, so that 1e300 targets do not overflow.)
+            let diff: Vec<f64> = case
                 .target
                 .0
                 .iter()
                 .zip(&achieved)
-                .map(|(t, a)| (t - a).powi(2))
-                .sum::<f64>()
-                .sqrt();
+                .map(|(t, a)| t - a)
+                .collect();
+            let m = diff.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+            let residual = if m == 0.0 {
+                0.0
+            } else {
+                m * diff.iter().map(|d| (d / m).powi(2)).sum::<f64>().sqrt()
+            };
             assert!((residual - r.solution.residual).abs() <= 1e-12 * (1.0 + case.target.norm()));
             // The paper's cycle never spins to the cap: it stops as stalled first.
             if solver == SolverKind::Cycle {
@@ -70,8 +76,17 @@ fn where_the_cycle_stalls_it_says_so_early_with_its_true_residual() {
         .into_iter()
         .find(|c| c.name == "cie1931-xyz 520 nm")
         .unwrap();
-    let r = run(&case, SolverKind::Cycle).unwrap();
+    // The cycle's own answer (no fallback): a stall, said early.
+    let own = metamer::core::report::stress::StressCase {
+        settings: Settings {
+            fallback: false,
+            ..case.settings.clone()
+        },
+        ..case.clone()
+    };
+    let r = run(&own, SolverKind::Cycle).unwrap();
     assert_eq!(r.solution.status, Status::Stalled);
+    assert_eq!(r.solution.finish, Finish::Solver);
     assert!(r.solution.residual > r.solution.threshold);
     assert!(
         r.solution.steps < case.settings.max_steps / 2,
@@ -81,6 +96,13 @@ fn where_the_cycle_stalls_it_says_so_early_with_its_true_residual() {
     // And the target was reachable (a spike at 520 nm), which the reachability test confirms.
     let reach = r.solution.reachability.expect("decided for S ≥ 0");
     assert!(reach.distance_lower_bound <= r.solution.threshold);
+    // By default the stall is finished: bounded least squares reaches the colour, and says so.
+    let r = run(&case, SolverKind::Cycle).unwrap();
+    assert_eq!(
+        (r.solution.status, r.solution.finish),
+        (Status::Converged, Finish::ExactFallback)
+    );
+    assert!(r.solution.residual <= r.solution.threshold);
 }
 
 #[test]

@@ -116,13 +116,14 @@ pub fn start(
                 }
                 ExportKind::SelectionCsv => {
                     let rect = rect.expect("checked above");
-                    let (columns, invalid) = region_spectra(&setup, &image, rect, c)?;
+                    let (columns, counts) = region_spectra(&setup, &image, rect, c)?;
                     write_spectra_csv(&path, &setup.settings.grid.wavelengths_nm(), &columns)?;
                     Ok(format!(
-                        "wrote {} spectra to {}{}",
+                        "wrote {} spectra to {}: {}{}",
                         columns.len(),
                         path.display(),
-                        invalid_note(invalid)
+                        counts.summary(),
+                        invalid_note(counts.invalid)
                     ))
                 }
             }

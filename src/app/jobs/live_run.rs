@@ -11,6 +11,7 @@ use crate::app::jobs::job::Exec;
 use crate::core::solve::cycle::{Run, SolverSettings, Status};
 use crate::core::solve::reconstruct::{reconstruct, Setup};
 use crate::core::solve::system::System;
+use crate::core::solve::Finish;
 use crate::core::spectra::space::Target;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender};
@@ -52,6 +53,8 @@ pub struct LiveState {
     pub exact: bool,
     /// For an unreachable target: the nearest colour the constraint allows.
     pub nearest: Option<Nearest>,
+    /// Where the final spectrum came from (the cycle, or a bounded least-squares fallback).
+    pub finish: Finish,
 }
 
 impl LiveState {
@@ -60,9 +63,10 @@ impl LiveState {
         self.trace.last().map_or(0, |p| p.step)
     }
 
-    /// The current residual norm.
+    /// The current residual norm ‖t − C(S)‖ of the spectrum shown (once the run has ended, of
+    /// the concluded spectrum, which a fallback may have replaced; the trace keeps the cycle's).
     pub fn residual_norm(&self) -> f64 {
-        self.trace.last().map_or(f64::NAN, |p| p.residual)
+        crate::core::spectra::space::euclidean(self.residual.iter().copied())
     }
 }
 
@@ -87,6 +91,7 @@ pub struct Nearest {
 
 struct Update {
     nearest: Option<Nearest>,
+    finish: Finish,
     points: Vec<TracePoint>,
     values: Vec<f64>,
     correction: Option<(usize, f64)>,
@@ -112,36 +117,45 @@ pub struct LiveRun {
 }
 
 fn update_of(run: &Run<Arc<System>>, points: Vec<TracePoint>, playing: bool) -> Update {
-    let end = final_status(run);
+    if run.status().is_none() {
+        return Update {
+            points,
+            values: run.values().to_vec(),
+            correction: run.last_correction(),
+            residual: run.report().residual,
+            status: None,
+            finish: Finish::Solver,
+            nearest: None,
+            playing,
+        };
+    }
+    // Ended: concluded as `Run::finish` does (the status checked against the recomputed residual
+    // and the reachability; a stalled or unreachable colour finished by bounded least squares),
+    // so the live view shows what every other command and view shows for this colour.
+    let end = run.conclusion();
+    let nearest = end
+        .reachability
+        .as_ref()
+        .filter(|_| end.status == Status::Infeasible)
+        .map(|r| Nearest {
+            colour: r.nearest.clone(),
+            distance_lower_bound: r.distance_lower_bound,
+        });
     Update {
         points,
-        values: run.values().to_vec(),
+        residual: run
+            .target()
+            .0
+            .iter()
+            .zip(&end.achieved.0)
+            .map(|(t, a)| t - a)
+            .collect(),
+        values: end.values,
         correction: run.last_correction(),
-        residual: run.report().residual,
-        status: end.0,
-        nearest: end.1,
+        status: Some(end.status),
+        finish: end.finish,
+        nearest,
         playing,
-    }
-}
-
-/// The run's status, with a run that ended short of the target checked for reachability (as
-/// [`Run::finish`] does), so that an unreachable target reads `infeasible`, not `stalled`; for
-/// those, the nearest reachable colour and the proven lower bound on the distance to it.
-fn final_status(run: &Run<Arc<System>>) -> (Option<Status>, Option<Nearest>) {
-    match run.status() {
-        Some(Status::Stalled) | Some(Status::StepCap) => {
-            match run.system().reachability(run.target()) {
-                Some(r) if r.distance_lower_bound > run.threshold() => (
-                    Some(Status::Infeasible),
-                    Some(Nearest {
-                        colour: r.nearest,
-                        distance_lower_bound: r.distance_lower_bound,
-                    }),
-                ),
-                _ => (run.status(), None),
-            }
-        }
-        s => (s, None),
     }
 }
 
@@ -184,6 +198,7 @@ impl LiveRun {
             playing: play && run.status().is_none(),
             exact: false,
             nearest: None,
+            finish: Finish::Solver,
         };
         let backend = match exec {
             Exec::Inline => Backend::Inline(Box::new(run), Duration::ZERO),
@@ -238,6 +253,7 @@ impl LiveRun {
             playing: true,
             exact: true,
             nearest: None,
+            finish: Finish::Solver,
         };
         let (control, _unused) = channel();
         let (update_tx, updates) = channel();
@@ -273,6 +289,7 @@ impl LiveRun {
                     correction: None,
                     residual,
                     status: Some(s.status),
+                    finish: s.finish,
                     playing: false,
                 });
             }
@@ -314,6 +331,7 @@ impl LiveRun {
         self.state.residual = u.residual;
         self.state.status = u.status;
         self.state.nearest = u.nearest;
+        self.state.finish = u.finish;
         self.state.playing = u.playing;
     }
 

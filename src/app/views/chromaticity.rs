@@ -35,7 +35,7 @@ fn group(status: Option<Status>) -> Option<usize> {
     match status? {
         Status::Converged => Some(0),
         Status::Infeasible => Some(1),
-        Status::Stalled | Status::StepCap => Some(2),
+        Status::Stalled | Status::StepCap | Status::Diverged => Some(2),
     }
 }
 

@@ -1,11 +1,12 @@
 //! The convergence view: play, pause, single step, reset and speed; the residual on a log scale
 //! against step or time; the final status and residual, plainly. For a region: its summary.
 
+use crate::app::jobs::live_run::LiveState;
 use crate::app::jobs::live_run::MAX_SPEED;
 use crate::app::state::command::Command;
 use crate::app::state::session::{Selection, Session};
 use crate::core::figure::data::{Figure, Series};
-use crate::core::solve::cycle::Status;
+use crate::core::solve::cycle::{Finish, Status};
 use egui::{Color32, RichText};
 use egui_plot::{Legend, Plot};
 
@@ -16,7 +17,35 @@ pub fn status_text(status: Option<Status>) -> (&'static str, Color32) {
         Some(Status::Converged) => ("converged", Color32::from_rgb(90, 220, 120)),
         Some(Status::StepCap) => ("step cap reached", Color32::from_rgb(255, 170, 60)),
         Some(Status::Stalled) => ("stalled", Color32::from_rgb(255, 110, 110)),
+        Some(Status::Diverged) => ("diverged", Color32::from_rgb(230, 60, 60)),
         Some(Status::Infeasible) => ("infeasible", Color32::from_rgb(255, 80, 200)),
+    }
+}
+
+/// What a person should know about how the run ended, beyond its status.
+pub fn ending_note(s: &LiveState) -> Option<String> {
+    let start = s.trace.first().map_or(f64::NAN, |p| p.residual);
+    match (s.status, s.finish) {
+        (Some(Status::Converged), Finish::ExactFallback) => Some(
+            "The cycle stalled short of this reachable colour; the spectrum shown is the bounded \
+             least-squares one, which reaches it (the plot is the cycle's own history)."
+                .into(),
+        ),
+        (Some(Status::Infeasible), Finish::NearestReachable) => Some(
+            "No spectrum within the constraint gives this colour; the spectrum shown is the \
+             nearest reachable one (bounded least squares)."
+                .into(),
+        ),
+        (Some(Status::Diverged), _) => Some(format!(
+            "The residual grew {:.3e}-fold: for this basis the cycle is Gauss–Seidel on a matrix \
+             that is not diagonally dominant. Tick “dual basis” to cure it.",
+            s.trace.last().map_or(f64::NAN, |p| p.residual) / start
+        )),
+        (Some(Status::Stalled), _) => Some(
+            "The residual stopped falling: under this constraint the cycle settled off the target."
+                .into(),
+        ),
+        _ => None,
     }
 }
 
@@ -105,11 +134,8 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             s.threshold
         ));
     });
-    if s.status == Some(Status::Stalled) {
-        ui.colored_label(
-            Color32::from_rgb(255, 170, 120),
-            "The residual stopped falling: under this constraint the cycle settled off the target.",
-        );
+    if let Some(note) = ending_note(s) {
+        ui.colored_label(Color32::from_rgb(255, 170, 120), note);
     }
     let time_axis = session.saved.view.time_axis;
     let fig = figure(s, time_axis);
@@ -213,6 +239,7 @@ fn region_ui(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {
                     Some(Status::Converged) => "converged",
                     Some(Status::StepCap) => "step cap",
                     Some(Status::Stalled) => "stalled",
+                    Some(Status::Diverged) => "diverged",
                     Some(Status::Infeasible) => "infeasible",
                     None => "not a colour (NaN/∞)",
                 };

@@ -81,7 +81,7 @@ pub fn export_cube(
             let (x, r) = (j % view.width, j / view.width);
             let spectrum = &mut block.spectra[j * bands..(j + 1) * bands];
             let outcome = solved.read_pixel(setup, image, j, spectrum);
-            report.counts.add(outcome.status);
+            report.counts.add(&outcome);
             let preview = &mut block.preview[j * 3..(j + 1) * 3];
             if outcome.status.is_none() {
                 if report.invalid_pixels.len() < 10 {
@@ -101,34 +101,34 @@ pub fn export_cube(
 /// Named spectra: a column name and its values, one per grid wavelength.
 pub type NamedSpectra = Vec<(String, Vec<f64>)>;
 
-/// The spectra of the pixels of `rect` (clipped to the image), each column named `x<X>_y<Y>`, row
-/// by row; invalid pixels are left out and counted.
+/// The spectra of the pixels of `rect`, each column named `x<X>_y<Y>`, row by row, and how each
+/// pixel ended (the same summary as a cube's); invalid pixels are left out and counted. A
+/// rectangle that does not lie wholly inside the image is refused: clipping it silently would
+/// write other pixels than asked for (or, the other way round, far more than meant).
 pub fn region_spectra(
     setup: &Setup,
     image: &LinearImage,
     rect: PixelRect,
     control: &Control,
-) -> Result<(NamedSpectra, usize)> {
-    let rect = rect.clipped(image.width, image.height).ok_or_else(|| {
-        Error::BadArgument(format!(
-            "the region {}×{} at ({}, {}) is outside the {}×{} image",
+) -> Result<(NamedSpectra, StatusCounts)> {
+    let whole = PixelRect::new(0, 0, image.width, image.height);
+    if rect.area() == 0 || !whole.contains_rect(&rect) {
+        return Err(Error::BadArgument(format!(
+            "the region {}×{} at ({}, {}) does not lie inside the {}×{} image",
             rect.width, rect.height, rect.x, rect.y, image.width, image.height
-        ))
-    })?;
+        )));
+    }
     let view = View::rect(rect.x, rect.y, rect.width, rect.height);
     let reading = Reading::all_bands(&setup.settings.grid);
     let solved = solve_view(setup, image, view, reading, false, control)?;
     let mut out = vec![0.0f32; setup.settings.grid.len()];
     let mut columns = Vec::with_capacity(view.len());
-    let mut invalid = 0;
+    let mut counts = StatusCounts::default();
     for j in 0..view.len() {
         let (x, y) = (rect.x + j % view.width, rect.y + j / view.width);
-        if solved
-            .read_pixel(setup, image, j, &mut out)
-            .status
-            .is_none()
-        {
-            invalid += 1;
+        let outcome = solved.read_pixel(setup, image, j, &mut out);
+        counts.add(&outcome);
+        if outcome.status.is_none() {
             continue;
         }
         columns.push((
@@ -136,7 +136,7 @@ pub fn region_spectra(
             out.iter().map(|&v| v as f64).collect(),
         ));
     }
-    Ok((columns, invalid))
+    Ok((columns, counts))
 }
 
 /// Writes `wavelength_nm`, then one column per spectrum, to `path`, whole or not at all.

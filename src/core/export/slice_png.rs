@@ -455,7 +455,7 @@ fn write_rows(
                 let mut invalid = Vec::new();
                 for x in 0..w {
                     let o = solved.read_pixel(setup, image, (y - first_row) * w + x, &mut values);
-                    counts.add(o.status);
+                    counts.add(&o);
                     if o.status.is_none() && invalid.len() < 10 {
                         invalid.push(x);
                     }

@@ -14,7 +14,7 @@ use crate::core::image::distinct::{Palette, View, INVALID};
 use crate::core::image::linear::LinearImage;
 use crate::core::image::pixel::{pixel_target, PixelOutcome};
 use crate::core::solve::control::{Cancelled, Control};
-use crate::core::solve::cycle::Status;
+use crate::core::solve::cycle::{Finish, Status};
 use crate::core::solve::reconstruct::{reconstruct, Setup};
 use crate::core::spectra::grid::WavelengthGrid;
 use rayon::prelude::*;
@@ -90,7 +90,7 @@ pub fn scale_invariant(setup: &Setup) -> bool {
 #[derive(Debug, Clone)]
 enum Outcomes {
     /// The status only (`None`: the colour could not be solved).
-    Status(Vec<Option<Status>>),
+    Status(Vec<(Option<Status>, Finish)>),
     /// Status, steps and relative residual.
     Full(Vec<PixelOutcome>),
 }
@@ -144,7 +144,7 @@ pub fn solve_palette(
     let done = AtomicUsize::new(0);
     // Each chunk gives its outcomes (full, or the status alone: 1 byte instead of 12 per colour,
     // which matters at millions of colours) and, when grouping by direction, achieved colours.
-    type Chunk = (Vec<PixelOutcome>, Vec<Option<Status>>, Vec<f64>);
+    type Chunk = (Vec<PixelOutcome>, Vec<(Option<Status>, Finish)>, Vec<f64>);
     let chunks: Vec<Option<Chunk>> = values
         .par_chunks_mut(CHUNK * k)
         .enumerate()
@@ -179,7 +179,7 @@ pub fn solve_palette(
                 if full_outcomes {
                     full.push(outcome);
                 } else {
-                    status.push(outcome.status);
+                    status.push((outcome.status, outcome.finish));
                 }
             }
             let d = done.fetch_add(count, Ordering::Relaxed) + count;
@@ -238,7 +238,8 @@ impl Solved {
             match &self.outcomes {
                 Outcomes::Full(v) => v[e],
                 Outcomes::Status(v) => PixelOutcome {
-                    status: v[e],
+                    status: v[e].0,
+                    finish: v[e].1,
                     steps: 0,
                     relative_residual: f32::NAN,
                 },

@@ -92,28 +92,52 @@ fn srgb16_table() -> &'static [f32] {
     })
 }
 
+/// Why a JPEG file is incomplete, if it is: its last scan (after the last start-of-scan marker
+/// FF DA) must be followed by the end-of-image marker FF D9. A file cut short (a failed download,
+/// `head -c`) lacks it; the decoder itself does not say so, but fills the rest with grey.
+pub fn truncated_jpeg(bytes: &[u8]) -> Option<String> {
+    let marker = |m: u8| bytes.windows(2).rposition(|w| w[0] == 0xFF && w[1] == m);
+    let Some(scan) = marker(0xDA) else {
+        return Some("the JPEG has no image data (no start-of-scan marker)".into());
+    };
+    let ends = bytes[scan..].windows(2).any(|w| w == [0xFF, 0xD9]);
+    (!ends).then(|| {
+        format!(
+            "the JPEG is truncated: its last scan has no end-of-image marker ({} bytes read); \
+             the missing rows would be invented",
+            bytes.len()
+        )
+    })
+}
+
 impl LinearImage {
-    /// Reads and decodes an image file (PNG, JPEG, TIFF, OpenEXR, Radiance HDR).
+    /// Reads and decodes an image file (PNG, JPEG, TIFF, OpenEXR, Radiance HDR). A JPEG that ends
+    /// before its end-of-image marker is refused ([`truncated_jpeg`]): the decoder would fill the
+    /// missing rows with a flat colour and call it an image.
     pub fn load(path: &Path) -> Result<Self, ImageError> {
         let file = path.display().to_string();
-        let unreadable = |why: String| ImageError::Unreadable {
+        let bytes = std::fs::read(path).map_err(|e| ImageError::Unreadable {
             file: file.clone(),
-            why,
-        };
-        let reader = image::ImageReader::open(path)
-            .map_err(|e| unreadable(e.to_string()))?
-            .with_guessed_format()
-            .map_err(|e| unreadable(e.to_string()))?;
-        let decoded = reader.decode().map_err(|e| unreadable(e.to_string()))?;
-        Self::from_owned(&file, decoded)
-    }
-
-    /// Decodes an in-memory file (used for the built-in scene).
-    pub fn from_bytes(name: &str, bytes: &[u8]) -> Result<Self, ImageError> {
-        let decoded = image::load_from_memory(bytes).map_err(|e| ImageError::Unreadable {
-            file: name.into(),
             why: e.to_string(),
         })?;
+        Self::from_bytes(&file, &bytes)
+    }
+
+    /// Decodes an in-memory file named `name` (a file's contents, or the built-in scene).
+    pub fn from_bytes(name: &str, bytes: &[u8]) -> Result<Self, ImageError> {
+        let unreadable = |why: String| ImageError::Unreadable {
+            file: name.into(),
+            why,
+        };
+        let reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| unreadable(e.to_string()))?;
+        if reader.format() == Some(image::ImageFormat::Jpeg) {
+            if let Some(why) = truncated_jpeg(bytes) {
+                return Err(unreadable(why));
+            }
+        }
+        let decoded = reader.decode().map_err(|e| unreadable(e.to_string()))?;
         Self::from_owned(name, decoded)
     }
 

@@ -3,7 +3,7 @@
 //! The image engine itself is [`crate::core::image::engine`]; progress and cancel are
 //! [`crate::core::solve::control`].
 
-use crate::core::solve::cycle::{Solution, Status};
+use crate::core::solve::cycle::{Finish, Solution, Status};
 use crate::core::spectra::space::ResponseSpace;
 use crate::core::spectra::srgb::LinearSrgb;
 use std::collections::HashMap;
@@ -43,6 +43,8 @@ pub struct PixelOutcome {
     pub steps: u32,
     /// ‖t − achieved‖ / ‖t‖ (or ‖t − achieved‖ for black).
     pub relative_residual: f32,
+    /// Where the spectrum came from (the cycle's own iterate, or a bounded least-squares fallback).
+    pub finish: Finish,
 }
 
 impl PixelOutcome {
@@ -57,6 +59,7 @@ impl PixelOutcome {
             } else {
                 s.residual as f32
             },
+            finish: s.finish,
         }
     }
 
@@ -65,6 +68,7 @@ impl PixelOutcome {
         status: None,
         steps: 0,
         relative_residual: f32::NAN,
+        finish: Finish::Solver,
     };
 
     /// True unless it converged.
@@ -73,7 +77,8 @@ impl PixelOutcome {
     }
 }
 
-/// How many pixels ended each way: the five outcomes of a whole-image solve.
+/// How many pixels ended each way: the six outcomes of a whole-image solve, and how many of them
+/// were finished by a bounded least-squares fallback.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct StatusCounts {
     /// Matched to the tolerance (the recomputed residual holds).
@@ -82,43 +87,82 @@ pub struct StatusCounts {
     pub step_cap: usize,
     /// Stopped making progress short of the tolerance.
     pub stalled: usize,
+    /// The residual grew.
+    pub diverged: usize,
     /// Proven out of the constraint's reach.
     pub infeasible: usize,
     /// Not a colour at all (NaN or ±∞): never solved.
     pub invalid: usize,
+    /// Of the converged: the cycle stalled and bounded least squares reached the colour.
+    pub exact_fallback: usize,
+    /// Of the infeasible: the nearest reachable spectrum was written.
+    pub nearest_reachable: usize,
 }
 
 impl StatusCounts {
-    /// Counts one pixel; `None` is a pixel that could not be a target.
-    pub fn add(&mut self, status: Option<Status>) {
-        match status {
+    /// Counts one pixel's outcome.
+    pub fn add(&mut self, o: &PixelOutcome) {
+        match o.status {
             Some(Status::Converged) => self.converged += 1,
             Some(Status::StepCap) => self.step_cap += 1,
             Some(Status::Stalled) => self.stalled += 1,
+            Some(Status::Diverged) => self.diverged += 1,
             Some(Status::Infeasible) => self.infeasible += 1,
             None => self.invalid += 1,
+        }
+        match o.finish {
+            Finish::ExactFallback => self.exact_fallback += 1,
+            Finish::NearestReachable => self.nearest_reachable += 1,
+            Finish::Solver => {}
         }
     }
 
     /// Every pixel counted.
     pub fn total(&self) -> usize {
-        self.converged + self.step_cap + self.stalled + self.infeasible + self.invalid
+        self.converged
+            + self.step_cap
+            + self.stalled
+            + self.diverged
+            + self.infeasible
+            + self.invalid
     }
 
-    /// The pixels that did not converge (step cap, stalled, infeasible or invalid).
+    /// The pixels that did not converge (step cap, stalled, diverged, infeasible or invalid).
     pub fn not_converged(&self) -> usize {
         self.total() - self.converged
     }
 
     /// Each outcome with its count, in the order the summaries print them.
-    pub fn rows(&self) -> [(Option<Status>, usize); 5] {
+    pub fn rows(&self) -> [(Option<Status>, usize); 6] {
         [
             (Some(Status::Converged), self.converged),
             (Some(Status::StepCap), self.step_cap),
             (Some(Status::Stalled), self.stalled),
+            (Some(Status::Diverged), self.diverged),
             (Some(Status::Infeasible), self.infeasible),
             (None, self.invalid),
         ]
+    }
+
+    /// The one-line summary every whole-image command and view prints, e.g. `262144 converged
+    /// (287 by exact fallback), 0 step cap, 0 stalled, 0 diverged, 3 infeasible (nearest reachable
+    /// written), 0 invalid`.
+    pub fn summary(&self) -> String {
+        let mut parts = Vec::new();
+        for (status, n) in self.rows() {
+            let name = status.map_or("invalid", |s| s.name());
+            let extra = match status {
+                Some(Status::Converged) if self.exact_fallback > 0 => {
+                    format!(" ({} by exact fallback)", self.exact_fallback)
+                }
+                Some(Status::Infeasible) if self.nearest_reachable > 0 => {
+                    format!(" ({} nearest reachable written)", self.nearest_reachable)
+                }
+                _ => String::new(),
+            };
+            parts.push(format!("{n} {}{extra}", name.replace('_', " ")));
+        }
+        parts.join(", ")
     }
 }
 
@@ -127,8 +171,11 @@ impl std::ops::AddAssign for StatusCounts {
         self.converged += other.converged;
         self.step_cap += other.step_cap;
         self.stalled += other.stalled;
+        self.diverged += other.diverged;
         self.infeasible += other.infeasible;
         self.invalid += other.invalid;
+        self.exact_fallback += other.exact_fallback;
+        self.nearest_reachable += other.nearest_reachable;
     }
 }
 

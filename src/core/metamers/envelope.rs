@@ -95,7 +95,8 @@ pub struct Envelope {
     /// How many programmes did not reach [`TOLERANCE`]: clarabel's `AlmostSolved` (within its
     /// looser reduced tolerances), or solved only by the 1e-10 fallback after the tight
     /// settings stalled. A few of the 162 for many colours, since 1e-12 is near the limit of
-    /// double precision; their bounds matched the simplex to 1e-6 in every test.
+    /// double precision; their bounds matched the simplex to 1e-6 of the box span in every test
+    /// but a near-black colour's (2e-6).
     pub reduced_accuracy: usize,
     /// Wall-clock time of the whole computation.
     pub elapsed: Duration,

@@ -331,7 +331,15 @@ mod tests {
         };
         let ones = vec![1.0; g.len()];
         let norm = weighted(&ones, &xyz_bar[1]);
-        let xyz = |rho: &[f64]| Xyz([0, 1, 2].map(|k| weighted(rho, &xyz_bar[k]) / norm));
+        let unbalanced = |rho: &[f64]| [0, 1, 2].map(|k| weighted(rho, &xyz_bar[k]) / norm);
+        // White-balanced as the response space is: ρ ≡ 1 is the sRGB standard's D65 white.
+        let grid_white = unbalanced(&ones);
+        let nominal =
+            crate::core::spectra::srgb::xy_to_xyz_unit(crate::core::spectra::srgb::SRGB_WHITE_XY);
+        let xyz = |rho: &[f64]| {
+            let u = unbalanced(rho);
+            Xyz([0, 1, 2].map(|k| u[k] * nominal[k] / grid_white[k]))
+        };
         let white = xyz(&ones);
 
         let spectra: Vec<Vec<f64>> = [

@@ -177,6 +177,9 @@ impl PaperMethod {
             order: self.order.clone(),
             solver: self.solver.name().into(),
             grid: *frame.grid(),
+            dual_basis: false,
+            // The report measures the method itself: its own iterate, never a fallback's.
+            fallback: false,
         }
     }
 

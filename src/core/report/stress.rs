@@ -7,7 +7,16 @@
 //!   ProPhoto RGB as linear-sRGB targets, emitted (S ≥ 0) and as reflectances under D65 (0 ≤ ρ ≤ 1);
 //! - `scale`: black, a ColorChecker colour times 1e-12 and times 1e6, and negative components;
 //! - `conditioning`: two Gaussian bases 1 nm apart, and the cone fundamentals (whose L and M overlap);
-//! - `tolerance`: ε = 1e-15 relative.
+//! - `tolerance`: ε = 1e-15 relative;
+//! - `extreme-scale`: a grey (0.3, 0.4, 0.5) times 1e-300, 1e-200, …, 1e300, emitted (S ≥ 0) and as
+//!   a reflectance (0 ≤ ρ ≤ 1, unreachable above 1);
+//! - `out-of-gamut-reflectance`: the measured reflectances (CIE 224:2017's 99 samples, the
+//!   ColorChecker) whose linear-sRGB colour under D65 has a negative component, as targets of the
+//!   plausible preset (least-slope:500, box:0,1): reachable by construction.
+//!
+//! Every run uses the product's defaults, the bounded least-squares fallback included
+//! ([`crate::core::solve::Finish`]): a promise is that no colour reachable by construction ends
+//! `stalled` under bounds.
 //!
 //! Errors (ε = 0, NaN, ∞) are not runs; the tests check them separately.
 
@@ -170,6 +179,41 @@ pub fn cases() -> Result<Vec<StressCase>> {
         target: lms_orange,
         reachable_by_construction: true,
     });
+    for e in (-6..=6).map(|k| 50 * k) {
+        let k = 10f64.powi(e);
+        for (mode, constraint, reachable) in [
+            ("emission", "nonneg", true),
+            ("reflectance:d65", "box:0,1", e <= 0),
+        ] {
+            out.push(StressCase {
+                group: "extreme-scale",
+                name: format!("grey × 1e{e} ({mode}, {constraint})"),
+                settings: settings("srgb", mode, constraint),
+                target: Target(vec![0.3 * k, 0.4 * k, 0.5 * k]),
+                reachable_by_construction: reachable,
+            });
+        }
+    }
+    let preset = Settings {
+        basis: "least-slope:500".into(),
+        ..settings("srgb", "reflectance:d65", "box:0,1")
+    };
+    let preset_space = preset.prepare()?.space;
+    for (set, _) in builtin::REFLECTANCES {
+        let measured = builtin::reflectances(set)?.on_grid(preset_space.grid());
+        for (label, rho) in measured.labels.iter().zip(&measured.values) {
+            let t = preset_space.target_of(rho);
+            if t.0.iter().any(|v| *v < 0.0) {
+                out.push(StressCase {
+                    group: "out-of-gamut-reflectance",
+                    name: format!("{set} {label}"),
+                    settings: preset.clone(),
+                    target: t,
+                    reachable_by_construction: true,
+                });
+            }
+        }
+    }
     out.push(StressCase {
         group: "tolerance",
         name: "relative ε = 1e-15".into(),
@@ -214,7 +258,9 @@ pub fn run(case: &StressCase, solver: SolverKind) -> Result<StressRun> {
 /// Whether a run kept the suite's promises: no NaN or ∞ anywhere (spectrum, colour, residual,
 /// reachability), no step beyond the cap, a spectrum within its constraint, `converged` exactly
 /// when the recomputed residual is within the tolerance, `infeasible` whenever the target is proven
-/// unreachable and never for one reachable by construction. Returns what is wrong, if anything.
+/// unreachable and never for one reachable by construction, and never `stalled` on a target
+/// reachable by construction under bounds (the fallback finishes those). Returns what is wrong,
+/// if anything.
 pub fn check(run: &StressRun) -> Option<String> {
     let s = &run.solution;
     if s.values.iter().chain(&s.achieved.0).any(|v| !v.is_finite()) || !s.residual.is_finite() {
@@ -261,6 +307,15 @@ pub fn check(run: &StressRun) -> Option<String> {
         Status::Converged if !holds => Some("converged claimed above the tolerance".into()),
         Status::Infeasible if run.case.reachable_by_construction => {
             Some("infeasible claimed for a reachable target".into())
+        }
+        Status::Stalled
+            if run.case.reachable_by_construction
+                && run.case.settings.fallback
+                && s.reachability.is_some() =>
+        {
+            Some(
+                "stalled on a reachable target under bounds (the fallback should finish it)".into(),
+            )
         }
         _ => None,
     }

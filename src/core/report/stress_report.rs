@@ -3,7 +3,7 @@
 
 use crate::core::error::Result;
 use crate::core::report::stress::{cases, check, run, solvers_for, StressRun};
-use crate::core::solve::cycle::Status;
+use crate::core::solve::cycle::{Finish, Status};
 
 /// Runs every case with every solver that applies; `progress(done, total)` after each case.
 pub fn run_suite(progress: &dyn Fn(usize, usize)) -> Result<Vec<StressRun>> {
@@ -27,7 +27,7 @@ fn relative(r: &StressRun) -> f64 {
     }
 }
 
-/// One CSV row per run: group, case, solver, status, steps, relative residual, distance to the
+/// One CSV row per run: group, case, solver, status, where the spectrum came from, steps, relative residual, distance to the
 /// reachable set (lower bound and nearest found, where decided), seconds, and any broken promise.
 pub fn to_csv(runs: &[StressRun]) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -37,6 +37,7 @@ pub fn to_csv(runs: &[StressRun]) -> String {
         "case",
         "solver",
         "status",
+        "spectrum_from",
         "steps",
         "relative_residual",
         "distance_lower_bound",
@@ -52,6 +53,7 @@ pub fn to_csv(runs: &[StressRun]) -> String {
             r.case.name.clone(),
             r.solver.to_string(),
             r.solution.status.name().to_string(),
+            r.solution.finish.name().to_string(),
             r.solution.steps.to_string(),
             format!("{:e}", relative(r)),
             reach.map_or(String::new(), |x| format!("{:e}", x.distance_lower_bound)),
@@ -84,7 +86,7 @@ pub fn summary_markdown(runs: &[StressRun]) -> String {
         }
     }
     let mut s = String::from(
-        "| group | solver | cases | converged | stalled | step cap | infeasible | steps median / max | time median / max | broken promises |\n| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
+        "| group | solver | cases | converged | of them by exact fallback | stalled | diverged | step cap | infeasible | steps median / max | time median / max | broken promises |\n| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
     );
     for (group, solver) in keys {
         let rs: Vec<&StressRun> = runs
@@ -101,10 +103,14 @@ pub fn summary_markdown(runs: &[StressRun]) -> String {
         let max_time = times.iter().cloned().fold(0.0, f64::max);
         let broken = rs.iter().filter(|r| check(r).is_some()).count();
         s.push_str(&format!(
-            "| {group} | {solver} | {} | {} | {} | {} | {} | {:.0} / {:.0} | {} / {} | {broken} |\n",
+            "| {group} | {solver} | {} | {} | {} | {} | {} | {} | {} | {:.0} / {:.0} | {} / {} | {broken} |\n",
             rs.len(),
             count(Status::Converged),
+            rs.iter()
+                .filter(|r| r.solution.finish == Finish::ExactFallback)
+                .count(),
             count(Status::Stalled),
+            count(Status::Diverged),
             count(Status::StepCap),
             count(Status::Infeasible),
             median(&mut steps),

@@ -122,6 +122,11 @@ pub struct SolverSettings {
     /// ω, the relaxation factor: each step adds ω·k·Base_c. 1 is the paper's method; 1 < ω < 2
     /// over-relaxes (successive over-relaxation), which often needs fewer steps.
     pub relaxation: f64,
+    /// When the cycle stalls on a colour the bounds can reach, return the bounded least-squares
+    /// spectrum that reaches it ([`Finish::ExactFallback`]); when the colour is out of reach,
+    /// return the nearest reachable spectrum ([`Finish::NearestReachable`]). Off: the cycle's own
+    /// last iterate, whatever it is (the paper's method alone, as the report measures it).
+    pub fallback: bool,
 }
 
 impl Default for SolverSettings {
@@ -133,6 +138,7 @@ impl Default for SolverSettings {
             stall_window_sweeps: 20,
             stall_min_progress: 1e-3,
             relaxation: 1.0,
+            fallback: true,
         }
     }
 }
@@ -175,18 +181,55 @@ pub enum Status {
     /// Progress stopped: the best residual did not improve by the required fraction over the stall
     /// window, or at its observed rate it could not reach the tolerance within the step cap.
     Stalled,
+    /// The residual grew: the run ended above its starting residual ‖t − C(S₀)‖ (the relative
+    /// residual says by how much), or passed [`DIVERGENCE_LIMIT`] times it. The cycle is
+    /// Gauss–Seidel on the matrix Mᵢⱼ = ∫Base_j·cᵢ dλ and diverges when M is far from diagonally
+    /// dominant (e.g. the Glassner basis); the dual basis cures it
+    /// ([`crate::core::spectra::basis::dual_basis`]).
+    Diverged,
     /// The constraint cannot reach the target: its distance to the reachable colours exceeds the
     /// tolerance (decided exactly for bound constraints; see [`Reachability`]).
     Infeasible,
 }
 
+/// A run whose residual passes this multiple of its starting residual has diverged, whatever
+/// the stall test would later say (it stops before the values overflow).
+pub const DIVERGENCE_LIMIT: f64 = 1e6;
+
+/// Where a solution's spectrum came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Finish {
+    /// The solver's own last iterate (the paper's cycle, or Newton's method).
+    #[default]
+    Solver,
+    /// The cycle stalled on a colour the bounds can reach; the spectrum is the bounded
+    /// least-squares one, which reaches it (status `converged` when its recomputed residual holds).
+    ExactFallback,
+    /// The colour is out of the bounds' reach (status `infeasible`); the spectrum is the nearest
+    /// reachable one, by bounded least squares, instead of wherever the cycle stopped.
+    NearestReachable,
+}
+
+impl Finish {
+    /// The name used in outputs: `solver`, `exact_fallback`, `nearest_reachable`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Solver => "solver",
+            Self::ExactFallback => "exact_fallback",
+            Self::NearestReachable => "nearest_reachable",
+        }
+    }
+}
+
 impl Status {
-    /// The name used in outputs: `converged`, `step_cap`, `stalled`, `infeasible`.
+    /// The name used in outputs: `converged`, `step_cap`, `stalled`, `diverged`, `infeasible`.
     pub fn name(&self) -> &'static str {
         match self {
             Self::Converged => "converged",
             Self::StepCap => "step_cap",
             Self::Stalled => "stalled",
+            Self::Diverged => "diverged",
             Self::Infeasible => "infeasible",
         }
     }
@@ -230,6 +273,8 @@ pub struct Solution {
     pub elapsed: Duration,
     /// Where it was decided: the reachable colour nearest the target and the distance to it.
     pub reachability: Option<Reachability>,
+    /// Where `values` came from: the solver's own iterate or a bounded least-squares fallback.
+    pub finish: Finish,
 }
 
 /// A run of the paper's cycle on one target (module doc).
@@ -249,6 +294,10 @@ pub struct Run<S: Borrow<System>> {
     steps: usize,
     last: Option<(usize, f64)>,
     sweep_norms: Vec<f64>,
+    /// ‖t − C(S₀)‖, the residual before the first step (the divergence test's reference).
+    initial_norm: f64,
+    /// S at the end of the last sweep, under a constraint (the repeat test; empty when free).
+    previous_sweep: Vec<f64>,
     best_before_window: f64,
     status: Option<Status>,
     started: Instant,
@@ -352,6 +401,8 @@ impl<S: Borrow<System>> Run<S> {
             steps: 0,
             last: None,
             sweep_norms: vec![target.norm()],
+            initial_norm: target.norm(),
+            previous_sweep: Vec::new(),
             best_before_window: f64::INFINITY,
             status: None,
             started: Instant::now(),
@@ -368,6 +419,8 @@ impl<S: Borrow<System>> Run<S> {
             }
             run.norm = run.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
             run.sweep_norms = vec![run.norm];
+            run.initial_norm = run.norm;
+            run.previous_sweep = run.values.clone();
         }
         if run.norm <= threshold {
             run.status = Some(Status::Converged);
@@ -438,6 +491,9 @@ impl<S: Borrow<System>> Run<S> {
         if self.norm <= self.threshold {
             return Some(Status::Converged);
         }
+        if self.norm > DIVERGENCE_LIMIT * self.initial_norm {
+            return Some(Status::Diverged);
+        }
         if self.steps >= self.settings.max_steps {
             return Some(Status::StepCap);
         }
@@ -447,6 +503,15 @@ impl<S: Borrow<System>> Run<S> {
             // with the best before it.
             // The best before the window is kept as a running minimum (O(1) per sweep); the window
             // itself is scanned (O(w)).
+            // A sweep that ends exactly where the last one ended will repeat forever: the
+            // constraint undoes the corrections (e.g. one step's k·Base_c is negative wherever S
+            // lives, the clamp wipes S to 0, and every sweep restarts from there). Stop now.
+            if !self.previous_sweep.is_empty() {
+                if self.previous_sweep == self.values {
+                    return Some(Status::Stalled);
+                }
+                self.previous_sweep.copy_from_slice(&self.values);
+            }
             let w = self.settings.stall_window_sweeps;
             self.sweep_norms.push(self.norm);
             let len = self.sweep_norms.len();
@@ -457,7 +522,12 @@ impl<S: Borrow<System>> Run<S> {
                     .iter()
                     .fold(f64::INFINITY, |m, &v| m.min(v));
                 if recent > self.best_before_window * (1.0 - self.settings.stall_min_progress) {
-                    return Some(Status::Stalled);
+                    // No progress; ending above where it started, it went the wrong way.
+                    return Some(if self.norm > self.initial_norm {
+                        Status::Diverged
+                    } else {
+                        Status::Stalled
+                    });
                 }
                 // Progress, but how much is left? At the window's geometric rate ρ per sweep the
                 // tolerance needs log(threshold/‖r‖)/log ρ more sweeps; more than the cap allows
@@ -526,38 +596,103 @@ impl<S: Borrow<System>> Run<S> {
     /// Runs to the end and returns the solution, its colour and residual recomputed from the spectrum.
     pub fn finish(mut self) -> Solution {
         while self.advance() {}
-        let status = self.status.unwrap_or(Status::StepCap);
-        let achieved = Achieved(self.system.borrow().response.response(&self.values));
+        let end = self.conclusion();
+        Solution {
+            values: end.values,
+            target: self.target,
+            achieved: end.achieved,
+            residual: end.residual,
+            threshold: self.threshold,
+            steps: self.steps,
+            status: end.status,
+            elapsed: self.started.elapsed(),
+            reachability: end.reachability,
+            finish: end.finish,
+        }
+    }
+
+    /// How the run ends, from where it is now (the explorer's live view asks this once its run
+    /// has stopped; [`Run::finish`] returns it):
+    ///
+    /// 1. the status rests on the residual recomputed from the spectrum: `converged` only when
+    ///    it holds;
+    /// 2. a run that did not converge under bounds is checked for reachability (bounded least
+    ///    squares): a target whose proven distance exceeds the tolerance is `infeasible`;
+    /// 3. with [`SolverSettings::fallback`] (the default), an infeasible target gets the nearest
+    ///    reachable spectrum, and a stalled run on a reachable colour gets the bounded
+    ///    least-squares spectrum that reaches it (`converged`, [`Finish::ExactFallback`]).
+    ///    A run that hit the step cap or diverged keeps its own iterate: those are lessons about
+    ///    the method, not failures to hide.
+    pub fn conclusion(&self) -> Conclusion {
+        let sys: &System = self.system.borrow();
+        let colour_of = |v: &[f64]| Achieved(sys.response.response(v));
+        let achieved = colour_of(&self.values);
         let residual = self.target.distance(&achieved);
-        // The status rests on the recomputed residual: never claim a match the spectrum lacks.
-        let mut status = match status {
+        let mut status = match self.status.unwrap_or(Status::StepCap) {
             // (`is_nan` too: a NaN residual is no match.)
             Status::Converged if residual > self.threshold || residual.is_nan() => Status::Stalled,
             s => s,
         };
-        // A run that did not converge under bounds: was the target reachable at all?
         let reachability = if status != Status::Converged {
-            self.system.borrow().reachability(&self.target)
+            sys.reachability(&self.target)
         } else {
             None
+        };
+        let mut end = Conclusion {
+            values: self.values.clone(),
+            achieved,
+            residual,
+            status,
+            finish: Finish::Solver,
+            reachability: None,
         };
         if let Some(r) = &reachability {
             if r.distance_lower_bound > self.threshold {
                 status = Status::Infeasible;
+                end.status = status;
+            }
+            if self.settings.fallback {
+                let nearest = colour_of(&r.spectrum);
+                let nearest_residual = self.target.distance(&nearest);
+                let better = match status {
+                    Status::Infeasible => nearest_residual < residual,
+                    Status::Stalled => nearest_residual <= self.threshold,
+                    _ => false,
+                };
+                if better {
+                    end.values = r.spectrum.clone();
+                    end.achieved = nearest;
+                    end.residual = nearest_residual;
+                    end.finish = if status == Status::Infeasible {
+                        Finish::NearestReachable
+                    } else {
+                        end.status = Status::Converged;
+                        Finish::ExactFallback
+                    };
+                }
             }
         }
-        Solution {
-            values: self.values,
-            target: self.target,
-            achieved,
-            residual,
-            threshold: self.threshold,
-            steps: self.steps,
-            status,
-            elapsed: self.started.elapsed(),
-            reachability,
-        }
+        end.reachability = reachability;
+        end
     }
+}
+
+/// How a run ended ([`Run::conclusion`]): the spectrum it returns, its recomputed colour and
+/// residual, the status, where the spectrum came from and, under bounds, the reachability.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Conclusion {
+    /// The spectrum returned.
+    pub values: Vec<f64>,
+    /// Its colour, recomputed.
+    pub achieved: Achieved,
+    /// ‖target − achieved‖.
+    pub residual: f64,
+    /// How the run ended.
+    pub status: Status,
+    /// Where `values` came from.
+    pub finish: Finish,
+    /// The nearest reachable colour, where it was decided.
+    pub reachability: Option<Reachability>,
 }
 
 impl<S: Borrow<System>> Iterator for Run<S> {

@@ -25,7 +25,7 @@ pub mod system;
 // The group's entry points, so callers (the CLI, the tests) need not know which file holds them.
 pub use constraint::Chain;
 pub use control::{Cancelled, Control};
-pub use cycle::{ChannelOrder, Solution, SolverSettings, Status, Tolerance};
+pub use cycle::{ChannelOrder, Conclusion, Finish, Solution, SolverSettings, Status, Tolerance};
 pub use reconstruct::{reconstruct, Settings, Setup, SolverKind};
 pub use record::SolutionRecord;
 pub use system::{Reachability, System};

@@ -6,11 +6,13 @@ use crate::core::error::{Error, Result};
 use crate::core::names::{Choice, Named};
 use crate::core::solve::bvls::{bvls, distance_lower_bound};
 use crate::core::solve::constraint::Chain;
-use crate::core::solve::cycle::{ChannelOrder, Solution, SolverSettings, Status, Tolerance};
+use crate::core::solve::cycle::{
+    ChannelOrder, Finish, Solution, SolverSettings, Status, Tolerance,
+};
 use crate::core::solve::dual_newton::dual_newton;
 use crate::core::solve::scale::{scale_of, scaled_settings, scaled_target, unscale};
 use crate::core::solve::system::{Reachability, System};
-use crate::core::spectra::basis::BasisSpec;
+use crate::core::spectra::basis::{dual_basis, BasisSpec};
 use crate::core::spectra::grid::WavelengthGrid;
 use crate::core::spectra::space::{load_response, Mode, ResponseSpace, Target};
 use serde::{Deserialize, Serialize};
@@ -78,6 +80,19 @@ pub struct Settings {
     pub solver: String,
     /// The wavelength grid.
     pub grid: WavelengthGrid,
+    /// Use the basis's biorthogonal dual ([`crate::core::spectra::basis::dual_basis`]): each step
+    /// zeroes its channel without disturbing the others. Off by default (the paper's method).
+    #[serde(default)]
+    pub dual_basis: bool,
+    /// Finish a stalled or unreachable cycle by bounded least squares
+    /// ([`SolverSettings::fallback`]); on by default.
+    #[serde(default = "yes")]
+    pub fallback: bool,
+}
+
+/// The default of [`Settings::fallback`] in files written before it existed.
+fn yes() -> bool {
+    true
 }
 
 impl Default for Settings {
@@ -95,6 +110,8 @@ impl Default for Settings {
             order: solver.order.name().into(),
             solver: SolverKind::default().name().into(),
             grid: WavelengthGrid::default(),
+            dual_basis: false,
+            fallback: solver.fallback,
         }
     }
 }
@@ -122,7 +139,10 @@ impl Settings {
         let space = ResponseSpace::new(&load_response(&self.response)?, &self.grid, mode)?;
         // Base = response means the curves the solver integrates against: in reflectance mode the
         // illuminant-weighted ones, so that the unconstrained cycle is still the minimum-norm solution.
-        let basis = BasisSpec::parse(&self.basis)?.build(&space.effective)?;
+        let mut basis = BasisSpec::parse(&self.basis)?.build(&space.effective)?;
+        if self.dual_basis {
+            basis = dual_basis(&space.effective, &basis)?;
+        }
         let system = System::new(&space.effective, &basis, Chain::parse(&self.constraints)?)?;
         let solver = SolverSettings {
             tolerance: Tolerance::new(self.eps, self.rel_eps)?,
@@ -133,6 +153,7 @@ impl Settings {
             } else {
                 1.0
             },
+            fallback: self.fallback,
             ..SolverSettings::default()
         };
         solver.validate()?;
@@ -200,8 +221,8 @@ fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
     // Aim a little below the threshold; accept whatever the recomputed residual says holds.
     let iterations = setup.solver.max_steps.min(100);
     let newton = dual_newton(&a, &target.0, lo, hi, 0.5 * threshold, iterations);
-    let (values, steps, reachability) = if residual_of(&newton.values) <= threshold {
-        (newton.values, newton.iterations, None)
+    let (values, steps, reachability, from_bvls) = if residual_of(&newton.values) <= threshold {
+        (newton.values, newton.iterations, None, false)
     } else {
         let r = bvls(&a, &target.0, lo, hi);
         let reach = Reachability {
@@ -211,12 +232,17 @@ fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
             spectrum: r.x.clone(),
         };
         // Keep whichever is nearer the target.
-        let values = if residual_of(&r.x) <= residual_of(&newton.values) {
-            r.x
+        let (values, from_bvls) = if residual_of(&r.x) <= residual_of(&newton.values) {
+            (r.x, true)
         } else {
-            newton.values
+            (newton.values, false)
         };
-        (values, newton.iterations + r.iterations, Some(reach))
+        (
+            values,
+            newton.iterations + r.iterations,
+            Some(reach),
+            from_bvls,
+        )
     };
     let achieved = setup.space.achieved(&values);
     let residual = target.distance(&achieved);
@@ -240,5 +266,12 @@ fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
         status,
         elapsed: started.elapsed(),
         reachability,
+        // (Bounded least squares is part of this solver's method when it reaches the colour; for
+        // an unreachable one, say that the spectrum is the nearest reachable.)
+        finish: if from_bvls && status == Status::Infeasible {
+            Finish::NearestReachable
+        } else {
+            Finish::Solver
+        },
     })
 }

@@ -2,7 +2,7 @@
 //! type: the CLI serialises it, the tests read its fields, and any other front end that reports a
 //! solution uses the same one, so the contract is written down once.
 
-use crate::core::solve::cycle::{Solution, Status};
+use crate::core::solve::cycle::{Finish, Solution, Status};
 use crate::core::solve::reconstruct::{Settings, Setup};
 use serde::{Deserialize, Serialize};
 
@@ -27,6 +27,10 @@ pub struct SolutionRecord {
     pub steps: usize,
     /// How the run ended.
     pub status: Status,
+    /// Where `values` came from: `solver` (its own iterate), `exact_fallback` (the cycle stalled
+    /// on a reachable colour; bounded least squares reached it) or `nearest_reachable` (the colour
+    /// is out of reach; the nearest reachable spectrum).
+    pub spectrum_from: Finish,
     /// The reachable colour nearest the target, where reachability was decided.
     pub nearest_reachable: Option<Vec<f64>>,
     /// ‖target − nearest reachable‖.
@@ -61,13 +65,43 @@ impl SolutionRecord {
             de2000: (space.channels() == 3).then(|| space.delta_e(&s.target.0, &s.achieved.0)),
             steps: s.steps,
             status: s.status,
+            spectrum_from: s.finish,
             nearest_reachable: reach.map(|r| r.nearest.clone()),
             distance_to_reachable: reach.map(|r| r.distance),
             distance_lower_bound: reach.map(|r| r.distance_lower_bound),
             elapsed_s: s.elapsed.as_secs_f64(),
             settings: setup.settings.clone(),
-            notes: setup_notes(setup),
+            notes: {
+                let mut notes = setup_notes(setup);
+                notes.extend(solution_notes(s));
+                notes
+            },
         }
+    }
+}
+
+/// What the user should know about how this solution ended, beyond its status.
+pub fn solution_notes(s: &Solution) -> Vec<String> {
+    let norm = s.target.norm();
+    match (s.status, s.finish) {
+        (Status::Diverged, _) => {
+            vec![format!(
+            "the residual grew {:.3e}-fold: for this basis the cycle is Gauss–Seidel on a matrix \
+             that is not diagonally dominant; --dual-basis cures it",
+            if norm > 0.0 { s.residual / norm } else { s.residual }
+        )]
+        }
+        (_, Finish::ExactFallback) => vec![
+            "the cycle stalled short of this reachable colour; the spectrum is the bounded \
+             least-squares one, which reaches it (--no-fallback for the cycle's own)"
+                .into(),
+        ],
+        (_, Finish::NearestReachable) => vec![
+            "no spectrum within the constraint gives this colour; the spectrum is the nearest \
+             reachable one (bounded least squares)"
+                .into(),
+        ],
+        _ => Vec::new(),
     }
 }
 

@@ -15,6 +15,15 @@
 //!   that decays as exp(−|λ − λ'|/L).)
 //! - a CSV file: one column per channel, resampled onto the grid.
 //!
+//! **The dual basis.** The cycle is Gauss–Seidel on the matrix Mᵢⱼ = ∫Base_j(λ)·cᵢ(λ) dλ: a step
+//! along Base_c zeroes channel c's error but moves every other channel by M_ic·k. When M is far
+//! from diagonally dominant (Glassner's sines, whose columns all see every channel) the sweeps
+//! amplify the error and the cycle diverges. [`dual_basis`] replaces the basis by its
+//! biorthogonal dual Base′_c = Σⱼ Base_j·(M⁻¹)ⱼc, with ∫Base′_j·cᵢ dλ = δᵢⱼ: each step then zeroes
+//! its channel without disturbing the others, and the unconstrained cycle converges in one sweep.
+//! The dual spans the same functions, so the same spectra are reachable; it is off by default
+//! (the paper's method uses its basis as given).
+//!
 //! Each yields as many functions as there are channels; N is not fixed at 3 except for the
 //! phosphors, which are three spectra.
 
@@ -242,6 +251,46 @@ fn least_slope_kernel(
             x
         })
         .collect())
+}
+
+/// The biorthogonal dual of `basis` against `response` (module doc): Base′_c = Σⱼ Base_j·(M⁻¹)ⱼc
+/// with Mᵢⱼ = ∫Base_j·cᵢ dλ, so that ∫Base′_j·cᵢ dλ = δᵢⱼ. Errors when M is singular (a
+/// degenerate basis, which [`crate::core::solve::System::new`] would refuse anyway).
+pub fn dual_basis(response: &Curves, basis: &Curves) -> Result<Curves> {
+    let grid = &response.grid;
+    let n = response.len();
+    if basis.len() != n || basis.grid != *grid {
+        return Err(Error::Mismatch {
+            what: "basis functions for the dual basis (one per response channel)".into(),
+            expected: n,
+            found: basis.len(),
+        });
+    }
+    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+        grid.integrate(&basis.values[j], &response.values[i])
+    });
+    let condition = {
+        let sv = m.singular_values();
+        sv.max() / sv.min()
+    };
+    let inverse = m
+        .try_inverse()
+        .filter(|_| condition.is_finite() && condition < 1e12)
+        .ok_or(Error::SingularBasis { condition })?;
+    let values = (0..n)
+        .map(|c| {
+            (0..grid.len())
+                .map(|l| (0..n).map(|j| basis.values[j][l] * inverse[(j, c)]).sum())
+                .collect()
+        })
+        .collect();
+    Ok(Curves {
+        name: format!("dual of {}", basis.name),
+        grid: *grid,
+        labels: basis.labels.iter().map(|l| format!("{l}′")).collect(),
+        values,
+        resampled: basis.resampled,
+    })
 }
 
 /// exp(−(λ − centre)²/(2σ²)) at every grid wavelength: a Gaussian bump of peak 1.

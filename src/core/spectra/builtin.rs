@@ -32,6 +32,7 @@ const FL2: Asset = asset!("cie_fl2.csv");
 const FL7: Asset = asset!("cie_fl7.csv");
 const FL11: Asset = asset!("cie_fl11.csv");
 const COLORCHECKER: Asset = asset!("colorchecker_babelcolor_avg.csv");
+const CES99: Asset = asset!("cie2017_ces99.csv");
 const PHOSPHORS: Asset = asset!("crt_phosphors_brainard1997.csv");
 const MALLETT2019: Asset = asset!("mallett2019_srgb_basis.csv");
 const OTSU2018_BASIS: Asset = asset!("otsu2018_basis.csv");
@@ -68,10 +69,16 @@ pub const ILLUMINANTS: &[(&str, &str)] = &[
 ];
 
 /// The built-in reflectance sets, with a one-line description each.
-pub const REFLECTANCES: &[(&str, &str)] = &[(
-    "colorchecker",
-    "the 24 ColorChecker patches (BabelColor average)",
-)];
+pub const REFLECTANCES: &[(&str, &str)] = &[
+    (
+        "colorchecker",
+        "the 24 ColorChecker patches (BabelColor average)",
+    ),
+    (
+        "cie2017-ces",
+        "the 99 colour evaluation samples of CIE 224:2017 (measured: skin, textiles, paints, nature)",
+    ),
+];
 
 fn parse(asset: &Asset) -> CurveSet {
     // The assets are part of the program; a parse failure here is a packaging bug, caught by the
@@ -156,14 +163,13 @@ pub fn illuminant(name: &str) -> Result<CurveSet> {
 
 /// A built-in set of reflectances by name.
 pub fn reflectances(name: &str) -> Result<CurveSet> {
-    match name {
-        "colorchecker" => {
-            let mut set = parse(&COLORCHECKER);
-            set.name = "colorchecker".into();
-            Ok(set)
-        }
-        _ => Err(unknown("reflectance set", name, REFLECTANCES)),
-    }
+    let mut set = match name {
+        "colorchecker" => parse(&COLORCHECKER),
+        "cie2017-ces" => parse(&CES99),
+        _ => return Err(unknown("reflectance set", name, REFLECTANCES)),
+    };
+    set.name = name.into();
+    Ok(set)
 }
 
 /// The CRT phosphor emission spectra (Brainard 1997): red, green, blue.

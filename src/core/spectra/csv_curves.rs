@@ -34,6 +34,8 @@ pub fn parse_csv(name: &str, text: &str) -> Result<CurveSet, CurveFileError> {
         line,
         problem,
     };
+    // A spreadsheet's "CSV UTF-8" starts with a byte-order mark, which is no part of the header.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if text.trim().is_empty() {
         return Err(fail(None, CsvProblem::Empty));
     }

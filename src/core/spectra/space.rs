@@ -129,6 +129,27 @@ impl PixelMapping {
     pub fn is_exact(&self) -> bool {
         self.fit_residual < 1e-9
     }
+
+    /// Scales the rows of M so that the XYZ that M took to `lands` goes to `white` instead
+    /// (a per-channel gain, 1 to rounding for a set linear in XYZ), and recomputes M⁺.
+    fn preserve(&mut self, white: &[f64], lands: &[f64]) -> Result<()> {
+        for (c, (&w, &l)) in white.iter().zip(lands).enumerate() {
+            let g = w / l;
+            if !(g.is_finite() && g > 0.0) {
+                return Err(Error::BadArgument(format!(
+                    "channel {c} of the pixel mapping takes white to {l:e}, the perfect reflector to {w:e}: \
+                     they cannot be matched"
+                )));
+            }
+            self.from_xyz.row_mut(c).scale_mut(g);
+        }
+        self.to_xyz = self
+            .from_xyz
+            .clone()
+            .pseudo_inverse(1e-12)
+            .map_err(|e| Error::BadArgument(format!("cannot invert the pixel mapping: {e}")))?;
+        Ok(())
+    }
 }
 
 /// Response curves in a mode, on a grid: everything needed to turn spectra into targets and back.
@@ -205,13 +226,21 @@ impl ResponseSpace {
                         .collect(),
                     ..c.clone()
                 };
-                let xyz = weigh(&xyz_raw);
-                let ones = vec![1.0; grid.len()];
-                let w = xyz.response(&ones);
-                (weigh(&raw), xyz, Xyz([w[0], w[1], w[2]]))
+                let balanced =
+                    white_balanced(&weigh(&raw), &weigh(&xyz_raw), &raw, &xyz_raw, illuminant)?;
+                (balanced.effective, balanced.xyz, balanced.white)
             }
         };
-        let mapping = fit_mapping(&effective, &xyz)?;
+        let mut mapping = fit_mapping(&effective, &xyz)?;
+        if let Mode::Reflectance { .. } = mode {
+            // Pixel white is the perfect reflector: scale M's rows so that it lands on ρ ≡ 1's
+            // colour exactly, for sets that are not linear in XYZ too (module doc).
+            let ones = vec![1.0; grid.len()];
+            let reflector = effective.response(&ones);
+            let pixel_white = srgb_to_xyz_matrix() * nalgebra::Vector3::new(1.0, 1.0, 1.0);
+            let lands = &mapping.from_xyz * adapt_xyz(pixel_white, &white);
+            mapping.preserve(&reflector, lands.as_slice())?;
+        }
         Ok(Self {
             raw,
             effective,
@@ -245,13 +274,10 @@ impl ResponseSpace {
     /// The target for a linear-sRGB pixel (module doc: through XYZ and M, adapted in reflectance mode).
     pub fn target_from_linear_srgb(&self, rgb: LinearSrgb) -> Target {
         let xyz = srgb_to_xyz_matrix() * nalgebra::Vector3::from(rgb.0);
-        let d65 = xy_to_xyz_unit(SRGB_WHITE_XY);
-        let mut adapted = DVector::from_column_slice(xyz.as_slice());
-        if matches!(self.mode, Mode::Reflectance { .. }) {
-            for k in 0..3 {
-                adapted[k] *= self.white.0[k] / d65[k];
-            }
-        }
+        let adapted = match self.mode {
+            Mode::Reflectance { .. } => adapt_xyz(xyz, &self.white),
+            Mode::Emission => DVector::from_column_slice(xyz.as_slice()),
+        };
         Target((&self.mapping.from_xyz * adapted).iter().copied().collect())
     }
 
@@ -290,6 +316,81 @@ impl ResponseSpace {
         }
         delta_e_2000(Xyz(xa).to_lab(self.white), Xyz(xb).to_lab(self.white))
     }
+}
+
+/// The XYZ of a pixel adapted to `white` by XYZ scaling: X·X_w/X_D65 per component (D65 being
+/// the sRGB white, Y = 1), so that pixel white becomes `white`.
+fn adapt_xyz(xyz: nalgebra::Vector3<f64>, white: &Xyz) -> DVector<f64> {
+    let d65 = xy_to_xyz_unit(SRGB_WHITE_XY);
+    DVector::from_fn(3, |k, _| xyz[k] * white.0[k] / d65[k])
+}
+
+/// The curves of reflectance mode after white balance (module doc).
+struct Balanced {
+    /// x̄ȳz̄ under the illuminant, scaled so that ρ ≡ 1 gives `white`.
+    xyz: Curves,
+    /// The response curves under the illuminant, with the same correction seen through the set.
+    effective: Curves,
+    /// The XYZ of ρ ≡ 1: the illuminant's nominal white, Y = 1.
+    white: Xyz,
+}
+
+/// The nominal white of an illuminant, Y = 1: for D65 the sRGB standard's (0.3127, 0.3290), which
+/// pixel white means; for any other illuminant its own white on this grid (`discrete`), which
+/// leaves its curves as they are.
+fn nominal_white(illuminant: &str, discrete: [f64; 3]) -> [f64; 3] {
+    if illuminant.eq_ignore_ascii_case("d65") {
+        let w = xy_to_xyz_unit(SRGB_WHITE_XY);
+        [w[0], w[1], w[2]]
+    } else {
+        discrete
+    }
+}
+
+/// White balance of the discrete frame (module doc): `xyz_lit` and `lit` are x̄ȳz̄ and the response
+/// curves times I/N; `raw` and `xyz_raw` the same curves unlit, for the set's own relation to XYZ.
+fn white_balanced(
+    lit: &Curves,
+    xyz_lit: &Curves,
+    raw: &Curves,
+    xyz_raw: &Curves,
+    illuminant: &str,
+) -> Result<Balanced> {
+    let ones = vec![1.0; lit.grid.len()];
+    let discrete = xyz_lit.response(&ones);
+    let discrete = [discrete[0], discrete[1], discrete[2]];
+    let nominal = nominal_white(illuminant, discrete);
+    let gain = |c: &Curves, g: &[f64]| Curves {
+        values: c
+            .values
+            .iter()
+            .zip(g)
+            .map(|(v, g)| v.iter().map(|x| x * g).collect())
+            .collect(),
+        ..c.clone()
+    };
+    let xyz_gain: Vec<f64> = (0..3).map(|k| nominal[k] / discrete[k]).collect();
+    // The set's own M (unlit, so the same for every illuminant): w = a + M·(W_nominal − W_grid).
+    let m = fit_mapping(raw, xyz_raw)?.from_xyz;
+    let shift = &m * DVector::from_fn(3, |k, _| nominal[k] - discrete[k]);
+    let a = lit.response(&ones);
+    let mut set_gain = Vec::with_capacity(a.len());
+    for (c, &ac) in a.iter().enumerate() {
+        let g = (ac + shift[c]) / ac;
+        if !(g.is_finite() && g > 0.0) {
+            return Err(Error::BadArgument(format!(
+                "channel {c} (`{}`) of `{}` sees {ac:e} from the perfect reflector under `{illuminant}`: \
+                 it cannot be white-balanced for reflectance mode",
+                lit.labels[c], lit.name
+            )));
+        }
+        set_gain.push(g);
+    }
+    Ok(Balanced {
+        xyz: gain(xyz_lit, &xyz_gain),
+        effective: gain(lit, &set_gain),
+        white: Xyz(nominal),
+    })
 }
 
 /// The least-squares M with R ≈ M·X̄, its pseudo-inverse and the relative fit residual.

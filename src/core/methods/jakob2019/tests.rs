@@ -184,13 +184,17 @@ fn a_monochromatic_target_is_out_of_reach() {
     let black = Target(vec![0.0; 3]);
     let r = fit.recover(&black).unwrap();
     assert!(!r.converged && r.values.iter().all(|v| *v > 0.0 && *v < 1e-3));
-    // So is the sRGB white, by a hair: ρ ≡ 1 has b < 1, and ρ < 1 cannot make (1, 1, 1).
+    // The sRGB white is ρ ≡ 1 exactly (the frame is white-balanced): a corner of the space, which
+    // the sigmoid (ρ < 1 everywhere) only approaches.
     let ones = f.target_of(&vec![1.0; f.samples()]);
-    assert!(ones.0[2] < 1.0, "{ones:?}");
+    assert!(ones.0.iter().all(|v| (v - 1.0).abs() < 1e-12), "{ones:?}");
     let white = Target(vec![1.0; 3]);
     let r = fit.recover(&white).unwrap();
     let e = f.delta_e(&white, &r.values);
-    assert!(!r.converged && e > 1e-3 && e < 1e-2, "white: ΔE00 {e}");
+    assert!(
+        r.values.iter().all(|v| *v < 1.0) && e < 1e-3,
+        "white: ΔE00 {e}"
+    );
 }
 
 #[test]
@@ -198,7 +202,8 @@ fn the_table_reproduces_the_fit_at_its_nodes_and_improves_with_resolution() {
     let f = frame();
     let t8 = table(8);
     // At the nodes the lookup is the fit, up to f32 rounding. Black (z = 0) and the sRGB
-    // white (1, 1, 1) are excluded: both lie outside the space (see the failure-mode test).
+    // white (1, 1, 1) are excluded: black lies outside the sigmoid's space and white on its
+    // corner (see the failure-mode test).
     let axis = |i: usize| i as f64 / 7.0;
     let mut at_nodes = 0.0f64;
     for channel in 0..3 {
@@ -207,7 +212,7 @@ fn the_table_reproduces_the_fit_at_its_nodes_and_improves_with_resolution() {
                 let t = Target(cell_target(channel, z, axis(xi), axis(yi)).to_vec());
                 let e = f.delta_e(&t, &t8.recover(&t).unwrap().values);
                 if t.0 == [1.0; 3] {
-                    assert!(e > 1e-3 && e < 1e-2, "white: ΔE00 {e}");
+                    assert!(e < 1e-3, "white: ΔE00 {e}");
                 } else {
                     at_nodes = at_nodes.max(e);
                 }
