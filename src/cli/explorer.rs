@@ -16,6 +16,20 @@ pub(super) fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
         View::Xy => Tab::Chromaticity,
         View::Ab => Tab::AB,
     });
+    if args.screenshot.is_some() {
+        // A screenshot run has no one to read the explorer's error notice: a bad session or
+        // image must fail the command, not save a picture of the built-in chart.
+        use metamer::core::image::LinearImage;
+        if let Some(path) = &args.session {
+            let file = metamer::app::state::session_file::load(path).map_err(Error::BadArgument)?;
+            if let Some(image) = &file.image {
+                LinearImage::load(image)?;
+            }
+        }
+        if let Some(image) = &args.image {
+            LinearImage::load(image)?;
+        }
+    }
     let start = metamer::app::StartOptions {
         image: args.image.clone(),
         pick: args.pick,

@@ -136,8 +136,10 @@ pub fn stored_image_path(image: &Path, session: &Path) -> PathBuf {
 pub fn load(path: &Path) -> Result<SessionFile, String> {
     let at = path.display();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{at}: cannot read: {e}"))?;
+    // (An editor's "UTF-8 with BOM" starts with a byte-order mark, which JSON does not allow.)
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let value: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("{at}: not JSON: {e}"))?;
+        serde_json::from_str(text).map_err(|e| format!("{at}: not JSON: {e}"))?;
     if value.get("format").and_then(|f| f.as_str()) != Some(FORMAT) {
         return Err(format!(
             "{at}: not a Metamer session (no \"format\": \"{FORMAT}\")"
