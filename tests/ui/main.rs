@@ -8,3 +8,4 @@ mod explore;
 mod exports;
 mod metamers;
 mod snapshots;
+mod trust;

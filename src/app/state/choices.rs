@@ -131,6 +131,9 @@ pub struct Choices {
     /// The solver's name (`cycle`, `cycle-sor`, `newton`).
     #[serde(default = "default_solver")]
     pub solver: String,
+    /// Use the basis's biorthogonal dual (each step leaves the other channels alone).
+    #[serde(default)]
+    pub dual_basis: bool,
 }
 
 fn default_solver() -> String {
@@ -152,6 +155,7 @@ impl Default for Choices {
             max_steps: 100_000,
             order: "cyclic".into(),
             solver: default_solver(),
+            dual_basis: false,
         }
     }
 }
@@ -204,6 +208,7 @@ impl Choices {
             max_steps: self.max_steps,
             order: self.order.clone(),
             solver: self.solver.clone(),
+            dual_basis: self.dual_basis,
             ..Settings::default()
         }
     }

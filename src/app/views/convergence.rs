@@ -38,7 +38,7 @@ pub fn ending_note(s: &LiveState) -> Option<String> {
         ),
         (Some(Status::Diverged), _) => Some(format!(
             "The residual grew {:.3e}-fold: for this basis the cycle is Gauss–Seidel on a matrix \
-             that is not diagonally dominant. Tick “dual basis” to cure it.",
+             that is not diagonally dominant. The dual basis cures it.",
             s.trace.last().map_or(f64::NAN, |p| p.residual) / start
         )),
         (Some(Status::Stalled), _) => Some(
@@ -136,6 +136,15 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     });
     if let Some(note) = ending_note(s) {
         ui.colored_label(Color32::from_rgb(255, 170, 120), note);
+    }
+    if s.status == Some(Status::Diverged) && !session.saved.choices.dual_basis {
+        let cure = ui
+            .button("Use the dual basis")
+            .on_hover_text("Base′_c = Σ_j Base_j (M⁻¹)_jc: each step zeroes its channel and leaves the others alone");
+        if cure.clicked() {
+            session.saved.choices.dual_basis = true;
+            out.push(Command::SettingsChanged);
+        }
     }
     let time_axis = session.saved.view.time_axis;
     let fig = figure(s, time_axis);

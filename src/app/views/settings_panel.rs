@@ -145,6 +145,13 @@ fn problem_ui(ui: &mut egui::Ui, c: &mut Choices) {
             }
         });
         ui.end_row();
+        ui.label("");
+        ui.checkbox(&mut c.dual_basis, "dual basis").on_hover_text(
+            "Use the basis's biorthogonal dual Base′ (∫Base′_j·c_i dλ = δ_ij): each step zeroes its \
+             channel without disturbing the others. It cures a cycle that diverges (Glassner's \
+             basis); off is the paper's method as written.",
+        );
+        ui.end_row();
     });
 }
 
