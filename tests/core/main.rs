@@ -10,6 +10,7 @@ mod errors;
 mod extreme_scales;
 mod image_export;
 mod image_work;
+mod loader_mutations;
 mod min_norm;
 mod out_of_gamut;
 mod reference_clarabel;

@@ -1,0 +1,111 @@
+//! The loaders of a user's files never panic on damaged input: byte mutations (flips, inserts,
+//! deletions, truncation) of real seeds — the shipped curve CSVs and small images in every
+//! format the explorer opens — must each end in a value or an error. The bounded, stable part of
+//! the fuzzing: a few thousand cases per run, in plain `cargo test`.
+
+use metamer::core::image::LinearImage;
+use metamer::core::spectra::csv_curves::parse_csv;
+use proptest::prelude::*;
+
+/// One edit of a byte string.
+#[derive(Debug, Clone)]
+enum Edit {
+    Set(usize, u8),
+    Insert(usize, u8),
+    Delete(usize),
+    Truncate(usize),
+}
+
+fn edits() -> impl Strategy<Value = Vec<Edit>> {
+    let edit = prop_oneof![
+        (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Edit::Set(i, b)),
+        (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Edit::Insert(i, b)),
+        any::<usize>().prop_map(Edit::Delete),
+        any::<usize>().prop_map(Edit::Truncate),
+    ];
+    proptest::collection::vec(edit, 1..8)
+}
+
+fn mutate(seed: &[u8], edits: &[Edit]) -> Vec<u8> {
+    let mut v = seed.to_vec();
+    for e in edits {
+        let n = v.len().max(1);
+        match *e {
+            Edit::Set(i, b) if !v.is_empty() => v[i % n] = b,
+            Edit::Insert(i, b) => v.insert(i % (v.len() + 1), b),
+            Edit::Delete(i) if !v.is_empty() => {
+                v.remove(i % n);
+            }
+            Edit::Truncate(i) => v.truncate(i % n),
+            _ => {}
+        }
+    }
+    v
+}
+
+/// The shipped curve files (the seeds of the CSV loader).
+fn csv_seeds() -> Vec<(String, Vec<u8>)> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/curves");
+    let mut seeds: Vec<(String, Vec<u8>)> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .map(|p| (p.display().to_string(), std::fs::read(&p).unwrap()))
+        .collect();
+    seeds.sort();
+    seeds
+}
+
+/// A small image in each format the loader reads.
+fn image_seeds() -> Vec<Vec<u8>> {
+    let rgb = image::RgbImage::from_fn(12, 9, |x, y| {
+        image::Rgb([(x * 20) as u8, (y * 25) as u8, 128])
+    });
+    let float = image::Rgb32FImage::from_fn(6, 5, |x, y| {
+        image::Rgb([x as f32 * 0.2, y as f32 * 0.3, 0.5])
+    });
+    let encode = |img: image::DynamicImage, format: image::ImageFormat| {
+        let mut out = std::io::Cursor::new(Vec::new());
+        img.write_to(&mut out, format).unwrap();
+        out.into_inner()
+    };
+    vec![
+        encode(rgb.clone().into(), image::ImageFormat::Png),
+        encode(rgb.clone().into(), image::ImageFormat::Jpeg),
+        encode(rgb.into(), image::ImageFormat::Tiff),
+        encode(float.clone().into(), image::ImageFormat::OpenExr),
+        encode(float.into(), image::ImageFormat::Hdr),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 5000, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn damaged_curve_csvs_are_read_or_refused_never_a_panic(seed in 0usize..64, e in edits()) {
+        let seeds = csv_seeds();
+        let (name, bytes) = &seeds[seed % seeds.len()];
+        let damaged = mutate(bytes, &e);
+        // The loader takes text: invalid UTF-8 is refused before parsing (lossy here, to reach
+        // the parser with the rest).
+        let text = String::from_utf8_lossy(&damaged);
+        if let Ok(set) = parse_csv(name, &text) {
+            // What is accepted is sane: finite samples on a grid of increasing wavelengths.
+            prop_assert!(set.columns.iter().flatten().all(|v| v.is_finite()));
+            prop_assert!(set.wavelengths_nm.windows(2).all(|w| w[0] < w[1]));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 2000, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn damaged_images_are_read_or_refused_never_a_panic(seed in 0usize..5, e in edits()) {
+        let seeds = image_seeds();
+        let damaged = mutate(&seeds[seed], &e);
+        if let Ok(img) = LinearImage::from_bytes("damaged", &damaged) {
+            prop_assert!(img.width > 0 && img.height > 0);
+        }
+    }
+}
