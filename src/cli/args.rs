@@ -185,12 +185,15 @@ pub struct SolverFlags {
     /// Basis functions: response, phosphors, glassner, gaussian:C/W,…, least-slope:L or a CSV file.
     #[arg(long, value_name = "NAME|FILE.csv", default_value = "response")]
     pub basis: String,
-    /// A constraint; repeat to chain them in order (none, nonneg, box:LO,HI, slope:D, smooth:S, band:LO,HI).
-    #[arg(long = "constraint", value_name = "SPEC", default_values_t = vec!["nonneg".to_string()])]
+    /// A constraint; repeat to chain them in order (none, nonneg, box:LO,HI, slope:D, smooth:S,
+    /// band:LO,HI). Default: nonneg for reconstruct and envelope, box:0,1 for slices and cube.
+    #[arg(long = "constraint", value_name = "SPEC")]
     pub constraints: Vec<String>,
-    /// emission, or reflectance:ILLUMINANT (d65, a, e, f2, f7, f11 or a CSV file).
-    #[arg(long, value_name = "MODE", default_value = "emission")]
-    pub mode: String,
+    /// emission, or reflectance:ILLUMINANT (d65, a, e, f2, f7, f11 or a CSV file). Default:
+    /// emission for reconstruct and envelope, reflectance:d65 for slices and cube (a photo's
+    /// pixels are surfaces under daylight, as in the explorer).
+    #[arg(long, value_name = "MODE")]
+    pub mode: Option<String>,
     /// Absolute tolerance on ‖target − achieved‖.
     #[arg(long, value_name = "E", allow_hyphen_values = true)]
     pub eps: Option<f64>,

@@ -2,14 +2,14 @@
 
 use super::args::{EnvelopeArgs, Format};
 use super::output::{csv_text, write_stdout};
-use super::reconstruct::{parse_target, settings_from};
+use super::reconstruct::{parse_target, settings_from, FOR_TARGETS};
 use metamer::core::error::Error;
 use metamer::core::metamers::envelope_record::{infeasible_reason, EnvelopeRecord};
 use metamer::core::metamers::{envelope, EnvelopeStatus};
 
 /// `envelope`: the bounds of the metamer set, printed whole once computed.
 pub(super) fn run_envelope(args: &EnvelopeArgs) -> Result<(), Error> {
-    let setup = settings_from(&args.solve)?.prepare()?;
+    let setup = settings_from(&args.solve, FOR_TARGETS)?.prepare()?;
     let target = parse_target(&args.rgb, &setup, args.rgb_space, None)?;
     let e = envelope(&setup.system, &target, args.band)?;
     let text = match args.format {

@@ -1,7 +1,7 @@
 //! `metamer slices` and `metamer cube`: whole images, with a progress bar and Ctrl-C to cancel.
 
 use super::args::{CubeArgs, SlicesArgs};
-use super::reconstruct::settings_from;
+use super::reconstruct::{settings_from, FOR_IMAGES};
 use metamer::core::error::Error;
 use metamer::core::image::LinearImage;
 use metamer::core::image::StatusCounts;
@@ -10,7 +10,7 @@ use metamer::core::solve::Control;
 /// `metamer slices`.
 pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
     use metamer::core::export::slice_png::{check_wavelengths, write_slice_pngs, Depth};
-    let setup = settings_from(&args.solve)?.prepare()?;
+    let setup = settings_from(&args.solve, FOR_IMAGES)?.prepare()?;
     let depth = Depth::parse(args.bits)?;
     check_wavelengths(&setup, &args.wavelengths)?;
     let started = std::time::Instant::now();
@@ -44,7 +44,7 @@ pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
     use metamer::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
     use metamer::core::export::CubeFormat;
     use metamer::core::image::PixelRect;
-    let setup = settings_from(&args.solve)?.prepare()?;
+    let setup = settings_from(&args.solve, FOR_IMAGES)?.prepare()?;
     let rect = match (args.pixel, args.region) {
         (Some((x, y)), _) => Some(PixelRect {
             x,

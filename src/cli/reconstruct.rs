@@ -18,7 +18,7 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
     if let Some(name) = &args.method {
         return run_method(args, name);
     }
-    let settings = settings_from(&args.solve)?;
+    let settings = settings_from(&args.solve, FOR_TARGETS)?;
     let setup = settings.prepare()?;
     let targets: Vec<Target> = match (&args.rgb, &args.rgb_file) {
         (Some(rgb), _) => vec![parse_target(rgb, &setup, args.rgb_space, None)?],
@@ -117,8 +117,30 @@ fn rgb_space_name(space: RgbSpace) -> String {
         .map_or_else(String::new, |v| v.get_name().to_string())
 }
 
-/// The core settings named by the flags.
-pub(super) fn settings_from(args: &SolverFlags) -> Result<Settings, Error> {
+/// What a command assumes when `--mode` and `--constraint` are not given.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Defaults {
+    /// The mode's spelling.
+    pub mode: &'static str,
+    /// The constraint chain's spellings.
+    pub constraints: &'static [&'static str],
+}
+
+/// A target in the response space: emitted light, S ≥ 0 (the paper's constraint).
+pub(super) const FOR_TARGETS: Defaults = Defaults {
+    mode: "emission",
+    constraints: &["nonneg"],
+};
+
+/// A photograph: its pixels are surfaces under daylight, reflectances in [0, 1] (the explorer's
+/// defaults too, so "default" slices of a photo are the same in both).
+pub(super) const FOR_IMAGES: Defaults = Defaults {
+    mode: "reflectance:d65",
+    constraints: &["box:0,1"],
+};
+
+/// The core settings named by the flags, with `defaults` where `--mode` or `--constraint` is not given.
+pub(super) fn settings_from(args: &SolverFlags, defaults: Defaults) -> Result<Settings, Error> {
     let rel_eps = match (args.eps, args.rel_eps) {
         (None, None) => Settings::default().rel_eps,
         (_, rel) => rel,
@@ -126,8 +148,12 @@ pub(super) fn settings_from(args: &SolverFlags) -> Result<Settings, Error> {
     Ok(Settings {
         response: args.response.clone(),
         basis: args.basis.clone(),
-        constraints: args.constraints.clone(),
-        mode: args.mode.clone(),
+        constraints: if args.constraints.is_empty() {
+            defaults.constraints.iter().map(|c| c.to_string()).collect()
+        } else {
+            args.constraints.clone()
+        },
+        mode: args.mode.clone().unwrap_or_else(|| defaults.mode.into()),
         eps: args.eps,
         rel_eps,
         max_steps: args.max_steps,

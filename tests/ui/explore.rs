@@ -82,6 +82,8 @@ fn reset_step_and_play_drive_the_run() {
         "the second step corrects channel 1 (G)"
     );
     h.get_by_label_contains("last correction k·Base_g");
+    // Between steps the run waits, and says so (not "running").
+    h.get_by_label("paused");
     h.get_by_label("▶ Play").click();
     h.run();
     let live = &h.state().session.live.as_ref().unwrap().state;

@@ -141,13 +141,14 @@ fn default_solver() -> String {
 }
 
 impl Default for Choices {
-    /// The built-in scene's natural reading: ColorChecker reflectances under D65, linear sRGB,
-    /// the paper's basis and constraint.
+    /// A photo's natural reading, and the built-in scene's: reflectances under D65 in [0, 1]
+    /// (physical surfaces), linear sRGB, the paper's basis. The command line's `slices` and `cube`
+    /// default to the same, so default slices are the same in both.
     fn default() -> Self {
         Self {
             response: "srgb".into(),
             basis: BasisChoice::Response,
-            constraints: vec![ConstraintChoice::NonNegative],
+            constraints: vec![ConstraintChoice::Box { lo: 0.0, hi: 1.0 }],
             reflectance: true,
             illuminant: "d65".into(),
             rel_eps: 1e-6,

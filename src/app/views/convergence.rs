@@ -122,7 +122,11 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     if s.exact {
         ui.weak("This solver is not the per-channel cycle: it is solved in one go; the plot shows its start and end.");
     }
-    let (text, colour) = status_text(s.status);
+    let (text, colour) = match status_text(s.status) {
+        // Not ended and not playing: after ⏭ Step or ⏸ it waits for the next step.
+        (_, colour) if s.status.is_none() && !s.playing => ("paused", colour),
+        shown => shown,
+    };
     let rel = s.residual_norm() / s.target.norm().max(f64::MIN_POSITIVE);
     ui.horizontal(|ui| {
         ui.label(RichText::new(text).color(colour).strong().size(16.0));

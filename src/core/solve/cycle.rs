@@ -21,261 +21,22 @@
 //! returns a [`Solution`] whose colour and residual are recomputed from the returned spectrum.
 
 use crate::core::error::{Error, Result};
-use crate::core::names::{Choice, Named};
 use crate::core::solve::scale::{
     max_abs, scale_of, scaled_settings, scaled_target, unscale, NORMAL_EXPONENT,
 };
-use crate::core::solve::system::{Reachability, System};
+use crate::core::solve::system::System;
 use crate::core::spectra::grid::{integrate, integrate_rows, MAX_FUSED_CHANNELS};
 use crate::core::spectra::space::{Achieved, Target};
-use serde::{Deserialize, Serialize};
 use std::borrow::Borrow;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
-/// When a colour counts as matched: ‖t − achieved‖ ≤ max(abs, rel·‖t‖), over the parts given.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Tolerance {
-    /// An absolute bound on ‖t − achieved‖, in the units of the target.
-    pub abs: Option<f64>,
-    /// A bound relative to ‖t‖.
-    pub rel: Option<f64>,
-}
-
-impl Default for Tolerance {
-    /// Relative 1e-6: far below any visible difference (ΔE₀₀ ≈ 1e-4 for mid colours).
-    fn default() -> Self {
-        Self {
-            abs: None,
-            rel: Some(1e-6),
-        }
-    }
-}
-
-impl Tolerance {
-    /// A tolerance from an absolute and/or a relative bound; each given one must be finite and > 0,
-    /// and at least one must be given.
-    pub fn new(abs: Option<f64>, rel: Option<f64>) -> Result<Self> {
-        for (name, v) in [("eps", abs), ("rel-eps", rel)] {
-            if let Some(v) = v {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(Error::BadTolerance { name, value: v });
-                }
-            }
-        }
-        if abs.is_none() && rel.is_none() {
-            return Err(Error::BadArgument(
-                "a tolerance needs an absolute or a relative bound".into(),
-            ));
-        }
-        Ok(Self { abs, rel })
-    }
-
-    /// The bound on ‖t − achieved‖ for a target of norm `target_norm`.
-    pub fn threshold(&self, target_norm: f64) -> f64 {
-        let abs = self.abs.unwrap_or(0.0);
-        let rel = self.rel.map_or(0.0, |r| r * target_norm);
-        abs.max(rel)
-    }
-}
-
-/// Which channel each step corrects.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ChannelOrder {
-    /// 0, 1, …, N−1, 0, 1, … (the paper's R, G, B, R, G, B, …).
-    #[default]
-    Cyclic,
-    /// The channel with the largest |t_c − C_c(S)| (greedy; ties go to the lowest channel).
-    LargestResidual,
-}
-
-impl Choice for ChannelOrder {
-    const KIND: &'static str = "channel order";
-    const TABLE: &'static [Named<Self>] = &[
-        Named {
-            value: Self::Cyclic,
-            name: "cyclic",
-            help: "0, 1, …, N−1, 0, … (the paper's R, G, B, …)",
-        },
-        Named {
-            value: Self::LargestResidual,
-            name: "largest-residual",
-            help: "the channel with the largest |error| first",
-        },
-    ];
-}
-
-/// How long a run may go and when it has stopped making progress.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SolverSettings {
-    /// When to stop as converged.
-    pub tolerance: Tolerance,
-    /// The most correction steps (one step corrects one channel).
-    pub max_steps: usize,
-    /// Which channel each step corrects.
-    pub order: ChannelOrder,
-    /// The stall window, in sweeps (a sweep is N steps).
-    pub stall_window_sweeps: usize,
-    /// The least relative decrease of the best residual over a window that counts as progress.
-    pub stall_min_progress: f64,
-    /// ω, the relaxation factor: each step adds ω·k·Base_c. 1 is the paper's method; 1 < ω < 2
-    /// over-relaxes (successive over-relaxation), which often needs fewer steps.
-    pub relaxation: f64,
-    /// When the cycle stalls on a colour the bounds can reach, return the bounded least-squares
-    /// spectrum that reaches it ([`Finish::ExactFallback`]); when the colour is out of reach,
-    /// return the nearest reachable spectrum ([`Finish::NearestReachable`]). Off: the cycle's own
-    /// last iterate, whatever it is (the paper's method alone, as the report measures it).
-    pub fallback: bool,
-}
-
-impl Default for SolverSettings {
-    fn default() -> Self {
-        Self {
-            tolerance: Tolerance::default(),
-            max_steps: 100_000,
-            order: ChannelOrder::Cyclic,
-            stall_window_sweeps: 20,
-            stall_min_progress: 1e-3,
-            relaxation: 1.0,
-            fallback: true,
-        }
-    }
-}
-
-impl SolverSettings {
-    /// Errors unless the step cap is ≥ 1, the window ≥ 1 and the progress threshold in [0, 1).
-    pub fn validate(&self) -> Result<()> {
-        if self.max_steps == 0 {
-            return Err(Error::BadArgument("max-steps must be at least 1".into()));
-        }
-        if self.stall_window_sweeps == 0 {
-            return Err(Error::BadArgument(
-                "the stall window must be at least 1 sweep".into(),
-            ));
-        }
-        if !(self.relaxation > 0.0 && self.relaxation < 2.0) {
-            return Err(Error::BadArgument(format!(
-                "the relaxation factor ω = {} must be in (0, 2)",
-                self.relaxation
-            )));
-        }
-        if !(0.0..1.0).contains(&self.stall_min_progress) {
-            return Err(Error::BadArgument(format!(
-                "the stall progress threshold {} must be in [0, 1)",
-                self.stall_min_progress
-            )));
-        }
-        Ok(())
-    }
-}
-
-/// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Status {
-    /// ‖t − achieved‖ ≤ the tolerance.
-    Converged,
-    /// The step cap was reached while still making progress.
-    StepCap,
-    /// Progress stopped: the best residual did not improve by the required fraction over the stall
-    /// window, or at its observed rate it could not reach the tolerance within the step cap.
-    Stalled,
-    /// The residual grew: the run ended above its starting residual ‖t − C(S₀)‖ (the relative
-    /// residual says by how much), or passed [`DIVERGENCE_LIMIT`] times it. The cycle is
-    /// Gauss–Seidel on the matrix Mᵢⱼ = ∫Base_j·cᵢ dλ and diverges when M is far from diagonally
-    /// dominant (e.g. the Glassner basis); the dual basis cures it
-    /// ([`crate::core::spectra::basis::dual_basis`]).
-    Diverged,
-    /// The constraint cannot reach the target: its distance to the reachable colours exceeds the
-    /// tolerance (decided exactly for bound constraints; see [`Reachability`]).
-    Infeasible,
-}
-
-/// A run whose residual passes this multiple of its starting residual has diverged, whatever
-/// the stall test would later say (it stops before the values overflow).
-pub const DIVERGENCE_LIMIT: f64 = 1e6;
-
-/// Where a solution's spectrum came from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Finish {
-    /// The solver's own last iterate (the paper's cycle, or Newton's method).
-    #[default]
-    Solver,
-    /// The cycle stalled on a colour the bounds can reach; the spectrum is the bounded
-    /// least-squares one, which reaches it (status `converged` when its recomputed residual holds).
-    ExactFallback,
-    /// The colour is out of the bounds' reach (status `infeasible`); the spectrum is the nearest
-    /// reachable one, by bounded least squares, instead of wherever the cycle stopped.
-    NearestReachable,
-}
-
-impl Finish {
-    /// The name used in outputs: `solver`, `exact_fallback`, `nearest_reachable`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::Solver => "solver",
-            Self::ExactFallback => "exact_fallback",
-            Self::NearestReachable => "nearest_reachable",
-        }
-    }
-}
-
-impl Status {
-    /// The name used in outputs: `converged`, `step_cap`, `stalled`, `diverged`, `infeasible`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::Converged => "converged",
-            Self::StepCap => "step_cap",
-            Self::Stalled => "stalled",
-            Self::Diverged => "diverged",
-            Self::Infeasible => "infeasible",
-        }
-    }
-}
-
-/// What one step did.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StepReport {
-    /// 1-based step number.
-    pub step: usize,
-    /// The channel corrected.
-    pub channel: usize,
-    /// The multiple of Base_channel added (before the constraint).
-    pub k: f64,
-    /// t − achieved after the step and the constraint.
-    pub residual: Vec<f64>,
-    /// ‖residual‖.
-    pub residual_norm: f64,
-    /// Time since the run started.
-    pub elapsed: Duration,
-}
-
-/// The outcome of a run; `achieved` and `residual` are recomputed from `values`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Solution {
-    /// The spectrum, one value per grid sample.
-    pub values: Vec<f64>,
-    /// The colour asked for.
-    pub target: Target,
-    /// The colour `values` gives, recomputed.
-    pub achieved: Achieved,
-    /// ‖target − achieved‖.
-    pub residual: f64,
-    /// The bound the residual was held to.
-    pub threshold: f64,
-    /// Correction steps taken.
-    pub steps: usize,
-    /// How the run ended.
-    pub status: Status,
-    /// Wall time of the run.
-    pub elapsed: Duration,
-    /// Where it was decided: the reachable colour nearest the target and the distance to it.
-    pub reachability: Option<Reachability>,
-    /// Where `values` came from: the solver's own iterate or a bounded least-squares fallback.
-    pub finish: Finish,
-}
+// The run's settings and outcomes live in their own files; they are re-exported here, where the
+// run that uses them is.
+pub use crate::core::solve::outcome::{
+    Conclusion, Finish, Solution, Status, StepReport, DIVERGENCE_LIMIT,
+};
+pub use crate::core::solve::settings::{ChannelOrder, SolverSettings, Tolerance};
 
 /// A run of the paper's cycle on one target (module doc).
 ///
@@ -675,24 +436,6 @@ impl<S: Borrow<System>> Run<S> {
         end.reachability = reachability;
         end
     }
-}
-
-/// How a run ended ([`Run::conclusion`]): the spectrum it returns, its recomputed colour and
-/// residual, the status, where the spectrum came from and, under bounds, the reachability.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Conclusion {
-    /// The spectrum returned.
-    pub values: Vec<f64>,
-    /// Its colour, recomputed.
-    pub achieved: Achieved,
-    /// ‖target − achieved‖.
-    pub residual: f64,
-    /// How the run ended.
-    pub status: Status,
-    /// Where `values` came from.
-    pub finish: Finish,
-    /// The nearest reachable colour, where it was decided.
-    pub reachability: Option<Reachability>,
 }
 
 impl<S: Borrow<System>> Iterator for Run<S> {

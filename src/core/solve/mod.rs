@@ -3,7 +3,9 @@
 //! | file | what it holds |
 //! |------|---------------|
 //! | [`system`] | the response, basis and constraint checked once, and the reachability of a target |
-//! | [`cycle`] | the paper's iterative method as a step-by-step iterator, its settings and statuses |
+//! | [`settings`] | what a run is held to: tolerance, channel order, stopping rules, the fallback |
+//! | [`outcome`] | how a solve ended: status, where the spectrum came from, the solution |
+//! | [`cycle`] | the paper's iterative method as a step-by-step iterator |
 //! | [`bvls`] | bounded-variable least squares: the nearest colour a constraint can reach |
 //! | [`dual_newton`] | the minimum-norm spectrum under bounds, by Newton's method on the dual |
 //! | [`constraint`] | the constraints applied after each step, and their chains |
@@ -17,9 +19,11 @@ pub mod constraint;
 pub mod control;
 pub mod cycle;
 pub mod dual_newton;
+pub mod outcome;
 pub mod reconstruct;
 pub mod record;
 pub mod scale;
+pub mod settings;
 pub mod system;
 
 // The group's entry points, so callers (the CLI, the tests) need not know which file holds them.

@@ -12,7 +12,8 @@
 //! A spectrum that overflows f64 when multiplied back is refused ([`Error::Unrepresentable`]).
 
 use crate::core::error::{Error, Result};
-use crate::core::solve::cycle::{Solution, SolverSettings, Status};
+use crate::core::solve::outcome::{Solution, Status};
+use crate::core::solve::settings::SolverSettings;
 use crate::core::solve::system::{Reachability, System};
 use crate::core::spectra::space::{Achieved, Target};
 
