@@ -139,7 +139,18 @@ fn cube_writes_exr_envi_and_csv() {
         code[1] as f64 / 255.0,
         code[2] as f64 / 255.0
     );
-    let o = metamer(&["reconstruct", "--rgb", &rgb, "--rgb-space", "srgb"]);
+    // (`cube` reads a photo as reflectances under D65 in [0, 1] by default; `reconstruct` is told.)
+    let o = metamer(&[
+        "reconstruct",
+        "--rgb",
+        &rgb,
+        "--rgb-space",
+        "srgb",
+        "--mode",
+        "reflectance:d65",
+        "--constraint",
+        "box:0,1",
+    ]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let want = v["values"].as_array().unwrap();
     for (line, w) in text.lines().skip(1).zip(want) {
@@ -282,7 +293,7 @@ fn bad_inputs_get_one_line_and_leave_nothing() {
                 "--pixel".into(),
                 "99,0".into(),
             ],
-            "outside the 24×12 image",
+            "does not lie inside the 24×12 image",
         ),
         (
             vec![

@@ -35,19 +35,24 @@ fn changing_a_constraint_re_solves() {
     let before = h.state().session.settings_generation;
     h.get_by_label("➕ add constraint").click();
     h.run();
-    h.get_by_label("box").click();
+    h.get_by_label("slope limit").click();
     h.run();
     let s = &h.state().session;
     assert_eq!(s.settings_generation, before + 1);
     let setup = s.setup.as_ref().expect("valid settings");
-    assert_eq!(setup.system.constraint.specs(), ["nonneg", "box:0,1"]);
+    let specs = setup.system.constraint.specs();
+    assert_eq!(specs[0], "box:0,1", "the default: a reflectance in [0, 1]");
+    assert!(
+        specs.len() == 2 && specs[1].starts_with("slope:"),
+        "{specs:?}"
+    );
     let live = &s.live.as_ref().expect("re-run").state;
     assert!(
-        live.values.iter().all(|&v| (0.0..=1.0).contains(&v)),
+        live.values.iter().all(|&v| (0.0..=1.0 + 1e-9).contains(&v)),
         "the new chain holds"
     );
     assert!(live.status.is_some());
-    // Removing it goes back to the paper's chain.
+    // Removing it goes back to the default chain.
     h.get_all_by_label("✖").last().unwrap().click();
     h.run();
     let specs = h
@@ -59,7 +64,7 @@ fn changing_a_constraint_re_solves() {
         .system
         .constraint
         .specs();
-    assert_eq!(specs, ["nonneg"]);
+    assert_eq!(specs, ["box:0,1"]);
 }
 
 #[test]
@@ -340,7 +345,8 @@ fn compare_overlays_every_method_for_the_pick() {
     let c = &shown.comparison;
     let failures = h.state().session.compare.failures.clone();
     assert!(failures.is_empty(), "{failures:?}");
-    assert_eq!(c.rows.len(), Method::all().len());
+    // Every method, and the paper's method at the panel's settings (box:0,1, not a preset).
+    assert_eq!(c.rows.len(), Method::all().len() + 1);
     // The start pick is a ColorChecker patch: the truth is known and every row has an RMSE.
     assert!(c.truth.is_some());
     for row in &c.rows {
@@ -372,10 +378,10 @@ fn compare_overlays_every_method_for_the_pick() {
     );
     assert_eq!(now.truth_name.as_deref(), Some("blue sky"));
     assert_ne!(now.comparison.rgb, c.rgb);
-    // Settings that are not a preset join the comparison as `paper-settings`.
+    // Settings that are not a preset join the comparison as `paper-settings`, and follow the panel.
     h.get_by_label("➕ add constraint").click();
     h.run();
-    h.get_by_label("box").click();
+    h.get_by_label("slope limit").click();
     h.run();
     let shown = h.state().session.compare.shown.clone().unwrap();
     let c = &shown.comparison;
@@ -383,7 +389,7 @@ fn compare_overlays_every_method_for_the_pick() {
     let own = &c.rows[0];
     assert_eq!(own.method, "paper-settings");
     assert!(
-        own.settings.contains("constraint=nonneg+box:0,1"),
+        own.settings.contains("constraint=box:0,1+slope:"),
         "{}",
         own.settings
     );

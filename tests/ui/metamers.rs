@@ -269,7 +269,7 @@ fn a_b_compares_two_settings_for_one_pick() {
     h.get_by_label_contains("ΔE₀₀(A, B) =");
     h.get_by_label_contains("spectral RMS difference");
     // The differing setting is in the table, both ways.
-    h.get_by_label("nonneg");
+    h.get_by_label("box:0,1");
     h.get_by_label("box:0,1 slope:0.01");
     // Both times come from live runs, and say so.
     assert_eq!(h.get_all_by_label_contains("µs (live run)").count(), 2);

@@ -158,8 +158,10 @@ impl<T> Drop for Job<T> {
 mod tests {
     use super::*;
 
+    /// Polls for up to 20 s (a panicking worker prints its backtrace first, which takes seconds
+    /// in a debug build on a busy machine).
     fn wait_for<T: Send + 'static>(job: &mut Job<T>) -> Option<T> {
-        for _ in 0..500 {
+        for _ in 0..10_000 {
             if let Some(t) = job.poll() {
                 return Some(t);
             }

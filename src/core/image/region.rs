@@ -102,7 +102,7 @@ pub fn solve_region(
     let mut steps: Vec<u32> = Vec::with_capacity(outcomes.len());
     let mut residual_max = 0.0f32;
     for o in &outcomes {
-        counts.add(&o);
+        counts.add(o);
         if o.status.is_some() {
             steps.push(o.steps);
             residual_max = residual_max.max(o.relative_residual);
