@@ -15,6 +15,9 @@ pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
     check_wavelengths(&setup, &args.wavelengths)?;
     let started = std::time::Instant::now();
     let image = LinearImage::load(&args.image)?;
+    if let Some(note) = image.input_note() {
+        eprintln!("metamer: {note}");
+    }
     let done = with_progress(args.quiet, "slices", |control| {
         write_slice_pngs(
             &setup,
@@ -78,6 +81,9 @@ pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
     }
     let started = std::time::Instant::now();
     let image = LinearImage::load(&args.image)?;
+    if let Some(note) = image.input_note() {
+        eprintln!("metamer: {note}");
+    }
     if let Some(rect) = rect {
         let (columns, counts) = with_progress(args.quiet, "cube", |control| {
             region_spectra(&setup, &image, rect, control)

@@ -310,3 +310,38 @@ fn a_real_photo_converges_as_a_reflectance_white_included() {
         "{err}"
     );
 }
+
+#[test]
+fn a_spectral_exr_given_as_input_says_that_only_its_rgb_is_used() {
+    let d = dir("spectral");
+    let img = image::open(photo()).unwrap().to_rgb8();
+    let small = d.join("small.png");
+    image::imageops::crop_imm(&img, 100, 100, 8, 8)
+        .to_image()
+        .save(&small)
+        .unwrap();
+    let cube = d.join("cube.exr");
+    let o = metamer(&[
+        "cube",
+        "--image",
+        small.to_str().unwrap(),
+        "--out",
+        cube.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = metamer(&[
+        "slices",
+        "--image",
+        cube.to_str().unwrap(),
+        "--out",
+        d.join("s").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("a spectral EXR (81 spectral channels); only its RGB is used"),
+        "{}",
+        stderr(&o)
+    );
+}

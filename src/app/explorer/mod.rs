@@ -172,6 +172,8 @@ impl Explorer {
                 "{}: {} pixel(s) are NaN or infinite; they are not solved",
                 image.name, image.non_finite
             ));
+        } else if let Some(note) = image.input_note() {
+            s.info(note);
         } else {
             s.info(format!("{} ({}×{})", image.name, image.width, image.height));
         }

@@ -39,6 +39,9 @@ pub struct LinearImage {
     pub data: PixelData,
     /// How many pixels hold NaN or ±∞ (only possible in float files).
     pub non_finite: usize,
+    /// Spectral channels the file holds beside its RGB (a spectral OpenEXR, Fichet et al. 2021:
+    /// `S0.<λ>nm` or `T.<λ>nm`). Only the RGB is read; [`LinearImage::input_note`] says so.
+    pub spectral_channels: usize,
 }
 
 /// The samples of an image at the precision the file had, r, g, b per pixel.
@@ -92,6 +95,25 @@ fn srgb16_table() -> &'static [f32] {
     })
 }
 
+/// How many channels of an OpenEXR file are spectral by the Fichet et al. 2021 layout (`S0.`,
+/// `S1.`, `S2.`, `S3.` or `T.` followed by a wavelength); 0 if the header cannot be read.
+fn spectral_channels(bytes: &[u8]) -> usize {
+    let Ok(meta) = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
+    else {
+        return 0;
+    };
+    meta.headers
+        .iter()
+        .flat_map(|h| h.channels.list.iter())
+        .filter(|c| {
+            let name = c.name.to_string();
+            ["S0.", "S1.", "S2.", "S3.", "T."]
+                .iter()
+                .any(|p| name.starts_with(p) && name.ends_with("nm"))
+        })
+        .count()
+}
+
 /// Why a JPEG file is incomplete, if it is: its last scan (after the last start-of-scan marker
 /// FF DA) must be followed by the end-of-image marker FF D9. A file cut short (a failed download,
 /// `head -c`) lacks it; the decoder itself does not say so, but fills the rest with grey.
@@ -137,8 +159,25 @@ impl LinearImage {
                 return Err(unreadable(why));
             }
         }
+        let exr = reader.format() == Some(image::ImageFormat::OpenExr);
         let decoded = reader.decode().map_err(|e| unreadable(e.to_string()))?;
-        Self::from_owned(name, decoded)
+        let mut image = Self::from_owned(name, decoded)?;
+        if exr {
+            image.spectral_channels = spectral_channels(bytes);
+        }
+        Ok(image)
+    }
+
+    /// What a user must know about how the file was read, if anything: a spectral EXR is
+    /// reconstructed from its RGB preview, not read as the spectra it holds.
+    pub fn input_note(&self) -> Option<String> {
+        (self.spectral_channels > 0).then(|| {
+            format!(
+                "{}: a spectral EXR ({} spectral channels); only its RGB is used, the spectra are \
+                 reconstructed from it",
+                self.name, self.spectral_channels
+            )
+        })
     }
 
     /// Converts a decoded image, choosing the transfer function from its sample type.
@@ -176,6 +215,7 @@ impl LinearImage {
             height,
             data,
             non_finite: 0,
+            spectral_channels: 0,
         };
         if let PixelData::Linear(v) = &image.data {
             image.non_finite = v
