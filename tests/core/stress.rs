@@ -18,20 +18,10 @@ fn every_run_keeps_the_promises() {
             // The residual is the one of the returned spectrum, recomputed here.
             let setup = case.settings.prepare().unwrap();
             let achieved = setup.space.achieved(&r.solution.values).0;
-            // (Scaled by the largest difference, so that 1e300 targets do not overflow.)
-            let diff: Vec<f64> = case
-                .target
-                .0
-                .iter()
-                .zip(&achieved)
-                .map(|(t, a)| t - a)
-                .collect();
-            let m = diff.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-            let residual = if m == 0.0 {
-                0.0
-            } else {
-                m * diff.iter().map(|d| (d / m).powi(2)).sum::<f64>().sqrt()
-            };
+            // (The library's overflow-safe norm, so that 1e300 targets do not overflow.)
+            let residual = metamer::core::spectra::space::euclidean(
+                case.target.0.iter().zip(&achieved).map(|(t, a)| t - a),
+            );
             assert!((residual - r.solution.residual).abs() <= 1e-12 * (1.0 + case.target.norm()));
             // The paper's cycle never spins to the cap: it stops as stalled first.
             if solver == SolverKind::Cycle {

@@ -11,7 +11,7 @@ use crate::app::jobs::job::Exec;
 use crate::core::solve::cycle::{Run, SolverSettings, Status};
 use crate::core::solve::reconstruct::{reconstruct, Setup};
 use crate::core::solve::system::System;
-use crate::core::solve::Finish;
+use crate::core::solve::{Finish, Reachability};
 use crate::core::spectra::space::Target;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender};
@@ -89,6 +89,18 @@ pub struct Nearest {
     pub distance_lower_bound: f64,
 }
 
+impl Nearest {
+    /// The nearest reachable colour of a solve that ended `infeasible`; `None` for any other end.
+    fn of(status: Status, reachability: Option<&Reachability>) -> Option<Self> {
+        reachability
+            .filter(|_| status == Status::Infeasible)
+            .map(|r| Nearest {
+                colour: r.nearest.clone(),
+                distance_lower_bound: r.distance_lower_bound,
+            })
+    }
+}
+
 struct Update {
     nearest: Option<Nearest>,
     finish: Finish,
@@ -133,14 +145,7 @@ fn update_of(run: &Run<Arc<System>>, points: Vec<TracePoint>, playing: bool) -> 
     // and the reachability; a stalled or unreachable colour finished by bounded least squares),
     // so the live view shows what every other command and view shows for this colour.
     let end = run.conclusion();
-    let nearest = end
-        .reachability
-        .as_ref()
-        .filter(|_| end.status == Status::Infeasible)
-        .map(|r| Nearest {
-            colour: r.nearest.clone(),
-            distance_lower_bound: r.distance_lower_bound,
-        });
+    let nearest = Nearest::of(end.status, end.reachability.as_ref());
     Update {
         points,
         residual: run
@@ -270,14 +275,7 @@ impl LiveRun {
                     .zip(&s.achieved.0)
                     .map(|(t, a)| t - a)
                     .collect();
-                let nearest = s
-                    .reachability
-                    .as_ref()
-                    .filter(|_| s.status == Status::Infeasible)
-                    .map(|r| Nearest {
-                        colour: r.nearest.clone(),
-                        distance_lower_bound: r.distance_lower_bound,
-                    });
+                let nearest = Nearest::of(s.status, s.reachability.as_ref());
                 let _ = update_tx.send(Update {
                     nearest,
                     points: vec![TracePoint {
