@@ -30,7 +30,14 @@ pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
         )
     })?;
     if !args.quiet {
-        eprintln!("{}", summary(&done.counts, done.colours, started.elapsed()));
+        eprintln!(
+            "{}",
+            summary(
+                &done.counts,
+                &format!("{} distinct colours solved", done.colours),
+                started.elapsed()
+            )
+        );
         eprintln!("white (full scale) = {}", done.white);
     }
     if let Some(note) = invalid_note(&done.counts, &done.invalid_pixels) {
@@ -90,7 +97,10 @@ pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
         })?;
         write_spectra_csv(&args.out, &setup.settings.grid.wavelengths_nm(), &columns)?;
         if !args.quiet {
-            eprintln!("{}", summary(&counts, counts.total(), started.elapsed()));
+            eprintln!(
+                "{}",
+                summary(&counts, "the region solved", started.elapsed())
+            );
         }
         if counts.invalid > 0 {
             eprintln!(
@@ -105,15 +115,44 @@ pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
         if !args.quiet {
             eprintln!(
                 "{}",
-                summary(&done.counts, done.colours_solved, started.elapsed())
+                summary(
+                    &done.counts,
+                    &format!(
+                        "{} colour solves (a cube is solved by blocks of 16 rows, so a colour in \
+                         several blocks counts once per block; `slices` counts each colour once)",
+                        done.colours_solved
+                    ),
+                    started.elapsed()
+                )
             );
         }
         if let Some(note) = invalid_note(&done.counts, &done.invalid_pixels) {
             eprintln!("metamer: {note}");
         }
+        let unsolved = done.counts.not_converged() - done.counts.invalid;
+        if unsolved > 0 && !args.quiet {
+            eprintln!(
+                "metamer: {unsolved} pixel(s) did not converge; {}",
+                status_where(&args.out)
+            );
+        }
     }
     println!("{}", args.out.display());
     Ok(())
+}
+
+/// Where a cube keeps its per-pixel status, for the note that points a user to it.
+fn status_where(out: &std::path::Path) -> String {
+    use metamer::core::export::cube_file::{envi_status_path, CubeFormat};
+    match CubeFormat::from_path(out) {
+        Ok(CubeFormat::Envi) => format!(
+            "their status codes and relative residuals are in {} (codes in its `status codes`)",
+            envi_status_path(out).display()
+        ),
+        _ => "their status codes and relative residuals are the channels metamer.status and \
+              metamer.relative_residual (codes in the attribute metamerStatusCodes)"
+            .to_string(),
+    }
 }
 
 /// A progress bar on stderr (hidden with `quiet` or when stderr is not a terminal), driven by a
@@ -172,9 +211,9 @@ fn invalid_note(counts: &StatusCounts, first: &[(usize, usize)]) -> Option<Strin
 }
 
 /// The one-line summary of a whole-image run on stderr.
-fn summary(counts: &StatusCounts, colours: usize, elapsed: std::time::Duration) -> String {
+fn summary(counts: &StatusCounts, solved: &str, elapsed: std::time::Duration) -> String {
     format!(
-        "{} pixels, {colours} colours solved in {:.2} s: {}",
+        "{} pixels, {solved} in {:.2} s: {}",
         counts.total(),
         elapsed.as_secs_f64(),
         counts.summary()

@@ -188,6 +188,20 @@ fn nan_pixels_of_an_exr_are_reported_per_pixel_and_written_as_zero() {
         assert!(at(b, 0, 0).is_finite());
     }
     assert!((0..81).any(|b| at(b, 0, 0) > 0.0));
+    // The status side file marks exactly those two pixels invalid (code 0), the rest converged.
+    let status = std::fs::read(d.join("c.status.raw")).unwrap();
+    assert_eq!(status.len(), 6 * 4 * 2 * 4);
+    for y in 0..4 {
+        for x in 0..6 {
+            let code = f32::from_le_bytes(status[(y * 6 + x) * 4..][..4].try_into().unwrap());
+            let invalid = (x, y) == (2, 1) || (x, y) == (5, 3);
+            assert_eq!(code == 0.0, invalid, "({x}, {y}): code {code}");
+            assert!(
+                invalid || code == 1.0 || code == 2.0,
+                "({x}, {y}): code {code}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -223,6 +223,13 @@ fn the_same_colour_reads_the_same_in_reconstruct_slices_cube_and_a_region() {
             err.contains(expected) && err.contains("1 infeasible (1 nearest reachable written)"),
             "{cmd}: {err}"
         );
+        if cmd == "cube" {
+            // And it says where to find that pixel afterwards.
+            assert!(
+                err.contains("1 pixel(s) did not converge") && err.contains("metamer.status"),
+                "{err}"
+            );
+        }
     }
 }
 

@@ -5,7 +5,7 @@ use super::image_export::{alone, control, fresh_dir, setup_with};
 use metamer::core::export::cube_export::{export_cube, region_spectra, write_spectra_csv};
 use metamer::core::image::pixel_target;
 use metamer::core::image::synthetic::{photo_like, photo_like_float};
-use metamer::core::image::PixelRect;
+use metamer::core::image::{LinearImage, PixelRect};
 use metamer::core::solve::Settings;
 use std::path::Path;
 
@@ -21,6 +21,9 @@ fn read_exr(path: &Path) -> ExrParts {
     let mut rgb: [Vec<f32>; 3] = Default::default();
     for ch in &layer.channel_data.list {
         let name = ch.name.to_string();
+        if name.starts_with("metamer.") {
+            continue; // the status channels: read by `status_channels`
+        }
         let FlatSamples::F32(v) = &ch.sample_data else {
             panic!("{name} not float")
         };
@@ -48,6 +51,122 @@ fn read_exr(path: &Path) -> ExrParts {
         .map(|(k, v)| (k.to_string(), format!("{v:?}")))
         .collect();
     (bands, rgb, attrs)
+}
+
+/// The EXR's per-pixel status codes and relative residuals.
+fn status_channels(path: &Path) -> (Vec<u32>, Vec<f32>) {
+    use exr::prelude::*;
+    let image = read_all_flat_layers_from_file(path).unwrap();
+    let list = &image.layer_data[0].channel_data.list;
+    let find = |n: &str| list.iter().find(|c| c.name.to_string() == n).unwrap();
+    let FlatSamples::U32(codes) = &find("metamer.status").sample_data else {
+        panic!("metamer.status is not UINT")
+    };
+    let FlatSamples::F32(residuals) = &find("metamer.relative_residual").sample_data else {
+        panic!("metamer.relative_residual is not FLOAT")
+    };
+    (codes.clone(), residuals.clone())
+}
+
+/// A cube says how each pixel ended: white converges, a colour past the box is infeasible with
+/// the nearest reachable spectrum, NaN is invalid; the residual channel is the residual of the
+/// spectrum written, in the EXR and in the ENVI side file alike.
+#[test]
+fn cubes_carry_each_pixels_status_and_residual() {
+    let pixels = [
+        [1.0, 1.0, 1.0],
+        [0.2, 0.3, 0.4],
+        [1.6, -0.05, 0.1],
+        [f32::NAN, 0.5, 0.5],
+        [0.0, 0.0, 0.0],
+        [0.05, 0.6, 0.02],
+    ];
+    let image = LinearImage::from_linear("status", 3, 2, &pixels);
+    let setup = Settings {
+        mode: "reflectance:d65".into(),
+        constraints: vec!["box:0,1".into()],
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let dir = fresh_dir("status");
+    let done = export_cube(&setup, &image, &dir.join("c.exr"), &control()).unwrap();
+    export_cube(&setup, &image, &dir.join("c.hdr"), &control()).unwrap();
+    let (bands, _, attrs) = read_exr(&dir.join("c.exr"));
+    let (codes, residuals) = status_channels(&dir.join("c.exr"));
+    let legend = attrs
+        .iter()
+        .find(|(k, _)| k == "metamerStatusCodes")
+        .map(|(_, v)| v.clone())
+        .unwrap();
+    assert!(legend.contains("6 = infeasible"), "{legend}");
+    // What a solve of each pixel alone says, as a code.
+    let expected: Vec<u32> = (0..image.len())
+        .map(|i| {
+            let target = pixel_target(&setup.space, image.linear(i));
+            match metamer::core::solve::reconstruct::reconstruct(&target, &setup) {
+                Ok(s) => metamer::core::image::pixel::PixelOutcome::of(&s).code(),
+                Err(_) => 0,
+            }
+        })
+        .collect();
+    assert_eq!(codes, expected);
+    // (White is a corner of the box, where the cycle stalls and the exact fallback ends it.)
+    assert!(matches!(codes[0], 1 | 2), "white converges: {}", codes[0]);
+    assert_eq!(
+        codes[2], 6,
+        "past the box: infeasible, nearest reachable written"
+    );
+    assert_eq!(codes[3], 0, "NaN: invalid");
+    assert_eq!(done.counts.infeasible, 1);
+    assert!(residuals[3].is_nan());
+    for i in [0, 1, 2, 4, 5] {
+        let s: Vec<f64> = bands.iter().map(|(_, v)| v[i] as f64).collect();
+        let target = pixel_target(&setup.space, image.linear(i));
+        let achieved = setup.space.achieved(&s);
+        let miss: f64 = target
+            .0
+            .iter()
+            .zip(&achieved.0)
+            .map(|(t, a)| (t - a).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let norm = target.norm();
+        let recomputed = if norm > 0.0 { miss / norm } else { miss };
+        let written = residuals[i] as f64;
+        assert!(
+            (written - recomputed).abs() <= 1e-6 + 1e-3 * recomputed,
+            "pixel {i}: written {written}, recomputed from the cube {recomputed}"
+        );
+    }
+    assert!(residuals[2] > 1e-3, "{}", residuals[2]);
+    // The ENVI side file holds the same two planes.
+    let raw = std::fs::read(dir.join("c.status.raw")).unwrap();
+    let plane = |b: usize| -> Vec<f32> {
+        (0..image.len())
+            .map(|i| {
+                let o = (b * image.len() + i) * 4;
+                f32::from_le_bytes(raw[o..o + 4].try_into().unwrap())
+            })
+            .collect()
+    };
+    assert_eq!(
+        plane(0),
+        codes.iter().map(|&c| c as f32).collect::<Vec<_>>()
+    );
+    let envi_residuals = plane(1);
+    for i in 0..image.len() {
+        assert_eq!(
+            envi_residuals[i].to_bits(),
+            residuals[i].to_bits(),
+            "pixel {i}"
+        );
+    }
+    let side = std::fs::read_to_string(dir.join("c.status.hdr")).unwrap();
+    assert!(
+        side.contains("band names = { status, relative residual }"),
+        "{side}"
+    );
 }
 
 #[test]

@@ -142,8 +142,8 @@ impl ExportKind {
     pub fn help(&self) -> &'static str {
         match self {
             Self::SlicesPng { .. } => "One greyscale PNG per wavelength of the Slices view, at full resolution, into a folder. Values are S(λ) / white, linear, with a common white (the 99th percentile); the wavelength and white are in each file's text chunks.",
-            Self::CubeExr => "Every pixel's spectrum at every grid wavelength, in the spectral OpenEXR layout of Fichet et al. 2021 (channels S0.<λ>nm for emission, T.<λ>nm for reflectance, plus an RGB preview). Written block by block; never held whole in memory.",
-            Self::CubeEnvi => "Every pixel's spectrum as ENVI: a .hdr text header with the wavelength list and a .raw file of float32, band-sequential (BSQ).",
+            Self::CubeExr => "Every pixel's spectrum at every grid wavelength, in the spectral OpenEXR layout of Fichet et al. 2021 (channels S0.<λ>nm for emission, T.<λ>nm for reflectance, plus an RGB preview, and each pixel's status code and relative residual in the channels metamer.status and metamer.relative_residual). Written block by block; never held whole in memory.",
+            Self::CubeEnvi => "Every pixel's spectrum as ENVI: a .hdr text header with the wavelength list and a .raw file of float32, band-sequential (BSQ); each pixel's status code and relative residual go to the side file .status.hdr + .status.raw.",
             Self::SelectionCsv => "The picked pixel's spectrum, or one column per pixel of the region: wavelength_nm, then x<X>_y<Y> columns.",
         }
     }

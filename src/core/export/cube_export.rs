@@ -11,6 +11,10 @@
 //!
 //! Pixels that cannot be targets (NaN or ±∞ in a float file) are written as 0 in every band and in
 //! the preview, and reported with their coordinates; they never reach another pixel.
+//!
+//! Every pixel's status code and relative residual go into the cube too (the EXR channels
+//! `metamer.status` and `metamer.relative_residual`, the ENVI side file `X.status.hdr`), so
+//! stalled or infeasible pixels can be found after export.
 
 use crate::core::error::{Error, Result};
 use crate::core::export::cube_file::{write_cube, CubeHeader, RowBlock, SpectrumKind};
@@ -74,7 +78,8 @@ pub fn export_cube(
     let block_control = control.silent();
     write_cube(path, &header, &mut |block: &mut RowBlock| {
         let view = View::rows(image, block.y0, block.rows);
-        let solved = solve_view(setup, image, view, reading.clone(), false, &block_control)?;
+        // Full outcomes: the status channel carries each pixel's relative residual.
+        let solved = solve_view(setup, image, view, reading.clone(), true, &block_control)?;
         report.colours_solved += solved.colours();
         let bands = block.bands;
         for j in 0..view.len() {
@@ -82,6 +87,8 @@ pub fn export_cube(
             let spectrum = &mut block.spectra[j * bands..(j + 1) * bands];
             let outcome = solved.read_pixel(setup, image, j, spectrum);
             report.counts.add(&outcome);
+            block.status[j] = outcome.code();
+            block.relative_residual[j] = outcome.relative_residual;
             let preview = &mut block.preview[j * 3..(j + 1) * 3];
             if outcome.status.is_none() {
                 if report.invalid_pixels.len() < 10 {

@@ -75,6 +75,49 @@ impl PixelOutcome {
     pub fn failed(&self) -> bool {
         self.status != Some(Status::Converged)
     }
+
+    /// The pixel's code in a cube's status channel: its row of [`STATUS_CODES`].
+    pub fn code(&self) -> u32 {
+        match (self.status, self.finish) {
+            (None, _) => 0,
+            (Some(Status::Converged), Finish::ExactFallback) => 2,
+            (Some(Status::Converged), _) => 1,
+            (Some(Status::StepCap), _) => 3,
+            (Some(Status::Stalled), _) => 4,
+            (Some(Status::Diverged), _) => 5,
+            (Some(Status::Infeasible), Finish::NearestReachable) => 6,
+            (Some(Status::Infeasible), _) => 7,
+        }
+    }
+}
+
+/// The per-pixel status codes written beside a cube's spectra (the EXR channel
+/// `metamer.status`, band 0 of the ENVI side file), each with what it means. 0 is what a
+/// zeroed buffer holds, so a pixel nobody solved never reads as converged.
+pub const STATUS_CODES: [(u32, &str); 8] = [
+    (0, "invalid: not a colour (NaN or infinite), written as 0"),
+    (1, "converged"),
+    (
+        2,
+        "converged by the exact fallback (bounded least squares) after the cycle stalled",
+    ),
+    (3, "step_cap"),
+    (4, "stalled"),
+    (5, "diverged"),
+    (6, "infeasible: the nearest reachable spectrum is written"),
+    (
+        7,
+        "infeasible: the solver's own last iterate is written (fallback off)",
+    ),
+];
+
+/// [`STATUS_CODES`] as one line of text: `0 = invalid: …; 1 = converged; …`.
+pub fn status_legend() -> String {
+    STATUS_CODES
+        .iter()
+        .map(|(code, meaning)| format!("{code} = {meaning}"))
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// How many pixels ended each way: the six outcomes of a whole-image solve, and how many of them

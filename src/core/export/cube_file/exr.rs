@@ -2,8 +2,9 @@
 //! The channel layout and attributes are in the parent module's documentation.
 
 use super::{
-    exr_channel_name, CubeHeader, RowBlock, SpectrumKind, EXR_EMISSIVE_UNITS,
-    EXR_EMISSIVE_UNITS_ATTRIBUTE, EXR_LAYOUT_VERSION_ATTRIBUTE,
+    exr_channel_name, status_legend, CubeHeader, RowBlock, SpectrumKind, EXR_EMISSIVE_UNITS,
+    EXR_EMISSIVE_UNITS_ATTRIBUTE, EXR_LAYOUT_VERSION_ATTRIBUTE, EXR_RESIDUAL_CHANNEL,
+    EXR_STATUS_CHANNEL, EXR_STATUS_CODES_ATTRIBUTE,
 };
 use crate::core::error::{Error, Result};
 use crate::core::partial_file::{write_error, PartialFile};
@@ -14,6 +15,8 @@ use std::path::Path;
 enum Source {
     Band(usize),
     Preview(usize),
+    Status,
+    Residual,
 }
 
 /// The EXR channels in file order (sorted by name), each with the band or preview component it
@@ -30,6 +33,10 @@ fn exr_channels(header: &CubeHeader) -> Vec<(String, Source)> {
                 .enumerate()
                 .map(|(c, n)| (n.to_string(), Source::Preview(c))),
         )
+        .chain([
+            (EXR_STATUS_CHANNEL.to_string(), Source::Status),
+            (EXR_RESIDUAL_CHANNEL.to_string(), Source::Residual),
+        ])
         .collect();
     // exr::meta::attribute::Text orders by bytes; the names are ASCII, so this is that order.
     channels.sort_by(|a, b| a.0.as_bytes().cmp(b.0.as_bytes()));
@@ -44,7 +51,13 @@ fn exr_header(header: &CubeHeader, channels: &[(String, Source)]) -> exr::meta::
 
     let list = channels
         .iter()
-        .map(|(name, _)| ChannelDescription::named(Text::from(name.as_str()), SampleType::F32))
+        .map(|(name, source)| {
+            let kind = match source {
+                Source::Status => SampleType::U32,
+                _ => SampleType::F32,
+            };
+            ChannelDescription::named(Text::from(name.as_str()), kind)
+        })
         .collect();
     let mut h =
         exr::meta::header::Header::new(Text::from("spectral"), (header.width, header.height), list)
@@ -65,6 +78,10 @@ fn exr_header(header: &CubeHeader, channels: &[(String, Source)]) -> exr::meta::
         Text::from(EXR_LAYOUT_VERSION_ATTRIBUTE),
         AttributeValue::Text(Text::from("1.0")),
     );
+    h.own_attributes.other.insert(
+        Text::from(EXR_STATUS_CODES_ATTRIBUTE),
+        AttributeValue::Text(Text::from_slice_unchecked(status_legend().as_bytes())),
+    );
     if header.kind == SpectrumKind::Emission {
         h.own_attributes.other.insert(
             Text::from(EXR_EMISSIVE_UNITS_ATTRIBUTE),
@@ -82,7 +99,7 @@ fn exr_header(header: &CubeHeader, channels: &[(String, Source)]) -> exr::meta::
 }
 
 /// The uncompressed bytes of one EXR scan-line block: for each row, for each channel in file
-/// order, the row's `width` samples (native-endian, as the exr crate expects before it
+/// order, the row's `width` samples (all 4 bytes wide, f32 or the status's u32; native-endian, as the exr crate expects before it
 /// compresses and converts to little-endian).
 fn exr_block_bytes(block: &RowBlock, channels: &[(String, Source)]) -> Vec<u8> {
     let mut data = Vec::with_capacity(block.rows * block.width * channels.len() * 4);
@@ -90,11 +107,13 @@ fn exr_block_bytes(block: &RowBlock, channels: &[(String, Source)]) -> Vec<u8> {
         for &(_, source) in channels {
             for x in 0..block.width {
                 let p = r * block.width + x;
-                let v = match source {
-                    Source::Band(b) => block.spectra[p * block.bands + b],
-                    Source::Preview(c) => block.preview[p * 3 + c],
+                let bytes = match source {
+                    Source::Band(b) => block.spectra[p * block.bands + b].to_ne_bytes(),
+                    Source::Preview(c) => block.preview[p * 3 + c].to_ne_bytes(),
+                    Source::Status => block.status[p].to_ne_bytes(),
+                    Source::Residual => block.relative_residual[p].to_ne_bytes(),
                 };
-                data.extend_from_slice(&v.to_ne_bytes());
+                data.extend_from_slice(&bytes);
             }
         }
     }

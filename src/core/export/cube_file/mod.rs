@@ -30,7 +30,12 @@
 //!   are those of linear sRGB);
 //! - the text attribute `spectralLayoutVersion` = `1.0`, and for emission `emissiveUnits` =
 //!   `W.m^-2.sr^-1`; the header's `description` is the standard `comments` attribute (its UTF-8
-//!   bytes) and `software` names metamer.
+//!   bytes) and `software` names metamer;
+//! - how each pixel's solve ended, so that stalled or infeasible pixels can be found after export:
+//!   the UINT channel `metamer.status` (the codes of [`STATUS_CODES`], spelled out in the text
+//!   attribute `metamerStatusCodes`) and the FLOAT channel `metamer.relative_residual`
+//!   (‖t − achieved‖ / ‖t‖, recomputed for the pixel; NaN for an invalid pixel). Readers of the
+//!   layout skip channels that are not spectral (colour-science's does).
 //!
 //! EXR stores channels sorted by name (byte order), which is not wavelength order (`T.1000,…`
 //! sorts before `T.380,…`, and `B`, `G`, `R` come before both prefixes); each written channel
@@ -69,18 +74,27 @@
 //! ENVI key; ENVI readers keep unknown keys, and without it the file would not say whether the
 //! cube is a radiance or a reflectance.) Braces in the description are written as parentheses,
 //! since `}` would end the field; line breaks are kept, as ENVI allows inside braces. The RGB
-//! preview has no place in the cube and is not written. The data file is renamed into place
-//! first, then the header, so a reader that finds the header finds its data; if the header's
-//! rename alone failed, the new `X.raw` would stay beside the old `X.hdr` (the error says so).
+//! preview has no place in the cube and is not written.
+//!
+//! How each pixel's solve ended is a side file of the same kind, `X.status.hdr` +
+//! `X.status.raw` ([`envi_status_path`]): two f32 bands, BSQ, the same samples and lines, with
+//! `band names = { status, relative residual }` (the codes of [`STATUS_CODES`], exact in f32, are
+//! spelled out in its `status codes` key). A status is not a band of the cube itself, whose bands
+//! are wavelengths.
+//!
+//! The data files are renamed into place first, then the status header, then the cube's header, so
+//! a reader that finds the header finds its data; if a header's rename failed, the new data would
+//! stay beside the old header (the error says so).
 //!
 //! | file | what it holds |
 //! |------|---------------|
 //! | `mod.rs` | the header, the block buffer and [`write_cube`], which picks the writer by extension |
 //! | `exr.rs` | the spectral OpenEXR writer |
-//! | `envi.rs` | the ENVI writer ([`envi_header_text`] and the band-sequential data) |
+//! | `envi.rs` | the ENVI writer ([`envi_header_text`], [`envi_status_header_text`] and the band-sequential data) |
 //! | `tests/` | the round trips through independent readers, temporaries, cancel and refusals |
 
 use crate::core::error::{Error, Result};
+pub use crate::core::image::pixel::{status_legend, STATUS_CODES};
 use std::path::{Path, PathBuf};
 
 /// Rows per block handed to `fill`: the 16 scan lines of one ZIP chunk of the EXR, and the same
@@ -93,6 +107,12 @@ pub const EXR_LAYOUT_VERSION_ATTRIBUTE: &str = "spectralLayoutVersion";
 pub const EXR_EMISSIVE_UNITS_ATTRIBUTE: &str = "emissiveUnits";
 /// The units written for emission spectra (radiance).
 pub const EXR_EMISSIVE_UNITS: &str = "W.m^-2.sr^-1";
+/// The EXR UINT channel of per-pixel status codes ([`STATUS_CODES`]).
+pub const EXR_STATUS_CHANNEL: &str = "metamer.status";
+/// The EXR FLOAT channel of per-pixel relative residuals.
+pub const EXR_RESIDUAL_CHANNEL: &str = "metamer.relative_residual";
+/// The EXR text attribute that spells out the status codes ([`status_legend`]).
+pub const EXR_STATUS_CODES_ATTRIBUTE: &str = "metamerStatusCodes";
 
 /// Which file format, chosen from the output extension (.exr → Exr, .hdr → Envi); anything else
 /// is an [`Error::BadArgument`] naming the extension and the valid ones.
@@ -235,7 +255,8 @@ impl CubeHeader {
 }
 
 /// One block of rows, filled by the producer. `spectra[(r * width + x) * bands + b]`,
-/// `preview[(r * width + x) * 3 + c]` = linear sRGB of the pixel (for the EXR R,G,B channels).
+/// `preview[(r * width + x) * 3 + c]` = linear sRGB of the pixel (for the EXR R,G,B channels),
+/// `status[r * width + x]` and `relative_residual[r * width + x]` = how the pixel's solve ended.
 /// Row `r` of the block is row `y0 + r` of the image.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RowBlock {
@@ -251,6 +272,12 @@ pub struct RowBlock {
     pub spectra: Vec<f32>,
     /// `rows × width × 3` linear-sRGB values.
     pub preview: Vec<f32>,
+    /// `rows × width` status codes ([`STATUS_CODES`]; zeroed to 0, "invalid", so a pixel the
+    /// producer left alone never reads as converged).
+    pub status: Vec<u32>,
+    /// `rows × width` relative residuals ‖t − achieved‖ / ‖t‖ (‖t − achieved‖ for black);
+    /// NaN until filled, and for invalid pixels.
+    pub relative_residual: Vec<f32>,
 }
 
 impl RowBlock {
@@ -262,6 +289,8 @@ impl RowBlock {
             bands,
             spectra: Vec::new(),
             preview: Vec::new(),
+            status: Vec::new(),
+            relative_residual: Vec::new(),
         }
     }
 
@@ -273,6 +302,10 @@ impl RowBlock {
         self.spectra.resize(rows * self.width * self.bands, 0.0);
         self.preview.clear();
         self.preview.resize(rows * self.width * 3, 0.0);
+        self.status.clear();
+        self.status.resize(rows * self.width, 0);
+        self.relative_residual.clear();
+        self.relative_residual.resize(rows * self.width, f32::NAN);
     }
 
     /// The bands of pixel `x` on the block's row `r`.
@@ -305,6 +338,19 @@ impl RowBlock {
                 found: self.preview.len(),
             });
         }
+        let pixels = self.rows * self.width;
+        for (what, found) in [
+            ("status", self.status.len()),
+            ("relative residual", self.relative_residual.len()),
+        ] {
+            if found != pixels {
+                return Err(Error::Mismatch {
+                    what: format!("{what} of the row block at y = {}", self.y0),
+                    expected: pixels,
+                    found,
+                });
+            }
+        }
         Ok(())
     }
 }
@@ -336,6 +382,16 @@ pub fn envi_data_path(header_path: &Path) -> PathBuf {
     header_path.with_extension("raw")
 }
 
+/// The ENVI status side file of a cube's header path: `X.hdr` → `X.status.hdr` (its data is
+/// `X.status.raw`, by [`envi_data_path`]).
+pub fn envi_status_path(header_path: &Path) -> PathBuf {
+    let stem = header_path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    header_path.with_file_name(format!("{stem}.status.hdr"))
+}
+
 // ---------------------------------------------------------------------------------------------
 
 mod envi;
@@ -343,6 +399,6 @@ mod exr;
 #[cfg(test)]
 mod tests;
 
-pub use envi::envi_header_text;
 use envi::write_envi;
+pub use envi::{envi_header_text, envi_status_header_text};
 use exr::write_exr;

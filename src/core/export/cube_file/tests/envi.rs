@@ -78,6 +78,37 @@ fn check_envi(path: &Path, h: &CubeHeader) {
             }
         }
     }
+    check_envi_status(path, h);
+}
+
+/// The status side file: the same size, two bands (code, relative residual), the legend.
+fn check_envi_status(path: &Path, h: &CubeHeader) {
+    let status = envi_status_path(path);
+    let fields = parse_envi_header(&fs::read_to_string(&status).unwrap());
+    for (key, value) in [
+        ("samples", h.width.to_string()),
+        ("lines", h.height.to_string()),
+        ("bands", "2".into()),
+        ("data type", "4".into()),
+        ("interleave", "bsq".into()),
+        ("byte order", "0".into()),
+        ("band names", "{ status, relative residual }".into()),
+        ("status codes", format!("{{{}}}", status_legend())),
+    ] {
+        assert_eq!(fields.get(key), Some(&value), "{key}");
+    }
+    let raw = fs::read(envi_data_path(&status)).unwrap();
+    assert_eq!(raw.len(), h.width * h.height * 2 * 4);
+    let sample = |b: usize, x: usize, y: usize| {
+        let at = ((b * h.height + y) * h.width + x) * 4;
+        f32::from_le_bytes(raw[at..at + 4].try_into().unwrap())
+    };
+    for y in 0..h.height {
+        for x in 0..h.width {
+            assert_eq!(sample(0, x, y), status_value(x, y) as f32, "({x}, {y})");
+            assert_eq!(sample(1, x, y), residual_value(x, y), "({x}, {y})");
+        }
+    }
 }
 
 #[test]
@@ -88,7 +119,10 @@ fn envi_round_trip() {
     let calls = write_test_cube(&path, &h).unwrap();
     assert_eq!(calls, vec![(0, 5)]);
     check_envi(&path, &h);
-    assert_eq!(listing(&dir), vec!["cube.hdr", "cube.raw"]);
+    assert_eq!(
+        listing(&dir),
+        vec!["cube.hdr", "cube.raw", "cube.status.hdr", "cube.status.raw"]
+    );
 }
 
 #[test]
@@ -108,8 +142,13 @@ fn temporaries_beside_the_target_until_the_end() {
         ("cube.exr", vec![".cube.exr.partial"], vec!["cube.exr"]),
         (
             "cube.hdr",
-            vec![".cube.hdr.partial", ".cube.raw.partial"],
-            vec!["cube.hdr", "cube.raw"],
+            vec![
+                ".cube.hdr.partial",
+                ".cube.raw.partial",
+                ".cube.status.hdr.partial",
+                ".cube.status.raw.partial",
+            ],
+            vec!["cube.hdr", "cube.raw", "cube.status.hdr", "cube.status.raw"],
         ),
     ] {
         let dir = test_dir(&format!("temporaries-{file}"));
@@ -300,7 +339,9 @@ fn impossible_headers_are_refused_before_any_file() {
         let dir = test_dir(&format!("bad-header-{file}"));
         write_cube(&dir.join(file), &good, &mut |_| Ok(())).unwrap();
         fs::remove_file(dir.join(file)).unwrap();
-        let _ = fs::remove_file(dir.join("cube.raw"));
+        for other in ["cube.raw", "cube.status.hdr", "cube.status.raw"] {
+            let _ = fs::remove_file(dir.join(other));
+        }
         for h in &cases {
             let e = write_cube(&dir.join(file), h, &mut |_| Ok(())).unwrap_err();
             assert!(matches!(e, Error::BadArgument(_)), "{h:?}: {e:?}");

@@ -49,6 +49,15 @@ fn preview_value(x: usize, y: usize, c: usize) -> f32 {
     -(x as f32 + 10.0 * y as f32) - 0.5 - 100_000.0 * c as f32
 }
 
+/// A status code that differs between neighbours, every code appearing.
+fn status_value(x: usize, y: usize) -> u32 {
+    ((x + 3 * y) % STATUS_CODES.len()) as u32
+}
+
+fn residual_value(x: usize, y: usize) -> f32 {
+    1e-7 * (1 + x + 100 * y) as f32
+}
+
 fn header(width: usize, height: usize, wavelengths_nm: &[f64], kind: SpectrumKind) -> CubeHeader {
     CubeHeader {
         width,
@@ -75,6 +84,10 @@ fn write_test_cube(path: &Path, h: &CubeHeader) -> Result<Vec<(usize, usize)>> {
             .iter()
             .chain(&block.preview)
             .all(|&v| v == 0.0));
+        assert!(block.status.iter().all(|&c| c == 0), "zeroed to invalid");
+        assert!(block.relative_residual.iter().all(|v| v.is_nan()));
+        assert_eq!(block.status.len(), block.rows * width);
+        assert_eq!(block.relative_residual.len(), block.rows * width);
         for r in 0..block.rows {
             for x in 0..width {
                 let y = block.y0 + r;
@@ -84,6 +97,8 @@ fn write_test_cube(path: &Path, h: &CubeHeader) -> Result<Vec<(usize, usize)>> {
                 for (c, v) in block.preview_mut(r, x).iter_mut().enumerate() {
                     *v = preview_value(x, y, c);
                 }
+                block.status[r * width + x] = status_value(x, y);
+                block.relative_residual[r * width + x] = residual_value(x, y);
             }
         }
         Ok(())
@@ -114,6 +129,17 @@ fn check_exr(path: &Path, h: &CubeHeader, expected_names: &[&str]) -> ::exr::ima
     assert_eq!(names, expected_names);
     for channel in &layer.channel_data.list {
         let name = channel.name.to_string();
+        if name == EXR_STATUS_CHANNEL {
+            let FlatSamples::U32(codes) = &channel.sample_data else {
+                panic!("{name} is not UINT");
+            };
+            for y in 0..h.height {
+                for x in 0..h.width {
+                    assert_eq!(codes[y * h.width + x], status_value(x, y), "({x}, {y})");
+                }
+            }
+            continue;
+        }
         let samples = match &channel.sample_data {
             FlatSamples::F32(v) => v,
             other => panic!("{name} is not FLOAT: {other:?}"),
@@ -123,6 +149,7 @@ fn check_exr(path: &Path, h: &CubeHeader, expected_names: &[&str]) -> ::exr::ima
             "R" => preview_value(x, y, 0),
             "G" => preview_value(x, y, 1),
             "B" => preview_value(x, y, 2),
+            EXR_RESIDUAL_CHANNEL => residual_value(x, y),
             _ => {
                 let b = h
                     .wavelengths_nm
@@ -147,6 +174,9 @@ fn check_exr(path: &Path, h: &CubeHeader, expected_names: &[&str]) -> ::exr::ima
         ::exr::compression::Compression::ZIP16
     );
     assert_eq!(layer.encoding.blocks, ::exr::image::Blocks::ScanLines);
+    let legend =
+        &layer.attributes.other[&::exr::meta::attribute::Text::from(EXR_STATUS_CODES_ATTRIBUTE)];
+    assert_eq!(exr_text(legend), status_legend());
     assert_eq!(
         layer.encoding.line_order,
         ::exr::meta::attribute::LineOrder::Increasing
@@ -244,6 +274,8 @@ fn exr_reflectance_round_trip() {
         "T.380,000000nm",
         "T.450,000000nm",
         "T.550,500000nm",
+        "metamer.relative_residual",
+        "metamer.status",
     ];
     let image = check_exr(&path, &h, &expected);
     let attributes = &image.layer_data[0].attributes;
@@ -280,6 +312,8 @@ fn exr_emission_has_s0_channels_and_units() {
         "S0.500,000000nm",
         "S0.600,000000nm",
         "S0.700,000000nm",
+        "metamer.relative_residual",
+        "metamer.status",
     ];
     let image = check_exr(&path, &h, &expected);
     let other = &image.layer_data[0].attributes.other;
@@ -303,7 +337,15 @@ fn exr_blocks_of_16_rows_with_a_shorter_last() {
     check_exr(
         &path,
         &h,
-        &["B", "G", "R", "T.450,000000nm", "T.650,000000nm"],
+        &[
+            "B",
+            "G",
+            "R",
+            "T.450,000000nm",
+            "T.650,000000nm",
+            "metamer.relative_residual",
+            "metamer.status",
+        ],
     );
     let meta = ::exr::meta::MetaData::read_from_file(&path, true).unwrap();
     assert_eq!(meta.headers[0].chunk_count, 3);
