@@ -9,6 +9,7 @@ use metamer::core::methods::{Frame, Method, Preparation};
 use metamer::core::names::Choice;
 use metamer::core::solve::SolutionRecord;
 use metamer::core::solve::{reconstruct, Settings, Setup};
+use metamer::core::spectra::colour_rows::{colour_rows, numbers};
 use metamer::core::spectra::Target;
 use metamer::core::spectra::{EncodedSrgb, LinearSrgb};
 use rayon::prelude::*;
@@ -172,30 +173,22 @@ pub(super) fn parse_target(
     space: RgbSpace,
     line: Option<usize>,
 ) -> Result<Target, Error> {
-    let cells: Vec<&str> = text.split(',').collect();
-    target_of_cells(&cells, setup, space, line)
+    let at = line.map_or(String::new(), |l| format!("line {l}: "));
+    let values = numbers(text.split(','), &at)?;
+    target_of_values(values, setup, space, &at)
 }
 
-/// A target from its cells (see [`parse_target`]); `line` is named in any error.
-fn target_of_cells(
-    cells: &[&str],
+/// A target from its numbers (see [`parse_target`]); `at` starts any error.
+fn target_of_values(
+    values: Vec<f64>,
     setup: &Setup,
     space: RgbSpace,
-    line: Option<usize>,
+    at: &str,
 ) -> Result<Target, Error> {
     let channels = match space {
         RgbSpace::Target => setup.space.channels(),
         RgbSpace::LinearSrgb | RgbSpace::Srgb => 3,
     };
-    let at = line.map_or(String::new(), |l| format!("line {l}: "));
-    let values: Vec<f64> = cells
-        .iter()
-        .map(|p| {
-            p.trim()
-                .parse::<f64>()
-                .map_err(|_| Error::BadArgument(format!("{at}`{}` is not a number", p.trim())))
-        })
-        .collect::<Result<_, _>>()?;
     if values.len() != channels {
         return Err(Error::Mismatch {
             what: format!("{at}target components (one per response channel)"),
@@ -228,42 +221,17 @@ fn target_of_cells(
     })
 }
 
-/// Every target of a CSV file (rows `r,g,b`; an optional header line; blank lines and `#` comments
-/// skipped), with the file and line named in any error.
+/// Every target of a CSV file (the format of [`colour_rows`]: rows `r,g,b`, an optional header
+/// line, blank lines and `#` comments skipped), with the file and line named in any error.
 fn read_targets(path: &PathBuf, setup: &Setup, space: RgbSpace) -> Result<Vec<Target>, Error> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
-    // (A spreadsheet's "CSV UTF-8" starts with a byte-order mark.)
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
-    let mut targets = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| Error::BadArgument(format!("{}: {e}", path.display())))?;
-        let line_no = record.position().map_or(0, |p| p.line() as usize);
-        let cells: Vec<&str> = record.iter().collect();
-        if cells.iter().all(|c| c.is_empty()) || cells[0].starts_with('#') {
-            continue;
-        }
-        let is_header = line_no == 1
-            && cells
-                .iter()
-                .all(|c| c.chars().next().is_some_and(char::is_alphabetic));
-        if is_header {
-            continue;
-        }
-        let t = target_of_cells(&cells, setup, space, Some(line_no))
-            .map_err(|e| Error::BadArgument(format!("{}: {e}", path.display())))?;
-        targets.push(t);
-    }
-    if targets.is_empty() {
-        return Err(Error::BadArgument(format!(
-            "{}: no target rows",
-            path.display()
-        )));
-    }
-    Ok(targets)
+    let in_file = |e: Error| Error::BadArgument(format!("{}: {e}", path.display()));
+    colour_rows(&text)
+        .map_err(in_file)?
+        .into_iter()
+        .map(|row| {
+            target_of_values(row.values, setup, space, &format!("line {}: ", row.line))
+                .map_err(in_file)
+        })
+        .collect()
 }

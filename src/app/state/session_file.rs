@@ -134,10 +134,18 @@ pub fn stored_image_path(image: &Path, session: &Path) -> PathBuf {
 
 /// Reads and checks a session file: one line saying what is wrong, naming the file.
 pub fn load(path: &Path) -> Result<SessionFile, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    parse(&text, path)
+}
+
+/// Checks the `text` of a session file that was read from `path` (named in every error; a
+/// relative image path is taken relative to its folder): [`load`] without the reading, so the
+/// fuzz target can reach every check.
+pub fn parse(text: &str, path: &Path) -> Result<SessionFile, String> {
     let at = path.display();
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{at}: cannot read: {e}"))?;
     // (An editor's "UTF-8 with BOM" starts with a byte-order mark, which JSON does not allow.)
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let value: serde_json::Value =
         serde_json::from_str(text).map_err(|e| format!("{at}: not JSON: {e}"))?;
     if value.get("format").and_then(|f| f.as_str()) != Some(FORMAT) {

@@ -5,6 +5,7 @@
 //! | [`grid`] | uniform wavelength grids and the paper's integration rule Σ S(λᵢ)·c(λᵢ)·Δλ |
 //! | [`curve_set`] | named curves at any wavelengths ([`curve_set::CurveSet`]) and on a grid ([`curve_set::Curves`]) |
 //! | [`csv_curves`] | curve sets read from CSV, every problem reported with its file and line |
+//! | [`colour_rows`] | files of colours, one per row (`reconstruct --rgb-file`) |
 //! | [`builtin`] | the built-in response sets, illuminants and reflectances (`assets/curves/`) |
 //! | [`basis`] | the basis functions the solver moves along |
 //! | [`space`] | response spaces: curves, emission or reflectance mode, the mapping of pixels and XYZ into them |
@@ -14,6 +15,7 @@
 pub mod basis;
 pub mod builtin;
 pub mod colorimetry;
+pub mod colour_rows;
 pub mod csv_curves;
 pub mod curve_set;
 pub mod grid;
