@@ -9,3 +9,4 @@ mod exports;
 mod metamers;
 mod snapshots;
 mod trust;
+mod trust_views;

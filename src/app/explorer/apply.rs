@@ -4,6 +4,7 @@
 use super::Explorer;
 use crate::app::jobs::job::Job;
 use crate::app::state::command::Command;
+use crate::app::state::dialogs::{self, Answer, PathPrompt, PathPurpose};
 use crate::app::state::session::Selection;
 use crate::app::state::session_file::{SavedSelection, SessionFile};
 use crate::core::figure::data::Figure;
@@ -16,17 +17,7 @@ impl Explorer {
     pub fn apply(&mut self, c: Command) {
         let s = &mut self.session;
         match c {
-            Command::OpenDialog => {
-                let picked = rfd::FileDialog::new()
-                    .add_filter(
-                        "images",
-                        &["png", "jpg", "jpeg", "tif", "tiff", "exr", "hdr"],
-                    )
-                    .pick_file();
-                if let Some(path) = picked {
-                    self.apply(Command::LoadImage(path));
-                }
-            }
+            Command::OpenDialog => self.ask_path(PathPurpose::OpenImage),
             Command::LoadImage(path) => self.load_image(path),
             Command::LoadBuiltin => self.load_builtin(),
             Command::Pick { x, y } => {
@@ -82,11 +73,7 @@ impl Explorer {
                 }
             }
             Command::CancelCompare => s.compare.cancel(),
-            Command::Export(kind) => {
-                if let Some(path) = crate::app::jobs::export::ask_path(kind) {
-                    self.apply(Command::ExportTo(kind, path));
-                }
-            }
+            Command::Export(kind) => self.ask_path(PathPurpose::Export(kind)),
             Command::ExportTo(kind, path) => {
                 crate::app::jobs::export::start(s, kind, path, self.exec, &self.ctx);
             }
@@ -96,11 +83,7 @@ impl Explorer {
                 }
             }
             Command::ExportPlot(figure, format) => {
-                let name = format!("{}.{format}", file_stem(&figure.title));
-                let filter = format.to_uppercase();
-                if let Some(path) = crate::app::jobs::export::save_dialog(&filter, format, &name) {
-                    self.apply(Command::ExportPlotTo(figure, path));
-                }
+                self.ask_path(PathPurpose::SavePlot(figure, format))
             }
             Command::ExportPlotTo(figure, path) => self.export_plot_to(figure, path),
             Command::PinA => match crate::app::state::features::Pinned::current(s) {
@@ -108,7 +91,7 @@ impl Explorer {
                     s.info(format!("pinned A: {}", p.summary()));
                     s.pinned = Some(Arc::new(p));
                 }
-                None => s.error("nothing to pin: pick a pixel and let its run finish"),
+                None => s.error("nothing to pin: pick a pixel and wait for its answer"),
             },
             Command::ClearA => s.pinned = None,
             Command::RestoreA => {
@@ -126,13 +109,7 @@ impl Explorer {
                 s.saved.choices.illuminant = "d65".into();
                 self.apply(Command::SettingsChanged);
             }
-            Command::SaveSession => {
-                if let Some(path) =
-                    crate::app::jobs::export::save_dialog("Metamer session", "json", "session.json")
-                {
-                    self.apply(Command::SaveSessionTo(path));
-                }
-            }
+            Command::SaveSession => self.ask_path(PathPurpose::SaveSession),
             Command::SaveSessionTo(path) => {
                 let file = crate::app::state::session_file::SessionFile::of(s);
                 match crate::app::state::session_file::save(&file, &path) {
@@ -140,17 +117,54 @@ impl Explorer {
                     Err(e) => s.error(format!("session not saved: {e}")),
                 }
             }
-            Command::OpenSession => {
-                if let Some(path) = rfd::FileDialog::new()
-                    .add_filter("Metamer session", &["json"])
-                    .pick_file()
-                {
-                    self.apply(Command::LoadSession(path));
-                }
-            }
+            Command::OpenSession => self.ask_path(PathPurpose::OpenSession),
             Command::LoadSession(path) => self.load_session(path),
             Command::RestoreSession(file) => self.restore_session(file),
+            Command::SubmitTypedPath => self.submit_typed_path(),
+            Command::CloseTypedPath => s.path_prompt = None,
+            Command::DialogUnavailable(why) => s.error(format!(
+                "no file dialog could open ({why}): type the path in the field beside the button"
+            )),
         }
+    }
+
+    /// Asks for a path with the native dialog and runs what it is for; when no dialog can open,
+    /// says so and asks for the path in a text field under the top bar instead.
+    fn ask_path(&mut self, purpose: PathPurpose) {
+        match dialogs::ask(&purpose) {
+            Answer::Chosen(path) => self.apply(purpose.command(path)),
+            Answer::Cancelled => {}
+            Answer::Unavailable(why) => {
+                let s = &mut self.session;
+                s.error(format!(
+                    "no file dialog could open ({why}): type the path in the field below"
+                ));
+                s.path_prompt = Some(PathPrompt {
+                    purpose,
+                    text: String::new(),
+                    problem: None,
+                });
+            }
+        }
+    }
+
+    /// The prompt's path, checked as far as can be known now, then used as a chosen one.
+    fn submit_typed_path(&mut self) {
+        let Some(prompt) = self.session.path_prompt.as_mut() else {
+            return;
+        };
+        let text = prompt.text.trim();
+        if text.is_empty() {
+            prompt.problem = Some("type a path first".into());
+            return;
+        }
+        let path = PathBuf::from(text);
+        if let Err(why) = prompt.purpose.check(&path) {
+            prompt.problem = Some(why);
+            return;
+        }
+        let prompt = self.session.path_prompt.take().expect("checked above");
+        self.apply(prompt.purpose.command(path));
     }
 
     /// Loads an image in the background; the session switches to it when it is read.
@@ -282,19 +296,4 @@ impl Explorer {
             self.session.info("session opened");
         }
     }
-}
-
-/// A file name from a plot's title: letters and digits, the rest as `_`.
-fn file_stem(title: &str) -> String {
-    let s: String = title
-        .chars()
-        .map(|c| {
-            if c.is_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    s.trim_matches('_').to_string()
 }

@@ -19,6 +19,7 @@ use crate::app::views::{
 };
 use crate::core::image::linear::LinearImage;
 use crate::core::image::region::solve_region;
+use crate::core::solve::reconstruct::reconstruct;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -98,6 +99,7 @@ pub struct Explorer {
 impl Explorer {
     /// An explorer on `ctx`, restoring `saved` settings.
     pub fn new(ctx: &egui::Context, saved: Saved, exec: Exec, start: StartOptions) -> Self {
+        crate::app::state::dialogs::install_logger();
         let mut app = Self {
             session: Session::new(saved),
             exec,
@@ -229,6 +231,8 @@ impl Explorer {
     fn start_live(&mut self, play: bool) {
         let s = &mut self.session;
         s.live = None;
+        s.answer = None;
+        s.answer_job = None;
         let Selection::Pixel { x, y } = s.selection else {
             return;
         };
@@ -246,6 +250,11 @@ impl Explorer {
             }
             return;
         }
+        // The converged answer at once, for the views that need it (the animation takes seconds).
+        let (answer_setup, answer_target) = (setup.clone(), target.clone());
+        s.answer_job = Some(Job::start("pick-answer", self.exec, &self.ctx, move |_| {
+            reconstruct(&answer_target, &answer_setup).ok()
+        }));
         let system = Arc::new(setup.system.clone());
         match LiveRun::start(
             system,
@@ -284,6 +293,10 @@ impl Explorer {
         let s = &mut self.session;
         if let Some(live) = &mut s.live {
             live.poll();
+        }
+        if let Some(result) = s.answer_job.as_mut().and_then(|j| j.poll()) {
+            s.answer_job = None;
+            s.answer = result.map(Arc::new);
         }
         if let Some(job) = &mut s.region_job {
             if let Some(result) = job.poll() {

@@ -3,7 +3,8 @@
 //! as `metamer slices` and `metamer cube` (so a file from the explorer is the file the CLI writes
 //! for the same settings).
 //!
-//! A button asks for a path ([`Command::Export`] opens the native dialog) and then sends
+//! A button asks for a path ([`Command::Export`] opens the native dialog, or the typed-path
+//! prompt of [`crate::app::state::dialogs`] when none can open) and then sends
 //! [`Command::ExportTo`] with it; the UI tests send that second command directly.
 
 use crate::app::jobs::job::{Exec, Job};
@@ -15,34 +16,6 @@ use crate::core::export::cube_export::{export_cube, region_spectra, write_spectr
 use crate::core::export::slice_png::{write_slice_pngs, Depth};
 use crate::core::image::pixel::PixelRect;
 use std::path::PathBuf;
-
-/// Asks for a path with the native dialog, then exports there.
-pub fn ask_path(kind: ExportKind) -> Option<PathBuf> {
-    let (filter, ext) = match kind {
-        ExportKind::SlicesPng { .. } => {
-            return rfd::FileDialog::new()
-                .set_file_name(kind.default_name())
-                .pick_folder()
-        }
-        ExportKind::CubeExr => ("OpenEXR", "exr"),
-        ExportKind::CubeEnvi => ("ENVI header", "hdr"),
-        ExportKind::SelectionCsv => ("CSV", "csv"),
-    };
-    save_dialog(filter, ext, kind.default_name())
-}
-
-/// The native save dialog for one kind of file (`filter` names it, `ext` without the dot). A
-/// name typed without its extension gets the one the format implies.
-pub fn save_dialog(filter: &str, ext: &str, name: &str) -> Option<PathBuf> {
-    let path = rfd::FileDialog::new()
-        .set_file_name(name)
-        .add_filter(filter, &[ext])
-        .save_file()?;
-    let has = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case(ext));
-    Some(if has { path } else { path.with_extension(ext) })
-}
 
 /// The rectangle the selection covers, if any.
 fn selection_rect(selection: &Selection) -> Option<PixelRect> {

@@ -10,7 +10,8 @@ use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
-/// The pick's spectra: this reconstruction, A when it is of the same pixel, the reference
+/// The pick's spectra: this reconstruction (its converged answer, without waiting for the live
+/// animation), A when it is of the same pixel, the reference
 /// methods when they ran in this frame, and the envelope's two extremes at one wavelength.
 pub fn metamers(session: &Session) -> Option<Metamers> {
     let Selection::Pixel { x, y } = session.selection else {
@@ -18,11 +19,16 @@ pub fn metamers(session: &Session) -> Option<Metamers> {
     };
     let setup = session.setup.as_ref().ok()?;
     let live = session.live.as_ref()?;
-    live.state.status?;
+    // The converged spectrum: solved at once while the live run animates, or the run's end.
+    let values = match (&session.answer, live.state.status) {
+        (Some(answer), _) => answer.values.clone(),
+        (None, Some(_)) => live.state.values.clone(),
+        (None, None) => return None,
+    };
     let grid = setup.settings.grid;
     let mut m = Metamers {
         names: vec![format!("this reconstruction ({})", setup.settings.solver)],
-        spectra: vec![live.state.values.clone()],
+        spectra: vec![values],
         grid,
         extremes_at_nm: None,
         left_out: Vec::new(),

@@ -68,4 +68,10 @@ pub enum Command {
     LoadSession(PathBuf),
     /// Apply a checked session file to the image now loaded.
     RestoreSession(Box<crate::app::state::session_file::SessionFile>),
+    /// Use the path typed in the prompt shown when no file dialog could open.
+    SubmitTypedPath,
+    /// Close that prompt.
+    CloseTypedPath,
+    /// A file dialog could not open (e.g. a CSV field's "…"); say why.
+    DialogUnavailable(String),
 }

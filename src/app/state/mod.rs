@@ -11,9 +11,11 @@
 //! | [`session_file`] | sessions as JSON files |
 //! | [`features`] | each feature's job state: compare, envelope, mismatch, exports, the pinned A |
 //! | [`display`] | the display copy of an image (sRGB-encoded, at most a given size) |
+//! | [`dialogs`] | file dialogs, and the typed path that stands in when none can open |
 
 pub mod choices;
 pub mod command;
+pub mod dialogs;
 pub mod display;
 pub mod features;
 pub mod session;

@@ -204,6 +204,15 @@ pub struct Session {
     pub load_job: Option<Job<Result<LoadedImage, ImageError>>>,
     /// The latest message.
     pub notice: Option<Notice>,
+    /// The pick solved at once, in the background, while the live run animates toward the same
+    /// answer: the views that need the converged spectrum (A/B, Mismatch, pinning) use it
+    /// without waiting for the animation. `None` until solved, and for the `newton` solver
+    /// (whose live run is already one solve).
+    pub answer: Option<Arc<crate::core::solve::Solution>>,
+    /// That solve, while it runs.
+    pub answer_job: Option<crate::app::jobs::job::Job<Option<crate::core::solve::Solution>>>,
+    /// The typed path asked for when no file dialog could open.
+    pub path_prompt: Option<crate::app::state::dialogs::PathPrompt>,
 }
 
 impl Session {
@@ -245,6 +254,9 @@ impl Session {
             plot_export: None,
             load_job: None,
             notice: None,
+            answer: None,
+            answer_job: None,
+            path_prompt: None,
         }
     }
 

@@ -9,8 +9,7 @@ use crate::app::views::figure_plot::rgb;
 use crate::core::figure::data::{Figure, Series};
 use egui::{Color32, RichText};
 
-const A_COLOUR: Color32 = Color32::from_rgb(255, 200, 80);
-const B_COLOUR: Color32 = Color32::from_rgb(110, 200, 255);
+use crate::app::views::palette::{A as A_COLOUR, B as B_COLOUR};
 
 /// A and B as a figure, with B − A where they share a grid.
 pub fn figure(a: &Pinned, b: Option<&Pinned>) -> Figure {
@@ -128,7 +127,7 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     let fig = figure(&a, b.as_ref());
     match &b {
         None => {
-            ui.weak("B: pick a pixel and let its run finish.");
+            ui.weak("B: pick a pixel (its answer appears once solved).");
         }
         Some(b) => {
             egui::Grid::new("ab_table")

@@ -3,7 +3,8 @@
 //! current constraint does not reach marked.
 //!
 //! Chromaticity: x = X/(X+Y+Z), y = Y/(X+Y+Z). The locus is that of each monochromatic light
-//! (x̄, ȳ, z̄ at one wavelength, 380–780 nm at 5 nm). The response set's gamut is the polygon of
+//! (x̄, ȳ, z̄ at one wavelength, 380–780 nm at 5 nm), with the wavelengths of
+//! [`LOCUS_MARKS_NM`] marked and written beside it. The response set's gamut is the polygon of
 //! its channels' primaries: the xy of the colour whose target is the unit vector e_c, taken to XYZ
 //! by the space's stated mapping M⁺; targets with every channel ≥ 0 lie inside it (for linear
 //! sRGB, the sRGB triangle). A target is marked *unreachable* when the solver proved it
@@ -39,22 +40,56 @@ fn group(status: Option<Status>) -> Option<usize> {
     }
 }
 
-/// The xy of each monochromatic light on the CIE table's grid, read once: the figure is built
-/// every frame the view is shown.
-fn spectral_locus() -> &'static [[f64; 2]] {
-    static LOCUS: std::sync::OnceLock<Vec<[f64; 2]>> = std::sync::OnceLock::new();
+/// The xy of each monochromatic light on the CIE table's grid, with its wavelength, read once:
+/// the figure is built every frame the view is shown.
+fn spectral_locus() -> &'static [(f64, [f64; 2])] {
+    static LOCUS: std::sync::OnceLock<Vec<(f64, [f64; 2])>> = std::sync::OnceLock::new();
     LOCUS.get_or_init(|| {
         let cmf = cie1931_xyz();
         (0..cmf.wavelengths_nm.len())
             .filter_map(|i| {
-                xy(Xyz([
+                let p = xy(Xyz([
                     cmf.columns[0][i],
                     cmf.columns[1][i],
                     cmf.columns[2][i],
-                ]))
+                ]))?;
+                Some((cmf.wavelengths_nm[i], p))
             })
             .collect()
     })
+}
+
+/// The wavelengths marked along the locus (nm): dense where the locus turns, sparse where it
+/// crowds (beyond 620 nm every wavelength lies near the red corner).
+pub const LOCUS_MARKS_NM: [f64; 14] = [
+    450.0, 460.0, 470.0, 480.0, 490.0, 500.0, 510.0, 520.0, 540.0, 560.0, 580.0, 600.0, 620.0,
+    700.0,
+];
+
+/// How far outside the locus a wavelength's text sits, in xy units, along the direction from the
+/// equal-energy white (1/3, 1/3), which points away from the inside everywhere on the locus.
+const MARK_OFFSET: f64 = 0.035;
+
+/// The marked points of the locus, and where their texts go.
+fn locus_marks() -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<String>) {
+    let (mut ticks, mut at, mut texts) = (Vec::new(), Vec::new(), Vec::new());
+    for nm in LOCUS_MARKS_NM {
+        let Some(&(_, p)) = spectral_locus()
+            .iter()
+            .find(|(w, _)| (*w - nm).abs() < 1e-9)
+        else {
+            continue;
+        };
+        let d = [p[0] - 1.0 / 3.0, p[1] - 1.0 / 3.0];
+        let len = d[0].hypot(d[1]).max(1e-12);
+        ticks.push(p);
+        at.push([
+            p[0] + MARK_OFFSET * d[0] / len,
+            p[1] + MARK_OFFSET * d[1] / len,
+        ]);
+        texts.push(format!("{nm:.0}"));
+    }
+    (ticks, at, texts)
 }
 
 /// The diagram as a figure (drawn, and saved by "💾 plot").
@@ -63,11 +98,19 @@ pub fn figure(session: &Session) -> Figure {
         .x_range(0.0, 0.8)
         .y_range(0.0, 0.9)
         .equal_aspect();
-    let locus = spectral_locus().to_vec();
+    let locus: Vec<[f64; 2]> = spectral_locus().iter().map(|(_, p)| *p).collect();
     if let (Some(first), Some(last)) = (locus.first(), locus.last()) {
         fig = fig.with(Series::line("purple line", [170, 120, 200], vec![*last, *first]).dashed());
     }
     fig = fig.with(Series::line("spectral locus (380–780 nm)", [235, 235, 235], locus).width(2.0));
+    let (ticks, at, texts) = locus_marks();
+    fig = fig
+        .with(
+            Series::points("wavelengths (nm)", [235, 235, 235], ticks)
+                .marker(Marker::Circle, 2.5)
+                .hidden_from_legend(),
+        )
+        .with(Series::labels("wavelength marks", [200, 200, 200], at, texts).hidden_from_legend());
     let Ok(setup) = &session.setup else {
         return fig;
     };
@@ -192,7 +235,11 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
         .include_x(0.8)
         .include_y(0.0)
         .include_y(0.9)
-        .x_axis_label("x")
+        // egui_plot's x tick labels need 60 px between them by default, more than a step of 0.1
+        // gets in a side panel, so the axis would show only its 0: these are short ("0.3").
+        .custom_x_axes(vec![egui_plot::AxisHints::new_x()
+            .label("x")
+            .label_spacing(24.0..=40.0)])
         .y_axis_label("y")
         .label_formatter(|pos| {
             let (name, p) = match pos {

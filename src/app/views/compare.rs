@@ -9,34 +9,9 @@ use crate::app::state::command::Command;
 use crate::app::state::features::Shown;
 use crate::app::state::session::Session;
 use crate::app::views::figure_plot::rgb;
+use crate::app::views::palette::{method_colour, TRUTH};
 use crate::core::figure::data::{Figure, Series};
 use egui::Color32;
-
-/// Distinct line colours for the methods (none close to the truth's green).
-const PALETTE: [Color32; 16] = [
-    Color32::from_rgb(250, 250, 250),
-    Color32::from_rgb(255, 110, 110),
-    Color32::from_rgb(255, 220, 90),
-    Color32::from_rgb(255, 170, 60),
-    Color32::from_rgb(190, 140, 255),
-    Color32::from_rgb(190, 130, 100),
-    Color32::from_rgb(255, 130, 220),
-    Color32::from_rgb(160, 160, 160),
-    Color32::from_rgb(200, 200, 60),
-    Color32::from_rgb(80, 210, 230),
-    Color32::from_rgb(100, 140, 255),
-    Color32::from_rgb(170, 200, 240),
-    Color32::from_rgb(255, 200, 200),
-    Color32::from_rgb(150, 100, 200),
-    Color32::from_rgb(0, 160, 160),
-    Color32::from_rgb(220, 120, 40),
-];
-const TRUTH: Color32 = Color32::from_rgb(80, 220, 120);
-
-/// The colour of method `k` in the plot and the table.
-pub fn method_colour(k: usize) -> Color32 {
-    PALETTE[k % PALETTE.len()]
-}
 
 /// A time in the most readable unit.
 fn time_text(s: f64) -> String {
@@ -87,8 +62,15 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, cancel: &mut bool, out: &mut
     };
     let c = &shown.comparison;
     header_ui(ui, shown, &state.failures);
-    let table_h =
-        (c.rows.len() as f32 + 1.5) * (ui.text_style_height(&egui::TextStyle::Body) + 6.0);
+    // A grid row is as tall as its tallest widget plus the spacing between rows; the header and
+    // a spare row keep the last method in view (the table scrolls when space runs out).
+    let row_h = ui
+        .spacing()
+        .interact_size
+        .y
+        .max(ui.text_style_height(&egui::TextStyle::Body))
+        + ui.spacing().item_spacing.y;
+    let table_h = (c.rows.len() as f32 + 2.5) * row_h;
     let plot_h = (ui.available_height() - table_h).max(160.0);
     let fig = figure(c);
     crate::app::views::figure_plot::export_menu(ui, &fig, out);
@@ -116,10 +98,10 @@ pub fn figure(c: &crate::core::methods::compare::Comparison) -> Figure {
                 .dashed(),
         );
     }
-    for (k, row) in c.rows.iter().enumerate() {
+    for row in &c.rows {
         fig = fig.with(Series::line(
             row.method.clone(),
-            rgb(method_colour(k)),
+            rgb(method_colour(&row.method)),
             pts(&row.values),
         ));
     }
@@ -156,8 +138,8 @@ fn table_ui(ui: &mut egui::Ui, c: &crate::core::methods::compare::Comparison) {
             ui.strong("range").on_hover_text("The smallest and largest value of the spectrum: a reflectance lies in [0, 1]");
             ui.strong("status");
             ui.end_row();
-            for (k, row) in c.rows.iter().enumerate() {
-                ui.colored_label(method_colour(k), &row.method).on_hover_text(if row.settings.is_empty() {
+            for row in &c.rows {
+                ui.colored_label(method_colour(&row.method), &row.method).on_hover_text(if row.settings.is_empty() {
                     "no parameters".to_string()
                 } else {
                     row.settings.clone()

@@ -9,19 +9,52 @@ use crate::core::figure::data::{Figure, Marker, SeriesKind};
 use egui::Color32;
 use egui_plot::{
     FilledArea, HLine, Legend, Line, LineStyle, MarkerShape, Plot, PlotPoints, PlotUi, Points,
-    Polygon, VLine,
+    Polygon, Text, VLine,
 };
 
 /// A plot of spectra against wavelength, set up from its figure: the legend in the order the
 /// series were added, the figure's axis titles, y = 0 in view, and the wavelength and value on
 /// hover (`digits` decimals).
+///
+/// A legend of more than [`LEGEND_ROOM_AFTER`] entries gets room of its own: the x range runs
+/// [`LEGEND_ROOM`] of the data's span past its end, so the legend (top right) lies over empty
+/// plot rather than over the curves.
 pub fn spectra_plot(id: &str, fig: &Figure, digits: usize) -> Plot<'static> {
-    Plot::new(id)
+    let plot = Plot::new(id)
         .legend(Legend::default().follow_insertion_order(true))
         .x_axis_label(fig.x_label.clone())
         .y_axis_label(fig.y_label.clone())
         .include_y(0.0)
-        .label_formatter(move |pos| spectrum_hover(pos, digits))
+        .label_formatter(move |pos| spectrum_hover(pos, digits));
+    match legend_room(fig) {
+        Some(x) => plot.include_x(x),
+        None => plot,
+    }
+}
+
+/// Legends up to this many entries fit in a corner without hiding much.
+pub const LEGEND_ROOM_AFTER: usize = 4;
+/// The fraction of the data's x span added on the right for a long legend.
+pub const LEGEND_ROOM: f64 = 0.45;
+
+/// Where the x range must reach so a long legend has room, if it is long.
+pub fn legend_room(fig: &Figure) -> Option<f64> {
+    use crate::core::figure::data::SeriesKind;
+    if fig.series.iter().filter(|s| s.in_legend).count() <= LEGEND_ROOM_AFTER {
+        return None;
+    }
+    let xs = fig.series.iter().flat_map(|s| match &s.kind {
+        SeriesKind::Line { points, .. } | SeriesKind::Points { points, .. } => {
+            points.iter().map(|p| p[0]).collect::<Vec<_>>()
+        }
+        _ => Vec::new(),
+    });
+    let (lo, hi) = xs
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        });
+    (hi > lo).then_some(hi + LEGEND_ROOM * (hi - lo))
 }
 
 /// The points that can be drawn: both coordinates finite (a gap in a series is a NaN).
@@ -157,6 +190,15 @@ pub fn draw(plot: &mut PlotUi, figure: &Figure) {
                     l = l.style(LineStyle::Dashed { length: 6.0 });
                 }
                 plot.vline(l);
+            }
+            SeriesKind::Labels { points, texts } => {
+                for (p, text) in points.iter().zip(texts) {
+                    if p[0].is_finite() && p[1].is_finite() {
+                        let at = egui_plot::PlotPoint::new(p[0], p[1]);
+                        let t = egui::RichText::new(text).size(11.0).color(c);
+                        plot.text(Text::new(name.clone(), at, t).color(c));
+                    }
+                }
             }
         }
     }

@@ -284,45 +284,55 @@ fn rect_between(a: Vec2, b: Vec2, size: Vec2) -> Option<PixelRect> {
     })
 }
 
+/// The readout under the image: the pixel under the pointer, or else the picked pixel (so the
+/// pick's numbers stay in view while the pointer is elsewhere), or else the image's size.
 fn readout_ui(ui: &mut egui::Ui, session: &Session, hovered: Option<(usize, usize)>) {
-    let text = match hovered {
-        Some((x, y)) => {
-            let image = &session.image;
-            let file = image.file_value(x, y).unwrap_or([f64::NAN; 3]);
-            let file = match image.encoding() {
-                crate::core::image::linear::Encoding::Srgb { .. } => {
-                    format!("file RGB {:.0}, {:.0}, {:.0}", file[0], file[1], file[2])
-                }
-                crate::core::image::linear::Encoding::LinearFloat => {
-                    format!("file RGB {:.4}, {:.4}, {:.4}", file[0], file[1], file[2])
-                }
-            };
-            let target = match (&session.setup, image.pixel(x, y)) {
-                (Ok(setup), Some(p)) => {
-                    let t = setup.space.target_from_linear_srgb(p);
-                    format!(
-                        "target ({}) {}",
-                        setup.settings.response,
-                        t.0.iter()
-                            .map(|v| format!("{v:.4}"))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    )
-                }
-                _ => String::new(),
-            };
-            let patch = session
-                .scene
-                .as_ref()
-                .and_then(|s| s.patch_at(x, y))
-                .map(|p| format!(" · {}", p.name))
-                .unwrap_or_default();
-            format!("({x}, {y}){patch}\n{file} · {target}")
-        }
-        None => format!(
+    let picked = match session.selection {
+        crate::app::state::session::Selection::Pixel { x, y } => Some((x, y)),
+        _ => None,
+    };
+    let text = match (hovered, picked) {
+        (Some((x, y)), _) => format!("pointer {}", pixel_text(session, x, y)),
+        (None, Some((x, y))) => format!("pick {}", pixel_text(session, x, y)),
+        (None, None) => format!(
             "{} · {}×{} · hover for a pixel readout",
             session.image.name, session.image.width, session.image.height
         ),
     };
     ui.label(egui::RichText::new(text).monospace());
+}
+
+/// One pixel's readout: where, the scene patch, the file's value and the solver's target.
+fn pixel_text(session: &Session, x: usize, y: usize) -> String {
+    let image = &session.image;
+    let file = image.file_value(x, y).unwrap_or([f64::NAN; 3]);
+    let file = match image.encoding() {
+        crate::core::image::linear::Encoding::Srgb { .. } => {
+            format!("file RGB {:.0}, {:.0}, {:.0}", file[0], file[1], file[2])
+        }
+        crate::core::image::linear::Encoding::LinearFloat => {
+            format!("file RGB {:.4}, {:.4}, {:.4}", file[0], file[1], file[2])
+        }
+    };
+    let target = match (&session.setup, image.pixel(x, y)) {
+        (Ok(setup), Some(p)) => {
+            let t = setup.space.target_from_linear_srgb(p);
+            format!(
+                "target ({}) {}",
+                setup.settings.response,
+                t.0.iter()
+                    .map(|v| format!("{v:.4}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
+        _ => String::new(),
+    };
+    let patch = session
+        .scene
+        .as_ref()
+        .and_then(|s| s.patch_at(x, y))
+        .map(|p| format!(" · {}", p.name))
+        .unwrap_or_default();
+    format!("({x}, {y}){patch}\n{file} · {target}")
 }

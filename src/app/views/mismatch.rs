@@ -6,35 +6,40 @@
 use crate::app::state::command::Command;
 use crate::app::state::session::{Selection, Session};
 use crate::app::views::figure_plot::rgb;
+use crate::app::views::palette::spectrum_colour;
 use crate::core::figure::data::{Figure, Series};
 use crate::core::metamers::mismatch::Viewing;
 use crate::core::spectra::builtin::{ILLUMINANTS, RESPONSES};
 use crate::core::spectra::space::Mode;
 use egui::{Color32, RichText};
 
-/// Distinct line colours for the spectra (the first is the reconstruction's white).
-const PALETTE: [Color32; 8] = [
-    Color32::from_rgb(250, 250, 250),
-    Color32::from_rgb(255, 200, 80),
-    Color32::from_rgb(255, 110, 110),
-    Color32::from_rgb(110, 200, 255),
-    Color32::from_rgb(190, 140, 255),
-    Color32::from_rgb(120, 230, 140),
-    Color32::from_rgb(255, 150, 220),
-    Color32::from_rgb(180, 180, 120),
-];
+/// A spectrum whose reference ΔE₀₀ from the first row is below this gives the pick's colour
+/// (about one just-noticeable difference): a metamer of it. Above it, the row is not a metamer,
+/// and the summary says so instead of counting it.
+pub const MATCH_DELTA_E: f64 = 1.0;
 
-fn colour_of(k: usize, name: &str) -> Color32 {
-    if name.starts_with("envelope: lowest") {
-        Color32::from_rgb(90, 140, 255)
-    } else if name.starts_with("envelope: highest") {
-        Color32::from_rgb(255, 120, 60)
-    } else {
-        PALETTE[k % PALETTE.len()]
-    }
+/// Envelope spectra are drawn up to this multiple of the other spectra's peak: with S ≥ 0 alone a
+/// reflectance's envelope can reach 10⁵ and would flatten every other curve (the legend says
+/// where a curve is clipped, and the summary what it reaches).
+pub const ENVELOPE_CLIP: f64 = 3.0;
+
+/// The largest value of `v` and its wavelength.
+fn peak(wl: &[f64], v: &[f64]) -> (f64, f64) {
+    wl.iter().zip(v).filter(|(_, y)| y.is_finite()).fold(
+        (f64::NEG_INFINITY, f64::NAN),
+        |(best, at), (x, y)| {
+            if *y > best {
+                (*y, *x)
+            } else {
+                (best, at)
+            }
+        },
+    )
 }
 
-/// The spectra as a figure (drawn, and saved by "💾 plot").
+/// The spectra as a figure (drawn, and saved by "💾 plot"). An envelope spectrum above
+/// [`ENVELOPE_CLIP`] × the other spectra's peak is drawn clipped there, and its legend entry
+/// says what it reaches.
 pub fn figure(session: &Session) -> Option<Figure> {
     let shown = session.mismatch.shown.as_ref()?;
     let m = &shown.metamers;
@@ -50,18 +55,34 @@ pub fn figure(session: &Session) -> Option<Figure> {
             }
         }),
     );
+    let others = m
+        .names
+        .iter()
+        .zip(&m.spectra)
+        .filter(|(n, _)| !n.starts_with("envelope"))
+        .map(|(_, s)| peak(&wl, s).0)
+        .fold(0.0, f64::max);
+    let clip = ENVELOPE_CLIP * others;
     for (k, (name, s)) in m.names.iter().zip(&m.spectra).enumerate() {
-        let pts = wl.iter().zip(s).map(|(x, y)| [*x, *y]).collect();
-        let line = Series::line(name.clone(), rgb(colour_of(k, name)), pts).width(if k == 0 {
+        let envelope = name.starts_with("envelope");
+        let (top, at) = peak(&wl, s);
+        let clipped = envelope && clip > 0.0 && top > clip;
+        let label = if clipped {
+            format!("{name} (clipped; peak {top:.2e} at {at:.0} nm)")
+        } else {
+            name.clone()
+        };
+        let pts = wl
+            .iter()
+            .zip(s)
+            .map(|(x, y)| [*x, if clipped { y.min(clip) } else { *y }])
+            .collect();
+        let line = Series::line(label, rgb(spectrum_colour(name)), pts).width(if k == 0 {
             2.5
         } else {
             1.5
         });
-        fig = fig.with(if name.starts_with("envelope") {
-            line.dashed()
-        } else {
-            line
-        });
+        fig = fig.with(if envelope { line.dashed() } else { line });
     }
     if let Some(nm) = m.extremes_at_nm {
         fig = fig.with(
@@ -191,8 +212,8 @@ fn table(ui: &mut egui::Ui, session: &Session) {
             }
             ui.end_row();
             for (k, n) in names.iter().enumerate() {
-                ui.label(RichText::new(n).color(colour_of(k, n)));
-                for row in &shown.rows {
+                ui.label(RichText::new(n).color(spectrum_colour(n)));
+                for (r, row) in shown.rows.iter().enumerate() {
                     let sw = &row.swatches[k];
                     ui.horizontal(|ui| {
                         swatch(
@@ -216,6 +237,16 @@ fn table(ui: &mut egui::Ui, session: &Session) {
                         );
                         if k == 0 {
                             ui.weak("ref.");
+                        } else if r == 0 && sw.delta_e >= MATCH_DELTA_E {
+                            // Not the pick's colour even under the reference: not a metamer.
+                            ui.colored_label(
+                                Color32::from_rgb(255, 120, 120),
+                                format!("{:.2} ≠", sw.delta_e),
+                            )
+                            .on_hover_text(format!(
+                                "ΔE₀₀ ≥ {MATCH_DELTA_E} from the first row under the settings' own viewing: \
+                                 this spectrum does not give the pick's colour, so it is not one of its metamers"
+                            ));
                         } else {
                             let text = RichText::new(format!("{:.2}", sw.delta_e));
                             ui.label(if sw.delta_e >= 1.0 {
@@ -235,25 +266,90 @@ fn table(ui: &mut egui::Ui, session: &Session) {
     for l in &shown.metamers.left_out {
         ui.weak(format!("Not included: {l}"));
     }
-    // The lesson in one sentence.
-    let worst = |r: &crate::core::metamers::mismatch::ViewingRow| {
-        r.swatches.iter().map(|s| s.delta_e).fold(0.0, f64::max)
-    };
-    if let Some(first) = shown.rows.first() {
-        let mut text = format!(
-            "Under {} these spectra differ by at most ΔE₀₀ {:.2}: they are metamers.",
-            first.viewing.label,
-            worst(first)
-        );
-        for r in &shown.rows[1..] {
-            text += &format!(
-                " Under {} they differ by up to {:.2}.",
-                r.viewing.label,
-                worst(r)
-            );
-        }
-        ui.label(text);
+    for line in summary(shown) {
+        ui.label(line);
     }
+}
+
+/// How a viewing reads in a sentence: the settings' own, relit by a light, or another observer.
+fn phrase(reference: &Viewing, v: &Viewing) -> String {
+    let mode = |m: &Mode| match m {
+        Mode::Reflectance { illuminant } => format!("under {illuminant}"),
+        Mode::Emission => "as emission".into(),
+    };
+    if v.response != reference.response {
+        format!("Seen by {} ({})", v.response, mode(&v.mode))
+    } else if v.mode != reference.mode {
+        format!("Relit {} (seen by {})", mode(&v.mode), v.response)
+    } else {
+        format!(
+            "Under the settings' own viewing ({}, {})",
+            v.response,
+            v.mode.spec()
+        )
+    }
+}
+
+/// The lesson in plain sentences: which rows give the pick's colour under the reference viewing
+/// (the metamers) and which do not, how far apart the metamers land under each other viewing, and
+/// what an unbounded envelope extreme reaches.
+pub fn summary(shown: &crate::app::state::features::MismatchShown) -> Vec<String> {
+    let Some(first) = shown.rows.first() else {
+        return Vec::new();
+    };
+    let names = &shown.metamers.names;
+    let matching: Vec<usize> = (0..names.len())
+        .filter(|&k| first.swatches[k].delta_e < MATCH_DELTA_E)
+        .collect();
+    let apart: Vec<String> = (0..names.len())
+        .filter(|k| !matching.contains(k))
+        .map(|k| format!("{} ({:.2})", names[k], first.swatches[k].delta_e))
+        .collect();
+    let worst_match = matching
+        .iter()
+        .map(|&k| first.swatches[k].delta_e)
+        .fold(0.0, f64::max);
+    let mut lines = vec![if apart.is_empty() {
+        format!(
+            "{}, all {} spectra give the pick's colour (ΔE₀₀ ≤ {worst_match:.2} from the first): they are metamers.",
+            phrase(&first.viewing, &first.viewing),
+            names.len()
+        )
+    } else {
+        format!(
+            "{}, {} of {} spectra give the pick's colour (ΔE₀₀ < {MATCH_DELTA_E}): they are metamers. {} {} not: {}.",
+            phrase(&first.viewing, &first.viewing),
+            matching.len(),
+            names.len(),
+            apart.len(),
+            if apart.len() == 1 { "does" } else { "do" },
+            apart.join(", ")
+        )
+    }];
+    for row in &shown.rows[1..] {
+        let widest = matching
+            .iter()
+            .map(|&k| (row.swatches[k].delta_e, k))
+            .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
+        lines.push(format!(
+            "{}, the metamers differ by up to ΔE₀₀ {:.2} ({}).",
+            phrase(&first.viewing, &row.viewing),
+            widest.0,
+            names[widest.1]
+        ));
+    }
+    let reflectance = matches!(first.viewing.mode, Mode::Reflectance { .. });
+    let wl = shown.metamers.grid.wavelengths_nm();
+    for (name, s) in names.iter().zip(&shown.metamers.spectra) {
+        let (top, at) = peak(&wl, s);
+        if reflectance && name.starts_with("envelope") && top > 1.0 {
+            lines.push(format!(
+                "{name} reaches {top:.3e} at {at:.0} nm: the constraints do not bound a reflectance \
+                 by 1, so this extreme is no physical surface (add box:0,1 to bound it)."
+            ));
+        }
+    }
+    lines
 }
 
 /// The view.
@@ -268,10 +364,11 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
         ui.weak("Pick a pixel on the image.");
         return;
     }
-    if session
-        .live
-        .as_ref()
-        .is_some_and(|l| l.state.status.is_none())
+    if session.answer.is_none()
+        && session
+            .live
+            .as_ref()
+            .is_some_and(|l| l.state.status.is_none())
     {
         ui.weak("Waiting for the reconstruction to finish…");
     }

@@ -14,6 +14,7 @@
 //! | [`chromaticity`] | the xy diagram |
 //! | [`ab`] | A and B side by side |
 //! | [`figure_plot`] | a core figure drawn with egui_plot, with its save menu |
+//! | [`palette`] | one colour per source of a spectrum (each method by name), shared by every view |
 //! | [`plot_png`] | a plot's SVG rasterised to PNG |
 
 pub mod ab;
@@ -23,6 +24,7 @@ pub mod convergence;
 pub mod figure_plot;
 pub mod image;
 pub mod mismatch;
+pub mod palette;
 pub mod plot_png;
 pub mod settings_panel;
 pub mod slices;

@@ -352,6 +352,7 @@ fn solver_ui(ui: &mut egui::Ui, c: &mut Choices) {
 /// A path field with a browse button. What is typed is kept as the field's own state and becomes
 /// `value` on Enter or when the field loses focus, so a half-typed path is never solved with.
 pub(super) fn path_ui(ui: &mut egui::Ui, id: &str, value: &mut String, tip: &str) {
+    use crate::app::state::dialogs::Answer;
     let id = ui.make_persistent_id(id);
     let is_path = value.to_ascii_lowercase().ends_with(".csv");
     let mut text = ui
@@ -375,12 +376,17 @@ pub(super) fn path_ui(ui: &mut egui::Ui, id: &str, value: &mut String, tip: &str
             *value = text.trim().to_string();
         }
         if ui.button("…").on_hover_text("Choose a CSV file").clicked() {
-            if let Some(p) = rfd::FileDialog::new()
-                .add_filter("CSV", &["csv"])
-                .pick_file()
-            {
-                *value = p.display().to_string();
-                text = value.clone();
+            match crate::app::state::dialogs::ask_csv() {
+                Answer::Chosen(p) => {
+                    *value = p.display().to_string();
+                    text = value.clone();
+                }
+                Answer::Cancelled => {}
+                Answer::Unavailable(why) => {
+                    // The status bar says it (next frame); the field takes the typing.
+                    crate::app::state::dialogs::report_unavailable(ui.ctx(), why);
+                    edit.request_focus();
+                }
             }
         }
     });

@@ -148,33 +148,50 @@ pub fn ui(
         return;
     }
     let tint = session.saved.view.slice_tint;
-    // Textures depend on both caches (they share the scale) and the tint.
-    let key =
-        (session.slices.generation << 32) ^ (session.slice_single.generation << 1) ^ tint as u64;
-    let peak = [&session.slices, &session.slice_single]
-        .iter()
-        .filter_map(|c| c.slices.as_ref().map(|s| s.white))
-        .fold(0.0f32, f32::max);
-    let top = [&session.slices, &session.slice_single]
-        .iter()
-        .filter_map(|c| c.slices.as_ref().map(|s| s.peak))
-        .fold(0.0f32, f32::max);
-    ui.weak(format!(
-        "Shared scale: white = {peak:.4} (99th percentile; the highest value, {top:.4}, clips){}",
-        match session.slices.slices.as_ref().map(|s| s.stride) {
-            Some(s)
-                if s > crate::app::jobs::slices::view_stride(
-                    session.image.width,
-                    session.image.height,
-                    crate::app::jobs::slices::SLICE_GRID_SIDE
-                ) =>
-            {
-                format!(" · preview at 1/{s} resolution, refining…")
-            }
-            Some(s) if s > 1 => format!(" · shown at 1/{s} resolution (exports write it whole)"),
-            _ => String::new(),
+    // The shared scale is the grid's: its wavelengths stay put while the λ slider moves, so
+    // dragging the slider never rescales the tiles (the large slice is drawn on the same scale;
+    // only before the grid exists does it use its own).
+    let scale_from = session
+        .slices
+        .slices
+        .as_ref()
+        .or(session.slice_single.slices.as_ref());
+    let scale = scale_from.map(|s| (s.white, s.peak));
+    // Grid textures depend on the grid and the tint; the large slice's also on its own slice.
+    let grid_key = (session.slices.generation << 1) ^ tint as u64;
+    let key = grid_key ^ (session.slice_single.generation << 32);
+    // (Only used to draw slices, which exist only once `scale` does.)
+    let peak = scale.map_or(1.0, |(white, _)| white);
+    match scale {
+        None => {
+            ui.weak("Shared scale: set by the slices, once they are computed…");
         }
-    ));
+        Some((white, top)) => {
+            let on_grid = if session.slices.slices.is_some() {
+                "the grid's 99th percentile"
+            } else {
+                "99th percentile"
+            };
+            ui.weak(format!(
+                "Shared scale: white = {white:.4} ({on_grid}; the highest value, {top:.4}, clips){}",
+                match session.slices.slices.as_ref().map(|s| s.stride) {
+                    Some(s)
+                        if s > crate::app::jobs::slices::view_stride(
+                            session.image.width,
+                            session.image.height,
+                            crate::app::jobs::slices::SLICE_GRID_SIDE
+                        ) =>
+                    {
+                        format!(" · preview at 1/{s} resolution, refining…")
+                    }
+                    Some(s) if s > 1 => {
+                        format!(" · shown at 1/{s} resolution (exports write it whole)")
+                    }
+                    _ => String::new(),
+                }
+            ));
+        }
+    }
 
     let avail = ui.available_size();
     let left_w = (avail.x * 0.38).max(200.0);
@@ -219,7 +236,7 @@ pub fn ui(
                             resp.widget_info(|| {
                                 egui::WidgetInfo::labeled(egui::WidgetType::Image, true, &label)
                             });
-                            let tex = textures.grid[k].get(ui.ctx(), "slice", key, || {
+                            let tex = textures.grid[k].get(ui.ctx(), "slice", grid_key, || {
                                 plane_image(&s, k, peak, tint).into()
                             });
                             paint_plane(ui, rect, tex, s.width, s.height);

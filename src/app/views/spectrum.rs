@@ -12,9 +12,9 @@ use crate::core::spectra::space::Mode;
 use egui::Color32;
 
 /// Colours of the plotted series.
-pub const SPECTRUM: Color32 = Color32::from_rgb(250, 250, 250);
+pub use crate::app::views::palette::RECONSTRUCTION as SPECTRUM;
+use crate::app::views::palette::TRUTH;
 const CORRECTION: Color32 = Color32::from_rgb(255, 160, 40);
-const TRUTH: Color32 = Color32::from_rgb(80, 220, 120);
 const CHANNELS: [Color32; 4] = [
     Color32::from_rgb(235, 80, 80),
     Color32::from_rgb(80, 200, 80),
@@ -48,6 +48,32 @@ const ENVELOPE: Color32 = Color32::from_rgb(120, 170, 255);
 /// How high an envelope is drawn when it would dwarf the spectrum: unbounded sides, and bounds
 /// beyond [`ENVELOPE_CLIP`] × the curves' peak, are drawn to that height (the caption says so).
 const ENVELOPE_CLIP: f64 = 3.0;
+
+/// Envelope bounds within this fraction of the spectrum's scale (its peak, or 1 for a black
+/// pick, whose spectrum is 0) are 0 to the linear programmes' accuracy: drawn as 0, so a black
+/// pick shows no band of round-off as if it were an envelope. (Under box:0,1 a black pick's
+/// programmes end up to 1.2e-8 from 0, `metamer envelope --rgb 0,0,0 --mode reflectance:d65
+/// --constraint box:0,1`, where any true metamer of black would reach the box's 1; a millionth
+/// of the scale is also below what a plot can show.)
+pub const ENVELOPE_ZERO: f64 = 1e-6;
+
+/// The size below which an envelope bound of the pick is drawn as 0 ([`ENVELOPE_ZERO`]).
+fn envelope_zero(session: &Session) -> f64 {
+    let peak = session.live.as_ref().map_or(0.0, |l| {
+        l.state.values.iter().fold(0.0, |m: f64, v| m.max(v.abs()))
+    });
+    ENVELOPE_ZERO * if peak > 0.0 { peak } else { 1.0 }
+}
+
+/// Whether every bound of the envelope is 0 to rounding: S = 0 is the only spectrum.
+fn envelope_is_zero(session: &Session, e: &crate::core::metamers::envelope::Envelope) -> bool {
+    let zero = envelope_zero(session);
+    !e.lower.is_empty()
+        && e.lower
+            .iter()
+            .chain(&e.upper)
+            .all(|v| v.is_some_and(|v| v.abs() <= zero))
+}
 
 /// The spectrum plot as a figure: what is drawn and what "💾 plot" saves. Also returns whether the
 /// envelope had to be clipped to keep the curves readable.
@@ -152,14 +178,20 @@ pub fn figure(session: &Session) -> Option<(Figure, bool)> {
             } else {
                 f64::INFINITY
             };
-            // An unbounded side is drawn to the limit; finite bounds beyond it are held there.
-            let held =
-                |v: &Option<f64>, side: f64| v.unwrap_or(side * f64::INFINITY).clamp(-limit, limit);
+            // Round-off around 0 is 0; an unbounded side is drawn to the limit; finite bounds
+            // beyond it are held there.
+            let zero = envelope_zero(session);
+            let snapped = |v: &Option<f64>| v.map(|v| if v.abs() <= zero { 0.0 } else { v });
+            let held = |v: &Option<f64>, side: f64| {
+                snapped(v)
+                    .unwrap_or(side * f64::INFINITY)
+                    .clamp(-limit, limit)
+            };
             clipped = limit.is_finite()
                 && e.lower
                     .iter()
                     .chain(&e.upper)
-                    .any(|v| v.is_none_or(|v| v.abs() > limit));
+                    .any(|v| snapped(v).is_none_or(|v| v.abs() > limit));
             let lower: Vec<f64> = e.lower.iter().map(|v| held(v, -1.0)).collect();
             let upper: Vec<f64> = e.upper.iter().map(|v| held(v, 1.0)).collect();
             let name = match e.window_nm {
@@ -222,6 +254,12 @@ fn envelope_caption(session: &Session, clipped: bool) -> Option<(String, Color32
     if clipped {
         text += &format!(" · drawn up to {ENVELOPE_CLIP}× the spectrum's peak");
     }
+    if envelope_is_zero(session, e) {
+        text += &format!(
+            " · every bound is 0 to rounding (within {ENVELOPE_ZERO:.0e} of the scale): S = 0 is the only spectrum with this colour"
+        );
+        return Some((text, Color32::GRAY));
+    }
 
     let at_limits = e.at_region_limits();
     if e.window_nm.is_none() && at_limits * 10 >= n * 7 {
@@ -273,10 +311,12 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
                  little; means over 20–60 nm say what the colour pins down.",
             );
         }
-        let finished = session
-            .live
-            .as_ref()
-            .is_some_and(|l| l.state.status.is_some());
+        // The answer is known once the run ends, or earlier, solved at once in the background.
+        let finished = session.answer.is_some()
+            || session
+                .live
+                .as_ref()
+                .is_some_and(|l| l.state.status.is_some());
         if ui
             .add_enabled(finished, egui::Button::new("📌 Pin as A"))
             .on_hover_text(

@@ -6,6 +6,9 @@ use egui::Color32;
 
 /// The bar.
 pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
+    if let Some(why) = crate::app::state::dialogs::take_unavailable(ui.ctx()) {
+        out.push(Command::DialogUnavailable(why));
+    }
     ui.horizontal(|ui| {
         ui.heading("Metamer");
         if ui
@@ -66,6 +69,40 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
                 ui.visuals().text_color()
             };
             ui.colored_label(colour, &n.text);
+        }
+    });
+    prompt_ui(ui, session, out);
+}
+
+/// The typed path asked for when no file dialog could open: a field, OK (or Enter) and Cancel.
+/// The path goes through the same command as a chosen one, after [`PathPurpose::check`].
+///
+/// [`PathPurpose::check`]: crate::app::state::dialogs::PathPurpose::check
+fn prompt_ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
+    let Some(prompt) = &mut session.path_prompt else {
+        return;
+    };
+    ui.horizontal(|ui| {
+        ui.label(format!("{}:", prompt.purpose.title()));
+        let field = ui
+            .add(
+                egui::TextEdit::singleline(&mut prompt.text)
+                    .hint_text("type a path, e.g. /home/me/photo.png")
+                    .desired_width(420.0),
+            )
+            .on_hover_text("No file dialog could open on this desktop (no XDG portal and no zenity): type the path instead");
+        if field.changed() {
+            prompt.problem = None;
+        }
+        let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if ui.button("OK").clicked() || entered {
+            out.push(Command::SubmitTypedPath);
+        }
+        if ui.button("Cancel").clicked() {
+            out.push(Command::CloseTypedPath);
+        }
+        if let Some(problem) = &prompt.problem {
+            ui.colored_label(Color32::from_rgb(255, 120, 120), problem);
         }
     });
 }

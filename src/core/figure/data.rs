@@ -116,6 +116,14 @@ pub enum SeriesKind {
         /// Drawn dashed rather than solid.
         dashed: bool,
     },
+    /// A short text centred on each point (e.g. the wavelengths beside a spectral locus: the
+    /// figure places the points where the texts go); pairs with a non-finite point are skipped.
+    Labels {
+        /// Where each text is anchored, in data units.
+        points: Vec<[f64; 2]>,
+        /// One text per point (the shorter of the two vectors sets the count).
+        texts: Vec<String>,
+    },
 }
 
 /// The shape drawn at each point of a [`SeriesKind::Points`].
@@ -263,6 +271,16 @@ impl Series {
             fill_opacity: 0.0,
         };
         Series::new(name, colour, kind)
+    }
+
+    /// A text at each point ([`SeriesKind::Labels`]).
+    pub fn labels(
+        name: impl Into<String>,
+        colour: [u8; 3],
+        points: Vec<[f64; 2]>,
+        texts: Vec<String>,
+    ) -> Series {
+        Series::new(name, colour, SeriesKind::Labels { points, texts })
     }
 
     /// A solid horizontal line at `y`.

@@ -328,6 +328,24 @@ fn series_svg(series: &Series, map: &Mapping) -> Option<Group> {
             let px = r(map.px([*x, map.y.lo])[0]);
             group.add(rule([px, plot.top], [px, plot.bottom()], &colour, *dashed))
         }
+        SeriesKind::Labels { points, texts } => {
+            let mut g = group;
+            let mut any = false;
+            for (p, text) in points.iter().zip(texts) {
+                let q = map.px(*p);
+                if !finite(*p) || !plot.grown(0.0).contains(q) {
+                    continue;
+                }
+                any = true;
+                // Centred on the point (the baseline a third of the size below it).
+                g = g
+                    .add(label(q[0], q[1] + 3.5, 10.0, "middle", text).set("fill", colour.clone()));
+            }
+            if !any {
+                return None;
+            }
+            g
+        }
     };
     Some(node)
 }
@@ -369,6 +387,9 @@ fn swatch(series: &Series, x: f64, y: f64) -> Group {
         }
         SeriesKind::HLine { dashed, .. } | SeriesKind::VLine { dashed, .. } => {
             g.add(rule([x, mid], [x + w, mid], &colour, *dashed))
+        }
+        SeriesKind::Labels { .. } => {
+            g.add(label(x + w / 2.0, mid + 4.0, 10.0, "middle", "abc").set("fill", colour))
         }
         SeriesKind::Points { marker, radius, .. } => {
             let radius = f64::from(sane(*radius, 1.0, 5.0, 3.0));

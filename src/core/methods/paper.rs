@@ -24,6 +24,9 @@ use crate::core::solve::cycle::Status;
 use crate::core::solve::reconstruct::{reconstruct, Settings, Setup, SolverKind};
 use crate::core::spectra::space::Target;
 
+/// The name of the paper's method at the settings panel's own settings, among the methods.
+pub const PAPER_SETTINGS: &str = "paper-settings";
+
 /// The plausible-reflectance preset's basis: the response curves through the least-slope kernel
 /// of length 500 nm (`least-slope:500`, [`crate::core::spectra::basis::BasisSpec::LeastSlope`]).
 ///
@@ -112,13 +115,13 @@ impl PaperMethod {
     }
 
     /// The paper's method at reconstruction settings, if they are in `frame`'s response, mode and
-    /// grid (else its answer would not be comparable), named `paper-settings`.
+    /// grid (else its answer would not be comparable), named [`PAPER_SETTINGS`].
     pub fn from_settings(settings: &Settings, frame: &Frame) -> Option<Self> {
         let in_frame = settings.response == super::frame::RESPONSE
             && settings.mode == super::frame::MODE
             && settings.grid == *frame.grid();
         in_frame.then(|| Self {
-            name: "paper-settings",
+            name: PAPER_SETTINGS,
             basis: settings.basis.clone(),
             constraints: settings.constraints.clone(),
             solver: SolverKind::parse(&settings.solver).unwrap_or_default(),

@@ -95,7 +95,8 @@ fn data_bounds(series: &[Series]) -> (Bounds, Bounds) {
         match &s.kind {
             SeriesKind::Line { points, .. }
             | SeriesKind::Points { points, .. }
-            | SeriesKind::Polygon { points, .. } => {
+            | SeriesKind::Polygon { points, .. }
+            | SeriesKind::Labels { points, .. } => {
                 for p in points.iter().filter(|p| finite(**p)) {
                     bx.add(p[0]);
                     by.add(p[1]);
