@@ -132,7 +132,7 @@ impl Explorer {
     /// says so and asks for the path in a text field under the top bar instead.
     fn ask_path(&mut self, purpose: PathPurpose) {
         match dialogs::ask(&purpose) {
-            Answer::Chosen(path) => self.apply(purpose.command(path)),
+            Answer::Chosen(path) => self.apply(use_path(purpose, path)),
             Answer::Cancelled => {}
             Answer::Unavailable(why) => {
                 let s = &mut self.session;
@@ -164,7 +164,7 @@ impl Explorer {
             return;
         }
         let prompt = self.session.path_prompt.take().expect("checked above");
-        self.apply(prompt.purpose.command(path));
+        self.apply(use_path(prompt.purpose, path));
     }
 
     /// Loads an image in the background; the session switches to it when it is read.
@@ -295,5 +295,17 @@ impl Explorer {
         if !self.session.notice.as_ref().is_some_and(|n| n.error) {
             self.session.info("session opened");
         }
+    }
+}
+
+/// The command that uses `path` for `purpose` (a file to save gets its format's extension).
+fn use_path(purpose: PathPurpose, path: PathBuf) -> Command {
+    let path = purpose.completed(path);
+    match purpose {
+        PathPurpose::OpenImage => Command::LoadImage(path),
+        PathPurpose::OpenSession => Command::LoadSession(path),
+        PathPurpose::SaveSession => Command::SaveSessionTo(path),
+        PathPurpose::Export(kind) => Command::ExportTo(kind, path),
+        PathPurpose::SavePlot(figure, _) => Command::ExportPlotTo(figure, path),
     }
 }

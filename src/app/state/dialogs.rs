@@ -6,9 +6,9 @@
 //! small logger ([`install_logger`]) keeps the last error rfd logs on this thread: a dialog that
 //! returns nothing after such an error is [`Answer::Unavailable`], and the explorer then says so in
 //! the status bar and offers a text field for the path ([`PathPrompt`]), which goes through the
-//! same command, so the same checks, as a chosen path.
+//! same command, so the same checks, as a chosen path (the explorer's `apply` maps a purpose and
+//! a path to that command).
 
-use crate::app::state::command::Command;
 use crate::app::state::features::ExportKind;
 use crate::core::figure::data::Figure;
 use std::cell::RefCell;
@@ -92,18 +92,11 @@ impl PathPurpose {
         }
     }
 
-    /// The command that uses `path`: a saved file without its format's extension gets it.
-    pub fn command(self, path: PathBuf) -> Command {
-        let path = match self.save_as() {
+    /// `path` as the purpose uses it: a file to save without its format's extension gets it.
+    pub fn completed(&self, path: PathBuf) -> PathBuf {
+        match self.save_as() {
             Some((ext, _)) => with_extension(path, ext),
             None => path,
-        };
-        match self {
-            Self::OpenImage => Command::LoadImage(path),
-            Self::OpenSession => Command::LoadSession(path),
-            Self::SaveSession => Command::SaveSessionTo(path),
-            Self::Export(kind) => Command::ExportTo(kind, path),
-            Self::SavePlot(figure, _) => Command::ExportPlotTo(figure, path),
         }
     }
 }
@@ -275,10 +268,10 @@ mod tests {
 
     #[test]
     fn a_saved_file_gets_its_extension_and_a_typed_path_is_checked() {
-        let p = PathPurpose::SaveSession.command(PathBuf::from("/tmp/mine"));
-        assert_eq!(p, Command::SaveSessionTo(PathBuf::from("/tmp/mine.json")));
-        let p = PathPurpose::SaveSession.command(PathBuf::from("/tmp/mine.JSON"));
-        assert_eq!(p, Command::SaveSessionTo(PathBuf::from("/tmp/mine.JSON")));
+        let p = PathPurpose::SaveSession.completed(PathBuf::from("/tmp/mine"));
+        assert_eq!(p, PathBuf::from("/tmp/mine.json"));
+        let p = PathPurpose::SaveSession.completed(PathBuf::from("/tmp/mine.JSON"));
+        assert_eq!(p, PathBuf::from("/tmp/mine.JSON"));
         let dir = std::env::temp_dir();
         assert!(PathPurpose::OpenImage
             .check(&dir.join("no such image.png"))
