@@ -4,6 +4,7 @@
 //! the fuzzing: a few thousand cases per run, in plain `cargo test`.
 
 use metamer::core::image::LinearImage;
+use metamer::core::spectra::colour_rows::colour_rows;
 use metamer::core::spectra::csv_curves::parse_csv;
 use proptest::prelude::*;
 
@@ -106,6 +107,41 @@ proptest! {
         let damaged = mutate(&seeds[seed], &e);
         if let Ok(img) = LinearImage::from_bytes("damaged", &damaged) {
             prop_assert!(img.width > 0 && img.height > 0);
+        }
+    }
+}
+
+/// Files of colours as people write them (the seeds of the `--rgb-file` loader, as in
+/// `fuzz/seeds/rgb_file/`).
+fn colour_file_seeds() -> Vec<Vec<u8>> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/rgb_file");
+    let mut seeds: Vec<Vec<u8>> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| std::fs::read(e.unwrap().path()).unwrap())
+        .collect();
+    seeds.sort();
+    seeds
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn damaged_colour_files_are_read_or_refused_never_a_panic(seed in 0usize..16, e in edits()) {
+        let seeds = colour_file_seeds();
+        let damaged = mutate(&seeds[seed % seeds.len()], &e);
+        let text = String::from_utf8_lossy(&damaged);
+        match colour_rows(&text) {
+            // What is accepted has a line for every row, in order.
+            Ok(rows) => {
+                prop_assert!(!rows.is_empty());
+                prop_assert!(rows.windows(2).all(|w| w[0].line < w[1].line));
+            }
+            // A refusal names the line it stopped at (or says the file has no row).
+            Err(e) => {
+                let m = e.to_string();
+                prop_assert!(m.starts_with("line ") || m.contains("no target rows") || m.contains("CSV"), "{}", m);
+            }
         }
     }
 }

@@ -162,9 +162,9 @@ fn the_mismatch_view_shows_metamers_apart_under_another_light() {
     h.get_all_by_label(&extreme)
         .next()
         .unwrap_or_else(|| panic!("no cell {extreme}"));
-    h.get_all_by_label_contains("reference: srgb, reflectance")
+    h.get_all_by_label_contains("Under the settings' own viewing (srgb, reflectance:d65)")
         .next()
-        .expect("the reference row");
+        .expect("the reference viewing, in a sentence");
     // Another light, chosen in its list.
     h.get_by_value("f11").click();
     settle(&mut h);

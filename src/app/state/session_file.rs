@@ -232,4 +232,59 @@ mod tests {
             saved
         );
     }
+
+    /// The shipped sessions (the seeds of the session loader, as in `fuzz/`), each read whole.
+    fn session_seeds() -> Vec<Vec<u8>> {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("screenshots/sessions");
+        let mut seeds: Vec<Vec<u8>> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| std::fs::read(e.unwrap().path()).unwrap())
+            .collect();
+        seeds.sort();
+        seeds
+    }
+
+    #[test]
+    fn the_shipped_sessions_parse() {
+        for seed in session_seeds() {
+            let text = String::from_utf8(seed).unwrap();
+            let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("screenshots/sessions/x.json");
+            parse(&text, &path).unwrap();
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            cases: 1500,
+            failure_persistence: None,
+            ..proptest::prelude::ProptestConfig::default()
+        })]
+
+        /// Byte flips, inserts and cuts of a shipped session end in a session or a one-line
+        /// error naming the file, never a panic: the bounded part of the session fuzz target.
+        #[test]
+        fn damaged_sessions_are_read_or_refused_never_a_panic(
+            seed in 0usize..8,
+            edits in proptest::collection::vec((0usize..4, proptest::prelude::any::<usize>(), proptest::prelude::any::<u8>()), 1..6),
+        ) {
+            let seeds = session_seeds();
+            let mut bytes = seeds[seed % seeds.len()].clone();
+            for (kind, at, byte) in edits {
+                let n = bytes.len().max(1);
+                match kind {
+                    0 if !bytes.is_empty() => bytes[at % n] = byte,
+                    1 => bytes.insert(at % (bytes.len() + 1), byte),
+                    2 if !bytes.is_empty() => {
+                        bytes.remove(at % n);
+                    }
+                    _ => bytes.truncate(at % n),
+                }
+            }
+            let text = String::from_utf8_lossy(&bytes);
+            let path = Path::new("fuzzed/session.json");
+            if let Err(e) = parse(&text, path) {
+                proptest::prop_assert!(e.starts_with("fuzzed/session.json: ") && !e.contains('\n'), "{}", e);
+            }
+        }
+    }
 }

@@ -327,6 +327,13 @@ pub fn summary(shown: &crate::app::state::features::MismatchShown) -> Vec<String
         )
     }];
     for row in &shown.rows[1..] {
+        if matching.len() < 2 {
+            lines.push(format!(
+                "{}: no second metamer to compare with.",
+                phrase(&first.viewing, &row.viewing)
+            ));
+            continue;
+        }
         let widest = matching
             .iter()
             .map(|&k| (row.swatches[k].delta_e, k))

@@ -28,7 +28,7 @@ const METHOD_COLOURS: [Color32; 14] = [
     Color32::from_rgb(190, 140, 255),
     Color32::from_rgb(255, 110, 230),
     Color32::from_rgb(190, 130, 100),
-    Color32::from_rgb(160, 160, 160),
+    Color32::from_rgb(170, 170, 150),
     Color32::from_rgb(80, 210, 230),
     Color32::from_rgb(150, 100, 200),
     Color32::from_rgb(170, 200, 240),

@@ -34,18 +34,26 @@ pub fn numbers<'a>(cells: impl IntoIterator<Item = &'a str>, at: &str) -> Result
 /// Every colour row of `text` (format in the module doc). A file with no colour row is refused.
 pub fn colour_rows(text: &str) -> Result<Vec<ColourRow>> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
     let mut rows = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| Error::BadArgument(e.to_string()))?;
-        let line = record.position().map_or(0, |p| p.line() as usize);
+    // Line by line, so that every line counts (the csv reader's own count skips blank and
+    // comment lines); each line's cells are split by the csv reader (quotes, spaces).
+    for (i, raw) in text.lines().enumerate() {
+        let line = i + 1;
+        let trimmed = raw.trim();
+        if trimmed.is_empty() || trimmed.starts_with('#') {
+            continue;
+        }
+        let record = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .trim(csv::Trim::All)
+            .from_reader(raw.as_bytes())
+            .records()
+            .next()
+            .transpose()
+            .map_err(|e| Error::BadArgument(format!("line {line}: {e}")))?;
+        let Some(record) = record else { continue };
         let cells: Vec<&str> = record.iter().collect();
-        if cells.iter().all(|c| c.is_empty()) || cells[0].starts_with('#') {
+        if cells.iter().all(|c| c.is_empty()) {
             continue;
         }
         let is_header = line == 1
