@@ -60,10 +60,9 @@ fn spectral_locus() -> &'static [(f64, [f64; 2])] {
 }
 
 /// The wavelengths marked along the locus (nm): dense where the locus turns, sparse where it
-/// crowds (beyond 620 nm every wavelength lies near the red corner).
-pub const LOCUS_MARKS_NM: [f64; 14] = [
-    450.0, 460.0, 470.0, 480.0, 490.0, 500.0, 510.0, 520.0, 540.0, 560.0, 580.0, 600.0, 620.0,
-    700.0,
+/// crowds (below 460 nm and beyond 620 nm the wavelengths bunch at the corners).
+pub const LOCUS_MARKS_NM: [f64; 13] = [
+    460.0, 470.0, 480.0, 490.0, 500.0, 510.0, 520.0, 540.0, 560.0, 580.0, 600.0, 620.0, 700.0,
 ];
 
 /// How far outside the locus a wavelength's text sits, in xy units, along the direction from the

@@ -16,45 +16,74 @@ use egui_plot::{
 /// series were added, the figure's axis titles, y = 0 in view, and the wavelength and value on
 /// hover (`digits` decimals).
 ///
-/// A legend of more than [`LEGEND_ROOM_AFTER`] entries gets room of its own: the x range runs
-/// [`LEGEND_ROOM`] of the data's span past its end, so the legend (top right) lies over empty
-/// plot rather than over the curves.
+/// The legend (top right) gets room of its own so that it lies over empty plot, not over the
+/// curves ([`legend_room`]): a short legend, headroom above the data; a long one, space after it.
 pub fn spectra_plot(id: &str, fig: &Figure, digits: usize) -> Plot<'static> {
-    let plot = Plot::new(id)
+    let mut plot = Plot::new(id)
         .legend(Legend::default().follow_insertion_order(true))
         .x_axis_label(fig.x_label.clone())
         .y_axis_label(fig.y_label.clone())
         .include_y(0.0)
         .label_formatter(move |pos| spectrum_hover(pos, digits));
     match legend_room(fig) {
-        Some(x) => plot.include_x(x),
-        None => plot,
+        Some(Room::Above(y)) => plot = plot.include_y(y),
+        Some(Room::After(x)) => plot = plot.include_x(x),
+        None => {}
     }
+    plot
 }
 
-/// Legends up to this many entries fit in a corner without hiding much.
+/// Legends up to this many entries get headroom above the data; longer ones, room on the right.
 pub const LEGEND_ROOM_AFTER: usize = 4;
 /// The fraction of the data's x span added on the right for a long legend.
 pub const LEGEND_ROOM: f64 = 0.45;
+/// The fraction of the data's y span added on top per entry of a short legend.
+pub const LEGEND_ROW: f64 = 0.09;
 
-/// Where the x range must reach so a long legend has room, if it is long.
-pub fn legend_room(fig: &Figure) -> Option<f64> {
+/// Where a plot's range must reach for its legend to lie over empty plot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Room {
+    /// Up to this y (a short legend, above the curves).
+    Above(f64),
+    /// Up to this x (a long legend, beside the curves' end).
+    After(f64),
+}
+
+/// The room a figure's legend needs, if it has one.
+pub fn legend_room(fig: &Figure) -> Option<Room> {
     use crate::core::figure::data::SeriesKind;
-    if fig.series.iter().filter(|s| s.in_legend).count() <= LEGEND_ROOM_AFTER {
+    let entries = fig.series.iter().filter(|s| s.in_legend).count();
+    if entries == 0 {
         return None;
     }
-    let xs = fig.series.iter().flat_map(|s| match &s.kind {
-        SeriesKind::Line { points, .. } | SeriesKind::Points { points, .. } => {
-            points.iter().map(|p| p[0]).collect::<Vec<_>>()
-        }
-        _ => Vec::new(),
-    });
-    let (lo, hi) = xs
-        .filter(|x| x.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-            (lo.min(x), hi.max(x))
-        });
-    (hi > lo).then_some(hi + LEGEND_ROOM * (hi - lo))
+    let points: Vec<[f64; 2]> = fig
+        .series
+        .iter()
+        .flat_map(|s| match &s.kind {
+            SeriesKind::Line { points, .. } | SeriesKind::Points { points, .. } => points.clone(),
+            SeriesKind::Band { x, upper, .. } => {
+                x.iter().zip(upper).map(|(x, y)| [*x, *y]).collect()
+            }
+            _ => Vec::new(),
+        })
+        .filter(|p| p[0].is_finite() && p[1].is_finite())
+        .collect();
+    let span = |k: usize| {
+        let (lo, hi) = points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p[k]), hi.max(p[k]))
+            });
+        (hi > lo).then_some((lo, hi))
+    };
+    if entries <= LEGEND_ROOM_AFTER {
+        let (lo, hi) = span(1)?;
+        let lo = lo.min(0.0);
+        Some(Room::Above(hi + LEGEND_ROW * entries as f64 * (hi - lo)))
+    } else {
+        let (lo, hi) = span(0)?;
+        Some(Room::After(hi + LEGEND_ROOM * (hi - lo)))
+    }
 }
 
 /// The points that can be drawn: both coordinates finite (a gap in a series is a NaN).
