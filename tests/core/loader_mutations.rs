@@ -145,3 +145,24 @@ proptest! {
         }
     }
 }
+
+/// What the fuzz target `image` found: a 3 KB EXR (a mutated seed) whose header declares a
+/// 117 440 513 × 6 image; the decoder asked for 34 GB and the process aborted. It is refused from
+/// its header now, with the size it declares.
+#[test]
+fn an_exr_declaring_a_huge_image_is_refused_before_decoding() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/exr_huge_header.exr");
+    let bytes = std::fs::read(&path).unwrap();
+    let e = LinearImage::from_bytes("huge.exr", &bytes)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("declares a 117440513×6 image") && e.contains("512 MiB"),
+        "{e}"
+    );
+    // The seeds it came from still read.
+    for seed in image_seeds() {
+        LinearImage::from_bytes("seed", &seed).unwrap();
+    }
+}

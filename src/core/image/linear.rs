@@ -114,6 +114,38 @@ fn spectral_channels(bytes: &[u8]) -> usize {
         .count()
 }
 
+/// Why an OpenEXR file is too large to decode, if it is. Its header declares the size; a damaged
+/// or hostile header can declare a 117 440 513 × 6 image in a 3 KB file, and the decoder would then
+/// ask for 34 GB and abort the process (the fuzz target `image` found this). So, before decoding,
+/// each part must fit [`image::Limits`]' default allocation limit (512 MiB) twice over: the RGBA
+/// f32 image the decoder returns (width × height × 16 bytes), and one decompressed block of every
+/// channel (scan lines per block, or the tile, × width × bytes per pixel).
+pub fn exr_size_problem(bytes: &[u8]) -> Option<String> {
+    let limit = image::Limits::default().max_alloc.unwrap_or(u64::MAX) as u128;
+    let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false).ok()?;
+    for h in meta.headers.iter() {
+        let (w, ht) = (h.layer_size.width() as u128, h.layer_size.height() as u128);
+        let decoded = w * ht * 16;
+        let block_pixels = match h.blocks {
+            exr::meta::BlockDescription::Tiles(t) => t.tile_size.area() as u128,
+            exr::meta::BlockDescription::ScanLines => {
+                h.compression.scan_lines_per_block() as u128 * w
+            }
+        };
+        let block = block_pixels * h.channels.bytes_per_pixel as u128;
+        if decoded > limit || block > limit {
+            return Some(format!(
+                "its header declares a {w}×{ht} image of {} channels, {:.1} GB once decoded, \
+                 beyond the {} MiB this program decodes (a damaged file?)",
+                h.channels.list.len(),
+                decoded.max(block) as f64 / 1e9,
+                limit >> 20
+            ));
+        }
+    }
+    None
+}
+
 /// Why a JPEG file is incomplete, if it is: its last scan (after the last start-of-scan marker
 /// FF DA) must be followed by the end-of-image marker FF D9. A file cut short (a failed download,
 /// `head -c`) lacks it; the decoder itself does not say so, but fills the rest with grey.
@@ -160,6 +192,11 @@ impl LinearImage {
             }
         }
         let exr = reader.format() == Some(image::ImageFormat::OpenExr);
+        if exr {
+            if let Some(why) = exr_size_problem(bytes) {
+                return Err(unreadable(why));
+            }
+        }
         let decoded = reader.decode().map_err(|e| unreadable(e.to_string()))?;
         let mut image = Self::from_owned(name, decoded)?;
         if exr {
