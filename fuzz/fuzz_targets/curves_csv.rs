@@ -13,6 +13,9 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(set) = parse_csv("fuzz.csv", text) {
         assert!(set.columns.iter().flatten().all(|v| v.is_finite()));
         assert!(set.wavelengths_nm.windows(2).all(|w| w[0] < w[1]));
-        assert!(set.columns.iter().all(|c| c.len() == set.wavelengths_nm.len()));
+        assert!(set
+            .columns
+            .iter()
+            .all(|c| c.len() == set.wavelengths_nm.len()));
     }
 });
