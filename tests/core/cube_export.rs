@@ -53,6 +53,17 @@ fn read_exr(path: &Path) -> ExrParts {
     (bands, rgb, attrs)
 }
 
+/// A photo's defaults: reflectance under D65 in [0, 1].
+fn reflectance_setup() -> metamer::core::solve::Setup {
+    Settings {
+        mode: "reflectance:d65".into(),
+        constraints: vec!["box:0,1".into()],
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap()
+}
+
 /// The EXR's per-pixel status codes and relative residuals.
 fn status_channels(path: &Path) -> (Vec<u32>, Vec<f32>) {
     use exr::prelude::*;
@@ -82,13 +93,7 @@ fn cubes_carry_each_pixels_status_and_residual() {
         [0.05, 0.6, 0.02],
     ];
     let image = LinearImage::from_linear("status", 3, 2, &pixels);
-    let setup = Settings {
-        mode: "reflectance:d65".into(),
-        constraints: vec!["box:0,1".into()],
-        ..Settings::default()
-    }
-    .prepare()
-    .unwrap();
+    let setup = reflectance_setup();
     let dir = fresh_dir("status");
     let done = export_cube(&setup, &image, &dir.join("c.exr"), &control()).unwrap();
     export_cube(&setup, &image, &dir.join("c.hdr"), &control()).unwrap();
@@ -204,13 +209,7 @@ fn the_exr_cube_integrates_back_to_the_image_colours() {
 #[test]
 fn reflectance_cubes_use_t_channels_and_envi_matches_the_exr() {
     let image = photo_like(20, 18, 6, 4);
-    let setup = Settings {
-        mode: "reflectance:d65".into(),
-        constraints: vec!["box:0,1".into()],
-        ..Settings::default()
-    }
-    .prepare()
-    .unwrap();
+    let setup = reflectance_setup();
     let dir = fresh_dir("envi");
     export_cube(&setup, &image, &dir.join("c.exr"), &control()).unwrap();
     export_cube(&setup, &image, &dir.join("c.hdr"), &control()).unwrap();

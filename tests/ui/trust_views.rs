@@ -26,6 +26,18 @@ fn quick_methods(h: &mut Harness<'_, Explorer>) {
     c.methods = vec![Method::Smits1999, Method::Mallett2019];
 }
 
+/// The Mismatch view of a scene patch under `chain`, with the quick reference methods.
+fn mismatch_of(chain: Vec<ConstraintChoice>, patch: &str) -> Harness<'static, Explorer> {
+    let mut h = harness();
+    quick_methods(&mut h);
+    set_constraints(&mut h, chain);
+    h.state_mut().session.saved.view.tab = Tab::Mismatch;
+    settle(&mut h);
+    let (x, y) = patch_centre(&h, patch);
+    click_pixel(&mut h, x, y);
+    h
+}
+
 /// The largest finite y of a series.
 fn top(kind: &SeriesKind) -> f64 {
     match kind {
@@ -43,13 +55,7 @@ fn top(kind: &SeriesKind) -> f64 {
 /// match the pick and how far the metamers part under each other viewing, in sentences.
 #[test]
 fn the_mismatch_view_bounds_the_envelope_and_says_which_rows_match() {
-    let mut h = harness();
-    quick_methods(&mut h);
-    set_constraints(&mut h, vec![ConstraintChoice::NonNegative]);
-    h.state_mut().session.saved.view.tab = Tab::Mismatch;
-    settle(&mut h);
-    let (x, y) = patch_centre(&h, "purplish blue");
-    click_pixel(&mut h, x, y);
+    let h = mismatch_of(vec![ConstraintChoice::NonNegative], "purplish blue");
     let session = &h.state().session;
     let shown = session.mismatch.shown.clone().expect("swatches");
     let fig = metamer::app::views::mismatch::figure(session).unwrap();
@@ -90,13 +96,10 @@ fn the_mismatch_view_bounds_the_envelope_and_says_which_rows_match() {
 /// counted among the metamers.
 #[test]
 fn a_row_that_misses_the_colour_is_named_not_counted() {
-    let mut h = harness();
-    quick_methods(&mut h);
-    set_constraints(&mut h, vec![ConstraintChoice::Box { lo: 0.0, hi: 1.0 }]);
-    h.state_mut().session.saved.view.tab = Tab::Mismatch;
-    settle(&mut h);
-    let (x, y) = patch_centre(&h, "purplish blue");
-    click_pixel(&mut h, x, y);
+    let h = mismatch_of(
+        vec![ConstraintChoice::Box { lo: 0.0, hi: 1.0 }],
+        "purplish blue",
+    );
     let mut shown = (*h.state().session.mismatch.shown.clone().expect("swatches")).clone();
     let k = shown
         .metamers
@@ -117,13 +120,7 @@ fn a_row_that_misses_the_colour_is_named_not_counted() {
 /// Each method has one colour, the same in Compare and in Mismatch.
 #[test]
 fn a_method_has_the_same_colour_in_compare_and_mismatch() {
-    let mut h = harness();
-    quick_methods(&mut h);
-    set_constraints(&mut h, vec![ConstraintChoice::Box { lo: 0.0, hi: 1.0 }]);
-    h.state_mut().session.saved.view.tab = Tab::Mismatch;
-    settle(&mut h);
-    let (x, y) = patch_centre(&h, "orange");
-    click_pixel(&mut h, x, y);
+    let h = mismatch_of(vec![ConstraintChoice::Box { lo: 0.0, hi: 1.0 }], "orange");
     let s = &h.state().session;
     let compare =
         metamer::app::views::compare::figure(&s.compare.shown.as_ref().unwrap().comparison);
