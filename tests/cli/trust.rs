@@ -223,6 +223,13 @@ fn the_same_colour_reads_the_same_in_reconstruct_slices_cube_and_a_region() {
             err.contains(expected) && err.contains("1 infeasible (1 nearest reachable written)"),
             "{cmd}: {err}"
         );
+        // Each says how it counted its colours (a cube solves per block of rows).
+        let counted = match cmd {
+            "slices" => "distinct colours solved",
+            "cube" => "colour solves (a cube is solved by blocks of 16 rows",
+            _ => "the region solved",
+        };
+        assert!(err.contains(counted), "{cmd}: {err}");
         if cmd == "cube" {
             // And it says where to find that pixel afterwards.
             assert!(

@@ -287,3 +287,37 @@ pub fn spectrum_hover(pos: &egui_plot::HoverPosition, decimals: usize) -> Option
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::figure::data::Series;
+
+    fn figure_with(entries: usize) -> Figure {
+        let mut fig = Figure::new("t", "wavelength (nm)", "value");
+        for k in 0..entries {
+            let pts = vec![[400.0, 0.0], [700.0, 1.0 + k as f64]];
+            fig = fig.with(Series::line(format!("s{k}"), [200, 200, 200], pts));
+        }
+        fig
+    }
+
+    /// A short legend gets headroom above the data, a long one room after it; neither overlaps
+    /// the data's own range.
+    #[test]
+    fn legends_get_room_off_the_data() {
+        assert_eq!(legend_room(&figure_with(0)), None);
+        match legend_room(&figure_with(3)) {
+            Some(Room::Above(y)) => {
+                assert!((y - (3.0 + LEGEND_ROW * 3.0 * 3.0)).abs() < 1e-12, "{y}")
+            }
+            other => panic!("{other:?}"),
+        }
+        match legend_room(&figure_with(12)) {
+            Some(Room::After(x)) => {
+                assert!((x - (700.0 + LEGEND_ROOM * 300.0)).abs() < 1e-9, "{x}")
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}
