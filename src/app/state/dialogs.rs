@@ -194,39 +194,49 @@ pub fn disable_native(why: &str) {
     *DISABLED.lock().unwrap_or_else(|e| e.into_inner()) = Some(why.to_string());
 }
 
-/// Asks for a path for `purpose` with the native dialog.
-pub fn ask(purpose: &PathPurpose) -> Answer {
+/// Shows one native dialog and tells how it ended: a path, a cancel, or, when rfd logged an error
+/// while returning nothing (or native dialogs are off), why none could be shown.
+fn run_dialog(show: impl FnOnce(rfd::FileDialog) -> Option<PathBuf>) -> Answer {
     if let Some(why) = DISABLED.lock().unwrap_or_else(|e| e.into_inner()).clone() {
         return Answer::Unavailable(why);
     }
     LAST_RFD_ERROR.with(|e| e.borrow_mut().take());
-    let dialog = rfd::FileDialog::new();
-    let picked = match purpose {
-        PathPurpose::OpenImage => dialog
-            .add_filter(
-                "images",
-                &["png", "jpg", "jpeg", "tif", "tiff", "exr", "hdr"],
-            )
-            .pick_file(),
-        PathPurpose::OpenSession => dialog.add_filter("Metamer session", &["json"]).pick_file(),
-        PathPurpose::Export(kind @ ExportKind::SlicesPng { .. }) => {
-            dialog.set_file_name(kind.default_name()).pick_folder()
-        }
-        _ => {
-            let (ext, name) = purpose.save_as().expect("a file to save has an extension");
-            dialog
-                .set_file_name(name)
-                .add_filter(ext.to_uppercase(), &[ext])
-                .save_file()
-        }
-    };
-    match picked {
+    match show(rfd::FileDialog::new()) {
         Some(path) => Answer::Chosen(path),
         None => match LAST_RFD_ERROR.with(|e| e.borrow_mut().take()) {
             Some(why) => Answer::Unavailable(why),
             None => Answer::Cancelled,
         },
     }
+}
+
+/// Asks for a path for `purpose` with the native dialog.
+pub fn ask(purpose: &PathPurpose) -> Answer {
+    run_dialog(|dialog| match (purpose, purpose.save_as()) {
+        (PathPurpose::OpenImage, _) => dialog
+            .add_filter(
+                "images",
+                &["png", "jpg", "jpeg", "tif", "tiff", "exr", "hdr"],
+            )
+            .pick_file(),
+        (PathPurpose::OpenSession, _) => {
+            dialog.add_filter("Metamer session", &["json"]).pick_file()
+        }
+        (PathPurpose::Export(kind @ ExportKind::SlicesPng { .. }), _) => {
+            dialog.set_file_name(kind.default_name()).pick_folder()
+        }
+        (_, Some((ext, name))) => dialog
+            .set_file_name(name)
+            .add_filter(ext.to_uppercase(), &[ext])
+            .save_file(),
+        // (Every other purpose saves a file with an extension.)
+        (_, None) => dialog.save_file(),
+    })
+}
+
+/// Asks for a CSV file to read (the curve fields' "…" buttons).
+pub fn ask_csv() -> Answer {
+    run_dialog(|dialog| dialog.add_filter("CSV", &["csv"]).pick_file())
 }
 
 /// Where a panel without access to the session leaves why a dialog could not open, for the
@@ -242,24 +252,6 @@ pub fn report_unavailable(ctx: &egui::Context, why: String) {
 /// What [`report_unavailable`] left, once.
 pub fn take_unavailable(ctx: &egui::Context) -> Option<String> {
     ctx.data_mut(|d| d.remove_temp::<String>(egui::Id::new(UNAVAILABLE_ID)))
-}
-
-/// Asks for a CSV file to read (the curve fields' "…" buttons).
-pub fn ask_csv() -> Answer {
-    if let Some(why) = DISABLED.lock().unwrap_or_else(|e| e.into_inner()).clone() {
-        return Answer::Unavailable(why);
-    }
-    LAST_RFD_ERROR.with(|e| e.borrow_mut().take());
-    match rfd::FileDialog::new()
-        .add_filter("CSV", &["csv"])
-        .pick_file()
-    {
-        Some(path) => Answer::Chosen(path),
-        None => match LAST_RFD_ERROR.with(|e| e.borrow_mut().take()) {
-            Some(why) => Answer::Unavailable(why),
-            None => Answer::Cancelled,
-        },
-    }
 }
 
 #[cfg(test)]

@@ -18,10 +18,10 @@ use egui::{Color32, RichText};
 /// and the summary says so instead of counting it.
 pub const MATCH_DELTA_E: f64 = 1.0;
 
-/// Envelope spectra are drawn up to this multiple of the other spectra's peak: with S ≥ 0 alone a
-/// reflectance's envelope can reach 10⁵ and would flatten every other curve (the legend says
-/// where a curve is clipped, and the summary what it reaches).
-pub const ENVELOPE_CLIP: f64 = 3.0;
+/// Envelope spectra are drawn up to this multiple of the other spectra's peak, as the spectrum
+/// view draws its band: with S ≥ 0 alone a reflectance's envelope can reach 10⁵ and would flatten
+/// every other curve (the legend says where a curve is clipped, and the summary what it reaches).
+pub use crate::app::views::spectrum::ENVELOPE_CLIP;
 
 /// The largest value of `v` and its wavelength.
 fn peak(wl: &[f64], v: &[f64]) -> (f64, f64) {

@@ -47,7 +47,7 @@ const ENVELOPE: Color32 = Color32::from_rgb(120, 170, 255);
 
 /// How high an envelope is drawn when it would dwarf the spectrum: unbounded sides, and bounds
 /// beyond [`ENVELOPE_CLIP`] × the curves' peak, are drawn to that height (the caption says so).
-const ENVELOPE_CLIP: f64 = 3.0;
+pub const ENVELOPE_CLIP: f64 = 3.0;
 
 /// Envelope bounds within this fraction of the spectrum's scale (its peak, or 1 for a black
 /// pick, whose spectrum is 0) are 0 to the linear programmes' accuracy: drawn as 0, so a black
