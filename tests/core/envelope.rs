@@ -200,6 +200,34 @@ fn box_and_slope_bounds_equal_an_independent_simplex() {
 }
 
 #[test]
+fn a_box_with_a_floor_above_zero_gives_the_simplex_bounds() {
+    // Every other box here starts at 0, where a lower bound confused with 0 or with the upper
+    // side's reflection cannot show: lo = 0.15, hi = 0.85, with a slope limit so that the bounds
+    // are not all the box.
+    let mut rng = StdRng::seed_from_u64(0xf1_0025);
+    let s = setup("srgb", "reflectance:d65", &["box:0.15,0.85", "slope:0.05"]);
+    let limits = Limits {
+        slope: Some(0.05),
+        ..Limits::boxed(0.15, 0.85)
+    };
+    for _ in 0..2 {
+        let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
+        let e = envelope(&s.system, &target, None).unwrap();
+        assert_matches_reference(&s, &target, limits, &e, 1e-6);
+        let floor = e
+            .lower
+            .iter()
+            .filter(|v| (v.unwrap() - 0.15).abs() < 1e-9)
+            .count();
+        let inside = e.lower.iter().filter(|v| v.unwrap() > 0.15 + 1e-3).count();
+        assert!(
+            floor > 0 && inside > 0,
+            "{floor} at the floor, {inside} above it"
+        );
+    }
+}
+
+#[test]
 fn box_only_bounds_equal_the_simplex_and_are_mostly_the_box() {
     let mut rng = StdRng::seed_from_u64(0xb0c5_0001);
     let s = setup("srgb", "reflectance:a", &["box:0,1"]);

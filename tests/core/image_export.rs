@@ -217,11 +217,29 @@ fn slice_pngs_hold_the_slice_values_at_8_and_16_bits() {
     let image = photo_like(40, 20, 6, 11);
     let setup = setup_with(&["nonneg"], None);
     let wl = [450.0, 600.0];
+    // Every pixel's value at each wavelength, from its own solve.
+    let spectra: Vec<Vec<f64>> = (0..image.len()).map(|i| alone(&setup, &image, i)).collect();
+    let values: Vec<Vec<f64>> = wl
+        .iter()
+        .map(|nm| {
+            let at = ((nm - 380.0) / 5.0) as usize;
+            spectra.iter().map(|s| s[at]).collect()
+        })
+        .collect();
+    // The default white is the 99th percentile of all slice values: the value of rank
+    // round(0.99·(n − 1)) in sorted order (an image this small is sampled whole).
+    let mut all: Vec<f64> = values.concat();
+    all.sort_by(f64::total_cmp);
+    let p99 = all[(0.99 * (all.len() - 1) as f64).round() as usize];
     for (depth, max) in [(Depth::Eight, 255.0f64), (Depth::Sixteen, 65535.0)] {
         let dir = fresh_dir(&format!("png{max}"));
         let done = write_slice_pngs(&setup, &image, &wl, &dir, depth, None, &control()).unwrap();
         assert_eq!(done.counts.converged, image.len());
-        assert!(done.white > 0.0);
+        assert!(
+            (done.white as f64 - p99).abs() <= 1e-6 * p99,
+            "white {} vs the 99th percentile {p99}",
+            done.white
+        );
         let names: Vec<_> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name().into_string().unwrap())
@@ -243,26 +261,20 @@ fn slice_pngs_hold_the_slice_values_at_8_and_16_bits() {
                 "{texts:?}"
             );
             assert!(texts.contains(&("white".into(), done.white.to_string())));
-            let mut clipped = 0;
-            for i in (0..image.len()).step_by(13) {
-                let s = alone(&setup, &image, i);
-                let v = s[((wl[k] - 380.0) / 5.0) as usize];
+            for (i, &v) in values[k].iter().enumerate() {
                 let code = if max == 255.0 {
                     buf[i] as f64
                 } else {
                     u16::from_be_bytes([buf[2 * i], buf[2 * i + 1]]) as f64
                 };
+                // code = round(clamp(v / white, 0, 1) · full scale), full scale 255 or 65535. The
+                // slack beyond ½ code is the f32 rounding of v and white (a few 1e-8 relative).
                 let want = (v / done.white as f64).clamp(0.0, 1.0) * max;
-                clipped += (want >= max) as usize;
                 assert!(
-                    (code - want).abs() <= 0.5 + 1e-3 * max,
+                    (code - want).abs() <= 0.5 + 1e-2,
                     "{file:?} pixel {i}: {code} vs {want}"
                 );
             }
-            assert!(
-                clipped < image.len() / 13 / 2,
-                "most pixels are below the 99th-percentile white"
-            );
         }
     }
 }

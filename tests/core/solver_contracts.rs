@@ -1,8 +1,9 @@
 //! Contracts of the solver loop: how it stops, what each step reports, the channel count.
 
+use metamer::core::solve::reconstruct::SOR_OMEGA;
 use metamer::core::solve::Chain;
 use metamer::core::solve::System;
-use metamer::core::solve::{reconstruct, Settings};
+use metamer::core::solve::{reconstruct, Settings, Setup};
 use metamer::core::solve::{ChannelOrder, SolverSettings, Status, Tolerance};
 use metamer::core::spectra::basis::gaussian;
 use metamer::core::spectra::Curves;
@@ -142,4 +143,151 @@ fn four_channels_work_like_three() {
     assert_eq!(sol.status, Status::Converged, "{sol:?}");
     assert_eq!(sol.achieved.0.len(), 4);
     assert!(sol.residual <= 1e-9 * target.norm());
+}
+
+fn prepared(solver: &str, mode: &str, constraints: &[&str]) -> Setup {
+    Settings {
+        solver: solver.into(),
+        mode: mode.into(),
+        constraints: constraints.iter().map(|c| c.to_string()).collect(),
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap()
+}
+
+/// |a − b| ≤ `rel` · max(|a|, |b|).
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * a.abs().max(b.abs())
+}
+
+#[test]
+fn the_first_step_adds_k_base_with_k_from_the_channel_error() {
+    // From S₀ = 0 with no constraint: k = t₀ / ∫Base₀·c₀ dλ and S₁ = k·Base₀, written out
+    // here from the curves (the grid's piecewise-constant sum), not taken from the system.
+    let setup = prepared("cycle", "emission", &[]);
+    let target = Target(vec![0.3, 0.2, 0.1]);
+    let grid = setup.system.grid();
+    let (base, curve) = (
+        &setup.system.basis.values[0],
+        &setup.system.response.values[0],
+    );
+    let den: f64 = base.iter().zip(curve).map(|(b, c)| b * c).sum::<f64>() * grid.step_nm();
+    let k = target.0[0] / den;
+    let mut run = setup.system.run(&target, &setup.solver).unwrap();
+    let first = run.next().unwrap();
+    assert_eq!(first.channel, 0);
+    assert!(close(first.k, k, 1e-14), "k {} vs {k}", first.k);
+    for (s, b) in run.values().iter().zip(base) {
+        assert!(close(*s, k * b, 1e-14) || (s - k * b).abs() < 1e-300);
+    }
+    // The step zeroes channel 0's error (that is what k is chosen for) and leaves the others at
+    // t − C(S₁).
+    let achieved = setup.system.response.response(run.values());
+    for (c, (r, (t, a))) in first
+        .residual
+        .iter()
+        .zip(target.0.iter().zip(&achieved))
+        .enumerate()
+    {
+        assert!(
+            (r - (t - a)).abs() <= 1e-15,
+            "channel {c}: {r} vs {}",
+            t - a
+        );
+    }
+    assert!(first.residual[0].abs() <= 1e-15);
+}
+
+#[test]
+fn over_relaxation_multiplies_every_step_by_omega() {
+    // Without a constraint the first step of cycle-sor is ω times the plain cycle's, sample by
+    // sample (S₀ = 0 and the same channel error): ω = 1 would pass no part of this.
+    let target = Target(vec![0.3, 0.2, 0.1]);
+    let first = |solver: &str| {
+        let setup = prepared(solver, "emission", &[]);
+        let mut run = setup.system.run(&target, &setup.solver).unwrap();
+        let report = run.next().unwrap();
+        (report.k, run.values().to_vec())
+    };
+    let ((k, plain), (k_sor, sor)) = (first("cycle"), first("cycle-sor"));
+    assert!(SOR_OMEGA != 1.0);
+    assert!(close(k_sor, SOR_OMEGA * k, 1e-15), "k {k_sor} vs ω·{k}");
+    for (s, p) in sor.iter().zip(&plain) {
+        assert!(close(*s, SOR_OMEGA * p, 1e-14) || (s - SOR_OMEGA * p).abs() < 1e-300);
+    }
+    // Over-relaxed, the step overshoots: channel 0's error is −(ω − 1)·t₀ instead of 0.
+    let setup = prepared("cycle-sor", "emission", &[]);
+    let mut run = setup.system.run(&target, &setup.solver).unwrap();
+    let report = run.next().unwrap();
+    assert!(
+        close(report.residual[0], -(SOR_OMEGA - 1.0) * 0.3, 1e-12),
+        "{report:?}"
+    );
+}
+
+#[test]
+fn the_start_spectrum_passes_through_the_constraint() {
+    // box:0.2,0.8 does not hold S = 0: the run starts from S₀ = clamp(0) = 0.2 everywhere, and
+    // its residual before the first step is t − C(S₀).
+    let setup = prepared("cycle", "reflectance:d65", &["box:0.2,0.8"]);
+    let l = setup.system.samples();
+    let start = vec![0.2; l];
+    let target = setup.space.target_of(&vec![0.5; l]);
+    let run = setup.system.run(&target, &setup.solver).unwrap();
+    assert_eq!(run.values(), &start[..]);
+    let at_start = setup.system.response.response(&start);
+    let report = run.report();
+    assert_eq!(report.step, 0);
+    for (r, (t, a)) in report.residual.iter().zip(target.0.iter().zip(&at_start)) {
+        assert!((r - (t - a)).abs() <= 1e-15 * t.abs().max(1.0));
+    }
+    let norm = report.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
+    assert_eq!(report.residual_norm, norm);
+    // A colour S₀ already has is converged before any step, and the answer is S₀, not 0.
+    let sol = setup
+        .system
+        .solve(&setup.space.target_of(&start), &setup.solver)
+        .unwrap();
+    assert_eq!((sol.status, sol.steps), (Status::Converged, 0));
+    assert_eq!(sol.values, start);
+}
+
+#[test]
+fn every_step_under_a_plain_bound_stays_inside_it() {
+    // The bounds applied inside the step (S ≥ 0 as max(0, ·), a box as a clamp) hold after every
+    // step, and each is really applied: the runs reach the bound itself (exactly: max and clamp
+    // return it), which no unclamped sum of curves would. A saturated blue pushes both ways.
+    let free = prepared("cycle", "reflectance:d65", &[]);
+    let spectrum: Vec<f64> = (0..free.system.samples())
+        .map(|i| if (12..=20).contains(&i) { 0.95 } else { 0.02 })
+        .collect();
+    let target = free.space.target_of(&spectrum);
+    for (constraints, lo, hi) in [
+        (&["nonneg"][..], 0.0, f64::INFINITY),
+        (&["box:0,0.5"][..], 0.0, 0.5),
+        (&["box:0.01,0.6"][..], 0.01, 0.6),
+    ] {
+        let setup = prepared("cycle", "reflectance:d65", constraints);
+        let mut run = setup.system.run(&target, &setup.solver).unwrap();
+        let mut touched = (false, false);
+        for _ in 0..300 {
+            if !run.advance() {
+                break;
+            }
+            // (Within the bound exactly: max and clamp return the bound itself.)
+            assert!(
+                run.values().iter().all(|&v| v >= lo && v <= hi),
+                "{constraints:?}"
+            );
+            touched.0 |= run.values().contains(&lo);
+            touched.1 |= run.values().contains(&hi);
+        }
+        assert!(touched.0, "{constraints:?}: the lower bound is reached");
+        assert_eq!(
+            touched.1,
+            hi.is_finite(),
+            "{constraints:?}: the upper bound"
+        );
+    }
 }

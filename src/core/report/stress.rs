@@ -277,7 +277,7 @@ pub fn check(run: &StressRun) -> Option<String> {
         {
             return Some("a non-finite value in the reachability".into());
         }
-        if r.distance_lower_bound > s.threshold && s.status != Status::Infeasible {
+        if r.proves_unreachable(s.threshold) && s.status != Status::Infeasible {
             return Some(format!(
                 "proven unreachable but reported {}",
                 s.status.name()

@@ -24,6 +24,7 @@ use crate::core::error::{Error, Result};
 use crate::core::solve::scale::{
     max_abs, scale_of, scaled_settings, scaled_target, unscale, NORMAL_EXPONENT,
 };
+use crate::core::solve::stall::{StallRule, SweepHistory, SweepVerdict};
 use crate::core::solve::system::System;
 use crate::core::spectra::grid::{integrate, integrate_rows, MAX_FUSED_CHANNELS};
 use crate::core::spectra::space::{Achieved, Target};
@@ -54,12 +55,12 @@ pub struct Run<S: Borrow<System>> {
     norm: f64,
     steps: usize,
     last: Option<(usize, f64)>,
-    sweep_norms: Vec<f64>,
+    /// The residual norms at the ends of the sweeps (the stall rule's history).
+    sweeps: SweepHistory,
     /// ‖t − C(S₀)‖, the residual before the first step (the divergence test's reference).
     initial_norm: f64,
     /// S at the end of the last sweep, under a constraint (the repeat test; empty when free).
     previous_sweep: Vec<f64>,
-    best_before_window: f64,
     status: Option<Status>,
     started: Instant,
     kernel: Kernel,
@@ -161,10 +162,9 @@ impl<S: Borrow<System>> Run<S> {
             norm: target.norm(),
             steps: 0,
             last: None,
-            sweep_norms: vec![target.norm()],
+            sweeps: SweepHistory::new(target.norm()),
             initial_norm: target.norm(),
             previous_sweep: Vec::new(),
-            best_before_window: f64::INFINITY,
             status: None,
             started: Instant::now(),
             kernel,
@@ -179,7 +179,7 @@ impl<S: Borrow<System>> Run<S> {
                 *r = t - a;
             }
             run.norm = run.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
-            run.sweep_norms = vec![run.norm];
+            run.sweeps = SweepHistory::new(run.norm);
             run.initial_norm = run.norm;
             run.previous_sweep = run.values.clone();
         }
@@ -260,10 +260,6 @@ impl<S: Borrow<System>> Run<S> {
         }
         let n = self.system.borrow().channels();
         if self.steps.is_multiple_of(n) {
-            // Stall test at the end of each sweep: compare the best residual of the last window
-            // with the best before it.
-            // The best before the window is kept as a running minimum (O(1) per sweep); the window
-            // itself is scanned (O(w)).
             // A sweep that ends exactly where the last one ended will repeat forever: the
             // constraint undoes the corrections (e.g. one step's k·Base_c is negative wherever S
             // lives, the clamp wipes S to 0, and every sweep restarts from there). Stop now.
@@ -273,34 +269,20 @@ impl<S: Borrow<System>> Run<S> {
                 }
                 self.previous_sweep.copy_from_slice(&self.values);
             }
-            let w = self.settings.stall_window_sweeps;
-            self.sweep_norms.push(self.norm);
-            let len = self.sweep_norms.len();
-            if len > w {
-                self.best_before_window =
-                    self.best_before_window.min(self.sweep_norms[len - 1 - w]);
-                let recent = self.sweep_norms[len - w..]
-                    .iter()
-                    .fold(f64::INFINITY, |m, &v| m.min(v));
-                if recent > self.best_before_window * (1.0 - self.settings.stall_min_progress) {
-                    // No progress; ending above where it started, it went the wrong way.
-                    return Some(if self.norm > self.initial_norm {
-                        Status::Diverged
-                    } else {
-                        Status::Stalled
-                    });
+            // The stall test at the end of each sweep ([`crate::core::solve::stall`]).
+            let rule = StallRule {
+                window_sweeps: self.settings.stall_window_sweeps,
+                min_progress: self.settings.stall_min_progress,
+                threshold: self.threshold,
+            };
+            let sweeps_left = (self.settings.max_steps - self.steps) as f64 / n as f64;
+            match self.sweeps.end_sweep(self.norm, &rule, sweeps_left) {
+                SweepVerdict::GoOn => {}
+                // No progress; ending above where it started, it went the wrong way.
+                SweepVerdict::NoProgress if self.norm > self.initial_norm => {
+                    return Some(Status::Diverged)
                 }
-                // Progress, but how much is left? At the window's geometric rate ρ per sweep the
-                // tolerance needs log(threshold/‖r‖)/log ρ more sweeps; more than the cap allows
-                // means the cap would be reached with the target still missed: stop now.
-                let rate = (recent / self.best_before_window).powf(1.0 / w as f64);
-                if self.threshold > 0.0 && rate < 1.0 {
-                    let sweeps_needed = (self.threshold / recent).ln() / rate.ln();
-                    let sweeps_left = (self.settings.max_steps - self.steps) as f64 / n as f64;
-                    if sweeps_needed > sweeps_left {
-                        return Some(Status::Stalled);
-                    }
-                }
+                SweepVerdict::NoProgress | SweepVerdict::TooSlow => return Some(Status::Stalled),
             }
         }
         None
@@ -389,11 +371,10 @@ impl<S: Borrow<System>> Run<S> {
         let colour_of = |v: &[f64]| Achieved(sys.response.response(v));
         let achieved = colour_of(&self.values);
         let residual = self.target.distance(&achieved);
-        let mut status = match self.status.unwrap_or(Status::StepCap) {
-            // (`is_nan` too: a NaN residual is no match.)
-            Status::Converged if residual > self.threshold || residual.is_nan() => Status::Stalled,
-            s => s,
-        };
+        let mut status = self
+            .status
+            .unwrap_or(Status::StepCap)
+            .checked(residual, self.threshold);
         let reachability = if status != Status::Converged {
             sys.reachability(&self.target)
         } else {
@@ -408,7 +389,7 @@ impl<S: Borrow<System>> Run<S> {
             reachability: None,
         };
         if let Some(r) = &reachability {
-            if r.distance_lower_bound > self.threshold {
+            if r.proves_unreachable(self.threshold) {
                 status = Status::Infeasible;
                 end.status = status;
             }

@@ -59,6 +59,16 @@ impl Finish {
 }
 
 impl Status {
+    /// The status a run may report once its residual has been recomputed from its spectrum: a
+    /// claimed `converged` stands only when ‖t − achieved‖ ≤ τ holds (a NaN residual is no match),
+    /// and is `stalled` otherwise; every other status stands as it is.
+    pub fn checked(self, residual: f64, threshold: f64) -> Status {
+        match self {
+            Self::Converged if !(residual <= threshold) => Self::Stalled,
+            s => s,
+        }
+    }
+
     /// The name used in outputs: `converged`, `step_cap`, `stalled`, `diverged`, `infeasible`.
     pub fn name(&self) -> &'static str {
         match self {
@@ -129,4 +139,37 @@ pub struct Conclusion {
     pub finish: Finish,
     /// The nearest reachable colour, where it was decided.
     pub reachability: Option<Reachability>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Status;
+
+    #[test]
+    fn converged_stands_only_when_the_recomputed_residual_holds() {
+        let tau = 1e-6;
+        assert_eq!(
+            Status::Converged.checked(tau, tau),
+            Status::Converged,
+            "≤ τ, not < τ"
+        );
+        assert_eq!(Status::Converged.checked(0.0, tau), Status::Converged);
+        let above = f64::from_bits(tau.to_bits() + 1);
+        assert_eq!(Status::Converged.checked(above, tau), Status::Stalled);
+        assert_eq!(Status::Converged.checked(f64::NAN, tau), Status::Stalled);
+        assert_eq!(
+            Status::Converged.checked(f64::INFINITY, tau),
+            Status::Stalled
+        );
+        // The other statuses are the run's own account and are not upgraded by a small residual.
+        for s in [
+            Status::StepCap,
+            Status::Stalled,
+            Status::Diverged,
+            Status::Infeasible,
+        ] {
+            assert_eq!(s.checked(0.0, tau), s);
+            assert_eq!(s.checked(f64::NAN, tau), s);
+        }
+    }
 }

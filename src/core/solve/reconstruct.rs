@@ -250,7 +250,7 @@ fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
         Status::Converged
     } else if reachability
         .as_ref()
-        .is_some_and(|r| r.distance_lower_bound > threshold)
+        .is_some_and(|r| r.proves_unreachable(threshold))
     {
         Status::Infeasible
     } else {

@@ -166,3 +166,40 @@ pub struct Reachability {
     /// A spectrum within the constraint that gives `nearest`.
     pub spectrum: Vec<f64>,
 }
+
+impl Reachability {
+    /// True when the target is proven out of reach at tolerance τ: the separating-plane bound
+    /// exceeds τ. The search's own distance is not proof (a search that stopped early overstates
+    /// it), so a target is `infeasible` only on this.
+    pub fn proves_unreachable(&self, threshold: f64) -> bool {
+        self.distance_lower_bound > threshold
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Reachability;
+
+    fn reach(distance: f64, distance_lower_bound: f64) -> Reachability {
+        Reachability {
+            nearest: vec![0.0; 3],
+            distance,
+            distance_lower_bound,
+            spectrum: vec![0.0; 4],
+        }
+    }
+
+    #[test]
+    fn only_the_proven_bound_makes_a_target_unreachable() {
+        let tau = 1e-3;
+        // The search says far, the proof says nothing: not infeasible.
+        assert!(!reach(1.0, 0.0).proves_unreachable(tau));
+        assert!(
+            !reach(1.0, tau).proves_unreachable(tau),
+            "a bound of exactly τ is still a match"
+        );
+        assert!(reach(1.0, f64::from_bits(tau.to_bits() + 1)).proves_unreachable(tau));
+        // The proof decides even where the search's distance is small.
+        assert!(reach(0.0, 2.0 * tau).proves_unreachable(tau));
+    }
+}

@@ -1,0 +1,214 @@
+//! The cycle's stall rule, on its own: a pure function of the residual norms at the ends of the
+//! sweeps, so that each boundary of the rule can be tested (the window length, the least progress,
+//! the projection against the step cap).
+//!
+//! At the end of sweep m (a sweep is N steps) with residual norms r₀ (before the first step),
+//! r₁, …, r_m and a window of w sweeps:
+//!
+//! ```text
+//!     best_before = min(r₀, …, r_{m−w})          (kept as a running minimum: O(1) per sweep)
+//!     recent      = min(r_{m−w+1}, …, r_m)       (the window, scanned: O(w))
+//!     no progress   ⇔  recent > best_before · (1 − p)            p = the least progress
+//!     too slow      ⇔  ρ = (recent / best_before)^(1/w) < 1  and  log(τ/recent) / log ρ > sweeps left
+//! ```
+//!
+//! τ is the tolerance's bound on ‖t − achieved‖. Nothing is judged before the window is full
+//! (m < w). "Too slow" is the geometric projection: at the window's rate ρ per sweep, reaching τ
+//! needs log(τ/recent)/log ρ more sweeps; more than the step cap leaves means the cap would end
+//! the run with the target still missed, so it stops now.
+
+/// What the stall rule says at the end of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SweepVerdict {
+    /// Enough progress (or the window is not full yet): go on.
+    GoOn,
+    /// The best residual of the window is not below the best before it by the least progress.
+    NoProgress,
+    /// Progress, but at the window's rate the tolerance lies beyond the step cap.
+    TooSlow,
+}
+
+/// The stall rule's parameters ([`crate::core::solve::settings::SolverSettings`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StallRule {
+    /// w, the window in sweeps (≥ 1).
+    pub window_sweeps: usize,
+    /// p, the least relative decrease of the best residual over a window, in [0, 1).
+    pub min_progress: f64,
+    /// τ, the bound on the residual norm that counts as converged.
+    pub threshold: f64,
+}
+
+/// The residual norms at the ends of the sweeps so far, and the best before the current window.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepHistory {
+    norms: Vec<f64>,
+    best_before_window: f64,
+}
+
+impl SweepHistory {
+    /// A history holding r₀, the residual norm before the first step.
+    pub fn new(initial_norm: f64) -> Self {
+        Self {
+            norms: vec![initial_norm],
+            best_before_window: f64::INFINITY,
+        }
+    }
+
+    /// Records `norm`, the residual norm at the end of a sweep, and judges progress (module doc);
+    /// `sweeps_left` is how many sweeps the step cap still allows.
+    pub fn end_sweep(&mut self, norm: f64, rule: &StallRule, sweeps_left: f64) -> SweepVerdict {
+        let w = rule.window_sweeps;
+        self.norms.push(norm);
+        let len = self.norms.len();
+        if len <= w {
+            return SweepVerdict::GoOn;
+        }
+        // r_{m−w} has just left the window (len − 1 = m).
+        self.best_before_window = self.best_before_window.min(self.norms[len - 1 - w]);
+        let recent = self.norms[len - w..]
+            .iter()
+            .fold(f64::INFINITY, |m, &v| m.min(v));
+        if recent > self.best_before_window * (1.0 - rule.min_progress) {
+            return SweepVerdict::NoProgress;
+        }
+        let rate = (recent / self.best_before_window).powf(1.0 / w as f64);
+        if rule.threshold > 0.0 && rate < 1.0 {
+            let sweeps_needed = (rule.threshold / recent).ln() / rate.ln();
+            if sweeps_needed > sweeps_left {
+                return SweepVerdict::TooSlow;
+            }
+        }
+        SweepVerdict::GoOn
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rule(window_sweeps: usize, min_progress: f64) -> StallRule {
+        StallRule {
+            window_sweeps,
+            min_progress,
+            threshold: 0.0,
+        }
+    }
+
+    /// The verdicts for r₀ = `start` followed by `norms`, with plenty of sweeps left.
+    fn verdicts(start: f64, norms: &[f64], rule: &StallRule) -> Vec<SweepVerdict> {
+        let mut h = SweepHistory::new(start);
+        norms.iter().map(|&r| h.end_sweep(r, rule, 1e12)).collect()
+    }
+
+    use SweepVerdict::{GoOn, NoProgress, TooSlow};
+
+    #[test]
+    fn nothing_is_judged_before_the_window_is_full() {
+        // Flat residuals stall, but only once w sweeps have followed r₀.
+        assert_eq!(
+            verdicts(1.0, &[1.0, 1.0, 1.0], &rule(3, 0.1)),
+            [GoOn, GoOn, NoProgress]
+        );
+        assert_eq!(
+            verdicts(1.0, &[1.0, 1.0], &rule(1, 0.1)),
+            [NoProgress, NoProgress]
+        );
+    }
+
+    #[test]
+    fn the_least_progress_is_a_strict_bound_on_the_window_best() {
+        // best_before = 1, p = 0.25: a window best of exactly 0.75 is progress, just above is not.
+        let r = rule(2, 0.25);
+        assert_eq!(verdicts(1.0, &[0.9, 0.75], &r), [GoOn, GoOn]);
+        assert_eq!(verdicts(1.0, &[0.9, 0.750_000_1], &r), [GoOn, NoProgress]);
+        // The window's best counts, not its last value.
+        assert_eq!(verdicts(1.0, &[0.7, 0.8], &r), [GoOn, GoOn]);
+        // p = 0: only a rise is no progress.
+        assert_eq!(verdicts(1.0, &[1.0], &rule(1, 0.0)), [GoOn]);
+        assert_eq!(verdicts(1.0, &[1.000_001], &rule(1, 0.0)), [NoProgress]);
+    }
+
+    #[test]
+    fn the_best_before_the_window_is_the_minimum_of_everything_older() {
+        // w = 2. After r₄ the window is (r₃, r₄) and best_before = min(r₀, r₁, r₂) = r₁ = 0.5,
+        // so the window best 0.449 is more than 10 % below it: progress at p = 0.1, not at 0.11.
+        let norms = [0.5, 0.6, 0.449, 0.449];
+        assert_eq!(
+            verdicts(1.0, &norms, &rule(2, 0.1)),
+            [GoOn, GoOn, GoOn, GoOn]
+        );
+        assert_eq!(
+            verdicts(1.0, &norms, &rule(2, 0.11)),
+            [GoOn, GoOn, NoProgress, NoProgress]
+        );
+        // A rise after the best keeps the old best as the bar (the running minimum does not
+        // forget): after r₄, best_before = min(1, 0.5, 2) = 0.5, and 0.48 > 0.5·0.95.
+        let norms = [0.5, 2.0, 2.0, 0.48];
+        assert_eq!(
+            verdicts(1.0, &norms, &rule(2, 0.05)),
+            [GoOn, GoOn, NoProgress, NoProgress]
+        );
+    }
+
+    #[test]
+    fn the_window_length_decides_which_sweeps_are_recent() {
+        // r = 1, 0.5, 0.5, 0.5: with w = 2 the window (0.5, 0.5) is compared with best_before
+        // = min(1, 0.5) = 0.5 and stalls; with w = 3 it is compared with 1 and goes on.
+        let norms = [0.5, 0.5, 0.5];
+        assert_eq!(
+            verdicts(1.0, &norms, &rule(2, 0.1)),
+            [GoOn, GoOn, NoProgress]
+        );
+        assert_eq!(verdicts(1.0, &norms, &rule(3, 0.1)), [GoOn, GoOn, GoOn]);
+    }
+
+    #[test]
+    fn a_rate_that_cannot_reach_the_tolerance_in_the_sweeps_left_is_too_slow() {
+        // w = 1, r halves each sweep: ρ = 1/2. From 0.25 to τ = 2⁻¹⁰ takes exactly 8 sweeps.
+        let rule = StallRule {
+            window_sweeps: 1,
+            min_progress: 0.1,
+            threshold: 2f64.powi(-10),
+        };
+        let at = |sweeps_left: f64| {
+            let mut h = SweepHistory::new(1.0);
+            assert_eq!(h.end_sweep(0.5, &rule, 1e9), GoOn);
+            h.end_sweep(0.25, &rule, sweeps_left)
+        };
+        assert_eq!(at(8.0 + 1e-6), GoOn);
+        assert_eq!(
+            at(8.0),
+            GoOn,
+            "8 sweeps needed, 8 left: the cap is not yet in the way"
+        );
+        assert_eq!(at(8.0 - 1e-6), TooSlow);
+        // A tolerance of 0 (never met) makes no projection.
+        let exact = StallRule {
+            threshold: 0.0,
+            ..rule
+        };
+        let mut h = SweepHistory::new(1.0);
+        h.end_sweep(0.5, &exact, 0.0);
+        assert_eq!(h.end_sweep(0.25, &exact, 0.0), GoOn);
+    }
+
+    #[test]
+    fn the_rate_is_per_sweep_over_the_whole_window() {
+        // w = 2, r₀ = 1, then 0.5, 0.25: best_before = 1, recent = 0.25, ρ = 0.25^(1/2) = 0.5.
+        // From 0.25 to τ = 2⁻¹⁰ at ρ = 0.5 takes 8 sweeps (at ρ = 0.25, the rate of a window of
+        // one, it would take 4).
+        let rule = StallRule {
+            window_sweeps: 2,
+            min_progress: 0.1,
+            threshold: 2f64.powi(-10),
+        };
+        let at = |sweeps_left: f64| {
+            let mut h = SweepHistory::new(1.0);
+            h.end_sweep(0.5, &rule, 1e9);
+            h.end_sweep(0.25, &rule, sweeps_left)
+        };
+        assert_eq!(at(8.0), GoOn);
+        assert_eq!(at(7.9), TooSlow);
+    }
+}
