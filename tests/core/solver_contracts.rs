@@ -1,5 +1,6 @@
 //! Contracts of the solver loop: how it stops, what each step reports, the channel count.
 
+use metamer::core::solve::cycle::DIVERGENCE_LIMIT;
 use metamer::core::solve::reconstruct::SOR_OMEGA;
 use metamer::core::solve::Chain;
 use metamer::core::solve::System;
@@ -289,5 +290,80 @@ fn every_step_under_a_plain_bound_stays_inside_it() {
             hi.is_finite(),
             "{constraints:?}: the upper bound"
         );
+    }
+}
+
+#[test]
+fn a_run_stops_as_diverged_at_the_first_step_past_the_divergence_limit() {
+    // The Glassner basis makes the cycle's Gauss–Seidel matrix far from diagonally dominant: the
+    // residual grows geometrically. The run ends at the first step whose residual passes
+    // DIVERGENCE_LIMIT times the starting one, and not before. (The stall window is made longer
+    // than the run, so that the limit alone can end it.)
+    let mut setup = Settings {
+        basis: "glassner".into(),
+        constraints: vec![],
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    setup.solver.stall_window_sweeps = 10_000;
+    let target = Target(vec![0.2, 0.3, 0.6]);
+    let run = setup.system.run(&target, &setup.solver).unwrap();
+    let limit = DIVERGENCE_LIMIT * target.norm();
+    let norms: Vec<f64> = run.map(|r| r.residual_norm).collect();
+    let (last, before) = norms.split_last().unwrap();
+    assert!(*last > limit, "ended at {last:e}, limit {limit:e}");
+    assert!(before.iter().all(|&n| n <= limit), "{norms:?}");
+    let sol = setup.system.solve(&target, &setup.solver).unwrap();
+    assert_eq!((sol.status, sol.steps), (Status::Diverged, norms.len()));
+}
+
+#[test]
+fn a_run_too_slow_for_its_step_cap_stops_where_the_projection_says() {
+    // At the window's rate ρ per sweep, reaching τ from `recent` takes log(τ/recent)/log ρ more
+    // sweeps; the run stops as stalled at the first sweep end where that exceeds the sweeps the
+    // cap leaves, (max_steps − steps)/N. Recomputed here from the reported residuals (window w = 2,
+    // least progress 1e-3) — the sweep it stops at, and that it did not stop one sweep earlier.
+    let mut setup = Settings {
+        response: "lms".into(),
+        constraints: vec![],
+        rel_eps: Some(1e-13),
+        max_steps: 300,
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    setup.solver.stall_window_sweeps = 2;
+    setup.solver.fallback = false;
+    // The cones overlap: the free cycle (Kaczmarz) converges geometrically but slowly, in 514
+    // steps to this tolerance, more than the cap allows.
+    let target = Target(vec![0.3, 0.5, 0.2]);
+    let run = setup.system.run(&target, &setup.solver).unwrap();
+    let tau = run.threshold();
+    let reports: Vec<_> = run.collect();
+    let steps = reports.len();
+    let sol = setup.system.solve(&target, &setup.solver).unwrap();
+    assert_eq!((sol.status, sol.steps), (Status::Stalled, steps));
+    assert!(steps < 300 && steps % 3 == 0, "{steps} steps");
+    // r_m: the residual norm at the end of sweep m (r₀ before the first step).
+    let mut r = vec![target.norm()];
+    r.extend(
+        reports
+            .iter()
+            .filter(|x| x.step % 3 == 0)
+            .map(|x| x.residual_norm),
+    );
+    let judge = |m: usize| {
+        let best = r[..m - 1].iter().fold(f64::INFINITY, |a, &b| a.min(b));
+        let recent = r[m - 1].min(r[m]);
+        let rate = (recent / best).sqrt();
+        let needed = (tau / recent).ln() / rate.ln();
+        let left = (300 - 3 * m) as f64 / 3.0;
+        (recent <= best * (1.0 - 1e-3), needed > left)
+    };
+    let m = steps / 3;
+    assert_eq!(judge(m), (true, true), "sweep {m}: progress, but too slow");
+    for earlier in 2..m {
+        assert_eq!(judge(earlier), (true, false), "sweep {earlier}");
     }
 }
