@@ -307,7 +307,8 @@ fn a_run_stops_as_diverged_at_the_first_step_past_the_divergence_limit() {
     .prepare()
     .unwrap();
     setup.solver.stall_window_sweeps = 10_000;
-    let target = Target(vec![0.2, 0.3, 0.6]);
+    // (A dim colour, ‖t‖ ≈ 7e-4, so that a limit of 1e6 + ‖t‖ or 1e6 alone would show.)
+    let target = Target(vec![2e-4, 3e-4, 6e-4]);
     let run = setup.system.run(&target, &setup.solver).unwrap();
     let limit = DIVERGENCE_LIMIT * target.norm();
     let norms: Vec<f64> = run.map(|r| r.residual_norm).collect();
