@@ -368,3 +368,50 @@ fn a_run_too_slow_for_its_step_cap_stops_where_the_projection_says() {
         assert_eq!(judge(earlier), (true, false), "sweep {earlier}");
     }
 }
+
+#[test]
+fn a_run_that_stops_progressing_above_its_start_is_diverged_and_below_it_stalled() {
+    // The stall rule's verdict "no progress" names the direction: ending above ‖t − C(S₀)‖ the
+    // run went the wrong way (diverged), below it, it stalled. Glassner's basis grows the
+    // residual (here it stops on the stall rule, long before the divergence limit); a smoothing
+    // chain settles below the start.
+    let glassner = Settings {
+        basis: "glassner".into(),
+        constraints: vec![],
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let target = Target(vec![0.2, 0.3, 0.6]);
+    let sol = glassner.system.solve(&target, &glassner.solver).unwrap();
+    assert_eq!(sol.status, Status::Diverged);
+    let last = glassner
+        .system
+        .run(&target, &glassner.solver)
+        .unwrap()
+        .last()
+        .unwrap();
+    assert!(last.residual_norm > target.norm(), "{last:?}");
+    assert!(
+        last.residual_norm < DIVERGENCE_LIMIT * target.norm(),
+        "the stall rule ended it"
+    );
+    assert_eq!(last.step % 3, 0, "at a sweep's end");
+    let smooth = Settings {
+        constraints: vec!["smooth:20".into(), "box:0,1".into()],
+        mode: "reflectance:d65".into(),
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let target = Target(vec![0.5, 0.1, 0.05]);
+    let sol = smooth.system.solve(&target, &smooth.solver).unwrap();
+    let last = smooth
+        .system
+        .run(&target, &smooth.solver)
+        .unwrap()
+        .last()
+        .unwrap();
+    assert_eq!(sol.status, Status::Stalled, "{last:?}");
+    assert!(last.residual_norm < target.norm());
+}
