@@ -415,3 +415,23 @@ fn a_run_that_stops_progressing_above_its_start_is_diverged_and_below_it_stalled
     assert_eq!(sol.status, Status::Stalled, "{last:?}");
     assert!(last.residual_norm < target.norm());
 }
+
+#[test]
+fn reachability_is_decided_under_every_plain_bound_and_only_there() {
+    // Under S ≥ 0 alone (lo = 0, hi = ∞) and under a box the reachable colours are a cone or a
+    // zonotope, and a colour outside them is proven infeasible; without any bound every colour is
+    // reachable and nothing is decided. A target with a strongly negative red is outside the cone
+    // of non-negative spectra (seen through linear sRGB's curves).
+    let target = Target(vec![-1.0, 0.1, 0.1]);
+    for constraints in [&["nonneg"][..], &["box:0,1"][..]] {
+        let setup = prepared("cycle", "emission", constraints);
+        let reach = setup.system.reachability(&target).expect("decided");
+        assert!(reach.proves_unreachable(1e-3), "{constraints:?}: {reach:?}");
+        let sol = setup.system.solve(&target, &setup.solver).unwrap();
+        assert_eq!(sol.status, Status::Infeasible, "{constraints:?}");
+    }
+    let free = prepared("cycle", "emission", &[]);
+    assert_eq!(free.system.reachability(&target), None);
+    let sol = free.system.solve(&target, &free.solver).unwrap();
+    assert_eq!(sol.status, Status::Converged);
+}
