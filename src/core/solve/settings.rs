@@ -140,3 +140,22 @@ impl SolverSettings {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::SolverSettings;
+
+    #[test]
+    fn the_relaxation_factor_must_lie_strictly_between_0_and_2() {
+        let with = |relaxation: f64| SolverSettings {
+            relaxation,
+            ..SolverSettings::default()
+        };
+        for ok in [1.0, 1e-9, 1.999_999, 0.5] {
+            assert!(with(ok).validate().is_ok(), "ω = {ok}");
+        }
+        for bad in [0.0, 2.0, -0.5, 2.5, f64::NAN, f64::INFINITY] {
+            assert!(with(bad).validate().is_err(), "ω = {bad}");
+        }
+    }
+}
