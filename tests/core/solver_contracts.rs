@@ -212,7 +212,7 @@ fn over_relaxation_multiplies_every_step_by_omega() {
         (report.k, run.values().to_vec())
     };
     let ((k, plain), (k_sor, sor)) = (first("cycle"), first("cycle-sor"));
-    assert!(SOR_OMEGA != 1.0);
+    const { assert!(SOR_OMEGA != 1.0) };
     assert!(close(k_sor, SOR_OMEGA * k, 1e-15), "k {k_sor} vs ω·{k}");
     for (s, p) in sor.iter().zip(&plain) {
         assert!(close(*s, SOR_OMEGA * p, 1e-14) || (s - SOR_OMEGA * p).abs() < 1e-300);

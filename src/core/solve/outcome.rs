@@ -64,7 +64,7 @@ impl Status {
     /// and is `stalled` otherwise; every other status stands as it is.
     pub fn checked(self, residual: f64, threshold: f64) -> Status {
         match self {
-            Self::Converged if !(residual <= threshold) => Self::Stalled,
+            Self::Converged if residual > threshold || residual.is_nan() => Self::Stalled,
             s => s,
         }
     }
