@@ -39,12 +39,37 @@ impl Limits {
 /// The case: linear sRGB, reflectance under D65, box:0,1 then slope:0.05, and the same
 /// limits for the reference.
 fn box_and_slope() -> (Setup, Limits) {
-    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.05"]);
+    box_and_slope_with(0.0, 1.0, 0.05)
+}
+
+/// Linear sRGB, reflectance under D65, `box:LO,HI` then `slope:D`; the setup and the reference's
+/// limits from the same numbers.
+fn box_and_slope_with(lo: f64, hi: f64, slope: f64) -> (Setup, Limits) {
+    let constraints = [format!("box:{lo},{hi}"), format!("slope:{slope}")];
+    let s = setup(
+        "srgb",
+        "reflectance:d65",
+        &constraints.each_ref().map(String::as_str),
+    );
     let limits = Limits {
-        slope: Some(0.05),
-        ..Limits::boxed(0.0, 1.0)
+        slope: Some(slope),
+        ..Limits::boxed(lo, hi)
     };
     (s, limits)
+}
+
+/// The envelopes of `n` random targets inside `limits`, each checked against the reference to
+/// 1e-6.
+fn checked_envelopes(s: &Setup, limits: Limits, seed: u64, n: usize) -> Vec<Envelope> {
+    let mut rng = StdRng::seed_from_u64(seed);
+    (0..n)
+        .map(|_| {
+            let target = s.space.target_of(&random_spectrum(&mut rng, s, limits));
+            let e = envelope(&s.system, &target, None).unwrap();
+            assert_matches_reference(s, &target, limits, &e, 1e-6);
+            e
+        })
+        .collect()
 }
 
 fn setup(response: &str, mode: &str, constraints: &[&str]) -> Setup {
@@ -186,17 +211,8 @@ fn assert_matches_reference(
 
 #[test]
 fn box_and_slope_bounds_equal_an_independent_simplex() {
-    let mut rng = StdRng::seed_from_u64(0x5eed_7a11);
-    let s = setup("srgb", "reflectance:d65", &["box:0,1", "slope:0.04"]);
-    let limits = Limits {
-        slope: Some(0.04),
-        ..Limits::boxed(0.0, 1.0)
-    };
-    for _ in 0..4 {
-        let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
-        let e = envelope(&s.system, &target, None).unwrap();
-        assert_matches_reference(&s, &target, limits, &e, 1e-6);
-    }
+    let (s, limits) = box_and_slope_with(0.0, 1.0, 0.04);
+    checked_envelopes(&s, limits, 0x5eed_7a11, 4);
 }
 
 #[test]
@@ -204,16 +220,8 @@ fn a_box_with_a_floor_above_zero_gives_the_simplex_bounds() {
     // Every other box here starts at 0, where a lower bound confused with 0 or with the upper
     // side's reflection cannot show: lo = 0.15, hi = 0.85, with a slope limit so that the bounds
     // are not all the box.
-    let mut rng = StdRng::seed_from_u64(0xf1_0025);
-    let s = setup("srgb", "reflectance:d65", &["box:0.15,0.85", "slope:0.05"]);
-    let limits = Limits {
-        slope: Some(0.05),
-        ..Limits::boxed(0.15, 0.85)
-    };
-    for _ in 0..2 {
-        let target = s.space.target_of(&random_spectrum(&mut rng, &s, limits));
-        let e = envelope(&s.system, &target, None).unwrap();
-        assert_matches_reference(&s, &target, limits, &e, 1e-6);
+    let (s, limits) = box_and_slope_with(0.15, 0.85, 0.05);
+    for e in checked_envelopes(&s, limits, 0xf1_0025, 2) {
         let floor = e
             .lower
             .iter()

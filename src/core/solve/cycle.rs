@@ -24,7 +24,7 @@ use crate::core::error::{Error, Result};
 use crate::core::solve::scale::{
     max_abs, scale_of, scaled_settings, scaled_target, unscale, NORMAL_EXPONENT,
 };
-use crate::core::solve::stall::{StallRule, SweepHistory, SweepVerdict};
+use crate::core::solve::stall::{sweeps_left, StallRule, SweepHistory, SweepVerdict};
 use crate::core::solve::system::System;
 use crate::core::spectra::grid::{integrate, integrate_rows, MAX_FUSED_CHANNELS};
 use crate::core::spectra::space::{Achieved, Target};
@@ -275,7 +275,7 @@ impl<S: Borrow<System>> Run<S> {
                 min_progress: self.settings.stall_min_progress,
                 threshold: self.threshold,
             };
-            let sweeps_left = (self.settings.max_steps - self.steps) as f64 / n as f64;
+            let sweeps_left = sweeps_left(self.settings.max_steps, self.steps, n);
             match self.sweeps.end_sweep(self.norm, &rule, sweeps_left) {
                 SweepVerdict::GoOn => {}
                 // No progress; ending above where it started, it went the wrong way.

@@ -83,9 +83,22 @@ impl SweepHistory {
     }
 }
 
+/// The sweeps a step cap still allows after `steps` steps of N = `channels` each:
+/// (max_steps − steps) / N, fractional (the projection compares it with a real number of sweeps).
+pub fn sweeps_left(max_steps: usize, steps: usize, channels: usize) -> f64 {
+    max_steps.saturating_sub(steps) as f64 / channels as f64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_sweeps_left_are_the_steps_left_over_the_channels() {
+        assert_eq!(sweeps_left(300, 30, 3), 90.0);
+        assert_eq!(sweeps_left(100, 99, 4), 0.25);
+        assert_eq!(sweeps_left(10, 10, 3), 0.0);
+    }
 
     fn rule(window_sweeps: usize, min_progress: f64) -> StallRule {
         StallRule {
@@ -99,6 +112,17 @@ mod tests {
     fn verdicts(start: f64, norms: &[f64], rule: &StallRule) -> Vec<SweepVerdict> {
         let mut h = SweepHistory::new(start);
         norms.iter().map(|&r| h.end_sweep(r, rule, 1e12)).collect()
+    }
+
+    /// The verdict on the last of `norms` (after r₀ = 1) when `sweeps_left` remain; the sweeps
+    /// before it have plenty.
+    fn last_verdict(rule: &StallRule, norms: &[f64], sweeps_left: f64) -> SweepVerdict {
+        let mut h = SweepHistory::new(1.0);
+        let (last, before) = norms.split_last().unwrap();
+        for &r in before {
+            assert_eq!(h.end_sweep(r, rule, 1e9), SweepVerdict::GoOn);
+        }
+        h.end_sweep(*last, rule, sweeps_left)
     }
 
     use SweepVerdict::{GoOn, NoProgress, TooSlow};
@@ -171,11 +195,7 @@ mod tests {
             min_progress: 0.1,
             threshold: 2f64.powi(-10),
         };
-        let at = |sweeps_left: f64| {
-            let mut h = SweepHistory::new(1.0);
-            assert_eq!(h.end_sweep(0.5, &rule, 1e9), GoOn);
-            h.end_sweep(0.25, &rule, sweeps_left)
-        };
+        let at = |sweeps_left: f64| last_verdict(&rule, &[0.5, 0.25], sweeps_left);
         assert_eq!(at(8.0 + 1e-6), GoOn);
         assert_eq!(
             at(8.0),
@@ -188,9 +208,7 @@ mod tests {
             threshold: 0.0,
             ..rule
         };
-        let mut h = SweepHistory::new(1.0);
-        h.end_sweep(0.5, &exact, 0.0);
-        assert_eq!(h.end_sweep(0.25, &exact, 0.0), GoOn);
+        assert_eq!(last_verdict(&exact, &[0.5, 0.25], 0.0), GoOn);
     }
 
     #[test]
@@ -203,11 +221,7 @@ mod tests {
             min_progress: 0.1,
             threshold: 2f64.powi(-10),
         };
-        let at = |sweeps_left: f64| {
-            let mut h = SweepHistory::new(1.0);
-            h.end_sweep(0.5, &rule, 1e9);
-            h.end_sweep(0.25, &rule, sweeps_left)
-        };
+        let at = |sweeps_left: f64| last_verdict(&rule, &[0.5, 0.25], sweeps_left);
         assert_eq!(at(8.0), GoOn);
         assert_eq!(at(7.9), TooSlow);
     }
