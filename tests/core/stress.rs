@@ -144,9 +144,10 @@ fn over_relaxation_converges_on_the_colorchecker_too() {
             .sum()
     };
     // Both converge on every patch (asserted above). Under the S ≥ 0 clamp over-relaxation saves
-    // little or nothing; `metamer report` shows the step counts side by side.
+    // little or nothing; `metamer report` shows the step counts side by side. They are two
+    // methods, not one run twice (ω itself: solver_contracts.rs).
     let (plain, sor) = (steps("cycle"), steps("cycle-sor"));
-    assert!(plain > 0 && sor > 0);
+    assert_ne!(plain, sor);
 }
 
 #[test]
