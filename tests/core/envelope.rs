@@ -7,12 +7,14 @@
 //! used while developing the module.
 
 use metamer::core::metamers::{envelope, Envelope, EnvelopeStatus};
+use metamer::core::solve::constraint::LinearRegion;
 use metamer::core::solve::Status;
 use metamer::core::solve::{reconstruct, Settings, Setup};
 use metamer::core::spectra::Target;
 use microlp::{ComparisonOp, LinearExpr, OptimizationDirection, Problem};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use std::time::Duration;
 
 /// The problem's constraints, spelled out for the reference programme.
 #[derive(Clone, Copy)]
@@ -518,4 +520,59 @@ fn near_black_bounds_equal_the_simplex() {
     // Near black the set is 1e-3 wide inside a unit box, and the programmes clarabel finishes
     // only at reduced accuracy (6 of 162 here) land within 2e-6 of the simplex, not 1e-6.
     assert_matches_reference(&s, &target, limits, &e, 3e-6);
+}
+
+/// An envelope written by hand: each sample's bounds and the region's own limits there.
+fn by_hand(samples: &[((Option<f64>, Option<f64>), (f64, f64))]) -> Envelope {
+    let n = samples.len();
+    Envelope {
+        wavelengths_nm: (0..n).map(|i| 380.0 + 5.0 * i as f64).collect(),
+        window_nm: None,
+        status: EnvelopeStatus::Solved,
+        lower: samples.iter().map(|s| s.0 .0).collect(),
+        upper: samples.iter().map(|s| s.0 .1).collect(),
+        lowest: vec![None; n],
+        highest: vec![None; n],
+        region: LinearRegion {
+            lower: samples.iter().map(|s| s.1 .0).collect(),
+            upper: samples.iter().map(|s| s.1 .1).collect(),
+            max_step: f64::INFINITY,
+        },
+        reduced_accuracy: 0,
+        elapsed: Duration::ZERO,
+    }
+}
+
+#[test]
+fn a_sample_is_at_the_region_limits_when_both_bounds_are_within_a_millionth_of_the_span() {
+    // Tolerance 1e-6 · max(hi − lo, 1): 1e-5 for the region [10, 20], 1e-6 for [0.2, 0.7]. An
+    // infinite bound matches only an unbounded side.
+    let (inf, wide, narrow) = (f64::INFINITY, (10.0, 20.0), (0.2, 0.7));
+    let e = by_hand(&[
+        ((Some(10.0), Some(20.0)), wide),                   // yes
+        ((Some(10.0 + 0.9e-5), Some(20.0 - 0.9e-5)), wide), // yes
+        ((Some(10.0 + 2e-5), Some(20.0)), wide),            // no: the floor is 2e-5 inside
+        ((Some(10.0), Some(19.0)), wide),                   // no: the ceiling is inside
+        ((None, Some(20.0)), wide),                         // no: −∞ against a finite floor
+        ((Some(0.2 + 0.9e-6), Some(0.7)), narrow),          // yes
+        ((Some(0.2 + 2e-6), Some(0.7)), narrow),            // no
+        ((None, None), (-inf, inf)),                        // yes: unbounded both ways
+    ]);
+    assert_eq!(e.at_region_limits(), 4);
+}
+
+#[test]
+fn the_widest_band_is_the_largest_finite_upper_minus_lower() {
+    // Widths 1, 0.5, (unbounded), 2.5, 1.9: the widest is sample 3. (Largest sum: sample 1;
+    // largest ratio: sample 4.)
+    let any = (0.0, 100.0);
+    let e = by_hand(&[
+        ((Some(1.0), Some(2.0)), any),
+        ((Some(10.0), Some(10.5)), any),
+        ((None, Some(100.0)), any),
+        ((Some(2.0), Some(4.5)), any),
+        ((Some(0.5), Some(2.4)), any),
+    ]);
+    assert_eq!(e.widest(), Some(3));
+    assert_eq!(by_hand(&[((None, Some(1.0)), any)]).widest(), None);
 }

@@ -62,17 +62,6 @@ pub enum EnvelopeStatus {
     Infeasible,
 }
 
-impl EnvelopeStatus {
-    /// The spelling printed by the CLI.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Solved => "solved",
-            Self::Unbounded => "unbounded",
-            Self::Infeasible => "infeasible",
-        }
-    }
-}
-
 /// The bounds of the metamer set of one colour, wavelength by wavelength.
 #[derive(Debug, Clone)]
 pub struct Envelope {
