@@ -557,8 +557,9 @@ fn a_sample_is_at_the_region_limits_when_both_bounds_are_within_a_millionth_of_t
         ((Some(0.2 + 0.9e-6), Some(0.7)), narrow),          // yes
         ((Some(0.2 + 2e-6), Some(0.7)), narrow),            // no
         ((None, None), (-inf, inf)),                        // yes: unbounded both ways
+        ((None, Some(0.7)), (-inf, 0.7)),                   // yes: unbounded below
     ]);
-    assert_eq!(e.at_region_limits(), 4);
+    assert_eq!(e.at_region_limits(), 5);
 }
 
 #[test]
