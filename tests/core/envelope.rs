@@ -522,8 +522,11 @@ fn near_black_bounds_equal_the_simplex() {
     assert_matches_reference(&s, &target, limits, &e, 3e-6);
 }
 
+/// One sample of a hand-written envelope: its (lower, upper) bounds and the region's (lo, hi).
+type Sample = ((Option<f64>, Option<f64>), (f64, f64));
+
 /// An envelope written by hand: each sample's bounds and the region's own limits there.
-fn by_hand(samples: &[((Option<f64>, Option<f64>), (f64, f64))]) -> Envelope {
+fn by_hand(samples: &[Sample]) -> Envelope {
     let n = samples.len();
     Envelope {
         wavelengths_nm: (0..n).map(|i| 380.0 + 5.0 * i as f64).collect(),
