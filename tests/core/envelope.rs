@@ -580,3 +580,37 @@ fn the_widest_band_is_the_largest_finite_upper_minus_lower() {
     assert_eq!(e.widest(), Some(3));
     assert_eq!(by_hand(&[((None, Some(1.0)), any)]).widest(), None);
 }
+
+#[test]
+fn without_inequalities_the_set_is_affine_and_only_the_fixed_samples_are_bounded() {
+    // band:500,600 alone fixes S = 0 outside the band and leaves it free inside: the metamer
+    // set is an affine space. Outside the band both bounds are 0; inside, nothing is bounded (a
+    // free sample can trade against others in the band). A bright colour, ‖t‖ > 1, so that the
+    // consistency test's tolerance 1e-9·(1 + ‖b‖) is tried where ‖b‖ matters.
+    let s = setup("srgb", "emission", &["band:500,600"]);
+    let grid = s.settings.grid;
+    let inside = |i: usize| (500.0..=600.0).contains(&grid.wavelength_nm(i));
+    let spectrum: Vec<f64> = (0..grid.len())
+        .map(|i| if inside(i) { 0.5 } else { 0.0 })
+        .collect();
+    let target = s.space.target_of(&spectrum);
+    assert!(target.norm() > 1.0, "{target:?}");
+    let e = envelope(&s.system, &target, None).unwrap();
+    assert_eq!(e.status, EnvelopeStatus::Unbounded);
+    for i in 0..grid.len() {
+        let nm = grid.wavelength_nm(i);
+        if inside(i) {
+            assert_eq!((e.lower[i], e.upper[i]), (None, None), "{nm} nm");
+        } else {
+            for b in [e.lower[i], e.upper[i]] {
+                assert!(b.is_some_and(|v| v.abs() < 1e-12), "{nm} nm: {b:?}");
+            }
+        }
+    }
+    // Two samples free (380–385 nm) cannot give three independent channels: no spectrum, and
+    // the least-squares residual (far above the tolerance) says so.
+    let s = setup("srgb", "emission", &["band:380,385"]);
+    let e = envelope(&s.system, &Target(vec![0.3, 0.2, 0.1]), None).unwrap();
+    assert_eq!(e.status, EnvelopeStatus::Infeasible);
+    assert!(e.lower.is_empty() && e.upper.is_empty());
+}
