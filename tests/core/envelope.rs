@@ -61,7 +61,7 @@ fn box_and_slope_with(lo: f64, hi: f64, slope: f64) -> (Setup, Limits) {
 }
 
 /// The envelopes of `n` random targets inside `limits`, each checked against the reference to
-/// 1e-6.
+/// 1e-6, with fewer than a tenth of its programmes at reduced accuracy.
 fn checked_envelopes(s: &Setup, limits: Limits, seed: u64, n: usize) -> Vec<Envelope> {
     let mut rng = StdRng::seed_from_u64(seed);
     (0..n)
@@ -69,6 +69,13 @@ fn checked_envelopes(s: &Setup, limits: Limits, seed: u64, n: usize) -> Vec<Enve
             let target = s.space.target_of(&random_spectrum(&mut rng, s, limits));
             let e = envelope(&s.system, &target, None).unwrap();
             assert_matches_reference(s, &target, limits, &e, 1e-6);
+            // The programmes short of the tight tolerance are a few of the 2L (module doc).
+            let programmes = 2 * e.lower.len();
+            assert!(
+                e.reduced_accuracy * 10 < programmes,
+                "{} of {programmes}",
+                e.reduced_accuracy
+            );
             e
         })
         .collect()
