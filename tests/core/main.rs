@@ -1,6 +1,7 @@
 //! Tests of the core (the science), headless and without any UI crate: one module per subject.
 
 mod colorchecker;
+mod constraint_contracts;
 mod constraints;
 mod csv_files;
 mod cube_export;

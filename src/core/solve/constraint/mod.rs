@@ -203,6 +203,25 @@ mod tests {
     }
 
     #[test]
+    fn every_form_is_found_by_its_name_and_parses() {
+        let names: Vec<&str> = CONSTRAINT_FORMS.iter().map(|f| f.name()).collect();
+        assert_eq!(names, ["none", "nonneg", "box", "slope", "smooth", "band"]);
+        for form in CONSTRAINT_FORMS {
+            assert_eq!(ConstraintForm::of(form.name()), Some(form));
+            // The form with its parameters filled in is what the parser reads.
+            let spec = form
+                .form
+                .replace("LO,HI", "400,700")
+                .replace(":D", ":0.1")
+                .replace("SIGMA", "5");
+            let parsed = parse_constraint(&spec).unwrap();
+            assert_eq!(parsed.map(|c| c.spec()).unwrap_or("none".into()), spec);
+        }
+        assert_eq!(ConstraintForm::of("clip"), None);
+        assert_eq!(ConstraintForm::of("box:LO,HI"), None);
+    }
+
+    #[test]
     fn bad_specs_say_why() {
         for (spec, needle) in [
             ("box:1,0", "LO"),
