@@ -313,3 +313,59 @@ fn an_empty_region_names_its_first_empty_sample() {
     point.bound(0.5, 0.5, &g, |_| true);
     assert_eq!(point.empty_at(), None);
 }
+
+/// The chain's passes written out: every link in order, repeated until all hold to
+/// `Chain::TOLERANCE`·(1 + max |S|) or `Chain::MAX_PASSES` passes are made; returns the passes made.
+fn passes_by_hand(chain: &Chain, values: &mut [f64], grid: &WavelengthGrid) -> usize {
+    for pass in 1..=Chain::MAX_PASSES {
+        for link in chain.links() {
+            link.apply(values, grid);
+        }
+        let scale = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if chain.violation(values, grid) <= Chain::TOLERANCE * (1.0 + scale) {
+            return pass;
+        }
+    }
+    Chain::MAX_PASSES
+}
+
+#[test]
+fn a_chain_repeats_its_passes_until_every_link_holds_and_no_further() {
+    let g = grid();
+    // A band's zeros break the slope limit at its edges, so the pair needs many passes; the
+    // disjoint boxes can never both hold, so that chain makes all of its passes.
+    let s: Vec<f64> = (0..81)
+        .map(|i| 0.5 + 0.45 * ((i * 37 % 81) as f64 / 81.0))
+        .collect();
+    for (specs, many) in [
+        (vec!["slope:0.02", "band:420,680"], false),
+        (vec!["band:450,600", "slope:0.01", "nonneg"], false),
+        (vec!["box:0,0.4", "box:0.5,1"], true),
+    ] {
+        let chain = Chain::parse(&specs).unwrap();
+        let mut by_chain = s.clone();
+        chain.apply(&mut by_chain, &g);
+        let mut by_hand = s.clone();
+        let passes = passes_by_hand(&chain, &mut by_hand, &g);
+        assert_eq!(by_chain, by_hand, "{specs:?}");
+        assert!(
+            passes > 1,
+            "{specs:?}: one pass was enough, so nothing is tested"
+        );
+        assert_eq!(
+            passes == Chain::MAX_PASSES,
+            many,
+            "{specs:?}: {passes} passes"
+        );
+        // One pass fewer leaves the chain unsatisfied (the stopping rule is not merely loose).
+        if !many {
+            let mut short = s.clone();
+            for _ in 0..passes - 1 {
+                for link in chain.links() {
+                    link.apply(&mut short, &g);
+                }
+            }
+            assert_ne!(short, by_chain, "{specs:?}");
+        }
+    }
+}

@@ -227,7 +227,10 @@ mod tests {
             ("box:1,0", "LO"),
             ("box:0", "2 number"),
             ("slope:-1", "> 0"),
-            ("smooth:nan", "finite"),
+            // Read as a number first, so the message names the text, not the parameter.
+            ("smooth:nan", "`nan` is not a finite number"),
+            ("box:0,inf", "`inf` is not a finite number"),
+            ("slope:x", "`x` is not a finite number"),
             ("band:700,400", "LO"),
             ("clip", "valid: none, nonneg"),
             ("nonneg:3", "no parameters"),
