@@ -8,6 +8,7 @@ mod cube_export;
 mod delta_e;
 mod envelope;
 mod errors;
+mod exact_contracts;
 mod extreme_scales;
 mod image_export;
 mod image_work;

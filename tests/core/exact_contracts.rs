@@ -1,0 +1,282 @@
+//! The exact solvers meet their optimality conditions, checked from outside.
+//!
+//! Bounded least squares, min ½‖A·x − b‖² over lo ≤ x ≤ hi, is a convex programme, so its
+//! Karush–Kuhn–Tucker conditions are necessary and sufficient: with w = Aᵀ(b − A·x),
+//! wᵢ ≤ 0 where xᵢ = lo, wᵢ ≥ 0 where xᵢ = hi, wᵢ = 0 where lo < xᵢ < hi. Any x that meets them
+//! (to the rounding of w) is a minimiser, and a wrong one cannot. Likewise the dual Newton
+//! solver's minimum-norm spectrum min ½‖S‖² subject to A·S = t, lo ≤ S ≤ hi is characterised by
+//! S = clip(Aᵀy, lo, hi) for some y with A·S = t. The certificate of unreachability must be a
+//! lower bound on the distance, equal to it at the nearest point.
+
+use metamer::core::solve::bvls::{bvls, distance_lower_bound};
+use metamer::core::solve::dual_newton::dual_newton;
+use metamer::core::solve::Settings;
+
+/// A small deterministic generator (Knuth's MMIX LCG), so that the cases are the same every run.
+struct Lcg(u64);
+
+impl Lcg {
+    /// Uniform in [lo, hi).
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// A·x for row-major A.
+fn times(a: &[Vec<f64>], x: &[f64]) -> Vec<f64> {
+    a.iter()
+        .map(|row| row.iter().zip(x).map(|(a, x)| a * x).sum())
+        .collect()
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// Checks the KKT conditions of bounded least squares for `x`, with the rounding allowance `tol`
+/// on w; returns a description of the first violation.
+fn kkt_violation(
+    a: &[Vec<f64>],
+    b: &[f64],
+    x: &[f64],
+    lo: f64,
+    hi: f64,
+    tol: f64,
+) -> Option<String> {
+    let r: Vec<f64> = b.iter().zip(times(a, x)).map(|(b, ax)| b - ax).collect();
+    for (i, &xi) in x.iter().enumerate() {
+        if !(lo..=hi).contains(&xi) {
+            return Some(format!("x[{i}] = {xi} outside [{lo}, {hi}]"));
+        }
+        let w: f64 = (0..a.len()).map(|c| a[c][i] * r[c]).sum();
+        // Unscaling the columns may leave a bound value an ulp off.
+        let at_lo = xi - lo <= 1e-12 * (1.0 + lo.abs());
+        let at_hi = hi - xi <= 1e-12 * (1.0 + hi.abs());
+        let ok = match (at_lo, at_hi) {
+            (true, _) => w <= tol,
+            (_, true) => w >= -tol,
+            _ => w.abs() <= tol,
+        };
+        if !ok {
+            return Some(format!(
+                "x[{i}] = {xi} (lo {at_lo}, hi {at_hi}) has w = {w}"
+            ));
+        }
+    }
+    None
+}
+
+/// The effective sRGB curves (times Δλ) on the default grid, as the solvers see them.
+fn srgb_matrix(mode: &str) -> Vec<Vec<f64>> {
+    let setup = Settings {
+        mode: mode.into(),
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    setup.system.response_matrix()
+}
+
+/// Problems with known character: the sRGB curves with targets inside, on the edge of and outside
+/// each bound's reachable set, and random matrices of mixed sign.
+fn problems() -> Vec<(String, Vec<Vec<f64>>, Vec<f64>, f64, f64)> {
+    let inf = f64::INFINITY;
+    let mut out = Vec::new();
+    let emission = srgb_matrix("emission");
+    let reflectance = srgb_matrix("reflectance:d65");
+    for (t, lo, hi) in [
+        ([0.3, 0.2, 0.1], 0.0, inf),
+        ([1.0, -0.2, 0.3], 0.0, inf),
+        ([0.0, 1.0, 0.0], 0.0, inf),
+        ([-0.1, -0.1, -0.1], 0.0, inf),
+        ([0.5, 0.5, 0.5], 0.0, 1.0),
+        ([1.2, 0.1, 0.1], 0.0, 1.0),
+        ([0.9, 0.95, 0.9], 0.0, 1.0),
+        ([0.2, 0.7, 0.1], 0.1, 0.9),
+        ([0.3, 0.3, 0.3], -0.5, 0.5),
+    ] {
+        let a = if hi.is_finite() {
+            &reflectance
+        } else {
+            &emission
+        };
+        out.push((
+            format!("srgb {t:?} in [{lo}, {hi}]"),
+            a.clone(),
+            t.to_vec(),
+            lo,
+            hi,
+        ));
+    }
+    let mut rng = Lcg(18);
+    for k in 0..24 {
+        let (n, l) = (2 + k % 3, 5 + 3 * (k % 5));
+        let a: Vec<Vec<f64>> = (0..n)
+            .map(|_| (0..l).map(|_| rng.uniform(-1.0, 1.0)).collect())
+            .collect();
+        let b: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
+        let (lo, hi) = match k % 4 {
+            0 => (0.0, inf),
+            1 => (0.0, 1.0),
+            2 => (-0.3, 0.4),
+            _ => (0.2, 0.25),
+        };
+        out.push((
+            format!("random {k} ({n}×{l}) in [{lo}, {hi}]"),
+            a,
+            b,
+            lo,
+            hi,
+        ));
+    }
+    out
+}
+
+#[test]
+fn bounded_least_squares_meets_the_kkt_conditions() {
+    for (name, a, b, lo, hi) in problems() {
+        let r = bvls(&a, &b, lo, hi);
+        assert!(r.optimal, "{name}: not optimal ({r:?})");
+        let scale = a.iter().map(|row| norm(row)).fold(0.0, f64::max) * (norm(&b) + 1.0);
+        if let Some(why) = kkt_violation(&a, &b, &r.x, lo, hi, 1e-9 * scale) {
+            panic!("{name}: {why}");
+        }
+        // The reported colour and distance are those of the minimiser.
+        let ax = times(&a, &r.x);
+        for (n, want) in r.nearest.iter().zip(&ax) {
+            assert!((n - want).abs() <= 1e-12 * (1.0 + want.abs()), "{name}");
+        }
+        let d = norm(&b.iter().zip(&ax).map(|(b, p)| b - p).collect::<Vec<_>>());
+        assert!(
+            (r.distance - d).abs() <= 1e-12 * (1.0 + d),
+            "{name}: {} vs {d}",
+            r.distance
+        );
+        // At the nearest point the certificate equals the distance (the normal b − p supports the
+        // set there); it never exceeds it.
+        let bound = distance_lower_bound(&a, &b, &r.nearest, lo, hi);
+        assert!(
+            bound <= d * (1.0 + 1e-9) + 1e-12,
+            "{name}: bound {bound} > {d}"
+        );
+        assert!(bound >= d - 1e-8 * (1.0 + d), "{name}: bound {bound} ≪ {d}");
+    }
+}
+
+#[test]
+fn the_certificate_is_the_supporting_half_space_bound() {
+    // Two samples in [0, 1] seen by one channel each: R is the unit square. From p = (1, 1) toward
+    // b = (2, 3) the normal is y = (1, 2), h_R(y) = 1 + 2 = 3, yᵀb = 8: the bound is 5/√5 = √5,
+    // the true distance.
+    let a = vec![vec![1.0, 0.0], vec![0.0, 1.0]];
+    let bound = distance_lower_bound(&a, &[2.0, 3.0], &[1.0, 1.0], 0.0, 1.0);
+    assert!((bound - 5f64.sqrt()).abs() <= 1e-15, "{bound}");
+    // From a point that is not the nearest, a weaker bound: p = (0, 1) gives y = (2, 2),
+    // h = 4, yᵀb = 10, (10 − 4)/√8.
+    let weaker = distance_lower_bound(&a, &[2.0, 3.0], &[0.0, 1.0], 0.0, 1.0);
+    assert!((weaker - 6.0 / 8f64.sqrt()).abs() <= 1e-15, "{weaker}");
+    // The box [−1, 2] reaches b = (2, 2): y from p = (1, 1) is (1, 1), h = 4, yᵀb = 4, bound 0.
+    assert_eq!(
+        distance_lower_bound(&a, &[2.0, 2.0], &[1.0, 1.0], -1.0, 2.0),
+        0.0
+    );
+    // A negative lower bound counts where the normal points down: b = (−3, 0.5), p = (−1, 0.5),
+    // y = (−2, 0), h = (−1)·(−2) = 2, yᵀb = 6, bound (6 − 2)/2 = 2.
+    let below = distance_lower_bound(&a, &[-3.0, 0.5], &[-1.0, 0.5], -1.0, 2.0);
+    assert!((below - 2.0).abs() <= 1e-15, "{below}");
+    // Unbounded above: a normal with a positive component proves nothing.
+    assert_eq!(
+        distance_lower_bound(&a, &[2.0, 3.0], &[1.0, 1.0], 0.0, f64::INFINITY),
+        0.0
+    );
+    // b = p: no normal, no certificate.
+    assert_eq!(
+        distance_lower_bound(&a, &[1.0, 1.0], &[1.0, 1.0], 0.0, 1.0),
+        0.0
+    );
+}
+
+#[test]
+fn dual_newton_finds_the_minimum_norm_spectrum_in_the_bounds() {
+    let inf = f64::INFINITY;
+    for (mode, t, lo, hi) in [
+        ("emission", [0.3, 0.2, 0.1], 0.0, inf),
+        ("emission", [0.05, 0.4, 0.02], 0.0, inf),
+        ("reflectance:d65", [0.5, 0.5, 0.5], 0.0, 1.0),
+        ("reflectance:d65", [0.8, 0.3, 0.1], 0.0, 1.0),
+        ("reflectance:d65", [0.3, 0.35, 0.3], 0.2, 0.9),
+    ] {
+        let a = srgb_matrix(mode);
+        let threshold = 1e-10;
+        let r = dual_newton(&a, &t, lo, hi, threshold, 200);
+        let name = format!("{mode} {t:?} [{lo}, {hi}]");
+        assert!(r.converged, "{name}: {r:?}");
+        let err: Vec<f64> = times(&a, &r.values)
+            .iter()
+            .zip(&t)
+            .map(|(c, t)| c - t)
+            .collect();
+        assert!(norm(&err) <= threshold, "{name}: residual {}", norm(&err));
+        assert!((r.residual - norm(&err)).abs() <= 1e-15, "{name}");
+        assert!(r.iterations < 200, "{name}: {}", r.iterations);
+        assert!(r.values.iter().all(|&v| (lo..=hi).contains(&v)), "{name}");
+        // Optimality: S = clip(Aᵀy, lo, hi) for the multipliers y that the free samples
+        // determine. Solve for y by least squares over the free samples (Aᵀy = S there) and check
+        // that the clipped ones are clipped on the right side.
+        let free: Vec<usize> = (0..r.values.len())
+            .filter(|&i| r.values[i] > lo + 1e-9 && r.values[i] < hi - 1e-9)
+            .collect();
+        assert!(free.len() >= 3, "{name}: {} free samples", free.len());
+        let y = least_squares_multipliers(&a, &r.values, &free);
+        for i in 0..r.values.len() {
+            let z: f64 = (0..a.len()).map(|c| a[c][i] * y[c]).sum();
+            let want = z.clamp(lo, hi);
+            assert!(
+                (r.values[i] - want).abs() <= 1e-6 * (1.0 + want.abs()),
+                "{name}: S[{i}] = {} but clip(Aᵀy) = {want}",
+                r.values[i]
+            );
+        }
+        // The bounds only add conditions: the unconstrained minimum norm is no longer.
+        let unconstrained = dual_newton(&a, &t, -inf, inf, threshold, 200);
+        assert!(
+            norm(&unconstrained.values) <= norm(&r.values) * (1.0 + 1e-12),
+            "{name}"
+        );
+    }
+}
+
+/// y minimising Σ over `free` of ((Aᵀy)ᵢ − Sᵢ)², by the normal equations (N×N, N = 3).
+fn least_squares_multipliers(a: &[Vec<f64>], s: &[f64], free: &[usize]) -> Vec<f64> {
+    let n = a.len();
+    let mut m = vec![vec![0.0; n + 1]; n];
+    for (r, row) in m.iter_mut().enumerate() {
+        for c in 0..n {
+            row[c] = free.iter().map(|&i| a[r][i] * a[c][i]).sum();
+        }
+        row[n] = free.iter().map(|&i| a[r][i] * s[i]).sum();
+    }
+    // Gaussian elimination with partial pivoting.
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))
+            .unwrap();
+        m.swap(k, p);
+        for i in k + 1..n {
+            let f = m[i][k] / m[k][k];
+            for j in k..=n {
+                m[i][j] -= f * m[k][j];
+            }
+        }
+    }
+    let mut y = vec![0.0; n];
+    for k in (0..n).rev() {
+        let s: f64 = (k + 1..n).map(|j| m[k][j] * y[j]).sum();
+        y[k] = (m[k][n] - s) / m[k][k];
+    }
+    y
+}
