@@ -89,6 +89,8 @@ fn the_slope_limit_is_the_mean_of_its_two_clamping_passes() {
     let within = [0.2, 0.6, 0.3, 0.1];
     assert_eq!(applied(&slope, &within, &g), within);
     assert_eq!(applied(&slope, &[7.0], &g), [7.0]);
+    // Two samples are the shortest spectrum with a step: F = (0, 0.5), B = (0.5, 1).
+    assert_eq!(applied(&slope, &[0.0, 1.0], &g), [0.25, 0.75]);
     assert_eq!(slope.bounds(), None);
 }
 
