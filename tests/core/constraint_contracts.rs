@@ -335,14 +335,17 @@ fn passes_by_hand(chain: &Chain, values: &mut [f64], grid: &WavelengthGrid) -> u
 fn a_chain_repeats_its_passes_until_every_link_holds_and_no_further() {
     let g = grid();
     // A band's zeros break the slope limit at its edges, so the pair needs many passes; the
-    // disjoint boxes can never both hold, so that chain makes all of its passes.
-    let s: Vec<f64> = (0..81)
+    // disjoint boxes can never both hold, so that chain makes all of its passes. The tolerance is
+    // relative to 1 + max |S|, so one spectrum is of order 1 and one of order 100.
+    let unit: Vec<f64> = (0..81)
         .map(|i| 0.5 + 0.45 * ((i * 37 % 81) as f64 / 81.0))
         .collect();
-    for (specs, many) in [
-        (vec!["slope:0.02", "band:420,680"], false),
-        (vec!["band:450,600", "slope:0.01", "nonneg"], false),
-        (vec!["box:0,0.4", "box:0.5,1"], true),
+    let large: Vec<f64> = unit.iter().map(|v| 100.0 * v).collect();
+    for (specs, s, many) in [
+        (vec!["slope:0.02", "band:420,680"], &unit, false),
+        (vec!["band:450,600", "slope:0.01", "nonneg"], &unit, false),
+        (vec!["slope:2", "band:420,680"], &large, false),
+        (vec!["box:0,0.4", "box:0.5,1"], &unit, true),
     ] {
         let chain = Chain::parse(&specs).unwrap();
         let mut by_chain = s.clone();
