@@ -209,6 +209,14 @@ fn dual_newton_finds_the_minimum_norm_spectrum_in_the_bounds() {
         ("reflectance:d65", [0.5, 0.5, 0.5], 0.0, 1.0),
         ("reflectance:d65", [0.8, 0.3, 0.1], 0.0, 1.0),
         ("reflectance:d65", [0.3, 0.35, 0.3], 0.2, 0.9),
+        ("reflectance:d65", [0.7, 0.1, 0.05], 0.0, 1.0),
+        ("reflectance:d65", [0.05, 0.05, 0.6], 0.0, 1.0),
+        ("reflectance:d65", [0.9, 0.8, 0.05], 0.0, 1.0),
+        ("reflectance:d65", [0.2, 0.6, 0.1], 0.0, 1.0),
+        ("reflectance:d65", [0.4, 0.45, 0.4], 0.3, 0.6),
+        ("emission", [0.01, 0.5, 0.0], 0.0, inf),
+        ("emission", [0.3, 0.0, 0.0], 0.0, inf),
+        ("emission", [0.0, 0.02, 0.5], 0.0, inf),
     ] {
         let a = srgb_matrix(mode);
         let threshold = 1e-10;
@@ -222,7 +230,10 @@ fn dual_newton_finds_the_minimum_norm_spectrum_in_the_bounds() {
             .collect();
         assert!(norm(&err) <= threshold, "{name}: residual {}", norm(&err));
         assert!((r.residual - norm(&err)).abs() <= 1e-15, "{name}");
-        assert!(r.iterations < 200, "{name}: {}", r.iterations);
+        // F(y) = A·clip(Aᵀy) − t is piecewise linear: once the active set is right, one Newton
+        // step lands on the zero. These take 0–4 iterations (the cycle needs hundreds of sweeps);
+        // a wrong Jacobian or line search loses that.
+        assert!(r.iterations <= 6, "{name}: {} iterations", r.iterations);
         assert!(r.values.iter().all(|&v| (lo..=hi).contains(&v)), "{name}");
         // Optimality: S = clip(Aᵀy, lo, hi) for the multipliers y that the free samples
         // determine. Solve for y by least squares over the free samples (Aᵀy = S there) and check
@@ -242,7 +253,10 @@ fn dual_newton_finds_the_minimum_norm_spectrum_in_the_bounds() {
             );
         }
         // The bounds only add conditions: the unconstrained minimum norm is no longer.
+        // Without bounds the start y₀ = (AAᵀ)⁻¹t is the answer, S = Aᵀy₀: no iteration.
         let unconstrained = dual_newton(&a, &t, -inf, inf, threshold, 200);
+        assert_eq!(unconstrained.iterations, 0, "{name}");
+        assert!(unconstrained.residual <= threshold, "{name}");
         assert!(
             norm(&unconstrained.values) <= norm(&r.values) * (1.0 + 1e-12),
             "{name}"

@@ -46,8 +46,6 @@ pub fn dual_newton(
     let tv = DVector::from_column_slice(t);
     let project =
         |y: &DVector<f64>| -> DVector<f64> { (am.transpose() * y).map(|v| v.clamp(lo, hi)) };
-    let dual =
-        |y: &DVector<f64>, s: &DVector<f64>| 0.5 * s.norm_squared() - y.dot(&(&am * s - &tv));
     let gram = &am * am.transpose();
     let mut y = gram
         .clone()
@@ -59,28 +57,21 @@ pub fn dual_newton(
     let mut iterations = 0;
     while f.norm() > threshold && iterations < max_iterations {
         iterations += 1;
-        let z = am.transpose() * &y;
-        let mut j = DMatrix::zeros(n, n);
-        for i in 0..l {
-            if z[i] > lo && z[i] < hi {
-                let col = am.column(i);
-                j += col * col.transpose();
-            }
-        }
+        let j = generalised_jacobian(&am, &(am.transpose() * &y), lo, hi);
         let mu = 1e-12 * gram.trace().max(f64::MIN_POSITIVE);
         let jr = &j + DMatrix::identity(n, n) * mu;
         let Some(delta) = jr.lu().solve(&(-&f)) else {
             break;
         };
         // Backtracking on the concave dual: accept when g rises by a fraction of the prediction.
-        let g0 = dual(&y, &s);
+        let g0 = dual_value(&am, &tv, &y, &s);
         let slope = -f.dot(&delta); // ∇g·Δ = −F·Δ
         let mut alpha = 1.0;
         let mut accepted = false;
         for _ in 0..40 {
             let y1 = &y + &delta * alpha;
             let s1 = project(&y1);
-            if dual(&y1, &s1) >= g0 + 1e-4 * alpha * slope.max(0.0) {
+            if dual_value(&am, &tv, &y1, &s1) >= g0 + 1e-4 * alpha * slope.max(0.0) {
                 y = y1;
                 s = s1;
                 accepted = true;
@@ -102,5 +93,64 @@ pub fn dual_newton(
         iterations,
         residual,
         converged: residual <= threshold,
+    }
+}
+
+/// The dual objective g(y) = ½‖S‖² − yᵀ(A·S − t), for S = S(y) = clip(Aᵀy, lo, hi) (module doc).
+fn dual_value(am: &DMatrix<f64>, tv: &DVector<f64>, y: &DVector<f64>, s: &DVector<f64>) -> f64 {
+    0.5 * s.norm_squared() - y.dot(&(am * s - tv))
+}
+
+/// J = A·D·Aᵀ = Σ aᵢaᵢᵀ over the samples i free at z = Aᵀy, i.e. strictly inside (lo, hi) (aᵢ is
+/// column i of A). A sample at a bound is clipped: S(y) does not move with y there.
+fn generalised_jacobian(am: &DMatrix<f64>, z: &DVector<f64>, lo: f64, hi: f64) -> DMatrix<f64> {
+    let n = am.nrows();
+    let mut j = DMatrix::zeros(n, n);
+    for (i, &zi) in z.iter().enumerate() {
+        if zi > lo && zi < hi {
+            let col = am.column(i);
+            j += col * col.transpose();
+        }
+    }
+    j
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Columns (1, 0), (0, 1), (1, 1).
+    fn a() -> DMatrix<f64> {
+        DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 1.0, 0.0, 1.0, 1.0])
+    }
+
+    #[test]
+    fn the_dual_is_half_the_squared_norm_less_the_multiplied_colour_error() {
+        // y = (0.5, −1): Aᵀy = (0.5, −1, −0.5), clipped to S ≥ 0: S = (0.5, 0, 0). A·S − t =
+        // (0.5, 0) − (1, 2) = (−0.5, −2), yᵀ of it = −0.25 + 2 = 1.75, ½‖S‖² = 0.125.
+        let (y, t) = (
+            DVector::from_vec(vec![0.5, -1.0]),
+            DVector::from_vec(vec![1.0, 2.0]),
+        );
+        let s = DVector::from_vec(vec![0.5, 0.0, 0.0]);
+        assert_eq!(dual_value(&a(), &t, &y, &s), 0.125 - 1.75);
+    }
+
+    #[test]
+    fn the_jacobian_sums_the_columns_strictly_inside_the_bounds() {
+        let z = DVector::from_vec(vec![0.5, 0.0, 2.0]);
+        // In [0, 1] only sample 0 is free (sample 1 sits on the lower bound, sample 2 above).
+        let j = generalised_jacobian(&a(), &z, 0.0, 1.0);
+        assert_eq!(j, DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]));
+        // Without an upper bound sample 2 is free too: (1, 0)(1, 0)ᵀ + (1, 1)(1, 1)ᵀ.
+        let j = generalised_jacobian(&a(), &z, 0.0, f64::INFINITY);
+        assert_eq!(j, DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 1.0, 1.0]));
+        // On the upper bound is not free either; a box that no sample reaches frees nothing.
+        let j = generalised_jacobian(&a(), &z, -1.0, 2.0);
+        assert_eq!(j, DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 1.0]));
+        assert_eq!(
+            generalised_jacobian(&a(), &z, 3.0, 4.0),
+            DMatrix::zeros(2, 2)
+        );
     }
 }
