@@ -81,9 +81,12 @@ fn srgb_matrix(mode: &str) -> Vec<Vec<f64>> {
     setup.system.response_matrix()
 }
 
+/// A bounded least-squares problem: its name, A (row-major), b, lo and hi.
+type Problem = (String, Vec<Vec<f64>>, Vec<f64>, f64, f64);
+
 /// Problems with known character: the sRGB curves with targets inside, on the edge of and outside
 /// each bound's reachable set, and random matrices of mixed sign.
-fn problems() -> Vec<(String, Vec<Vec<f64>>, Vec<f64>, f64, f64)> {
+fn problems() -> Vec<Problem> {
     let inf = f64::INFINITY;
     let mut out = Vec::new();
     let emission = srgb_matrix("emission");
@@ -280,10 +283,11 @@ fn least_squares_multipliers(a: &[Vec<f64>], s: &[f64], free: &[usize]) -> Vec<f
             .max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))
             .unwrap();
         m.swap(k, p);
-        for i in k + 1..n {
-            let f = m[i][k] / m[k][k];
-            for j in k..=n {
-                m[i][j] -= f * m[k][j];
+        let pivot = m[k].clone();
+        for row in m.iter_mut().skip(k + 1) {
+            let f = row[k] / pivot[k];
+            for (v, p) in row.iter_mut().zip(&pivot).skip(k) {
+                *v -= f * p;
             }
         }
     }
