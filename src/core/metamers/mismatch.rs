@@ -386,6 +386,28 @@ mod tests {
     }
 
     #[test]
+    fn the_swatch_clips_only_beyond_the_gamut_tolerance() {
+        // Linear 0.5 encodes to 0.7354 → code 188; the ends of the range are exact.
+        assert_eq!(display(LinearSrgb([0.0, 0.5, 1.0])), ([0, 188, 255], false));
+        // Within the tolerance of either end is rounding, not clipping.
+        let t = GAMUT_TOLERANCE;
+        assert_eq!(
+            display(LinearSrgb([-0.5 * t, 0.5, 1.0 + 0.5 * t])),
+            ([0, 188, 255], false)
+        );
+        // Beyond it, clipped, to the nearest end.
+        assert_eq!(
+            display(LinearSrgb([-2.0 * t, 0.5, 0.5])),
+            ([0, 188, 188], true)
+        );
+        assert_eq!(
+            display(LinearSrgb([0.5, 1.0 + 2.0 * t, 0.5])),
+            ([188, 255, 188], true)
+        );
+        assert_eq!(display(LinearSrgb([3.0, -1.0, 0.5])), ([255, 0, 188], true));
+    }
+
+    #[test]
     fn bad_inputs_are_errors() {
         let g = grid();
         let viewings = [Viewing::reference("srgb", &d65())];
