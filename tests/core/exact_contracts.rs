@@ -54,8 +54,8 @@ fn kkt_violation(
         }
         let w: f64 = (0..a.len()).map(|c| a[c][i] * r[c]).sum();
         // Unscaling the columns may leave a bound value an ulp off.
-        let at_lo = xi - lo <= 1e-12 * (1.0 + lo.abs());
-        let at_hi = hi - xi <= 1e-12 * (1.0 + hi.abs());
+        let at_lo = lo.is_finite() && xi - lo <= 1e-12 * (1.0 + lo.abs());
+        let at_hi = hi.is_finite() && hi - xi <= 1e-12 * (1.0 + hi.abs());
         let ok = match (at_lo, at_hi) {
             (true, _) => w <= tol,
             (_, true) => w >= -tol,
@@ -116,17 +116,20 @@ fn problems() -> Vec<Problem> {
         ));
     }
     let mut rng = Lcg(18);
-    for k in 0..24 {
+    for k in 0..36 {
         let (n, l) = (2 + k % 3, 5 + 3 * (k % 5));
         let a: Vec<Vec<f64>> = (0..n)
             .map(|_| (0..l).map(|_| rng.uniform(-1.0, 1.0)).collect())
             .collect();
         let b: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
-        let (lo, hi) = match k % 4 {
+        // Every kind of bound pair, including the ones no constraint spells (bvls is general).
+        let (lo, hi) = match k % 6 {
             0 => (0.0, inf),
             1 => (0.0, 1.0),
             2 => (-0.3, 0.4),
-            _ => (0.2, 0.25),
+            3 => (0.2, 0.25),
+            4 => (-inf, 0.1),
+            _ => (-inf, inf),
         };
         out.push((
             format!("random {k} ({n}×{l}) in [{lo}, {hi}]"),
