@@ -209,20 +209,57 @@ fn the_certificate_is_the_supporting_half_space_bound() {
 #[test]
 fn dual_newton_finds_the_minimum_norm_spectrum_in_the_bounds() {
     let inf = f64::INFINITY;
-    for (mode, t, lo, hi) in [
-        ("emission", [0.3, 0.2, 0.1], 0.0, inf),
-        ("emission", [0.05, 0.4, 0.02], 0.0, inf),
-        ("reflectance:d65", [0.5, 0.5, 0.5], 0.0, 1.0),
-        ("reflectance:d65", [0.8, 0.3, 0.1], 0.0, 1.0),
-        ("reflectance:d65", [0.3, 0.35, 0.3], 0.2, 0.9),
-        ("reflectance:d65", [0.7, 0.1, 0.05], 0.0, 1.0),
-        ("reflectance:d65", [0.05, 0.05, 0.6], 0.0, 1.0),
-        ("reflectance:d65", [0.9, 0.8, 0.05], 0.0, 1.0),
-        ("reflectance:d65", [0.2, 0.6, 0.1], 0.0, 1.0),
-        ("reflectance:d65", [0.4, 0.45, 0.4], 0.3, 0.6),
-        ("emission", [0.01, 0.5, 0.0], 0.0, inf),
-        ("emission", [0.3, 0.0, 0.0], 0.0, inf),
-        ("emission", [0.0, 0.02, 0.5], 0.0, inf),
+    // Near the object-colour solid's boundary: 99–99.9 % of the colour of a block reflectance
+    // (1 inside a band, 0 outside), where few samples are free and Newton needs more steps.
+    let reflectance = srgb_matrix("reflectance:d65");
+    let near_boundary = |lo_nm: f64, hi_nm: f64, f: f64| -> Vec<f64> {
+        let block: Vec<f64> = (0..81)
+            .map(|i| f64::from((lo_nm..=hi_nm).contains(&(380.0 + 5.0 * i as f64))))
+            .collect();
+        times(&reflectance, &block).iter().map(|v| v * f).collect()
+    };
+    for (mode, t, lo, hi, most) in [
+        ("emission", vec![0.3, 0.2, 0.1], 0.0, inf, 6),
+        ("emission", vec![0.05, 0.4, 0.02], 0.0, inf, 6),
+        ("reflectance:d65", vec![0.5, 0.5, 0.5], 0.0, 1.0, 6),
+        ("reflectance:d65", vec![0.8, 0.3, 0.1], 0.0, 1.0, 6),
+        ("reflectance:d65", vec![0.3, 0.35, 0.3], 0.2, 0.9, 6),
+        ("reflectance:d65", vec![0.7, 0.1, 0.05], 0.0, 1.0, 6),
+        ("reflectance:d65", vec![0.05, 0.05, 0.6], 0.0, 1.0, 6),
+        ("reflectance:d65", vec![0.9, 0.8, 0.05], 0.0, 1.0, 6),
+        ("reflectance:d65", vec![0.2, 0.6, 0.1], 0.0, 1.0, 6),
+        ("reflectance:d65", vec![0.4, 0.45, 0.4], 0.3, 0.6, 6),
+        ("emission", vec![0.01, 0.5, 0.0], 0.0, inf, 6),
+        ("emission", vec![0.3, 0.0, 0.0], 0.0, inf, 6),
+        ("emission", vec![0.0, 0.02, 0.5], 0.0, inf, 6),
+        (
+            "reflectance:d65",
+            near_boundary(500.0, 600.0, 0.99),
+            0.0,
+            1.0,
+            20,
+        ),
+        (
+            "reflectance:d65",
+            near_boundary(500.0, 600.0, 0.999),
+            0.0,
+            1.0,
+            20,
+        ),
+        (
+            "reflectance:d65",
+            near_boundary(450.0, 620.0, 0.995),
+            0.0,
+            1.0,
+            20,
+        ),
+        (
+            "reflectance:d65",
+            near_boundary(600.0, 780.0, 0.99),
+            0.0,
+            1.0,
+            20,
+        ),
     ] {
         let a = srgb_matrix(mode);
         let threshold = 1e-10;
@@ -237,9 +274,9 @@ fn dual_newton_finds_the_minimum_norm_spectrum_in_the_bounds() {
         assert!(norm(&err) <= threshold, "{name}: residual {}", norm(&err));
         assert!((r.residual - norm(&err)).abs() <= 1e-15, "{name}");
         // F(y) = A·clip(Aᵀy) − t is piecewise linear: once the active set is right, one Newton
-        // step lands on the zero. These take 0–4 iterations (the cycle needs hundreds of sweeps);
-        // a wrong Jacobian or line search loses that.
-        assert!(r.iterations <= 6, "{name}: {} iterations", r.iterations);
+        // step lands on the zero. These take 0–4 iterations, 6–14 near the boundary (the cycle
+        // needs hundreds of sweeps); a wrong Jacobian or line search loses that.
+        assert!(r.iterations <= most, "{name}: {} iterations", r.iterations);
         assert!(r.values.iter().all(|&v| (lo..=hi).contains(&v)), "{name}");
         // Optimality: S = clip(Aᵀy, lo, hi) for the multipliers y that the free samples
         // determine. Solve for y by least squares over the free samples (Aᵀy = S there) and check

@@ -63,25 +63,19 @@ pub fn dual_newton(
         let Some(delta) = jr.lu().solve(&(-&f)) else {
             break;
         };
-        // Backtracking on the concave dual: accept when g rises by a fraction of the prediction.
+        // Backtracking on the concave dual along Δ.
         let g0 = dual_value(&am, &tv, &y, &s);
         let slope = -f.dot(&delta); // ∇g·Δ = −F·Δ
-        let mut alpha = 1.0;
-        let mut accepted = false;
-        for _ in 0..40 {
+        let along = |alpha: f64| {
             let y1 = &y + &delta * alpha;
             let s1 = project(&y1);
-            if dual_value(&am, &tv, &y1, &s1) >= g0 + 1e-4 * alpha * slope.max(0.0) {
-                y = y1;
-                s = s1;
-                accepted = true;
-                break;
-            }
-            alpha *= 0.5;
-        }
-        if !accepted {
+            dual_value(&am, &tv, &y1, &s1)
+        };
+        let Some(alpha) = armijo_step(along, g0, slope) else {
             break;
-        }
+        };
+        y = &y + &delta * alpha;
+        s = project(&y);
         f = &am * &s - &tv;
         if !f.norm().is_finite() {
             break;
@@ -99,6 +93,21 @@ pub fn dual_newton(
 /// The dual objective g(y) = ½‖S‖² − yᵀ(A·S − t), for S = S(y) = clip(Aᵀy, lo, hi) (module doc).
 fn dual_value(am: &DMatrix<f64>, tv: &DVector<f64>, y: &DVector<f64>, s: &DVector<f64>) -> f64 {
     0.5 * s.norm_squared() - y.dot(&(am * s - tv))
+}
+
+/// The Armijo rule on a function to maximise: the first α of 1, ½, ¼, … (40 tries) with
+/// g(α) ≥ g₀ + c·α·max(slope, 0), c = 10⁻⁴, where `slope` is the predicted rise per unit α
+/// (∇g·Δ) and `g(α)` the objective a fraction α along the step. `None` when no try rises enough.
+fn armijo_step(g: impl Fn(f64) -> f64, g0: f64, slope: f64) -> Option<f64> {
+    const SUFFICIENT: f64 = 1e-4;
+    let mut alpha = 1.0;
+    for _ in 0..40 {
+        if g(alpha) >= g0 + SUFFICIENT * alpha * slope.max(0.0) {
+            return Some(alpha);
+        }
+        alpha *= 0.5;
+    }
+    None
 }
 
 /// J = A·D·Aᵀ = Σ aᵢaᵢᵀ over the samples i free at z = Aᵀy, i.e. strictly inside (lo, hi) (aᵢ is
@@ -134,6 +143,32 @@ mod tests {
         );
         let s = DVector::from_vec(vec![0.5, 0.0, 0.0]);
         assert_eq!(dual_value(&a(), &t, &y, &s), 0.125 - 1.75);
+    }
+
+    #[test]
+    fn the_armijo_rule_takes_the_first_halving_that_rises_enough() {
+        // g(y) = −(y − 1)² from y = 0 (g₀ = −1, g′ = 2). A step Δ = 2 lands on g = −1 again: no
+        // rise, so it halves to the maximum, α = ½.
+        assert_eq!(
+            armijo_step(|a| -(2.0 * a - 1.0).powi(2), -1.0, 4.0),
+            Some(0.5)
+        );
+        // Δ = 10 overshoots far: α = 1, ½, ¼ fall below g₀; α = ⅛ gives y = 1.25, g = −1/16.
+        assert_eq!(
+            armijo_step(|a| -(10.0 * a - 1.0).powi(2), -1.0, 20.0),
+            Some(0.125)
+        );
+        // A rise must be a fraction 10⁻⁴ of the prediction: g = g₀ + 0.5·10⁻⁴·α·slope falls
+        // short at every α; at 2·10⁻⁴ it is accepted at once.
+        assert_eq!(armijo_step(|a| 0.5e-4 * a * 8.0, 0.0, 8.0), None);
+        assert_eq!(armijo_step(|a| 2e-4 * a * 8.0, 0.0, 8.0), Some(1.0));
+        // No predicted rise (slope ≤ 0): not falling is enough.
+        assert_eq!(armijo_step(|_| 3.0, 3.0, -1.0), Some(1.0));
+        // A function that rises only very near 0 is found after many halvings (2⁻³⁷ < 10⁻¹¹);
+        // one that never rises gives no step.
+        let tiny = armijo_step(|a| if a < 1e-11 { 1.0 } else { -1.0 }, 0.0, 0.0);
+        assert_eq!(tiny, Some(0.5f64.powi(37)));
+        assert_eq!(armijo_step(|a| -a, 0.0, 1.0), None);
     }
 
     #[test]
