@@ -10,7 +10,9 @@
 
 use metamer::core::solve::bvls::{bvls, distance_lower_bound};
 use metamer::core::solve::dual_newton::dual_newton;
-use metamer::core::solve::Settings;
+use metamer::core::solve::cycle::Finish;
+use metamer::core::solve::{reconstruct, Settings, Status};
+use metamer::core::spectra::Target;
 
 /// A small deterministic generator (Knuth's MMIX LCG), so that the cases are the same every run.
 struct Lcg(u64);
@@ -337,4 +339,61 @@ fn least_squares_multipliers(a: &[Vec<f64>], s: &[f64], free: &[usize]) -> Vec<f
         y[k] = (m[k][n] - s) / m[k][k];
     }
     y
+}
+
+/// `newton` with S ≥ 0 in emission, with the given tolerances.
+fn newton_setup(eps: Option<f64>, rel_eps: Option<f64>) -> metamer::core::solve::Setup {
+    Settings {
+        solver: "newton".into(),
+        eps,
+        rel_eps,
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap()
+}
+
+#[test]
+fn newton_finishes_a_reachable_colour_itself_with_the_minimum_norm_spectrum() {
+    // The fallback to bounded least squares is for targets that dual Newton cannot finish; a
+    // reachable colour is finished by Newton, aiming below the threshold, and its spectrum is
+    // the minimum-norm one, not the sparse one that bounded least squares finds.
+    let setup = newton_setup(None, Some(1e-6));
+    let a = srgb_matrix("emission");
+    for t in [[0.3, 0.0, 0.0], [0.05, 0.4, 0.02], [0.3, 0.2, 0.1]] {
+        let s = reconstruct(&Target(t.to_vec()), &setup).unwrap();
+        assert_eq!(s.status, Status::Converged, "{t:?}");
+        assert!(s.reachability.is_none(), "{t:?}: fell back to bounded least squares");
+        assert_eq!(s.finish, Finish::Solver);
+        let direct = dual_newton(&a, &t, 0.0, f64::INFINITY, 0.5 * s.threshold, 100);
+        assert_eq!(s.values, direct.values, "{t:?}");
+        assert_eq!(s.steps, direct.iterations, "{t:?}");
+    }
+}
+
+#[test]
+fn an_absolute_tolerance_scales_with_an_extreme_target() {
+    // A target of 1e200 is solved divided by a power of two, and an absolute ε with it. The
+    // colour needs Newton steps (pure red under S ≥ 0), so an ε left unscaled (10¹⁹¹ against a
+    // target of order 1) would stop at the start and leave the colour off.
+    for scale in [1e200, 1e-200] {
+        let t = Target(vec![0.3 * scale, 0.0, 0.0]);
+        let eps = 1e-9 * t.norm();
+        let s = reconstruct(&t, &newton_setup(Some(eps), None)).unwrap();
+        assert_eq!(s.threshold, eps);
+        assert_eq!(s.status, Status::Converged, "{scale:e}: {:?}", s.status);
+        assert!(s.residual <= eps, "{scale:e}: {} > {eps}", s.residual);
+    }
+}
+
+#[test]
+fn settings_saved_before_the_fallback_existed_keep_it_on() {
+    // Sessions written before `fallback` and `dual_basis` were fields read them as their defaults.
+    let mut json = serde_json::to_value(Settings::default()).unwrap();
+    let map = json.as_object_mut().unwrap();
+    assert!(map.remove("fallback").is_some() && map.remove("dual_basis").is_some());
+    let read: Settings = serde_json::from_value(json).unwrap();
+    assert!(read.fallback);
+    assert!(!read.dual_basis);
+    assert_eq!(read, Settings::default());
 }
