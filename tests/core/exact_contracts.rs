@@ -9,8 +9,8 @@
 //! lower bound on the distance, equal to it at the nearest point.
 
 use metamer::core::solve::bvls::{bvls, distance_lower_bound};
-use metamer::core::solve::dual_newton::dual_newton;
 use metamer::core::solve::cycle::Finish;
+use metamer::core::solve::dual_newton::dual_newton;
 use metamer::core::solve::{reconstruct, Settings, Status};
 use metamer::core::spectra::Target;
 
@@ -363,7 +363,10 @@ fn newton_finishes_a_reachable_colour_itself_with_the_minimum_norm_spectrum() {
     for t in [[0.3, 0.0, 0.0], [0.05, 0.4, 0.02], [0.3, 0.2, 0.1]] {
         let s = reconstruct(&Target(t.to_vec()), &setup).unwrap();
         assert_eq!(s.status, Status::Converged, "{t:?}");
-        assert!(s.reachability.is_none(), "{t:?}: fell back to bounded least squares");
+        assert!(
+            s.reachability.is_none(),
+            "{t:?}: fell back to bounded least squares"
+        );
         assert_eq!(s.finish, Finish::Solver);
         let direct = dual_newton(&a, &t, 0.0, f64::INFINITY, 0.5 * s.threshold, 100);
         assert_eq!(s.values, direct.values, "{t:?}");
@@ -396,4 +399,25 @@ fn settings_saved_before_the_fallback_existed_keep_it_on() {
     assert!(read.fallback);
     assert!(!read.dual_basis);
     assert_eq!(read, Settings::default());
+}
+
+#[test]
+fn an_unreachable_colour_falls_back_and_counts_both_methods_steps() {
+    // Negative green is outside the cone of S ≥ 0: Newton cannot finish, bounded least squares
+    // gives the nearest reachable colour and proves the distance.
+    let setup = newton_setup(None, Some(1e-6));
+    let a = srgb_matrix("emission");
+    let t = [0.4, -0.1, 0.2];
+    let s = reconstruct(&Target(t.to_vec()), &setup).unwrap();
+    assert_eq!(s.status, Status::Infeasible);
+    assert_eq!(s.finish, Finish::NearestReachable);
+    let direct_newton = dual_newton(&a, &t, 0.0, f64::INFINITY, 0.5 * s.threshold, 100);
+    let direct_bvls = bvls(&a, &t, 0.0, f64::INFINITY);
+    assert!(!direct_newton.converged);
+    assert_eq!(s.values, direct_bvls.x);
+    assert_eq!(s.steps, direct_newton.iterations + direct_bvls.iterations);
+    assert!(direct_newton.iterations > 0 && direct_bvls.iterations > 0);
+    let r = s.reachability.as_ref().unwrap();
+    assert_eq!(r.distance, direct_bvls.distance);
+    assert!(r.proves_unreachable(s.threshold));
 }
