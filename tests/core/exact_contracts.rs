@@ -421,3 +421,29 @@ fn an_unreachable_colour_falls_back_and_counts_both_methods_steps() {
     assert_eq!(r.distance, direct_bvls.distance);
     assert!(r.proves_unreachable(s.threshold));
 }
+
+#[test]
+fn a_reachable_colour_newton_cannot_finish_is_reached_by_the_fallback() {
+    // The colour of a 380 nm line: on the spectral locus, where the curves are tiny and nearly
+    // parallel and dual Newton stalls. Bounded least squares reaches it; it is not "nearest
+    // reachable", it is the colour.
+    let setup = newton_setup(None, Some(1e-6));
+    let a = srgb_matrix("emission");
+    let mut line = vec![0.0; 81];
+    line[0] = 1.0;
+    let t = times(&a, &line);
+    let s = reconstruct(&Target(t.clone()), &setup).unwrap();
+    let direct = dual_newton(&a, &t, 0.0, f64::INFINITY, 0.5 * s.threshold, 100);
+    assert!(
+        !direct.converged,
+        "Newton finished; the fallback is not exercised"
+    );
+    assert_eq!(s.status, Status::Converged);
+    assert_eq!(s.finish, Finish::Solver);
+    let r = s
+        .reachability
+        .as_ref()
+        .expect("the fallback decides reachability");
+    assert!(!r.proves_unreachable(s.threshold));
+    assert!(s.residual <= s.threshold);
+}

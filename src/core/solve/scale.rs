@@ -24,7 +24,8 @@ pub const NORMAL_EXPONENT: i32 = 100;
 /// already (or black, or not finite: those are the callers' errors to report).
 pub fn scale_of(target: &Target) -> Option<f64> {
     let m = max_abs(&target.0);
-    if m == 0.0 || !m.is_finite() {
+    // (`max` skips a NaN, so the components are checked one by one.)
+    if m == 0.0 || target.0.iter().any(|v| !v.is_finite()) {
         return None;
     }
     let e = m.log2().floor() as i32;
@@ -98,4 +99,38 @@ pub fn unscale(
         threshold,
         ..solution
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_a_target_beyond_two_to_the_hundred_is_scaled() {
+        let of = |m: f64| scale_of(&Target(vec![0.25 * m, -m, 0.0]));
+        // The largest |component| decides; 2^±100 itself is in range.
+        assert_eq!(of(2f64.powi(100)), None);
+        assert_eq!(of(2f64.powi(-100)), None);
+        assert_eq!(of(1.5 * 2f64.powi(100)), None);
+        // Just beyond: s = 2^⌊log₂ max|tᵢ|⌋, so t/s has its largest component in [1, 2).
+        assert_eq!(of(2f64.powi(101)), Some(2f64.powi(101)));
+        assert_eq!(of(0.75 * 2f64.powi(-100)), Some(2f64.powi(-101)));
+        assert_eq!(of(1e300), Some(2f64.powi(996)));
+        // Black and non-finite targets are the callers' to refuse.
+        assert_eq!(of(0.0), None);
+        assert_eq!(scale_of(&Target(vec![f64::NAN, 1e300])), None);
+        assert_eq!(scale_of(&Target(vec![f64::INFINITY])), None);
+    }
+
+    #[test]
+    fn the_absolute_tolerance_is_divided_by_the_scale() {
+        let mut settings = SolverSettings::default();
+        settings.tolerance.abs = Some(3.0);
+        let scaled = scaled_settings(&settings, 0.25);
+        assert_eq!(scaled.tolerance.abs, Some(12.0));
+        assert_eq!(scaled.tolerance.rel, settings.tolerance.rel);
+        assert_eq!(scaled.max_steps, settings.max_steps);
+        settings.tolerance.abs = None;
+        assert_eq!(scaled_settings(&settings, 0.25).tolerance.abs, None);
+    }
 }
