@@ -87,3 +87,56 @@ fn a_step_by_step_run_refuses_an_extreme_target_instead_of_claiming_it() {
         .to_string();
     assert!(err.contains("1e200"), "{err}");
 }
+
+#[test]
+fn an_extreme_target_is_the_same_problem_as_its_scaled_copy_bit_for_bit() {
+    // t and t/s with s a power of two are the same problem: the spectrum, the nearest reachable
+    // colour and spectrum, the distance and its proven bound all scale by s exactly.
+    use metamer::core::solve::scale::scale_of;
+    for solver in ["cycle", "newton"] {
+        let setup = settings(&["box:0,1"], "reflectance:d65", solver)
+            .prepare()
+            .unwrap();
+        for big in [1e200, 1e-200] {
+            // Far beyond the object-colour solid at 1e200 (infeasible, with a certificate), deep
+            // inside it at 1e-200 (converged).
+            let t = Target(vec![1.5 * big, 0.2 * big, 0.1 * big]);
+            let s = scale_of(&t).expect("out of the normal range");
+            let small = Target(t.0.iter().map(|v| v / s).collect());
+            // The same problem divided by s: the box divided too, [0, 1/s] (1/s prints exactly).
+            let scaled_box = format!("box:0,{}", 1.0 / s);
+            let scaled_setup = settings(&[&scaled_box], "reflectance:d65", solver)
+                .prepare()
+                .unwrap();
+            let a = reconstruct(&t, &setup).unwrap();
+            let b = reconstruct(&small, &scaled_setup).unwrap();
+            let what = format!("{solver} {big:e}");
+            assert_eq!(a.status, b.status, "{what}");
+            let want = if big > 1.0 {
+                Status::Infeasible
+            } else {
+                Status::Converged
+            };
+            assert_eq!(a.status, want, "{what}");
+            let times_s = |v: &[f64]| v.iter().map(|x| x * s).collect::<Vec<f64>>();
+            assert_eq!(a.values, times_s(&b.values), "{what}");
+            assert_eq!(a.steps, b.steps, "{what}");
+            assert_eq!(a.reachability.is_some(), b.reachability.is_some(), "{what}");
+            let (Some(ra), Some(rb)) = (a.reachability, b.reachability) else {
+                assert!(
+                    big < 1.0,
+                    "{what}: an infeasible target without its reachability"
+                );
+                continue;
+            };
+            assert_eq!(ra.nearest, times_s(&rb.nearest), "{what}");
+            assert_eq!(ra.spectrum, times_s(&rb.spectrum), "{what}");
+            assert_eq!(ra.distance, rb.distance * s, "{what}");
+            assert_eq!(
+                ra.distance_lower_bound,
+                rb.distance_lower_bound * s,
+                "{what}"
+            );
+        }
+    }
+}

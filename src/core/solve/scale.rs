@@ -12,7 +12,7 @@
 //! A spectrum that overflows f64 when multiplied back is refused ([`Error::Unrepresentable`]).
 
 use crate::core::error::{Error, Result};
-use crate::core::solve::outcome::{Solution, Status};
+use crate::core::solve::outcome::Solution;
 use crate::core::solve::settings::SolverSettings;
 use crate::core::solve::system::{Reachability, System};
 use crate::core::spectra::space::{Achieved, Target};
@@ -83,9 +83,7 @@ pub fn unscale(
             magnitude: max_abs(&target.0),
         });
     }
-    if solution.status == Status::Converged && residual > threshold {
-        solution.status = Status::Stalled;
-    }
+    solution.status = solution.status.checked(residual, threshold);
     solution.reachability = solution.reachability.map(|r| Reachability {
         nearest: r.nearest.iter().map(|v| v * s).collect(),
         distance: r.distance * s,
