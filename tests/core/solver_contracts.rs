@@ -435,3 +435,19 @@ fn reachability_is_decided_under_every_plain_bound_and_only_there() {
     let sol = free.system.solve(&target, &free.solver).unwrap();
     assert_eq!(sol.status, Status::Converged);
 }
+
+#[test]
+fn a_system_on_another_grid_reports_that_grid() {
+    let grid = WavelengthGrid::new(400.0, 10.0, 31).unwrap();
+    let setup = Settings {
+        grid,
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    assert_eq!(*setup.system.grid(), grid);
+    assert_eq!((setup.system.samples(), setup.system.channels()), (31, 3));
+    let s = reconstruct(&Target(vec![0.3, 0.2, 0.1]), &setup).unwrap();
+    assert_eq!(s.values.len(), 31);
+    assert_eq!(s.status, Status::Converged);
+}
