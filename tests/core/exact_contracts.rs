@@ -447,3 +447,15 @@ fn a_reachable_colour_newton_cannot_finish_is_reached_by_the_fallback() {
     assert!(!r.proves_unreachable(s.threshold));
     assert!(s.residual <= s.threshold);
 }
+
+#[test]
+fn dual_newton_makes_at_most_its_cap_of_iterations() {
+    // An unreachable colour never converges, so the cap ends the run exactly there.
+    let a = srgb_matrix("emission");
+    let t = [0.4, -0.1, 0.2];
+    for cap in [0, 1, 5] {
+        let r = dual_newton(&a, &t, 0.0, f64::INFINITY, 1e-10, cap);
+        assert_eq!(r.iterations, cap);
+        assert!(!r.converged);
+    }
+}
