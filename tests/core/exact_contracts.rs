@@ -220,7 +220,7 @@ fn dual_newton_finds_the_minimum_norm_spectrum_in_the_bounds() {
             .collect();
         times(&reflectance, &block).iter().map(|v| v * f).collect()
     };
-    for (mode, t, lo, hi, most) in [
+    let mut cases = vec![
         ("emission", vec![0.3, 0.2, 0.1], 0.0, inf, 6),
         ("emission", vec![0.05, 0.4, 0.02], 0.0, inf, 6),
         ("reflectance:d65", vec![0.5, 0.5, 0.5], 0.0, 1.0, 6),
@@ -234,35 +234,22 @@ fn dual_newton_finds_the_minimum_norm_spectrum_in_the_bounds() {
         ("emission", vec![0.01, 0.5, 0.0], 0.0, inf, 6),
         ("emission", vec![0.3, 0.0, 0.0], 0.0, inf, 6),
         ("emission", vec![0.0, 0.02, 0.5], 0.0, inf, 6),
-        (
-            "reflectance:d65",
-            near_boundary(500.0, 600.0, 0.99),
-            0.0,
-            1.0,
-            20,
-        ),
-        (
-            "reflectance:d65",
-            near_boundary(500.0, 600.0, 0.999),
-            0.0,
-            1.0,
-            20,
-        ),
-        (
-            "reflectance:d65",
-            near_boundary(450.0, 620.0, 0.995),
-            0.0,
-            1.0,
-            20,
-        ),
-        (
-            "reflectance:d65",
-            near_boundary(600.0, 780.0, 0.99),
-            0.0,
-            1.0,
-            20,
-        ),
+    ];
+    for (lo_nm, hi_nm, f) in [
+        (500.0, 600.0, 0.99),
+        (500.0, 600.0, 0.999),
+        (450.0, 620.0, 0.995),
+        (600.0, 780.0, 0.99),
     ] {
+        cases.push((
+            "reflectance:d65",
+            near_boundary(lo_nm, hi_nm, f),
+            0.0,
+            1.0,
+            20,
+        ));
+    }
+    for (mode, t, lo, hi, most) in cases {
         let a = srgb_matrix(mode);
         let threshold = 1e-10;
         let r = dual_newton(&a, &t, lo, hi, threshold, 200);
