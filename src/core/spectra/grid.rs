@@ -236,4 +236,80 @@ mod tests {
         assert_eq!(g.nearest_index(378.0), Some(0));
         assert_eq!(g.nearest_index(300.0), None);
     }
+
+    /// The grid's reach is half a step beyond each end, both ends included (378.5 nm and
+    /// 782.5 nm on the paper's grid; the top one rounds up to 81 and is held at the last sample).
+    #[test]
+    fn nearest_index_reaches_half_a_step_past_each_end() {
+        let g = WavelengthGrid::default();
+        assert_eq!(g.nearest_index(377.5), Some(0));
+        assert_eq!(g.nearest_index(377.4), None);
+        assert_eq!(g.nearest_index(782.5), Some(80));
+        assert_eq!(g.nearest_index(782.6), None);
+        assert_eq!(g.nearest_index(780.0), Some(80));
+        assert_eq!(g.nearest_index(f64::NAN), None);
+        // On a grid that does not start at 0 and has another step: (nm − start) / step.
+        let g = WavelengthGrid::new(400.0, 10.0, 31).unwrap();
+        assert_eq!(g.nearest_index(544.0), Some(14));
+        assert_eq!(g.nearest_index(546.0), Some(15));
+    }
+
+    /// Wavelengths are start + i·step, on a grid other than the default (so that neither the
+    /// start nor the step could be a constant).
+    #[test]
+    fn wavelengths_are_start_plus_i_steps() {
+        let g = WavelengthGrid::new(400.0, 10.0, 31).unwrap();
+        assert_eq!((g.start_nm(), g.step_nm(), g.len()), (400.0, 10.0, 31));
+        assert!(!g.is_empty());
+        assert_eq!(g.wavelength_nm(7), 470.0);
+        assert_eq!(g.end_nm(), 700.0);
+        let all = g.wavelengths_nm();
+        assert_eq!(all.len(), 31);
+        assert_eq!((all[0], all[30]), (400.0, 700.0));
+        let r = WavelengthGrid::from_range(400.0, 700.0, 10.0).unwrap();
+        assert_eq!(r, g);
+    }
+
+    /// Each check of `new` and `from_range` refuses exactly what its doc says, and no more:
+    /// a start of 0 nm, a single step and a range off by 1e-12 of a step are accepted.
+    #[test]
+    fn grid_limits_are_exact() {
+        assert!(WavelengthGrid::new(0.0, 5.0, 2).is_ok());
+        assert!(WavelengthGrid::new(-1.0, 5.0, 81).is_err());
+        assert!(WavelengthGrid::new(f64::INFINITY, 5.0, 81).is_err());
+        assert!(WavelengthGrid::new(f64::NAN, 5.0, 81).is_err());
+        assert!(WavelengthGrid::new(380.0, -5.0, 81).is_err());
+        assert!(WavelengthGrid::new(380.0, f64::INFINITY, 81).is_err());
+        assert!(WavelengthGrid::new(380.0, 5.0, 0).is_err());
+        assert_eq!(
+            WavelengthGrid::from_range(380.0, 385.0, 5.0).unwrap().len(),
+            2
+        );
+        assert!(WavelengthGrid::from_range(380.0, 380.0, 5.0).is_err());
+        assert!(WavelengthGrid::from_range(780.0, 380.0, 5.0).is_err());
+        assert_eq!(
+            WavelengthGrid::from_range(380.0, 780.0 + 5e-12, 5.0)
+                .unwrap()
+                .len(),
+            81
+        );
+        assert!(WavelengthGrid::from_range(380.0, 780.0 + 5e-8, 5.0).is_err());
+        assert!(WavelengthGrid::from_range(380.0, 780.0, 0.0).is_err());
+    }
+
+    /// The rule Σᵢ aᵢ·bᵢ·Δλ against the sum written out, for every length from 1 to 13 (every
+    /// remainder of the chunks of four) and values whose sum would show any sign or index slip.
+    #[test]
+    fn integrate_is_the_plain_sum_for_every_remainder() {
+        for l in 1usize..=13 {
+            let a: Vec<f64> = (0..l).map(|i| (i as f64 + 1.0) * 0.5).collect();
+            let b: Vec<f64> = (0..l).map(|i| 3.0 - (i * i) as f64 * 0.25).collect();
+            let plain: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum::<f64>() * 5.0;
+            let got = integrate(&a, &b, 5.0);
+            assert!(
+                (got - plain).abs() <= 1e-12 * plain.abs().max(1.0),
+                "L = {l}: {got} vs {plain}"
+            );
+        }
+    }
 }
