@@ -158,6 +158,53 @@ mod tests {
         }
     }
 
+    /// xyY is (X/Σ, Y/Σ, Y) and back, exactly on binary fractions; black (and y = 0) is black,
+    /// not 0/0.
+    #[test]
+    fn xyy_is_the_ratio_form_and_black_is_black() {
+        assert_eq!(Xyz([0.25, 0.5, 0.25]).to_xyy(), XyY([0.25, 0.5, 0.5]));
+        assert_eq!(XyY([0.25, 0.5, 0.5]).to_xyz(), Xyz([0.25, 0.5, 0.25]));
+        assert_eq!(Xyz([0.0; 3]).to_xyy(), XyY([0.0; 3]));
+        assert_eq!(XyY([0.3, 0.0, 0.5]).to_xyz(), Xyz([0.0; 3]));
+    }
+
+    /// CIELAB against CIE 15's other statement of the same function, with κ = 24389/27 and
+    /// ε = 216/24389: f(t) = ∛t above ε and (κ·t + 16)/116 below, on ratios in both branches
+    /// (and each channel's ratio different, so a swapped channel shows).
+    #[test]
+    fn lab_is_cie_15_in_both_branches() {
+        let kappa = 24389.0 / 27.0;
+        let eps = 216.0 / 24389.0;
+        let f = |t: f64| {
+            if t > eps {
+                t.cbrt()
+            } else {
+                (kappa * t + 16.0) / 116.0
+            }
+        };
+        let white = Xyz([0.95047, 1.0, 1.08883]);
+        let ratios = [0.0, 0.001, 0.008, 0.0089, 0.2, 0.5, 1.0, 1.3];
+        for (i, &rx) in ratios.iter().enumerate() {
+            let ry = ratios[(i + 3) % ratios.len()];
+            let rz = ratios[(i + 5) % ratios.len()];
+            let c = Xyz([rx * white.0[0], ry * white.0[1], rz * white.0[2]]);
+            let want = [
+                116.0 * f(ry) - 16.0,
+                500.0 * (f(rx) - f(ry)),
+                200.0 * (f(ry) - f(rz)),
+            ];
+            let got = c.to_lab(white).0;
+            for k in 0..3 {
+                assert!(
+                    (got[k] - want[k]).abs() < 1e-12,
+                    "ratios ({rx}, {ry}, {rz}), component {k}: {} vs {}",
+                    got[k],
+                    want[k]
+                );
+            }
+        }
+    }
+
     #[test]
     fn white_is_l100_and_neutral() {
         let w = Xyz([0.95047, 1.0, 1.08883]);
