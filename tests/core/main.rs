@@ -15,6 +15,7 @@ mod image_work;
 mod loader_mutations;
 mod min_norm;
 mod out_of_gamut;
+mod pixel_contracts;
 mod reference_clarabel;
 mod reflectance_white;
 mod scene;

@@ -264,9 +264,13 @@ impl PixelRect {
             && other.y + other.height <= self.y + self.height
     }
 
-    /// Whether the two rectangles share a pixel.
+    /// Whether the two rectangles share a pixel (an empty rectangle shares none).
     pub fn overlaps(&self, other: &PixelRect) -> bool {
-        other.x < self.x + self.width
+        self.width > 0
+            && self.height > 0
+            && other.width > 0
+            && other.height > 0
+            && other.x < self.x + self.width
             && self.x < other.x + other.width
             && other.y < self.y + self.height
             && self.y < other.y + other.height
