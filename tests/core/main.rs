@@ -6,6 +6,7 @@ mod constraints;
 mod csv_files;
 mod cube_export;
 mod delta_e;
+mod engine_contracts;
 mod envelope;
 mod errors;
 mod exact_contracts;
