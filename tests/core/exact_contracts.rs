@@ -175,6 +175,65 @@ fn bounded_least_squares_meets_the_kkt_conditions() {
     }
 }
 
+/// The problem is homogeneous: scaling b and both bounds by s scales x and the distance by s.
+/// With s a power of two the arithmetic scales exactly, so only the method's own tolerances (which
+/// must scale with ‖b‖, not against it) could tell s = 2⁻⁴⁰ or 2⁴⁰ from 1.
+#[test]
+fn bounded_least_squares_scales_with_its_target() {
+    for (name, a, b, lo, hi) in problems() {
+        let base = bvls(&a, &b, lo, hi);
+        for s in [2f64.powi(-40), 2f64.powi(40)] {
+            let sb: Vec<f64> = b.iter().map(|v| v * s).collect();
+            let r = bvls(&a, &sb, lo * s, hi * s);
+            assert!(r.optimal, "{name} × {s:e}: not optimal ({r:?})");
+            assert!(
+                (r.distance - s * base.distance).abs() <= 1e-9 * s * (1.0 + base.distance),
+                "{name} × {s:e}: {} vs {}",
+                r.distance,
+                s * base.distance
+            );
+            for (n, m) in r.nearest.iter().zip(&base.nearest) {
+                assert!(
+                    (n - s * m).abs() <= 1e-9 * s * (1.0 + norm(&b)),
+                    "{name} × {s:e}"
+                );
+            }
+        }
+    }
+}
+
+/// A sample no channel sees (a zero column of A) adds no colour: its value is the bound nearest
+/// 0 (0 itself when the bounds allow it), and the others solve the problem without it.
+#[test]
+fn a_sample_no_channel_sees_sits_at_the_bound_nearest_zero() {
+    let inf = f64::INFINITY;
+    let a = vec![vec![1.0, 0.0, 0.5, 0.2], vec![0.3, 0.0, 1.0, 0.1]];
+    let without = vec![vec![1.0, 0.5, 0.2], vec![0.3, 1.0, 0.1]];
+    for (lo, hi) in [
+        (-inf, inf),
+        (0.0, inf),
+        (0.2, 1.0),
+        (-inf, -0.1),
+        (-1.0, 1.0),
+    ] {
+        for b in [[0.4, 0.6], [3.0, -1.0]] {
+            let r = bvls(&a, &b, lo, hi);
+            let other = bvls(&without, &b, lo, hi);
+            assert!(r.optimal, "[{lo}, {hi}], b = {b:?}: {r:?}");
+            assert_eq!(r.x[1], 0.0f64.clamp(lo, hi), "[{lo}, {hi}], b = {b:?}");
+            assert!(
+                (r.distance - other.distance).abs() <= 1e-12 * (1.0 + other.distance),
+                "[{lo}, {hi}], b = {b:?}: {} vs {}",
+                r.distance,
+                other.distance
+            );
+            if let Some(why) = kkt_violation(&a, &b, &r.x, lo, hi, 1e-12) {
+                panic!("[{lo}, {hi}], b = {b:?}: {why}");
+            }
+        }
+    }
+}
+
 #[test]
 fn the_certificate_is_the_supporting_half_space_bound() {
     // Two samples in [0, 1] seen by one channel each: R is the unit square. From p = (1, 1) toward
