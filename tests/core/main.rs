@@ -20,6 +20,7 @@ mod pixel_contracts;
 mod reference_clarabel;
 mod reflectance_white;
 mod scene;
+mod slice_contracts;
 mod solver_contracts;
 mod stress;
 mod targets;

@@ -1,0 +1,186 @@
+//! The slice export's rules, each at its boundary: which wavelengths and bit depths it takes, the
+//! palette budget, a given full scale, invalid pixels named in order, and progress.
+
+use super::image_export::{control, fresh_dir, setup_with};
+use metamer::core::error::Error;
+use metamer::core::export::slice_png::{
+    check_wavelengths, palette_budget, slice_file_name, write_slice_pngs, Depth,
+};
+use metamer::core::image::linear::{LinearImage, PixelData};
+use metamer::core::image::synthetic::photo_like;
+use metamer::core::solve::Control;
+use std::sync::atomic::AtomicBool;
+use std::sync::Mutex;
+
+/// Both ends of the grid are slices; a hair beyond either is not, nor NaN, nor nothing, nor one
+/// wavelength twice (550 and 550.0 name the same file). Each error names the wavelength.
+#[test]
+fn wavelengths_must_lie_on_the_grid_once_each() {
+    let setup = setup_with(&["nonneg"], None);
+    assert!(check_wavelengths(&setup, &[380.0, 552.5, 780.0]).is_ok());
+    for bad in [379.99, 780.01, f64::NAN, f64::INFINITY] {
+        let e = check_wavelengths(&setup, &[550.0, bad]).unwrap_err();
+        assert!(matches!(e, Error::BadArgument(_)), "{bad}: {e}");
+        assert!(e.to_string().contains(&format!("{bad} nm")), "{e}");
+        assert!(e.to_string().contains("380–780 nm"), "{e}");
+    }
+    let e = check_wavelengths(&setup, &[550.0, 600.0, 550.0]).unwrap_err();
+    assert!(e.to_string().contains("550 nm is given twice"), "{e}");
+    assert!(check_wavelengths(&setup, &[]).is_err());
+    assert_eq!(slice_file_name(550.0), "slice_550nm.png");
+    assert_eq!(slice_file_name(552.5), "slice_552.5nm.png");
+}
+
+#[test]
+fn only_8_and_16_bits_are_depths() {
+    assert_eq!(Depth::parse(8).unwrap(), Depth::Eight);
+    assert_eq!(Depth::parse(16).unwrap(), Depth::Sixteen);
+    for bits in [0, 1, 12, 32] {
+        let e = Depth::parse(bits).unwrap_err();
+        assert!(e.to_string().contains(&format!("got {bits}")), "{e}");
+    }
+}
+
+/// 1.5 × the decoded image, and never under 16 MiB.
+#[test]
+fn the_palette_budget_is_one_and_a_half_images_at_least_16_mib() {
+    let small = photo_like(40, 20, 6, 1);
+    assert_eq!(palette_budget(&small), 16 << 20);
+    // 8 M float samples: 32 MiB decoded, so a 48 MiB budget.
+    let big = LinearImage::from_data(
+        "big",
+        2048,
+        1366,
+        PixelData::Linear(vec![0.25; 2048 * 1366 * 3]),
+    );
+    assert_eq!(big.data.bytes(), 2048 * 1366 * 3 * 4);
+    assert_eq!(palette_budget(&big), 2048 * 1366 * 3 * 4 * 3 / 2);
+}
+
+/// A given full scale is used as given (codes are round(clamp(v / white) · 255)), and only a
+/// finite white > 0 is taken.
+#[test]
+fn a_given_white_is_the_full_scale() {
+    let image = photo_like(24, 12, 6, 3);
+    let setup = setup_with(&["nonneg"], None);
+    let dir = fresh_dir("given-white");
+    let auto = write_slice_pngs(
+        &setup,
+        &image,
+        &[550.0],
+        &dir,
+        Depth::Eight,
+        None,
+        &control(),
+    )
+    .unwrap();
+    let half = auto.white / 2.0;
+    let dir2 = fresh_dir("given-white-half");
+    let given = write_slice_pngs(
+        &setup,
+        &image,
+        &[550.0],
+        &dir2,
+        Depth::Eight,
+        Some(half),
+        &control(),
+    )
+    .unwrap();
+    assert_eq!(given.white, half);
+    let read = |p: &std::path::Path| {
+        let d = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(p).unwrap()));
+        let mut r = d.read_info().unwrap();
+        let mut buf = vec![0; r.output_buffer_size().unwrap()];
+        r.next_frame(&mut buf).unwrap();
+        buf
+    };
+    let (a, b) = (read(&auto.files[0]), read(&given.files[0]));
+    for (i, (&ca, &cb)) in a.iter().zip(&b).enumerate() {
+        // Half the white doubles every code that is not clipped.
+        let want = (2.0 * ca as f64).min(255.0);
+        assert!(
+            (cb as f64 - want).abs() <= 1.0 + 1e-9,
+            "pixel {i}: {cb} vs 2 × {ca}"
+        );
+    }
+    for white in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+        let e = write_slice_pngs(
+            &setup,
+            &image,
+            &[550.0],
+            &dir2,
+            Depth::Eight,
+            Some(white),
+            &control(),
+        )
+        .unwrap_err();
+        assert!(
+            matches!(e, Error::BadTolerance { name: "white", .. }),
+            "{white}: {e}"
+        );
+    }
+}
+
+/// Pixels that are not colours are counted, written as 0, and the first ten named in reading
+/// order (row by row).
+#[test]
+fn invalid_pixels_are_named_in_reading_order() {
+    let (w, h) = (8usize, 40usize);
+    let mut flat = vec![0.2f32; w * h * 3];
+    let bad: Vec<usize> = (0..14).map(|k| 3 + 13 * k).collect();
+    for &i in &bad {
+        flat[3 * i] = f32::NAN;
+    }
+    let image = LinearImage::from_data("nan", w, h, PixelData::Linear(flat));
+    let setup = setup_with(&["nonneg"], None);
+    let dir = fresh_dir("invalid");
+    let done = write_slice_pngs(
+        &setup,
+        &image,
+        &[550.0],
+        &dir,
+        Depth::Eight,
+        None,
+        &control(),
+    )
+    .unwrap();
+    assert_eq!(done.counts.invalid, 14);
+    assert_eq!(done.counts.converged, w * h - 14);
+    let want: Vec<(usize, usize)> = bad.iter().take(10).map(|&i| (i % w, i / w)).collect();
+    assert_eq!(done.invalid_pixels, want);
+}
+
+/// Progress ends at exactly 1 and never passes it, whether the palette is solved whole or by blocks.
+#[test]
+fn progress_ends_at_one() {
+    let image = photo_like(16, 70, 6, 9);
+    let setup = setup_with(&["nonneg"], None);
+    let seen = Mutex::new(Vec::new());
+    let progress = |f: f32| seen.lock().unwrap().push(f);
+    let cancel = AtomicBool::new(false);
+    let ctl = Control {
+        cancel: &cancel,
+        progress: &progress,
+    };
+    let dir = fresh_dir("progress");
+    write_slice_pngs(
+        &setup,
+        &image,
+        &[500.0, 600.0],
+        &dir,
+        Depth::Eight,
+        None,
+        &ctl,
+    )
+    .unwrap();
+    let seen = seen.into_inner().unwrap();
+    assert_eq!(seen.last(), Some(&1.0), "{seen:?}");
+    assert!(seen.iter().all(|f| (0.0..=1.0).contains(f)), "{seen:?}");
+    // The writing part (after the solve's 90 %) rises block by block: 32, 64, 70 of 70 rows.
+    let tail: Vec<f32> = seen.iter().rev().take(3).rev().copied().collect();
+    let want: Vec<f32> = [32.0f32, 64.0, 70.0]
+        .iter()
+        .map(|r| 0.9 + 0.1 * (r / 70.0))
+        .collect();
+    assert_eq!(tail, want, "{seen:?}");
+}
