@@ -187,31 +187,7 @@ fn bvls_bounds(a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> Bvls {
             }
             // Step from x toward z as far as the box allows; the variable that limits the step
             // (the blocking one) is fixed at its bound exactly, whatever rounding left.
-            let mut alpha = 1.0f64;
-            let mut blocking: Option<(usize, Bound)> = None;
-            for (k, &i) in free.iter().enumerate() {
-                let (xi, zi, lo, hi) = (x[i], z[k], lo[i], hi[i]);
-                let limit = if zi <= lo {
-                    Some((
-                        (xi - lo).max(0.0) / (xi - zi).max(f64::MIN_POSITIVE),
-                        Bound::Lower,
-                    ))
-                } else if zi >= hi {
-                    Some((
-                        (hi - xi).max(0.0) / (zi - xi).max(f64::MIN_POSITIVE),
-                        Bound::Upper,
-                    ))
-                } else {
-                    None
-                };
-                if let Some((a, side)) = limit {
-                    if a < alpha || blocking.is_none() {
-                        alpha = alpha.min(a);
-                        blocking = Some((i, side));
-                    }
-                }
-            }
-            let alpha = alpha.clamp(0.0, 1.0);
+            let (alpha, blocking) = longest_step(&free, &x, &z, lo, hi);
             for (k, &i) in free.iter().enumerate() {
                 x[i] += alpha * (z[k] - x[i]);
             }
@@ -259,6 +235,52 @@ fn bvls_bounds(a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> Bvls {
         iterations,
         optimal,
     }
+}
+
+/// The ratio test of one inner step: the largest α in [0, 1] for which x + α·(z − x) stays in
+/// the box on every free variable, and the variable that limits it, with the bound it reaches.
+///
+/// ```text
+///     αᵢ = (xᵢ − loᵢ) / (xᵢ − zᵢ)   where zᵢ ≤ loᵢ,      αᵢ = (hiᵢ − xᵢ) / (zᵢ − xᵢ)   where zᵢ ≥ hiᵢ,
+///     α = min(1, minᵢ αᵢ)
+/// ```
+///
+/// (numerators clipped at 0 for an x an ulp outside its box, denominators at the smallest
+/// positive float for a z that equals x). Of several variables limiting at the same α the first
+/// (in the order of `free`) is the blocking one; a variable whose z lies on its bound limits too,
+/// at α = 1. `z[k]` is the unconstrained solution for variable `free[k]`.
+fn longest_step(
+    free: &[usize],
+    x: &DVector<f64>,
+    z: &DVector<f64>,
+    lo: &[f64],
+    hi: &[f64],
+) -> (f64, Option<(usize, Bound)>) {
+    let mut alpha = 1.0f64;
+    let mut blocking: Option<(usize, Bound)> = None;
+    for (k, &i) in free.iter().enumerate() {
+        let (xi, zi, lo, hi) = (x[i], z[k], lo[i], hi[i]);
+        let limit = if zi <= lo {
+            Some((
+                (xi - lo).max(0.0) / (xi - zi).max(f64::MIN_POSITIVE),
+                Bound::Lower,
+            ))
+        } else if zi >= hi {
+            Some((
+                (hi - xi).max(0.0) / (zi - xi).max(f64::MIN_POSITIVE),
+                Bound::Upper,
+            ))
+        } else {
+            None
+        };
+        if let Some((a, side)) = limit {
+            if a < alpha || blocking.is_none() {
+                alpha = alpha.min(a);
+                blocking = Some((i, side));
+            }
+        }
+    }
+    (alpha.clamp(0.0, 1.0), blocking)
 }
 
 /// A proven lower bound on the distance from `b` to the reachable set R = {A·x : lo ≤ x ≤ hi},
@@ -333,6 +355,57 @@ mod tests {
             distance_lower_bound(&a, &[1.0, 0.5], &[0.0, 0.0], 0.0, f64::INFINITY),
             0.0
         );
+    }
+
+    /// The ratio test on steps worked by hand (x, z, the box): the smallest ratio wins, on either
+    /// side; the first of equal ones; nothing limits a step that stays inside; a variable already
+    /// at its bound blocks at 0; an x an ulp outside does not give a negative step.
+    #[test]
+    fn the_step_stops_at_the_first_bound_it_meets() {
+        let v = |s: &[f64]| DVector::from_column_slice(s);
+        let (lo, hi) = ([0.0; 4], [1.0; 4]);
+        let free = [0, 1, 2, 3];
+        // Inside: the full step.
+        let x = v(&[0.5, 0.5, 0.5, 0.5]);
+        assert_eq!(
+            longest_step(&free, &x, &v(&[0.2, 0.9, 0.5, 0.1]), &lo, &hi),
+            (1.0, None)
+        );
+        // Variable 1 reaches 0 at α = 0.5/2.5 = 0.2; variable 2 reaches 1 at α = 0.5/1.5 = 1/3.
+        let (a, b) = longest_step(&free, &x, &v(&[0.2, -2.0, 2.0, 0.5]), &lo, &hi);
+        assert_eq!((a, b), (0.2, Some((1, Bound::Lower))));
+        // Now the upper one is nearer: (1 − 0.5)/(3 − 0.5) = 0.2, before variable 1 at 0.5/1.5.
+        let (a, b) = longest_step(&free, &x, &v(&[0.2, -1.0, 3.0, 0.5]), &lo, &hi);
+        assert_eq!((a, b), (0.5 / 2.5, Some((2, Bound::Upper))));
+        // Equal ratios: the first free variable in order is the blocking one.
+        let (a, b) = longest_step(&[3, 2], &x, &v(&[-0.5, 1.5]), &lo, &hi);
+        assert_eq!((a, b), (0.5, Some((3, Bound::Lower))));
+        // z on the bound: a limit at α = 1 (the variable is then fixed there).
+        let (a, b) = longest_step(&free, &x, &v(&[0.5, 0.5, 1.0, 0.5]), &lo, &hi);
+        assert_eq!((a, b), (1.0, Some((2, Bound::Upper))));
+        // Already at the bound and pushed out: no step at all.
+        let at = v(&[0.0, 0.5, 0.5, 0.5]);
+        assert_eq!(
+            longest_step(&free, &at, &v(&[-1.0, 0.5, 0.5, 0.5]), &lo, &hi),
+            (0.0, Some((0, Bound::Lower)))
+        );
+        // An ulp outside (rounding): clipped to no step, not a negative one.
+        let out = v(&[-1e-17, 0.5, 0.5, 1.0 + 2e-16]);
+        assert_eq!(
+            longest_step(&free, &out, &v(&[-1.0, 0.5, 0.5, 0.5]), &lo, &hi).0,
+            0.0
+        );
+        assert_eq!(
+            longest_step(&[3], &out, &v(&[2.0]), &lo, &hi),
+            (0.0, Some((3, Bound::Upper)))
+        );
+        // Other boxes per variable: [−1, 3] and [2, 5].
+        let (lo2, hi2) = ([-1.0, 2.0], [3.0, 5.0]);
+        let x2 = v(&[1.0, 4.0]);
+        let (a, b) = longest_step(&[0, 1], &x2, &v(&[-3.0, 4.5]), &lo2, &hi2);
+        assert_eq!((a, b), (0.5, Some((0, Bound::Lower))));
+        let (a, b) = longest_step(&[0, 1], &x2, &v(&[2.0, 7.0]), &lo2, &hi2);
+        assert_eq!((a, b), (1.0 / 3.0, Some((1, Bound::Upper))));
     }
 
     #[test]
