@@ -265,6 +265,25 @@ fn the_certificate_is_the_supporting_half_space_bound() {
         distance_lower_bound(&a, &[1.0, 1.0], &[1.0, 1.0], 0.0, 1.0),
         0.0
     );
+    // Unbounded below, a normal orthogonal to a column: that column adds nothing (not −∞·0).
+    // R = {x ≤ 1}: from p = (1, 0.5) to b = (2, 0.5), y = (1, 0), h = 1, yᵀb = 2: bound 1.
+    let open = distance_lower_bound(&a, &[2.0, 0.5], &[1.0, 0.5], f64::NEG_INFINITY, 1.0);
+    assert!((open - 1.0).abs() <= 1e-15, "{open}");
+    // A component sᵢ = yᵀAᵢ within 1e-12·‖y‖·‖Aᵢ‖ of 0 is rounding, taken as 0, even on an
+    // unbounded side, relative to that column's own length: columns (0, 10⁶) and (−1, 0), S ≥ 0,
+    // so R = {(−u, v) : u, v ≥ 0}. From p = 0 to b = (1, 10⁻¹⁴): s₀ = 10⁻⁸ ≤ 10⁻⁶, s₁ = −1, h = 0,
+    // and the bound is yᵀb/‖y‖ = ‖b‖ (the true distance is 1).
+    let tall = vec![vec![0.0, -1.0], vec![1e6, 0.0]];
+    let b = [1.0, 1e-14];
+    let tiny = distance_lower_bound(&tall, &b, &[0.0, 0.0], 0.0, f64::INFINITY);
+    assert!((tiny - 1.0).abs() <= 1e-15, "{tiny}");
+    // The same s₀ against a column of length 1 is not rounding: no certificate.
+    let short = vec![vec![0.0, -1.0], vec![1.0, 0.0]];
+    let b = [1.0, 1e-8];
+    assert_eq!(
+        distance_lower_bound(&short, &b, &[0.0, 0.0], 0.0, f64::INFINITY),
+        0.0
+    );
 }
 
 #[test]
