@@ -82,7 +82,7 @@ pub fn bvls(a: &[Vec<f64>], b: &[f64], lo: f64, hi: f64) -> Bvls {
             }
         })
         .collect();
-    let mut r = bvls_bounds(&scaled, b, &los, &his);
+    let mut r = bvls_bounds(&scaled, b, &los, &his, &mut |_, _| {});
     for (x, n) in r.x.iter_mut().zip(&norms) {
         // Unscaling may land an ulp outside the box: clamp it back.
         *x = if *n > 0.0 {
@@ -95,7 +95,18 @@ pub fn bvls(a: &[Vec<f64>], b: &[f64], lo: f64, hi: f64) -> Bvls {
 }
 
 /// The active-set method with a bound pair per variable (`lo[i] ≤ x[i] ≤ hi[i]`).
-fn bvls_bounds(a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> Bvls {
+///
+/// `observe` sees x and every variable's state after each inner step, so that the tests can hold
+/// the method to its invariants, which its result alone cannot show (a wrong step is corrected
+/// by later ones): x stays in the box, ½‖A·x − b‖² never rises, and no free variable sits on a
+/// bound (the step fixes every variable it leaves there).
+fn bvls_bounds(
+    a: &[Vec<f64>],
+    b: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    observe: &mut impl FnMut(&DVector<f64>, &[Bound]),
+) -> Bvls {
     let n = a.len();
     let l = a.first().map_or(0, Vec::len);
     let am = DMatrix::from_fn(n, l, |c, i| a[c][i]);
@@ -183,6 +194,7 @@ fn bvls_bounds(a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> Bvls {
                 for (k, &i) in free.iter().enumerate() {
                     x[i] = z[k];
                 }
+                observe(&x, &state);
                 break;
             }
             // Step from x toward z as far as the box allows; the variable that limits the step
@@ -218,6 +230,7 @@ fn bvls_bounds(a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> Bvls {
                     _ => {}
                 }
             }
+            observe(&x, &state);
             if state[j] != Bound::Free {
                 just_failed = Some(j);
             }
@@ -406,6 +419,93 @@ mod tests {
         assert_eq!((a, b), (0.5, Some((0, Bound::Lower))));
         let (a, b) = longest_step(&[0, 1], &x2, &v(&[2.0, 7.0]), &lo2, &hi2);
         assert_eq!((a, b), (1.0 / 3.0, Some((1, Bound::Upper))));
+    }
+
+    /// The method's invariants along its whole path, on random problems of mixed sign under every
+    /// kind of box (with twin columns, whose variables reach a bound at the same step): after
+    /// every inner step x lies in the box, ½‖A·x − b‖² has not risen (each step moves toward the
+    /// least-squares point of the free variables, along which the objective falls), and every free
+    /// variable lies strictly inside its box.
+    #[test]
+    fn every_step_stays_in_the_box_and_never_rises() {
+        let mut seed = 0x5eed_u64;
+        let mut uniform = |lo: f64, hi: f64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        let inf = f64::INFINITY;
+        let mut steps = 0;
+        for k in 0..240 {
+            let (n, l) = (1 + k % 3, 3 + k % 10);
+            let mut a: Vec<Vec<f64>> = (0..n)
+                .map(|_| (0..l).map(|_| uniform(-1.0, 1.0)).collect())
+                .collect();
+            if k % 4 == 0 {
+                for row in &mut a {
+                    row[1] = row[0];
+                }
+            }
+            let b: Vec<f64> = (0..n).map(|_| uniform(-3.0, 3.0)).collect();
+            let (lo, hi): (Vec<f64>, Vec<f64>) = (0..l)
+                .map(|i| match (k + i) % 5 {
+                    0 => (0.0, inf),
+                    1 => (0.0, 1.0),
+                    2 => (-0.5, uniform(0.0, 0.5)),
+                    3 => (-inf, 0.2),
+                    _ => (-inf, inf),
+                })
+                .unzip();
+            let objective = |x: &DVector<f64>| {
+                (0..n)
+                    .map(|c| {
+                        (a[c].iter().zip(x.iter()).map(|(a, x)| a * x).sum::<f64>() - b[c]).powi(2)
+                    })
+                    .sum::<f64>()
+                    / 2.0
+            };
+            let x0 = DVector::from_fn(l, |i, _| {
+                if lo[i].is_finite() {
+                    lo[i]
+                } else if hi[i].is_finite() {
+                    hi[i]
+                } else {
+                    0.0
+                }
+            });
+            let mut last = objective(&x0);
+            let slack = 1e-12 * (1.0 + b.iter().map(|v| v * v).sum::<f64>());
+            let r = bvls_bounds(&a, &b, &lo, &hi, &mut |x, state| {
+                steps += 1;
+                for i in 0..l {
+                    assert!(
+                        lo[i] <= x[i] && x[i] <= hi[i],
+                        "problem {k}: x[{i}] = {} outside [{}, {}]",
+                        x[i],
+                        lo[i],
+                        hi[i]
+                    );
+                    if state[i] == Bound::Free {
+                        assert!(
+                            lo[i] < x[i] && x[i] < hi[i],
+                            "problem {k}: free x[{i}] = {} on a bound of [{}, {}]",
+                            x[i],
+                            lo[i],
+                            hi[i]
+                        );
+                    }
+                }
+                let f = objective(x);
+                assert!(
+                    f <= last + slack,
+                    "problem {k}: the objective rose from {last} to {f}"
+                );
+                last = f;
+            });
+            assert!(r.optimal, "problem {k}: {r:?}");
+        }
+        assert!(steps > 500, "{steps} inner steps observed");
     }
 
     #[test]
