@@ -448,7 +448,7 @@ mod tests {
                 }
             }
             let b: Vec<f64> = (0..n).map(|_| uniform(-3.0, 3.0)).collect();
-            let (lo, hi): (Vec<f64>, Vec<f64>) = (0..l)
+            let (mut lo, mut hi): (Vec<f64>, Vec<f64>) = (0..l)
                 .map(|i| match (k + i) % 5 {
                     0 => (0.0, inf),
                     1 => (0.0, 1.0),
@@ -457,6 +457,10 @@ mod tests {
                     _ => (-inf, inf),
                 })
                 .unzip();
+            if k % 4 == 0 {
+                // Twins share a box too, so they start together and meet a bound together.
+                (lo[1], hi[1]) = (lo[0], hi[0]);
+            }
             let objective = |x: &DVector<f64>| {
                 (0..n)
                     .map(|c| {
