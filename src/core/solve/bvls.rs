@@ -421,11 +421,61 @@ mod tests {
         assert_eq!((a, b), (1.0 / 3.0, Some((1, Bound::Upper))));
     }
 
-    /// The method's invariants along its whole path, on random problems of mixed sign under every
-    /// kind of box (with twin columns, whose variables reach a bound at the same step): after
-    /// every inner step x lies in the box, ½‖A·x − b‖² has not risen (each step moves toward the
-    /// least-squares point of the free variables, along which the objective falls), and every free
-    /// variable lies strictly inside its box.
+    /// Runs the method on one problem, holding it to its invariants after every inner step: x lies
+    /// in the box, ½‖A·x − b‖² has not risen (each step moves toward the least-squares point of
+    /// the free variables, along which the objective falls), and every free variable lies strictly
+    /// inside its box (the step fixes any variable it leaves on a bound). Returns the inner steps.
+    fn checked_path(name: &str, a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -> usize {
+        let l = lo.len();
+        let objective = |x: &DVector<f64>| {
+            a.iter()
+                .zip(b)
+                .map(|(row, b)| {
+                    (row.iter().zip(x.iter()).map(|(a, x)| a * x).sum::<f64>() - b).powi(2)
+                })
+                .sum::<f64>()
+                / 2.0
+        };
+        let start = |i: usize| {
+            if lo[i].is_finite() {
+                lo[i]
+            } else if hi[i].is_finite() {
+                hi[i]
+            } else {
+                0.0
+            }
+        };
+        let mut last = objective(&DVector::from_fn(l, |i, _| start(i)));
+        let slack = 1e-12 * (1.0 + b.iter().map(|v| v * v).sum::<f64>());
+        let mut steps = 0;
+        let r = bvls_bounds(a, b, lo, hi, &mut |x, state| {
+            steps += 1;
+            for i in 0..l {
+                let (x, lo, hi) = (x[i], lo[i], hi[i]);
+                assert!(
+                    lo <= x && x <= hi,
+                    "{name}: x[{i}] = {x} outside [{lo}, {hi}]"
+                );
+                if state[i] == Bound::Free {
+                    assert!(
+                        lo < x && x < hi,
+                        "{name}: free x[{i}] = {x} on a bound of [{lo}, {hi}]"
+                    );
+                }
+            }
+            let f = objective(x);
+            assert!(
+                f <= last + slack,
+                "{name}: the objective rose from {last} to {f}"
+            );
+            last = f;
+        });
+        assert!(r.optimal, "{name}: {r:?}");
+        steps
+    }
+
+    /// [`checked_path`] on random problems of mixed sign under every kind of box, some with twin
+    /// columns sharing a box.
     #[test]
     fn every_step_stays_in_the_box_and_never_rises() {
         let mut seed = 0x5eed_u64;
@@ -442,11 +492,6 @@ mod tests {
             let mut a: Vec<Vec<f64>> = (0..n)
                 .map(|_| (0..l).map(|_| uniform(-1.0, 1.0)).collect())
                 .collect();
-            if k % 4 == 0 {
-                for row in &mut a {
-                    row[1] = row[0];
-                }
-            }
             let b: Vec<f64> = (0..n).map(|_| uniform(-3.0, 3.0)).collect();
             let (mut lo, mut hi): (Vec<f64>, Vec<f64>) = (0..l)
                 .map(|i| match (k + i) % 5 {
@@ -458,58 +503,40 @@ mod tests {
                 })
                 .unzip();
             if k % 4 == 0 {
-                // Twins share a box too, so they start together and meet a bound together.
+                for row in &mut a {
+                    row[1] = row[0];
+                }
                 (lo[1], hi[1]) = (lo[0], hi[0]);
             }
-            let objective = |x: &DVector<f64>| {
-                (0..n)
-                    .map(|c| {
-                        (a[c].iter().zip(x.iter()).map(|(a, x)| a * x).sum::<f64>() - b[c]).powi(2)
-                    })
-                    .sum::<f64>()
-                    / 2.0
-            };
-            let x0 = DVector::from_fn(l, |i, _| {
-                if lo[i].is_finite() {
-                    lo[i]
-                } else if hi[i].is_finite() {
-                    hi[i]
-                } else {
-                    0.0
-                }
-            });
-            let mut last = objective(&x0);
-            let slack = 1e-12 * (1.0 + b.iter().map(|v| v * v).sum::<f64>());
-            let r = bvls_bounds(&a, &b, &lo, &hi, &mut |x, state| {
-                steps += 1;
-                for i in 0..l {
-                    assert!(
-                        lo[i] <= x[i] && x[i] <= hi[i],
-                        "problem {k}: x[{i}] = {} outside [{}, {}]",
-                        x[i],
-                        lo[i],
-                        hi[i]
-                    );
-                    if state[i] == Bound::Free {
-                        assert!(
-                            lo[i] < x[i] && x[i] < hi[i],
-                            "problem {k}: free x[{i}] = {} on a bound of [{}, {}]",
-                            x[i],
-                            lo[i],
-                            hi[i]
-                        );
-                    }
-                }
-                let f = objective(x);
-                assert!(
-                    f <= last + slack,
-                    "problem {k}: the objective rose from {last} to {f}"
-                );
-                last = f;
-            });
-            assert!(r.optimal, "problem {k}: {r:?}");
+            steps += checked_path(&format!("random {k}"), &a, &b, &lo, &hi);
         }
         assert!(steps > 500, "{steps} inner steps observed");
+    }
+
+    /// A step on which two variables reach their bound together, worked by hand. Columns
+    /// e₀, e₁ and s·(1, 1, 1) with s = 1/8, b = (1, 1, 3), S ≥ 0: x₀ and x₁ are freed first
+    /// (w = (1, 1, 5/8)) and reach (1, 1); then x₂ (w₂ = 3/8) makes the free solution
+    /// (−2, −2, 24), and from (1, 1, 0) both x₀ and x₁ reach 0 at α = 1/3. The first blocks; the
+    /// second must be fixed too, though no ratio named it. The same problem moved to the box
+    /// [½, ∞) (b + A·½) checks that "at a bound" is measured from that bound, not from 0.
+    #[test]
+    fn two_variables_reaching_a_bound_together_are_both_fixed() {
+        let s = 0.125;
+        let a = vec![vec![1.0, 0.0, s], vec![0.0, 1.0, s], vec![0.0, 0.0, s]];
+        let b = [1.0, 1.0, 3.0];
+        let inf = f64::INFINITY;
+        checked_path("tie at 0", &a, &b, &[0.0; 3], &[inf; 3]);
+        let shifted: Vec<f64> = b
+            .iter()
+            .zip(&a)
+            .map(|(b, row)| b + 0.5 * row.iter().sum::<f64>())
+            .collect();
+        checked_path("tie at ½", &a, &shifted, &[0.5; 3], &[inf; 3]);
+        let r = bvls(&a, &b, 0.0, inf);
+        assert!(r.optimal);
+        // The optimum: x₀ = x₁ = 0 and s·x₂ = 5/3 (the minimum of 2(1 − s·x₂)² + (3 − s·x₂)²).
+        assert!((r.x[2] - 40.0 / 3.0).abs() < 1e-12, "{r:?}");
+        assert_eq!((r.x[0], r.x[1]), (0.0, 0.0));
     }
 
     #[test]
