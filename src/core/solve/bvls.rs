@@ -518,7 +518,8 @@ mod tests {
     /// (w = (1, 1, 5/8)) and reach (1, 1); then x₂ (w₂ = 3/8) makes the free solution
     /// (−2, −2, 24), and from (1, 1, 0) both x₀ and x₁ reach 0 at α = 1/3. The first blocks; the
     /// second must be fixed too, though no ratio named it. The same problem moved to the box
-    /// [½, ∞) (b + A·½) checks that "at a bound" is measured from that bound, not from 0.
+    /// [½, ∞) (b + A·½) checks that "at a bound" is measured from that bound, not from 0; mirrored,
+    /// the pair reaches an upper bound.
     #[test]
     fn two_variables_reaching_a_bound_together_are_both_fixed() {
         let s = 0.125;
@@ -532,6 +533,21 @@ mod tests {
             .map(|(b, row)| b + 0.5 * row.iter().sum::<f64>())
             .collect();
         checked_path("tie at ½", &a, &shifted, &[0.5; 3], &[inf; 3]);
+        // Far from 0 the rounding of "at the bound" grows with the bound (4ε·max(|bound|, |x|, 1)).
+        for shift in [8.0, 1000.0] {
+            let far: Vec<f64> = b
+                .iter()
+                .zip(&a)
+                .map(|(b, row)| b + shift * row.iter().sum::<f64>())
+                .collect();
+            checked_path(&format!("tie at {shift}"), &a, &far, &[shift; 3], &[inf; 3]);
+        }
+        // The mirror image: y = −x in (−∞, 0] with −A, so the two reach their upper bound together.
+        let neg: Vec<Vec<f64>> = a
+            .iter()
+            .map(|row| row.iter().map(|v| -v).collect())
+            .collect();
+        checked_path("tie at 0 from below", &neg, &b, &[-inf; 3], &[0.0; 3]);
         let r = bvls(&a, &b, 0.0, inf);
         assert!(r.optimal);
         // The optimum: x₀ = x₁ = 0 and s·x₂ = 5/3 (the minimum of 2(1 − s·x₂)² + (3 − s·x₂)²).
