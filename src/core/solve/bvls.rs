@@ -533,14 +533,27 @@ mod tests {
             .map(|(b, row)| b + 0.5 * row.iter().sum::<f64>())
             .collect();
         checked_path("tie at ½", &a, &shifted, &[0.5; 3], &[inf; 3]);
-        // Far from 0 the rounding of "at the bound" grows with the bound (4ε·max(|bound|, |x|, 1)).
-        for shift in [8.0, 1000.0] {
-            let far: Vec<f64> = b
+        // Far from 0 the rounding of "at the bound" grows with the bound (4ε·max(|bound|, |x|, 1)),
+        // on other slopes and targets of the same shape too (whose steps do not land exactly).
+        for (shift, s, b2) in [
+            (8.0, s, 3.0),
+            (1000.0, s, 3.0),
+            (1000.0, 0.1, 2.9),
+            (8.0, 0.3, 3.3),
+        ] {
+            let a = vec![vec![1.0, 0.0, s], vec![0.0, 1.0, s], vec![0.0, 0.0, s]];
+            let far: Vec<f64> = [1.0, 1.0, b2]
                 .iter()
                 .zip(&a)
                 .map(|(b, row)| b + shift * row.iter().sum::<f64>())
                 .collect();
-            checked_path(&format!("tie at {shift}"), &a, &far, &[shift; 3], &[inf; 3]);
+            checked_path(
+                &format!("tie at {shift}, s = {s}"),
+                &a,
+                &far,
+                &[shift; 3],
+                &[inf; 3],
+            );
         }
         // The mirror image: y = −x in (−∞, 0] with −A, so the two reach their upper bound together.
         let neg: Vec<Vec<f64>> = a
