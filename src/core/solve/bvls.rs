@@ -147,19 +147,8 @@ fn bvls_bounds(
     let mut just_failed: Option<usize> = None;
     while iterations < max_outer {
         let w = am.transpose() * (&bv - &am * &x);
-        let violation = |i: usize| -> Option<f64> {
-            match state[i] {
-                Bound::Lower if unbounded[i] && w[i].abs() > tol => Some(w[i].abs()),
-                Bound::Lower if w[i] > tol => Some(w[i]),
-                Bound::Upper if w[i] < -tol => Some(-w[i]),
-                _ => None,
-            }
-        };
-        let candidate = (0..l)
-            .filter(|&i| Some(i) != just_failed)
-            .filter_map(|i| violation(i).map(|v| (i, v)))
-            .max_by(|p, q| p.1.total_cmp(&q.1));
-        let Some((j, _)) = candidate else {
+        let violation = |i: usize| violation(state[i], unbounded[i], w[i], tol);
+        let Some(j) = most_violating(l, violation, just_failed) else {
             // Optimal only if nothing violates the KKT conditions — not even the variable that
             // was just sent back (then the method is stuck, and says so).
             optimal = just_failed.and_then(violation).is_none();
@@ -189,7 +178,7 @@ fn bvls_bounds(
             if free
                 .iter()
                 .enumerate()
-                .all(|(k, &i)| z[k] > lo[i] && z[k] < hi[i])
+                .all(|(k, &i)| strictly_inside(z[k], lo[i], hi[i]))
             {
                 for (k, &i) in free.iter().enumerate() {
                     x[i] = z[k];
@@ -248,6 +237,40 @@ fn bvls_bounds(
         iterations,
         optimal,
     }
+}
+
+/// How far a variable violates its KKT condition (module doc), if it does: wᵢ above the
+/// tolerance at a lower bound, below −tolerance at an upper bound, |wᵢ| above it for an unbounded
+/// variable held at 0. `None` for a free variable, or one whose condition holds to the tolerance
+/// (a w of exactly ±tol holds).
+fn violation(state: Bound, unbounded: bool, w: f64, tol: f64) -> Option<f64> {
+    match state {
+        Bound::Lower if unbounded && w.abs() > tol => Some(w.abs()),
+        Bound::Lower if w > tol => Some(w),
+        Bound::Upper if w < -tol => Some(-w),
+        _ => None,
+    }
+}
+
+/// The variable to free next: of the `l` variables, the one with the largest `violation`, except
+/// `skip` (the variable just sent back, which must wait a round: Stark & Parker's guard against
+/// cycling). Of equal violations the last. `None` when no other variable violates its condition.
+fn most_violating(
+    l: usize,
+    violation: impl Fn(usize) -> Option<f64>,
+    skip: Option<usize>,
+) -> Option<usize> {
+    (0..l)
+        .filter(|&i| Some(i) != skip)
+        .filter_map(|i| violation(i).map(|v| (i, v)))
+        .max_by(|p, q| p.1.total_cmp(&q.1))
+        .map(|(i, _)| i)
+}
+
+/// lo < v < hi: a least-squares value that the box accepts as it is (one on a bound is fixed there
+/// by the step instead).
+fn strictly_inside(v: f64, lo: f64, hi: f64) -> bool {
+    v > lo && v < hi
 }
 
 /// The ratio test of one inner step: the largest α in [0, 1] for which x + α·(z − x) stays in

@@ -238,3 +238,65 @@ fn an_upper_bound_caps_the_colour() {
     assert_eq!(r.x, vec![1.0, 1.0]);
     assert!((r.distance - 1.0).abs() < 1e-12);
 }
+
+/// Each arm of the KKT test at its boundary: at a lower bound w must not exceed tol, at an upper
+/// bound not fall below −tol, and an unbounded variable (held at 0) violates on either side; a
+/// free variable never does. The violation is the distance past 0, in the direction that would
+/// improve the fit.
+#[test]
+fn each_bound_violates_on_its_own_side() {
+    let tol = 0.25;
+    for (state, unbounded, w, want) in [
+        (Bound::Lower, false, 0.5, Some(0.5)),
+        (Bound::Lower, false, 0.25, None),
+        (Bound::Lower, false, -3.0, None),
+        (Bound::Upper, false, -0.5, Some(0.5)),
+        (Bound::Upper, false, -0.25, None),
+        (Bound::Upper, false, 3.0, None),
+        (Bound::Lower, true, -0.5, Some(0.5)),
+        (Bound::Lower, true, 0.5, Some(0.5)),
+        (Bound::Lower, true, -0.25, None),
+        (Bound::Lower, true, 0.25, None),
+        (Bound::Free, false, 9.0, None),
+        (Bound::Free, true, -9.0, None),
+    ] {
+        assert_eq!(
+            violation(state, unbounded, w, tol),
+            want,
+            "{state:?}, unbounded {unbounded}, w = {w}"
+        );
+    }
+}
+
+/// The next variable to free is the most violating one (an upper-bound violation counts by its
+/// size, like a lower one), never the one just sent back; of equals the last; none when nothing
+/// else violates.
+#[test]
+fn the_most_violating_variable_is_freed_next() {
+    let v = [None, Some(0.5), Some(2.0), None, Some(1.0)];
+    let at = |i: usize| v[i];
+    assert_eq!(most_violating(5, at, None), Some(2));
+    assert_eq!(most_violating(5, at, Some(2)), Some(4));
+    assert_eq!(most_violating(2, at, None), Some(1));
+    assert_eq!(most_violating(5, |_| None, None), None);
+    assert_eq!(
+        most_violating(3, |i| [None, None, Some(1.0)][i], Some(2)),
+        None
+    );
+    assert_eq!(most_violating(3, |_| Some(1.0), None), Some(2));
+    // Through `violation`: an upper-bound variable with w = −3 outranks a lower one with w = 2.
+    let w = [2.0, -3.0, 1.0];
+    let states = [Bound::Lower, Bound::Upper, Bound::Lower];
+    let pick = most_violating(3, |i| violation(states[i], false, w[i], 1e-9), None);
+    assert_eq!(pick, Some(1));
+}
+
+#[test]
+fn a_value_on_a_bound_is_not_inside() {
+    assert!(strictly_inside(0.5, 0.0, 1.0));
+    assert!(!strictly_inside(0.0, 0.0, 1.0));
+    assert!(!strictly_inside(1.0, 0.0, 1.0));
+    assert!(!strictly_inside(-0.1, 0.0, 1.0));
+    assert!(!strictly_inside(1.1, 0.0, 1.0));
+    assert!(strictly_inside(-1e300, f64::NEG_INFINITY, f64::INFINITY));
+}
