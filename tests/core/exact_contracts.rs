@@ -175,6 +175,37 @@ fn bounded_least_squares_meets_the_kkt_conditions() {
     }
 }
 
+/// On a 1 nm grid (401 samples, so a column-scaled A of norm √401) the optimality test still
+/// certifies the optimum: its tolerance must grow with ‖A‖, not shrink, since the rounding of
+/// w = Aᵀ(b − A·x) does.
+#[test]
+fn bounded_least_squares_certifies_on_a_fine_grid() {
+    let setup = Settings {
+        mode: "reflectance:d65".into(),
+        grid: metamer::core::spectra::WavelengthGrid::new(380.0, 1.0, 401).unwrap(),
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let a = setup.system.response_matrix();
+    for t in [
+        [0.5, 0.5, 0.5],
+        [0.9, 0.95, 0.9],
+        [1.2, 0.1, 0.1],
+        [0.05, 0.3, 0.9],
+        [0.97, 0.99, 0.98],
+    ] {
+        for (lo, hi) in [(0.0, 1.0), (0.0, f64::INFINITY)] {
+            let r = bvls(&a, &t, lo, hi);
+            assert!(
+                r.optimal,
+                "{t:?} in [{lo}, {hi}]: {} iterations",
+                r.iterations
+            );
+        }
+    }
+}
+
 /// The problem is homogeneous: scaling b and both bounds by s scales x and the distance by s.
 /// With s a power of two the arithmetic scales exactly, so only the method's own tolerances (which
 /// must scale with ‖b‖, not against it) could tell s = 2⁻⁴⁰ or 2⁴⁰ from 1.
