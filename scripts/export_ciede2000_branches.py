@@ -31,6 +31,12 @@ pairs += [
     ((50, 0, 0), (55, 20, -10)), ((55, 20, -10), (50, 0, 0)), ((50, 0, 0), (70, 0, 0)),
     ((0, 0, 0), (100, 0, 0)), ((50, 0, 0), (50, 0, 25)), ((30, 0, -40), (30, 0, 40)),
 ]
+# Hue differences of exactly ±180° between colours of different chroma (on the a* and b* axes,
+# where the hue is exact), so that the sign of ΔH' reaches the rotation term.
+pairs += [
+    ((50, 0, -40), (50, 0, 60)), ((50, 0, 60), (50, 0, -40)),
+    ((50, 30, 0), (50, -50, 0)), ((50, -50, 0), (50, 30, 0)),
+]
 # Large and tiny differences.
 pairs += [((5, 80, -90), (95, -70, 60)), ((50, 2.5, 0), (50, 0, -2.5)), ((50, 1e-6, 1e-6), (50, -1e-6, -1e-6))]
 

@@ -1,5 +1,5 @@
 //! CIEDE2000 against colour-science 0.4.7: 128 reference pairs of near colours
-//! (`tests/data/ciede2000_reference.csv`), and 52 pairs chosen to take every branch of the formula
+//! (`tests/data/ciede2000_reference.csv`), and 56 pairs chosen to take every branch of the formula
 //! (`tests/data/ciede2000_branches.csv`, written by `scripts/export_ciede2000_branches.py`):
 //! hue differences beyond ±180° both ways, hue means with sums below and above 360°, differences
 //! of exactly 180°, achromatic colours, hues of exactly 0° and 180°, large differences.
