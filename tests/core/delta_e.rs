@@ -32,6 +32,6 @@ fn matches_the_reference_pairs() {
 fn matches_on_every_branch() {
     assert_eq!(
         check(include_str!("../data/ciede2000_branches.csv"), 1e-9),
-        52
+        56
     );
 }
