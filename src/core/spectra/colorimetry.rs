@@ -182,25 +182,28 @@ mod tests {
                 (kappa * t + 16.0) / 116.0
             }
         };
-        let white = Xyz([0.95047, 1.0, 1.08883]);
         let ratios = [0.0, 0.001, 0.008, 0.0089, 0.2, 0.5, 1.0, 1.3];
-        for (i, &rx) in ratios.iter().enumerate() {
-            let ry = ratios[(i + 3) % ratios.len()];
-            let rz = ratios[(i + 5) % ratios.len()];
-            let c = Xyz([rx * white.0[0], ry * white.0[1], rz * white.0[2]]);
-            let want = [
-                116.0 * f(ry) - 16.0,
-                500.0 * (f(rx) - f(ry)),
-                200.0 * (f(ry) - f(rz)),
-            ];
-            let got = c.to_lab(white).0;
-            for k in 0..3 {
-                assert!(
-                    (got[k] - want[k]).abs() < 1e-12,
-                    "ratios ({rx}, {ry}, {rz}), component {k}: {} vs {}",
-                    got[k],
-                    want[k]
-                );
+        // A white of Y = 1 and one on CIE's 0–100 scale: only the ratios count.
+        for scale in [1.0, 100.0] {
+            let white = Xyz([0.95047 * scale, scale, 1.08883 * scale]);
+            for (i, &rx) in ratios.iter().enumerate() {
+                let ry = ratios[(i + 3) % ratios.len()];
+                let rz = ratios[(i + 5) % ratios.len()];
+                let c = Xyz([rx * white.0[0], ry * white.0[1], rz * white.0[2]]);
+                let want = [
+                    116.0 * f(ry) - 16.0,
+                    500.0 * (f(rx) - f(ry)),
+                    200.0 * (f(ry) - f(rz)),
+                ];
+                let got = c.to_lab(white).0;
+                for k in 0..3 {
+                    assert!(
+                        (got[k] - want[k]).abs() < 1e-12,
+                        "ratios ({rx}, {ry}, {rz}), component {k}: {} vs {}",
+                        got[k],
+                        want[k]
+                    );
+                }
             }
         }
     }
