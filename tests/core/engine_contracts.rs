@@ -4,14 +4,19 @@
 
 use super::image_export::{control, setup_with};
 use metamer::core::image::distinct::View;
-use metamer::core::image::engine::{position, scale_invariant, solve_view, Reading};
+use metamer::core::image::engine::{position, scale_invariant, solve_view, Reading, Solved};
 use metamer::core::image::linear::LinearImage;
 use metamer::core::image::pixel::PixelOutcome;
 use metamer::core::image::pixel_target;
-use metamer::core::solve::{reconstruct, Control, Status};
+use metamer::core::solve::{reconstruct, Control, Setup, Status};
 use metamer::core::spectra::WavelengthGrid;
 use std::sync::atomic::AtomicBool;
 use std::sync::Mutex;
+
+/// The whole image solved, keeping `reading`, with full outcomes or the status only.
+fn solve_whole(setup: &Setup, image: &LinearImage, reading: Reading, full: bool) -> Solved {
+    solve_view(setup, image, View::whole(image), reading, full, &control()).unwrap()
+}
 
 /// (i, t) with λ = λᵢ + t·Δλ, t ∈ [0, 1], i ≤ n − 2; outside the grid, the nearest end.
 #[test]
@@ -67,24 +72,8 @@ fn a_reading_interpolates_the_pixels_own_spectrum() {
         let t = x - i as f64;
         (1.0 - t) * s[i] + t * s[i + 1]
     };
-    let some = solve_view(
-        &setup,
-        &image,
-        View::whole(&image),
-        Reading::at_wavelengths(&grid, &wl),
-        true,
-        &control(),
-    )
-    .unwrap();
-    let all = solve_view(
-        &setup,
-        &image,
-        View::whole(&image),
-        Reading::all_bands(&grid),
-        true,
-        &control(),
-    )
-    .unwrap();
+    let some = solve_whole(&setup, &image, Reading::at_wavelengths(&grid, &wl), true);
+    let all = solve_whole(&setup, &image, Reading::all_bands(&grid), true);
     assert_eq!(some.colours(), 3, "the repeated pixel is one colour");
     assert_eq!(some.reading.wavelengths_nm, wl.to_vec());
     assert_eq!(all.reading.wavelengths_nm, grid.wavelengths_nm());
@@ -125,24 +114,8 @@ fn status_only_keeps_the_status_and_claims_nothing_else() {
     let image = LinearImage::from_linear("outcomes", 4, 1, &px);
     let setup = setup_with(&["box:0,1"], None);
     let reading = || Reading::at_wavelengths(&setup.settings.grid, &[550.0]);
-    let full = solve_view(
-        &setup,
-        &image,
-        View::whole(&image),
-        reading(),
-        true,
-        &control(),
-    )
-    .unwrap();
-    let bare = solve_view(
-        &setup,
-        &image,
-        View::whole(&image),
-        reading(),
-        false,
-        &control(),
-    )
-    .unwrap();
+    let full = solve_whole(&setup, &image, reading(), true);
+    let bare = solve_whole(&setup, &image, reading(), false);
     let mut statuses = Vec::new();
     for (i, p) in px.iter().enumerate() {
         let alone =
@@ -178,15 +151,7 @@ fn a_scaled_pixel_reports_its_own_residual() {
     let image = LinearImage::from_linear("ray", 4, 1, &px);
     let setup = setup_with(&["nonneg"], None);
     let grid = setup.settings.grid;
-    let solved = solve_view(
-        &setup,
-        &image,
-        View::whole(&image),
-        Reading::all_bands(&grid),
-        true,
-        &control(),
-    )
-    .unwrap();
+    let solved = solve_whole(&setup, &image, Reading::all_bands(&grid), true);
     assert_eq!(solved.colours(), 2);
     let mut scaled = 0;
     for (j, p) in px.iter().enumerate() {

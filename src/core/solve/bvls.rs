@@ -117,15 +117,7 @@ fn bvls_bounds(
     // Every variable starts at a bound (the lower one where it is finite), so that the KKT test
     // below sees all of them; a variable with neither bound finite has no bound to start at and
     // is never limited, so it is fixed at 0 and then freed by the test like any other.
-    let mut x = DVector::from_fn(l, |i, _| {
-        if lo[i].is_finite() {
-            lo[i]
-        } else if hi[i].is_finite() {
-            hi[i]
-        } else {
-            0.0
-        }
-    });
+    let mut x = DVector::from_fn(l, |i, _| start_value(lo[i], hi[i]));
     let mut state: Vec<Bound> = (0..l)
         .map(|i| {
             if hi[i].is_finite() && !lo[i].is_finite() {
@@ -236,6 +228,18 @@ fn bvls_bounds(
         distance,
         iterations,
         optimal,
+    }
+}
+
+/// Where a variable starts: at its lower bound where that is finite, else at its upper bound,
+/// else (unbounded) at 0.
+fn start_value(lo: f64, hi: f64) -> f64 {
+    if lo.is_finite() {
+        lo
+    } else if hi.is_finite() {
+        hi
+    } else {
+        0.0
     }
 }
 

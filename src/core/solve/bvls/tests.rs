@@ -97,16 +97,7 @@ fn checked_path(name: &str, a: &[Vec<f64>], b: &[f64], lo: &[f64], hi: &[f64]) -
             .sum::<f64>()
             / 2.0
     };
-    let start = |i: usize| {
-        if lo[i].is_finite() {
-            lo[i]
-        } else if hi[i].is_finite() {
-            hi[i]
-        } else {
-            0.0
-        }
-    };
-    let mut last = objective(&DVector::from_fn(l, |i, _| start(i)));
+    let mut last = objective(&DVector::from_fn(l, |i, _| start_value(lo[i], hi[i])));
     let slack = 1e-12 * (1.0 + b.iter().map(|v| v * v).sum::<f64>());
     let mut steps = 0;
     let r = bvls_bounds(a, b, lo, hi, &mut |x, state| {
