@@ -184,3 +184,46 @@ fn progress_ends_at_one() {
         .collect();
     assert_eq!(tail, want, "{seen:?}");
 }
+
+/// A full disk fails the export and leaves no slice behind, whether the write error comes while the
+/// rows are written (a large image) or only when the last buffered bytes are flushed as the file
+/// closes (an image whose whole PNG fits the 8 KiB write buffer): the encoder writes its last chunk
+/// from its own `Drop`, where an error would otherwise vanish. Each slice's temporary is made a
+/// link to `/dev/full`, whose every write fails with "no space left on device".
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_disk_fails_the_export_and_places_nothing() {
+    if !std::path::Path::new("/dev/full").exists() {
+        return;
+    }
+    let setup = setup_with(&["nonneg"], None);
+    for (name, w, h) in [("full-small", 6usize, 4usize), ("full-large", 256, 200)] {
+        let image = photo_like(w, h, 6, 5);
+        let dir = fresh_dir(name);
+        // The first slice writes to a real file, the second to a full disk.
+        let full = dir.join(format!(".{}.partial", slice_file_name(600.0)));
+        std::os::unix::fs::symlink("/dev/full", &full).unwrap();
+        let e = write_slice_pngs(
+            &setup,
+            &image,
+            &[500.0, 600.0],
+            &dir,
+            Depth::Sixteen,
+            Some(1.0),
+            &control(),
+        )
+        .unwrap_err();
+        assert!(matches!(e, Error::Write { .. }), "{name}: {e}");
+        let text = e.to_string();
+        assert!(text.contains(&slice_file_name(600.0)), "{name}: {text}");
+        assert!(
+            !text.contains(".partial"),
+            "{name}: the user's path: {text}"
+        );
+        let left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|f| f.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(left.is_empty(), "{name}: {left:?}");
+    }
+}
