@@ -4,7 +4,8 @@
 use super::image_export::{control, fresh_dir, setup_with};
 use metamer::core::error::Error;
 use metamer::core::export::slice_png::{
-    check_wavelengths, palette_budget, slice_file_name, write_slice_pngs, Depth,
+    check_wavelengths, palette_budget, slice_file_name, write_slice_pngs, write_slice_pngs_within,
+    Depth, SliceRequest,
 };
 use metamer::core::image::linear::{LinearImage, PixelData};
 use metamer::core::image::synthetic::photo_like;
@@ -226,4 +227,82 @@ fn a_full_disk_fails_the_export_and_places_nothing() {
             .collect();
         assert!(left.is_empty(), "{name}: {left:?}");
     }
+}
+
+/// The default white is the 99th percentile only when that is positive: where 99 % of the values
+/// are 0 (black but for one pixel in 200) it is 1, so the export is the one with a white of 1
+/// given, byte for byte, and the bright pixel keeps its own code rather than full scale; the same
+/// when the full scale is estimated from a preview, as when solving by blocks.
+#[test]
+fn a_black_percentile_gives_a_white_of_one() {
+    let (w, h) = (20usize, 10usize);
+    let mut flat = vec![0.0f32; w * h * 3];
+    flat[3 * 57..3 * 57 + 3].copy_from_slice(&[0.3, 0.2, 0.1]);
+    let image = LinearImage::from_data("dark", w, h, PixelData::Linear(flat));
+    let setup = setup_with(&["nonneg"], None);
+    let export = |dir: &std::path::Path, white, budget| {
+        let r = SliceRequest {
+            setup: &setup,
+            image: &image,
+            wavelengths_nm: &[450.0, 600.0],
+            dir,
+            depth: Depth::Sixteen,
+            white,
+            budget,
+        };
+        write_slice_pngs_within(&r, &control()).unwrap()
+    };
+    let read = |p: &std::path::Path| std::fs::read(p).unwrap();
+    let given_dir = fresh_dir("dark-given");
+    let given = export(&given_dir, Some(1.0), usize::MAX);
+    for (name, budget) in [("dark-whole", usize::MAX), ("dark-blocks", 0)] {
+        let dir = fresh_dir(name);
+        let auto = export(&dir, None, budget);
+        assert_eq!(auto.by_blocks, budget == 0);
+        assert_eq!(auto.white, 1.0, "{name}");
+        for (a, g) in auto.files.iter().zip(&given.files) {
+            assert!(read(a) == read(g), "{name}: {a:?} differs from white 1");
+        }
+    }
+    // The bright pixel is neither black nor clipped at either wavelength.
+    for f in &given.files {
+        let d = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(f).unwrap()));
+        let mut r = d.read_info().unwrap();
+        let mut buf = vec![0; r.output_buffer_size().unwrap()];
+        r.next_frame(&mut buf).unwrap();
+        let code = u16::from_be_bytes([buf[2 * 57], buf[2 * 57 + 1]]);
+        assert!(code > 0 && code < 65535, "{f:?}: {code}");
+        let others = buf
+            .chunks(2)
+            .enumerate()
+            .filter(|&(i, c)| i != 57 && c != [0, 0]);
+        assert_eq!(others.count(), 0, "{f:?}");
+    }
+}
+
+/// The palette is solved whole exactly when its kept values (colours × wavelengths × 4 bytes of
+/// f32) fit the budget: at that many bytes it is, at one byte fewer it goes by blocks.
+#[test]
+fn the_whole_palette_is_solved_when_it_fits_the_budget_exactly() {
+    let image = photo_like(24, 12, 6, 4);
+    let setup = setup_with(&["nonneg"], None);
+    let wavelengths = [450.0, 550.0, 650.0];
+    let run = |name: &str, budget: usize| {
+        let dir = fresh_dir(name);
+        let r = SliceRequest {
+            setup: &setup,
+            image: &image,
+            wavelengths_nm: &wavelengths,
+            dir: &dir,
+            depth: Depth::Eight,
+            white: Some(1.0),
+            budget,
+        };
+        write_slice_pngs_within(&r, &control()).unwrap()
+    };
+    let colours = run("budget-any", usize::MAX).colours;
+    assert!(colours > 1, "{colours}");
+    let fits = colours * wavelengths.len() * 4;
+    assert!(!run("budget-exact", fits).by_blocks);
+    assert!(run("budget-short", fits - 1).by_blocks);
 }
