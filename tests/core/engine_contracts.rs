@@ -77,6 +77,10 @@ fn a_reading_interpolates_the_pixels_own_spectrum() {
     assert_eq!(some.colours(), 3, "the repeated pixel is one colour");
     assert_eq!(some.reading.wavelengths_nm, wl.to_vec());
     assert_eq!(all.reading.wavelengths_nm, grid.wavelengths_nm());
+    assert_eq!((some.reading.len(), all.reading.len()), (7, 81));
+    assert!(!some.reading.is_empty() && !all.reading.is_empty());
+    // A reading of no wavelength keeps nothing (a solve for the outcomes alone).
+    assert!(Reading::at_wavelengths(&grid, &[]).is_empty());
     for (i, p) in px.iter().enumerate() {
         let s = reconstruct(&pixel_target(&setup.space, *p), &setup)
             .unwrap()
