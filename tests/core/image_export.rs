@@ -197,8 +197,8 @@ fn nan_pixels_are_invalid_and_touch_no_other_pixel() {
     }
 }
 
-/// Reads a greyscale PNG with its tEXt chunks.
-fn read_png(path: &Path) -> (u32, u32, png::BitDepth, Vec<u8>, Vec<(String, String)>) {
+/// Reads a greyscale PNG: its width, height, bit depth, decoded bytes and tEXt chunks.
+pub(super) fn read_png(path: &Path) -> (u32, u32, png::BitDepth, Vec<u8>, Vec<(String, String)>) {
     let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
     let mut reader = decoder.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];

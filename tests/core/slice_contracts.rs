@@ -1,7 +1,7 @@
 //! The slice export's rules, each at its boundary: which wavelengths and bit depths it takes, the
 //! palette budget, a given full scale, invalid pixels named in order, and progress.
 
-use super::image_export::{control, fresh_dir, setup_with};
+use super::image_export::{control, fresh_dir, read_png, setup_with};
 use metamer::core::error::Error;
 use metamer::core::export::slice_png::{
     check_wavelengths, palette_budget, slice_file_name, write_slice_pngs, write_slice_pngs_within,
@@ -88,14 +88,7 @@ fn a_given_white_is_the_full_scale() {
     )
     .unwrap();
     assert_eq!(given.white, half);
-    let read = |p: &std::path::Path| {
-        let d = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(p).unwrap()));
-        let mut r = d.read_info().unwrap();
-        let mut buf = vec![0; r.output_buffer_size().unwrap()];
-        r.next_frame(&mut buf).unwrap();
-        buf
-    };
-    let (a, b) = (read(&auto.files[0]), read(&given.files[0]));
+    let (a, b) = (read_png(&auto.files[0]).3, read_png(&given.files[0]).3);
     for (i, (&ca, &cb)) in a.iter().zip(&b).enumerate() {
         // Half the white doubles every code that is not clipped.
         let want = (2.0 * ca as f64).min(255.0);
@@ -194,9 +187,10 @@ fn progress_ends_at_one() {
 #[cfg(target_os = "linux")]
 #[test]
 fn a_full_disk_fails_the_export_and_places_nothing() {
-    if !std::path::Path::new("/dev/full").exists() {
-        return;
-    }
+    assert!(
+        std::path::Path::new("/dev/full").exists(),
+        "this test needs Linux's /dev/full"
+    );
     let setup = setup_with(&["nonneg"], None);
     for (name, w, h) in [("full-small", 6usize, 4usize), ("full-large", 256, 200)] {
         let image = photo_like(w, h, 6, 5);
@@ -266,10 +260,7 @@ fn a_black_percentile_gives_a_white_of_one() {
     }
     // The bright pixel is neither black nor clipped at either wavelength.
     for f in &given.files {
-        let d = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(f).unwrap()));
-        let mut r = d.read_info().unwrap();
-        let mut buf = vec![0; r.output_buffer_size().unwrap()];
-        r.next_frame(&mut buf).unwrap();
+        let buf = read_png(f).3;
         let code = u16::from_be_bytes([buf[2 * 57], buf[2 * 57 + 1]]);
         assert!(code > 0 && code < 65535, "{f:?}: {code}");
         let others = buf
