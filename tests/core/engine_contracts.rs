@@ -8,9 +8,9 @@ use metamer::core::image::engine::{position, scale_invariant, solve_view, Readin
 use metamer::core::image::linear::LinearImage;
 use metamer::core::image::pixel::PixelOutcome;
 use metamer::core::image::pixel_target;
-use metamer::core::solve::{reconstruct, Control, Setup, Status};
+use metamer::core::solve::{reconstruct, Control, Setup, Status, Tolerance};
 use metamer::core::spectra::WavelengthGrid;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
 /// The whole image solved, keeping `reading`, with full outcomes or the status only.
@@ -203,6 +203,65 @@ fn a_scaled_pixel_reports_its_own_residual() {
     );
 }
 
+/// With an absolute ε, a ray's brightest colour can stop at the step cap (residual r > ε) while a
+/// pixel k times it is matched by the scaled spectrum (k·r ≤ ε). That pixel reads k times the
+/// entry's values with the entry's steps and its own residual, and is converged; solved on its own
+/// it would have stopped earlier, at another spectrum. The ray is not the first entry, so its
+/// achieved colour is found among the others'.
+#[test]
+fn a_dim_pixel_of_a_ray_cut_short_reads_the_scaled_entry() {
+    let k = 0.125;
+    let bright = [0.2f32, 0.4, 0.1];
+    let dim = bright.map(|v| v * k as f32);
+    let px = [bright, dim, [0.1, 0.25, 0.6], [0.5, 0.3, 0.2]];
+    let image = LinearImage::from_linear("ray cut short", 4, 1, &px);
+    let mut setup = setup_with(&["nonneg"], Some(1e-12));
+    setup.solver.fallback = false;
+    let target = pixel_target(&setup.space, bright);
+    let residual_at = |setup: &Setup, cap: usize| {
+        let mut capped = setup.clone();
+        capped.solver.max_steps = cap;
+        reconstruct(&target, &capped).unwrap()
+    };
+    let cap = 5;
+    let (before, at) = (residual_at(&setup, cap - 1).residual, residual_at(&setup, cap).residual);
+    assert!(k * before < at && at < before, "steps {}: {before}, {cap}: {at}", cap - 1);
+    // ε between k·r(cap − 1) and r(cap): the entry stops at the cap, the dim pixel alone sooner.
+    setup.solver.tolerance = Tolerance::new(Some((k * before * at).sqrt()), None).unwrap();
+    setup.solver.max_steps = cap;
+    let entry = reconstruct(&target, &setup).unwrap();
+    assert_ne!(entry.status, Status::Converged);
+    assert_eq!(entry.steps, cap);
+    let own = reconstruct(&pixel_target(&setup.space, dim), &setup).unwrap();
+    assert_eq!(own.status, Status::Converged);
+    assert!(own.steps < cap, "alone, the dim pixel stops at step {}", own.steps);
+
+    let grid = setup.settings.grid;
+    let solved = solve_whole(&setup, &image, Reading::all_bands(&grid), true);
+    let lookup = solved.palette.lookup(&image, 1);
+    assert!(!lookup.same && lookup.entry > 0, "{lookup:?}");
+    assert_eq!(lookup.entry, solved.palette.lookup(&image, 0).entry);
+    let mut out = vec![0.0f32; grid.len()];
+    let o = solved.read_pixel(&setup, &image, 1, &mut out);
+    assert_eq!(o.status, Some(Status::Converged));
+    assert_eq!(o.steps as usize, cap, "the entry's steps, not a solve of its own");
+    let t = pixel_target(&setup.space, dim);
+    let residual = t
+        .0
+        .iter()
+        .zip(&entry.achieved.0)
+        .map(|(t, a)| (t - lookup.scale * a).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert_eq!(o.relative_residual, (residual / t.norm()) as f32);
+    for (o, v) in out.iter().zip(&entry.values) {
+        assert_eq!(*o, (lookup.scale * (*v as f32) as f64) as f32);
+    }
+    let mut bright_out = vec![0.0f32; grid.len()];
+    let b = solved.read_pixel(&setup, &image, 0, &mut bright_out);
+    assert_eq!(b.status, Some(entry.status), "the entry keeps its own status");
+}
+
 /// Progress is a fraction of the colours done, reaching exactly 1; a cancel before the start
 /// gives `Cancelled`, not a partial result.
 #[test]
@@ -244,6 +303,17 @@ fn progress_reaches_one_and_cancel_gives_nothing() {
         3,
         "the running count grows with each chunk: {seen:?}"
     );
+    // A cancel that comes as the last chunk reports its progress still cancels.
+    let late = AtomicBool::new(false);
+    let ctl = Control {
+        cancel: &late,
+        progress: &|f| {
+            if f == 1.0 {
+                late.store(true, Ordering::Relaxed);
+            }
+        },
+    };
+    assert!(solve_view(&setup, &image, View::whole(&image), reading(), false, &ctl).is_err());
     let cancelled = AtomicBool::new(true);
     let ctl = Control {
         cancel: &cancelled,
