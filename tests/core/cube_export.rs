@@ -6,8 +6,11 @@ use metamer::core::export::cube_export::{export_cube, region_spectra, write_spec
 use metamer::core::image::pixel_target;
 use metamer::core::image::synthetic::{photo_like, photo_like_float};
 use metamer::core::image::{LinearImage, PixelRect};
-use metamer::core::solve::Settings;
+use metamer::core::solve::{Control, Settings};
+use std::collections::HashSet;
 use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use std::sync::Mutex;
 
 /// The spectral channels of an EXR by wavelength, and its R, G, B channels.
 /// An EXR read back: bands by wavelength, the R, G, B planes, and the attributes as text.
@@ -174,6 +177,107 @@ fn cubes_carry_each_pixels_status_and_residual() {
     );
 }
 
+/// What a cube export reports, against the image: the colours solved are each block of 16 rows'
+/// distinct colours, summed; the invalid pixels are counted, and the first ten named by their
+/// (x, y) in the image, in reading order, from any block; progress is the fraction of rows
+/// written, once per block, ending at 1. The same for EXR and ENVI.
+#[test]
+fn a_cube_export_reports_its_colours_invalid_pixels_and_progress() {
+    let (width, height) = (3, 40);
+    let nan = [
+        (0, 2),
+        (2, 5),
+        (1, 15),
+        (0, 16),
+        (1, 17),
+        (2, 20),
+        (0, 31),
+        (1, 32),
+        (2, 33),
+        (0, 35),
+        (1, 38),
+        (2, 39),
+    ];
+    let pixels: Vec<[f32; 3]> = (0..width * height)
+        .map(|i| {
+            let (x, y) = (i % width, i / width);
+            if nan.contains(&(x, y)) {
+                [f32::NAN, 0.5, 0.5]
+            } else {
+                let k = ((x + 2 * y) % 7) as f32;
+                [0.1 + 0.1 * k, 0.6 - 0.05 * k, 0.3]
+            }
+        })
+        .collect();
+    let image = LinearImage::from_linear("report", width, height, &pixels);
+    // The box is not homogeneous, so colours are grouped by value alone, not by ray.
+    let setup = reflectance_setup();
+    let distinct_per_block: usize = pixels
+        .chunks(16 * width)
+        .map(|rows| {
+            rows.iter()
+                .filter(|p| p.iter().all(|v| v.is_finite()))
+                .map(|p| p.map(f32::to_bits))
+                .collect::<HashSet<_>>()
+                .len()
+        })
+        .sum();
+    let dir = fresh_dir("report");
+    let mut reports = Vec::new();
+    for file in ["c.exr", "c.hdr"] {
+        let seen = Mutex::new(Vec::new());
+        let record = |f: f32| seen.lock().unwrap().push(f);
+        let ctl = Control {
+            cancel: &AtomicBool::new(false),
+            progress: &record,
+        };
+        let done = export_cube(&setup, &image, &dir.join(file), &ctl).unwrap();
+        assert_eq!(done.colours_solved, distinct_per_block, "{file}");
+        assert_eq!(done.counts.invalid, nan.len(), "{file}");
+        assert_eq!(done.counts.total(), width * height, "{file}");
+        assert_eq!(done.invalid_pixels, nan[..10], "{file}");
+        let rows_done = [16.0f32, 32.0, 40.0].map(|r| r / height as f32);
+        assert_eq!(*seen.lock().unwrap(), rows_done, "{file}");
+        reports.push(done);
+    }
+    assert_eq!(reports[0], reports[1]);
+}
+
+/// A cube says where it came from: the EXR `comments` attribute is JSON naming the software, the
+/// source image and every setting; the ENVI `description` is the same text, braces written as
+/// parentheses.
+#[test]
+fn a_cube_carries_its_source_and_settings() {
+    let image = photo_like(4, 3, 6, 5);
+    let setup = reflectance_setup();
+    let dir = fresh_dir("provenance");
+    export_cube(&setup, &image, &dir.join("c.exr"), &control()).unwrap();
+    export_cube(&setup, &image, &dir.join("c.hdr"), &control()).unwrap();
+    let exr = exr::prelude::read_all_flat_layers_from_file(dir.join("c.exr")).unwrap();
+    let comments = exr.layer_data[0]
+        .attributes
+        .comments
+        .as_ref()
+        .expect("a comments attribute")
+        .to_string();
+    let json: serde_json::Value = serde_json::from_str(&comments).unwrap();
+    assert_eq!(
+        json["software"],
+        format!("metamer {}", env!("CARGO_PKG_VERSION"))
+    );
+    assert_eq!(json["source"], image.name.as_str());
+    assert_eq!(
+        json["settings"],
+        serde_json::to_value(&setup.settings).unwrap()
+    );
+    let header = std::fs::read_to_string(dir.join("c.hdr")).unwrap();
+    let flat = comments.replace('{', "(").replace('}', ")");
+    assert!(
+        header.contains(&format!("description = {{{flat}}}\n")),
+        "{header}"
+    );
+}
+
 #[test]
 fn the_exr_cube_integrates_back_to_the_image_colours() {
     let image = photo_like(24, 40, 6, 9);
@@ -279,7 +383,14 @@ fn region_csv_has_a_column_per_pixel() {
     );
     assert_eq!(lines.count(), 81);
     // A rectangle reaching past the image is refused, not clipped: wholly outside, or partly.
-    for (x, y, width, height) in [(40, 0, 2, 2), (28, 8, 5, 5), (0, 0, 31, 1)] {
+    // An empty one is refused too: it names no pixel.
+    for (x, y, width, height) in [
+        (40, 0, 2, 2),
+        (28, 8, 5, 5),
+        (0, 0, 31, 1),
+        (3, 3, 0, 2),
+        (3, 3, 2, 0),
+    ] {
         let e = region_spectra(
             &setup,
             &image,

@@ -224,8 +224,15 @@ fn a_dim_pixel_of_a_ray_cut_short_reads_the_scaled_entry() {
         reconstruct(&target, &capped).unwrap()
     };
     let cap = 5;
-    let (before, at) = (residual_at(&setup, cap - 1).residual, residual_at(&setup, cap).residual);
-    assert!(k * before < at && at < before, "steps {}: {before}, {cap}: {at}", cap - 1);
+    let (before, at) = (
+        residual_at(&setup, cap - 1).residual,
+        residual_at(&setup, cap).residual,
+    );
+    assert!(
+        k * before < at && at < before,
+        "steps {}: {before}, {cap}: {at}",
+        cap - 1
+    );
     // ε between k·r(cap − 1) and r(cap): the entry stops at the cap, the dim pixel alone sooner.
     setup.solver.tolerance = Tolerance::new(Some((k * before * at).sqrt()), None).unwrap();
     setup.solver.max_steps = cap;
@@ -234,7 +241,11 @@ fn a_dim_pixel_of_a_ray_cut_short_reads_the_scaled_entry() {
     assert_eq!(entry.steps, cap);
     let own = reconstruct(&pixel_target(&setup.space, dim), &setup).unwrap();
     assert_eq!(own.status, Status::Converged);
-    assert!(own.steps < cap, "alone, the dim pixel stops at step {}", own.steps);
+    assert!(
+        own.steps < cap,
+        "alone, the dim pixel stops at step {}",
+        own.steps
+    );
 
     let grid = setup.settings.grid;
     let solved = solve_whole(&setup, &image, Reading::all_bands(&grid), true);
@@ -244,22 +255,28 @@ fn a_dim_pixel_of_a_ray_cut_short_reads_the_scaled_entry() {
     let mut out = vec![0.0f32; grid.len()];
     let o = solved.read_pixel(&setup, &image, 1, &mut out);
     assert_eq!(o.status, Some(Status::Converged));
-    assert_eq!(o.steps as usize, cap, "the entry's steps, not a solve of its own");
+    assert_eq!(
+        o.steps as usize, cap,
+        "the entry's steps, not a solve of its own"
+    );
     let t = pixel_target(&setup.space, dim);
-    let residual = t
-        .0
-        .iter()
-        .zip(&entry.achieved.0)
-        .map(|(t, a)| (t - lookup.scale * a).powi(2))
-        .sum::<f64>()
-        .sqrt();
+    let residual =
+        t.0.iter()
+            .zip(&entry.achieved.0)
+            .map(|(t, a)| (t - lookup.scale * a).powi(2))
+            .sum::<f64>()
+            .sqrt();
     assert_eq!(o.relative_residual, (residual / t.norm()) as f32);
     for (o, v) in out.iter().zip(&entry.values) {
         assert_eq!(*o, (lookup.scale * (*v as f32) as f64) as f32);
     }
     let mut bright_out = vec![0.0f32; grid.len()];
     let b = solved.read_pixel(&setup, &image, 0, &mut bright_out);
-    assert_eq!(b.status, Some(entry.status), "the entry keeps its own status");
+    assert_eq!(
+        b.status,
+        Some(entry.status),
+        "the entry keeps its own status"
+    );
 }
 
 /// Progress is a fraction of the colours done, reaching exactly 1; a cancel before the start

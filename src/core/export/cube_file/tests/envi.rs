@@ -323,6 +323,10 @@ fn impossible_headers_are_refused_before_any_file() {
         ..good.clone()
     });
     cases.push(CubeHeader {
+        wavelengths_nm: vec![0.0, 500.0],
+        ..good.clone()
+    });
+    cases.push(CubeHeader {
         wavelengths_nm: vec![600.0, 500.0],
         ..good.clone()
     });
