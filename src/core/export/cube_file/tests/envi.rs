@@ -165,6 +165,26 @@ fn temporaries_beside_the_target_until_the_end() {
     }
 }
 
+/// The ENVI data files are sized to the whole cube before the first block is filled (the layout:
+/// each block then writes its rows of every band at their offsets), the status file to two bands.
+#[test]
+fn envi_data_files_have_their_full_size_from_the_start() {
+    let dir = test_dir("envi-sized");
+    let h = header(3, 37, &[450.0, 550.0, 650.0, 750.0], SpectrumKind::Emission);
+    let mut calls = 0;
+    write_cube(&dir.join("cube.hdr"), &h, &mut |_| {
+        calls += 1;
+        if calls == 1 {
+            let size = |name: &str| fs::metadata(dir.join(name)).unwrap().len();
+            assert_eq!(size(".cube.raw.partial"), 3 * 37 * 4 * 4);
+            assert_eq!(size(".cube.status.raw.partial"), 3 * 37 * 2 * 4);
+        }
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(calls, 3);
+}
+
 #[test]
 fn cancelled_halfway_leaves_nothing() {
     for file in ["cube.exr", "cube.hdr"] {
