@@ -234,9 +234,15 @@ pub struct ReconstructArgs {
         conflicts_with = "rgb_file"
     )]
     pub rgb: Option<String>,
-    /// A CSV of targets, one `r,g,b` row each (optional header line, `#` comments); solved in parallel.
+    /// A file of targets, solved in parallel: a CSV, one `r,g,b` row each (optional header line,
+    /// `#` comments), or a NumPy `.npy` array of shape (N, 3) (float64 or float32).
     #[arg(long, value_name = "FILE")]
     pub rgb_file: Option<PathBuf>,
+    /// Write the results to FILE instead of standard output, in the format its extension names:
+    /// `.npz` (every field as NumPy arrays: the format for large batches), `.npy` (the spectra
+    /// alone, N × L), `.json`/`.jsonl` (the JSON lines) or `.csv`. Written whole or not at all.
+    #[arg(long, value_name = "FILE", conflicts_with = "format")]
+    pub out: Option<PathBuf>,
     /// The problem and the solver.
     #[command(flatten)]
     pub solve: SolverFlags,

@@ -4,11 +4,15 @@
 use super::args::{Format, ReconstructArgs, RgbSpace, SolverFlags};
 use super::output::{spectra_csv, write_stdout};
 use metamer::core::error::Error;
+use metamer::core::export::batch_npz::{
+    method_arrays, solution_arrays, spectra_array, write_npy, write_npz,
+};
 use metamer::core::methods::record::MethodRecord;
 use metamer::core::methods::{Frame, Method, Preparation};
 use metamer::core::names::Choice;
 use metamer::core::solve::SolutionRecord;
 use metamer::core::solve::{reconstruct, Settings, Setup};
+use metamer::core::spectra::colour_npy::colour_array;
 use metamer::core::spectra::colour_rows::{colour_rows, numbers};
 use metamer::core::spectra::Target;
 use metamer::core::spectra::{EncodedSrgb, LinearSrgb};
@@ -19,6 +23,7 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
     if let Some(name) = &args.method {
         return run_method(args, name);
     }
+    let sink = Sink::of(args)?;
     let settings = settings_from(&args.solve, FOR_TARGETS)?;
     let setup = settings.prepare()?;
     let targets: Vec<Target> = match (&args.rgb, &args.rgb_file) {
@@ -31,28 +36,79 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
         .par_iter()
         .map(|t| reconstruct(t, &setup))
         .collect::<Result<Vec<_>, _>>()?;
-    let text = match args.format {
-        Format::Json => solutions
-            .iter()
-            .map(|s| {
-                let mut v = serde_json::to_value(SolutionRecord::of(s, &setup))
-                    .expect("a record serialises");
-                // How the --rgb numbers were read, beside the settings they were solved with.
-                v["settings"]["rgb_space"] = rgb_space_name(args.rgb_space).into();
-                v.to_string() + "\n"
-            })
-            .collect::<String>(),
-        Format::Csv => {
-            let spectra: Vec<&[f64]> = solutions.iter().map(|s| s.values.as_slice()).collect();
-            spectra_csv(&spectra, &setup.settings.grid)
+    let spectra: Vec<&[f64]> = solutions.iter().map(|s| s.values.as_slice()).collect();
+    // How the --rgb numbers were read, beside the settings they were solved with.
+    let mut settings_json = serde_json::to_value(&setup.settings).expect("settings serialise");
+    settings_json["rgb_space"] = rgb_space_name(args.rgb_space).into();
+    let records = || solutions.iter().map(|s| SolutionRecord::of(s, &setup));
+    match sink {
+        Sink::Text(format, to) => {
+            let text = match format {
+                Format::Json => records()
+                    .map(|r| {
+                        let mut v = serde_json::to_value(r).expect("a record serialises");
+                        v["settings"] = settings_json.clone();
+                        v.to_string() + "\n"
+                    })
+                    .collect::<String>(),
+                Format::Csv => spectra_csv(&spectra, &setup.settings.grid),
+            };
+            emit(&text, to.as_deref())
         }
-    };
-    write_stdout(&text)
+        Sink::Npz(path) => write_npz(
+            &path,
+            &solution_arrays(&records().collect::<Vec<_>>(), &settings_json.to_string())?,
+        ),
+        Sink::Npy(path) => write_npy(&path, &spectra_array(&spectra)?),
+    }
+}
+
+/// Where `reconstruct` writes its results: text (JSON lines or CSV) to standard output or to a
+/// file, or NumPy arrays, chosen by `--out`'s extension.
+enum Sink {
+    Text(Format, Option<PathBuf>),
+    Npz(PathBuf),
+    Npy(PathBuf),
+}
+
+impl Sink {
+    /// The sink `args` ask for; a `--out` extension that names no format is refused before any
+    /// work is done.
+    fn of(args: &ReconstructArgs) -> Result<Self, Error> {
+        let Some(path) = &args.out else {
+            return Ok(Sink::Text(args.format, None));
+        };
+        let extension = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        Ok(match extension.as_deref() {
+            Some("npz") => Sink::Npz(path.clone()),
+            Some("npy") => Sink::Npy(path.clone()),
+            Some("json" | "jsonl") => Sink::Text(Format::Json, Some(path.clone())),
+            Some("csv") => Sink::Text(Format::Csv, Some(path.clone())),
+            _ => {
+                return Err(Error::BadArgument(format!(
+                    "{}: --out names its format by extension: .npz (NumPy arrays of every \
+                     field), .npy (the spectra), .json or .jsonl (JSON lines), .csv",
+                    path.display()
+                )))
+            }
+        })
+    }
+}
+
+/// `text` to standard output, or to `file` whole or not at all.
+fn emit(text: &str, file: Option<&std::path::Path>) -> Result<(), Error> {
+    match file {
+        None => write_stdout(text),
+        Some(path) => metamer::core::partial_file::write_bytes(path, text.as_bytes()),
+    }
 }
 
 /// `reconstruct --method NAME`: a reference method on the targets, in its frame.
 fn run_method(args: &ReconstructArgs, name: &str) -> Result<(), Error> {
     use metamer::core::methods::frame::{MODE, RESPONSE};
+    let sink = Sink::of(args)?;
     let mut method = Method::parse(name)?;
     if let (Some(rel), Some(acc)) = (args.solve.rel_eps, method.accuracy()) {
         method = method.with_accuracy(metamer::core::methods::Accuracy::new(
@@ -91,23 +147,28 @@ fn run_method(args: &ReconstructArgs, name: &str) -> Result<(), Error> {
             Ok((t, r, started.elapsed().as_secs_f64()))
         })
         .collect::<Result<Vec<_>, Error>>()?;
-    let text = match args.format {
-        Format::Json => results
+    let records = || {
+        results
             .iter()
-            .map(|(t, r, secs)| {
-                let record = MethodRecord::of(&method, &frame, t, r, *secs);
-                serde_json::to_string(&record).expect("a record serialises") + "\n"
-            })
-            .collect::<String>(),
-        Format::Csv => {
-            let spectra: Vec<&[f64]> = results
-                .iter()
-                .map(|(_, r, _)| r.values.as_slice())
-                .collect();
-            spectra_csv(&spectra, frame.grid())
-        }
+            .map(|(t, r, secs)| MethodRecord::of(&method, &frame, t, r, *secs))
     };
-    write_stdout(&text)
+    let spectra: Vec<&[f64]> = results
+        .iter()
+        .map(|(_, r, _)| r.values.as_slice())
+        .collect();
+    match sink {
+        Sink::Text(format, to) => {
+            let text = match format {
+                Format::Json => records()
+                    .map(|r| serde_json::to_string(&r).expect("a record serialises") + "\n")
+                    .collect::<String>(),
+                Format::Csv => spectra_csv(&spectra, frame.grid()),
+            };
+            emit(&text, to.as_deref())
+        }
+        Sink::Npz(path) => write_npz(&path, &method_arrays(&records().collect::<Vec<_>>())?),
+        Sink::Npy(path) => write_npy(&path, &spectra_array(&spectra)?),
+    }
 }
 
 /// The spelling of an `--rgb-space` value.
@@ -222,10 +283,25 @@ fn target_of_values(
 }
 
 /// Every target of a CSV file (the format of [`colour_rows`]: rows `r,g,b`, an optional header
-/// line, blank lines and `#` comments skipped), with the file and line named in any error.
+/// line, blank lines and `#` comments skipped), with the file and line named in any error; or of
+/// a `.npy` array ([`colour_array`]), with the file and the row (from 0, as numpy counts) named.
 fn read_targets(path: &PathBuf, setup: &Setup, space: RgbSpace) -> Result<Vec<Target>, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
     let in_file = |e: Error| Error::BadArgument(format!("{}: {e}", path.display()));
+    let is_npy = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("npy"));
+    if is_npy {
+        let bytes = std::fs::read(path).map_err(|e| Error::read(path, e))?;
+        return colour_array(&bytes)
+            .map_err(in_file)?
+            .into_iter()
+            .enumerate()
+            .map(|(i, row)| {
+                target_of_values(row, setup, space, &format!("row {i}: ")).map_err(in_file)
+            })
+            .collect();
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
     colour_rows(&text)
         .map_err(in_file)?
         .into_iter()

@@ -6,7 +6,9 @@
 //! | [`cube_file`] | spectral cubes streamed block by block as OpenEXR or ENVI |
 //! | [`cube_export`] | an image's cube, and a pick's or a region's spectra as CSV |
 //! | [`slice_png`] | monochromatic slices of a whole image as greyscale PNGs |
+//! | [`batch_npz`] | a batch's results as NumPy `.npz` arrays, or its spectra as one `.npy` |
 
+pub mod batch_npz;
 pub mod cube_export;
 pub mod cube_file;
 pub mod slice_png;

@@ -1,0 +1,344 @@
+//! A batch's results as NumPy files (`reconstruct --rgb-file X --out Y.npz`), for batches too
+//! large to format and parse as text.
+//!
+//! An `.npz` is what `numpy.savez` writes: a zip archive (stored, not compressed) holding one
+//! `.npy` per named array, so `numpy.load("Y.npz")["values"]` is an (N, L) float64 array. The
+//! arrays are the fields of the JSON record, one entry per colour along the first axis (table in
+//! [`solution_arrays`] and [`method_arrays`]); a `.npy` holds the spectra alone. Either file is
+//! written whole or not at all ([`crate::core::partial_file`]).
+
+use crate::core::error::{Error, Result};
+use crate::core::methods::record::MethodRecord;
+use crate::core::partial_file::{write_error, PartialFile};
+use crate::core::solve::record::SolutionRecord;
+use npyz::{DType, WriteOptions, WriterBuilder};
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+/// The numbers or words of one array, flattened in C order.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ArrayData {
+    /// float64 (`<f8`).
+    F64(Vec<f64>),
+    /// int64 (`<i8`).
+    I64(Vec<i64>),
+    /// bool (`|b1`).
+    Bool(Vec<bool>),
+    /// Unicode text (`<U` as long as the longest).
+    Text(Vec<String>),
+}
+
+/// One named array of an `.npz`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedArray {
+    /// The key `numpy.load` gives it.
+    pub name: String,
+    /// Its shape (`[]` for a scalar).
+    pub shape: Vec<u64>,
+    /// Its values, flattened in C order (as many as the shape's product).
+    pub data: ArrayData,
+}
+
+impl NamedArray {
+    fn new(name: &str, shape: &[usize], data: ArrayData) -> Self {
+        Self {
+            name: name.to_string(),
+            shape: shape.iter().map(|&n| n as u64).collect(),
+            data,
+        }
+    }
+
+    /// Writes the array as one `.npy` file's bytes.
+    fn write_npy<W: Write>(&self, w: W) -> std::io::Result<()> {
+        fn dtype(text: &str) -> DType {
+            DType::Plain(text.parse().expect("a valid type string"))
+        }
+        match &self.data {
+            ArrayData::F64(v) => {
+                let mut out = WriteOptions::<f64>::new()
+                    .dtype(dtype("<f8"))
+                    .shape(&self.shape)
+                    .writer(w)
+                    .begin_nd()?;
+                out.extend(v.iter().copied())?;
+                out.finish()
+            }
+            ArrayData::I64(v) => {
+                let mut out = WriteOptions::<i64>::new()
+                    .dtype(dtype("<i8"))
+                    .shape(&self.shape)
+                    .writer(w)
+                    .begin_nd()?;
+                out.extend(v.iter().copied())?;
+                out.finish()
+            }
+            ArrayData::Bool(v) => {
+                let mut out = WriteOptions::<bool>::new()
+                    .dtype(dtype("|b1"))
+                    .shape(&self.shape)
+                    .writer(w)
+                    .begin_nd()?;
+                out.extend(v.iter().copied())?;
+                out.finish()
+            }
+            ArrayData::Text(v) => {
+                // numpy's fixed-width text: as many UTF-32 units as the longest entry (at least 1).
+                let width = v
+                    .iter()
+                    .map(|s| s.chars().count())
+                    .max()
+                    .unwrap_or(0)
+                    .max(1);
+                let mut out = WriteOptions::<str>::new()
+                    .dtype(dtype(&format!("<U{width}")))
+                    .shape(&self.shape)
+                    .writer(w)
+                    .begin_nd()?;
+                for s in v {
+                    out.push(s)?;
+                }
+                out.finish()
+            }
+        }
+    }
+
+    /// An upper bound of the `.npy`'s size in bytes (header at most 4 KiB).
+    fn size_bound(&self) -> u64 {
+        let items = match &self.data {
+            ArrayData::F64(v) => v.len() as u64 * 8,
+            ArrayData::I64(v) => v.len() as u64 * 8,
+            ArrayData::Bool(v) => v.len() as u64,
+            ArrayData::Text(v) => {
+                let width = v.iter().map(|s| s.chars().count()).max().unwrap_or(1) as u64;
+                v.len() as u64 * width.max(1) * 4
+            }
+        };
+        items + 4096
+    }
+}
+
+/// Writes `arrays` as an `.npz` at `path`, whole or not at all.
+pub fn write_npz(path: &Path, arrays: &[NamedArray]) -> Result<()> {
+    let (partial, file) = PartialFile::create(path)?;
+    let failed = |e: std::io::Error| write_error(path, e);
+    let mut zip = zip::ZipWriter::new(BufWriter::new(file));
+    for array in arrays {
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Stored)
+            // Zip64 only where an entry could pass 4 GiB, so small files stay plain zip.
+            .large_file(array.size_bound() >= u64::from(u32::MAX));
+        zip.start_file(npyz::npz::file_name_from_array_name(&array.name), options)
+            .map_err(|e| write_error(path, e))?;
+        array.write_npy(&mut zip).map_err(failed)?;
+    }
+    let out = zip.finish().map_err(|e| write_error(path, e))?;
+    let file = out.into_inner().map_err(|e| write_error(path, e.error()))?;
+    partial.place(file)
+}
+
+/// Writes one array as a `.npy` at `path`, whole or not at all (its name is not stored).
+pub fn write_npy(path: &Path, array: &NamedArray) -> Result<()> {
+    let (partial, file) = PartialFile::create(path)?;
+    let mut out = BufWriter::new(file);
+    array
+        .write_npy(&mut out)
+        .map_err(|e| write_error(path, e))?;
+    let file = out.into_inner().map_err(|e| write_error(path, e.error()))?;
+    partial.place(file)
+}
+
+/// The spectra of a batch as one (N, L) float64 array named `values`.
+pub fn spectra_array(spectra: &[&[f64]]) -> Result<NamedArray> {
+    let l = spectra.first().map_or(0, |s| s.len());
+    if spectra.iter().any(|s| s.len() != l) {
+        return Err(Error::BadArgument(
+            "spectra of different lengths cannot be one array".into(),
+        ));
+    }
+    Ok(NamedArray::new(
+        "values",
+        &[spectra.len(), l],
+        ArrayData::F64(spectra.concat()),
+    ))
+}
+
+/// The rows of a field of every record, as one (N, K) array (K the common length).
+fn matrix(name: &str, rows: &[&[f64]]) -> Result<NamedArray> {
+    let k = rows.first().map_or(0, |r| r.len());
+    if let Some(i) = rows.iter().position(|r| r.len() != k) {
+        return Err(Error::Mismatch {
+            what: format!("{name} of batch row {}", i + 1),
+            expected: k,
+            found: rows[i].len(),
+        });
+    }
+    Ok(NamedArray::new(
+        name,
+        &[rows.len(), k],
+        ArrayData::F64(rows.concat()),
+    ))
+}
+
+/// The solver's records as arrays, N = `records.len()`, L wavelengths, C channels:
+///
+/// | name | shape, dtype | what |
+/// |------|--------------|------|
+/// | `wavelengths_nm` | (L,) f8 | the grid |
+/// | `values` | (N, L) f8 | the spectra |
+/// | `target`, `achieved` | (N, C) f8 | the colour asked for, the colour the spectrum gives |
+/// | `residual`, `relative_residual` | (N,) f8 | ‖target − achieved‖, and over ‖target‖ |
+/// | `de2000` | (N,) f8 | ΔE2000 (three-channel spaces only; absent otherwise) |
+/// | `steps` | (N,) i8 | correction steps |
+/// | `status`, `spectrum_from` | (N,) U | as in the JSON record |
+/// | `reachability_decided` | (N,) b1 | whether reachability was decided for the row |
+/// | `nearest_reachable` | (N, C) f8 | the reachable colour nearest the target (NaN where not decided) |
+/// | `distance_to_reachable`, `distance_lower_bound` | (N,) f8 | (NaN where not decided) |
+/// | `elapsed_s` | (N,) f8 | solver time per row |
+/// | `notes` | (N,) U | the record's notes, one per line |
+/// | `settings` | () U | the settings as JSON (`settings_json`) |
+///
+/// (NaN marks "not decided" only beside `reachability_decided`, which says so.)
+pub fn solution_arrays(records: &[SolutionRecord], settings_json: &str) -> Result<Vec<NamedArray>> {
+    let n = records.len();
+    let column = |f: fn(&SolutionRecord) -> f64| records.iter().map(f).collect::<Vec<_>>();
+    let text = |f: fn(&SolutionRecord) -> String| records.iter().map(f).collect::<Vec<_>>();
+    let channels = records.first().map_or(0, |r| r.target.len());
+    let mut arrays = vec![
+        NamedArray::new(
+            "wavelengths_nm",
+            &[records.first().map_or(0, |r| r.wavelengths_nm.len())],
+            ArrayData::F64(
+                records
+                    .first()
+                    .map(|r| r.wavelengths_nm.clone())
+                    .unwrap_or_default(),
+            ),
+        ),
+        matrix(
+            "values",
+            &records.iter().map(|r| &r.values[..]).collect::<Vec<_>>(),
+        )?,
+        matrix(
+            "target",
+            &records.iter().map(|r| &r.target[..]).collect::<Vec<_>>(),
+        )?,
+        matrix(
+            "achieved",
+            &records.iter().map(|r| &r.achieved[..]).collect::<Vec<_>>(),
+        )?,
+        NamedArray::new("residual", &[n], ArrayData::F64(column(|r| r.residual))),
+        NamedArray::new(
+            "relative_residual",
+            &[n],
+            ArrayData::F64(column(|r| r.relative_residual)),
+        ),
+    ];
+    let de: Option<Vec<f64>> = records.iter().map(|r| r.de2000).collect();
+    if let Some(de) = de {
+        arrays.push(NamedArray::new("de2000", &[n], ArrayData::F64(de)));
+    }
+    let nearest: Vec<f64> = records
+        .iter()
+        .flat_map(|r| match &r.nearest_reachable {
+            Some(v) if v.len() == channels => v.clone(),
+            _ => vec![f64::NAN; channels],
+        })
+        .collect();
+    arrays.extend([
+        NamedArray::new(
+            "steps",
+            &[n],
+            ArrayData::I64(records.iter().map(|r| r.steps as i64).collect()),
+        ),
+        NamedArray::new(
+            "status",
+            &[n],
+            ArrayData::Text(text(|r| r.status.name().to_string())),
+        ),
+        NamedArray::new(
+            "spectrum_from",
+            &[n],
+            ArrayData::Text(text(|r| r.spectrum_from.name().to_string())),
+        ),
+        NamedArray::new(
+            "reachability_decided",
+            &[n],
+            ArrayData::Bool(
+                records
+                    .iter()
+                    .map(|r| r.distance_to_reachable.is_some())
+                    .collect(),
+            ),
+        ),
+        NamedArray::new("nearest_reachable", &[n, channels], ArrayData::F64(nearest)),
+        NamedArray::new(
+            "distance_to_reachable",
+            &[n],
+            ArrayData::F64(column(|r| r.distance_to_reachable.unwrap_or(f64::NAN))),
+        ),
+        NamedArray::new(
+            "distance_lower_bound",
+            &[n],
+            ArrayData::F64(column(|r| r.distance_lower_bound.unwrap_or(f64::NAN))),
+        ),
+        NamedArray::new("elapsed_s", &[n], ArrayData::F64(column(|r| r.elapsed_s))),
+        NamedArray::new("notes", &[n], ArrayData::Text(text(|r| r.notes.join("\n")))),
+        NamedArray::new(
+            "settings",
+            &[],
+            ArrayData::Text(vec![settings_json.to_string()]),
+        ),
+    ]);
+    Ok(arrays)
+}
+
+/// A reference method's records as arrays: `wavelengths_nm`, `values`, `target`, `achieved`,
+/// `residual`, `de2000`, `elapsed_s` as for the solver ([`solution_arrays`]), `iterations` (N,) i8,
+/// `converged` (N,) b1, and the scalars `method`, `settings` and `frame` (U).
+pub fn method_arrays(records: &[MethodRecord]) -> Result<Vec<NamedArray>> {
+    let n = records.len();
+    let column = |f: fn(&MethodRecord) -> f64| records.iter().map(f).collect::<Vec<_>>();
+    let first = records.first();
+    let scalar = |name: &str, f: fn(&MethodRecord) -> String| {
+        NamedArray::new(
+            name,
+            &[],
+            ArrayData::Text(vec![first.map(f).unwrap_or_default()]),
+        )
+    };
+    Ok(vec![
+        NamedArray::new(
+            "wavelengths_nm",
+            &[first.map_or(0, |r| r.wavelengths_nm.len())],
+            ArrayData::F64(first.map(|r| r.wavelengths_nm.clone()).unwrap_or_default()),
+        ),
+        matrix(
+            "values",
+            &records.iter().map(|r| &r.values[..]).collect::<Vec<_>>(),
+        )?,
+        matrix(
+            "target",
+            &records.iter().map(|r| &r.target[..]).collect::<Vec<_>>(),
+        )?,
+        matrix(
+            "achieved",
+            &records.iter().map(|r| &r.achieved[..]).collect::<Vec<_>>(),
+        )?,
+        NamedArray::new("residual", &[n], ArrayData::F64(column(|r| r.residual))),
+        NamedArray::new("de2000", &[n], ArrayData::F64(column(|r| r.de2000))),
+        NamedArray::new(
+            "iterations",
+            &[n],
+            ArrayData::I64(records.iter().map(|r| r.iterations as i64).collect()),
+        ),
+        NamedArray::new(
+            "converged",
+            &[n],
+            ArrayData::Bool(records.iter().map(|r| r.converged).collect()),
+        ),
+        NamedArray::new("elapsed_s", &[n], ArrayData::F64(column(|r| r.elapsed_s))),
+        scalar("method", |r| r.method.clone()),
+        scalar("settings", |r| r.settings.clone()),
+        scalar("frame", |r| r.frame.clone()),
+    ])
+}
