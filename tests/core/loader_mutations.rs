@@ -1,9 +1,10 @@
 //! The loaders of a user's files never panic on damaged input: byte mutations (flips, inserts,
-//! deletions, truncation) of real seeds — the shipped curve CSVs and small images in every
-//! format the explorer opens — must each end in a value or an error. The bounded, stable part of
+//! deletions, truncation) of real seeds — the shipped curve CSVs, files of colours (CSV and NumPy)
+//! and small images in every format the explorer opens — must each end in a value or an error. The bounded, stable part of
 //! the fuzzing: a few thousand cases per run, in plain `cargo test`.
 
 use metamer::core::image::LinearImage;
+use metamer::core::spectra::colour_npy::colour_array;
 use metamer::core::spectra::colour_rows::colour_rows;
 use metamer::core::spectra::csv_curves::parse_csv;
 use proptest::prelude::*;
@@ -142,6 +143,61 @@ proptest! {
                 let m = e.to_string();
                 prop_assert!(m.starts_with("line ") || m.contains("no target rows") || m.contains("CSV"), "{}", m);
             }
+        }
+    }
+}
+
+/// NumPy arrays of colours (the seeds of the `--rgb-file X.npy` loader, `fuzz/seeds/rgb_npy/`,
+/// written by numpy: float64 and float32, C and Fortran order, both byte orders, one colour, four
+/// channels).
+fn npy_seeds() -> Vec<Vec<u8>> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/rgb_npy");
+    let mut seeds: Vec<Vec<u8>> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| std::fs::read(e.unwrap().path()).unwrap())
+        .collect();
+    seeds.sort();
+    seeds
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn damaged_npy_colour_arrays_are_read_or_refused_never_a_panic(seed in 0usize..16, e in edits()) {
+        let seeds = npy_seeds();
+        let damaged = mutate(&seeds[seed % seeds.len()], &e);
+        // What is accepted is rows of one common, non-zero length.
+        if let Ok(rows) = colour_array(&damaged) {
+            prop_assert!(!rows.is_empty());
+            prop_assert!(!rows[0].is_empty());
+            prop_assert!(rows.iter().all(|r| r.len() == rows[0].len()));
+        }
+    }
+}
+
+/// The seeds themselves read as the colours numpy wrote.
+#[test]
+fn the_npy_seeds_read_as_written() {
+    let seeds = npy_seeds();
+    assert_eq!(seeds.len(), 5);
+    let rgb = [
+        [0.2, 0.4, 0.1],
+        [0.0, 0.0, 0.0],
+        [0.9, 0.8, 0.7],
+        [0.3, -0.5, 0.2],
+    ];
+    for bytes in seeds {
+        let rows = colour_array(&bytes).unwrap();
+        let first = rows[0].clone();
+        // (float32 seeds: each value is the float32 nearest the float64 one.)
+        for (a, b) in first.iter().zip(&rgb[0]) {
+            assert_eq!(*a as f32, *b as f32, "{rows:?}");
+        }
+        if rows.len() > 1 {
+            assert_eq!(rows.len(), 4);
+            assert_eq!(rows[3][1] as f32, -0.5);
+            assert!(rows.iter().all(|r| r.len() == 3 || r.len() == 4));
         }
     }
 }
