@@ -108,13 +108,15 @@ impl NamedArray {
             ArrayData::F64(v) => v.len() as u64 * 8,
             ArrayData::I64(v) => v.len() as u64 * 8,
             ArrayData::Bool(v) => v.len() as u64,
-            ArrayData::Text(v) => {
-                let width = v.iter().map(|s| s.chars().count()).max().unwrap_or(1) as u64;
-                v.len() as u64 * width.max(1) * 4
-            }
+            ArrayData::Text(v) => v.len() as u64 * text_width(v) as u64 * 4,
         };
         items + 4096
     }
+}
+
+/// numpy's fixed-width text (`<U`): as many UTF-32 units (chars) as the longest entry, at least 1.
+fn text_width(v: &[String]) -> usize {
+    v.iter().map(|s| s.chars().count()).max().unwrap_or(0).max(1)
 }
 
 /// Writes `arrays` as an `.npz` at `path`, whole or not at all.
