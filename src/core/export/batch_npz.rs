@@ -131,7 +131,10 @@ pub fn write_npz(path: &Path, arrays: &[NamedArray]) -> Result<()> {
             .large_file(array.size_bound() >= u64::from(u32::MAX));
         zip.start_file(npyz::npz::file_name_from_array_name(&array.name), options)
             .map_err(|e| write_error(path, e))?;
-        array.write_npy(&mut zip).map_err(failed)?;
+        // Buffered: npyz writes value by value, and each write to a zip entry updates its CRC.
+        let mut entry = BufWriter::with_capacity(1 << 20, &mut zip);
+        array.write_npy(&mut entry).map_err(failed)?;
+        entry.flush().map_err(failed)?;
     }
     let out = zip.finish().map_err(|e| write_error(path, e))?;
     let file = out.into_inner().map_err(|e| write_error(path, e.error()))?;
