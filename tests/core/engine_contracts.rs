@@ -270,6 +270,16 @@ fn a_dim_pixel_of_a_ray_cut_short_reads_the_scaled_entry() {
     for (o, v) in out.iter().zip(&entry.values) {
         assert_eq!(*o, (lookup.scale * (*v as f32) as f64) as f32);
     }
+    // Keeping the status alone, the entry reports no residual (NaN), but the dim pixel still
+    // reports its own, which its check computed.
+    let status_only = solve_whole(&setup, &image, Reading::all_bands(&grid), false);
+    let o = status_only.read_pixel(&setup, &image, 1, &mut out);
+    assert_eq!(o.status, Some(Status::Converged));
+    assert_eq!(o.relative_residual, (residual / t.norm()) as f32);
+    assert!(status_only
+        .read_pixel(&setup, &image, 0, &mut out)
+        .relative_residual
+        .is_nan());
     let mut bright_out = vec![0.0f32; grid.len()];
     let b = solved.read_pixel(&setup, &image, 0, &mut bright_out);
     assert_eq!(
