@@ -197,19 +197,31 @@ fn counts_add_up_pixel_by_pixel() {
         plain.summary(),
         "1 converged, 0 step cap, 0 stalled, 0 diverged, 0 infeasible, 0 invalid"
     );
-    let mut twice = counts;
-    twice += counts;
-    let doubled = StatusCounts {
-        converged: 14,
-        step_cap: 6,
-        stalled: 8,
-        diverged: 2,
-        infeasible: 16,
-        invalid: 16,
-        exact_fallback: 4,
-        nearest_reachable: 12,
+    // `+=` adds field by field (values chosen so that no field's sum equals its product or
+    // difference, and each field's sum differs from every other's).
+    let other = StatusCounts {
+        converged: 3,
+        step_cap: 5,
+        stalled: 1,
+        diverged: 4,
+        infeasible: 2,
+        invalid: 6,
+        exact_fallback: 7,
+        nearest_reachable: 9,
     };
-    assert_eq!(twice, doubled);
+    let mut sum = counts;
+    sum += other;
+    let want = StatusCounts {
+        converged: 10,
+        step_cap: 8,
+        stalled: 5,
+        diverged: 5,
+        infeasible: 10,
+        invalid: 14,
+        exact_fallback: 9,
+        nearest_reachable: 15,
+    };
+    assert_eq!(sum, want);
 }
 
 /// A solved pixel's outcome carries its solve's status, steps and finish, and ‖t − achieved‖/‖t‖

@@ -46,7 +46,14 @@ fn check_envi(path: &Path, h: &CubeHeader) {
         ("interleave", "bsq".into()),
         ("byte order", "0".into()),
         ("wavelength units", "Nanometers".into()),
-        ("spectrum kind", h.kind.name().into()),
+        (
+            "spectrum kind",
+            match h.kind {
+                SpectrumKind::Emission => "emission",
+                SpectrumKind::Reflectance => "reflectance",
+            }
+            .into(),
+        ),
     ] {
         assert_eq!(fields.get(key), Some(&value), "{key}");
     }
