@@ -116,7 +116,11 @@ impl NamedArray {
 
 /// numpy's fixed-width text (`<U`): as many UTF-32 units (chars) as the longest entry, at least 1.
 fn text_width(v: &[String]) -> usize {
-    v.iter().map(|s| s.chars().count()).max().unwrap_or(0).max(1)
+    v.iter()
+        .map(|s| s.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(1)
 }
 
 /// Writes `arrays` as an `.npz` at `path`, whole or not at all.
