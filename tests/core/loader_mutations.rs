@@ -112,16 +112,23 @@ proptest! {
     }
 }
 
-/// Files of colours as people write them (the seeds of the `--rgb-file` loader, as in
+/// The files of a seed folder of `fuzz/seeds/`, in name order.
+fn seeds_in(folder: &str) -> Vec<Vec<u8>> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fuzz/seeds")
+        .join(folder);
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    paths.sort();
+    paths.iter().map(|p| std::fs::read(p).unwrap()).collect()
+}
+
+/// Files of colours as people write them (the seeds of the `--rgb-file` loader,
 /// `fuzz/seeds/rgb_file/`).
 fn colour_file_seeds() -> Vec<Vec<u8>> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/rgb_file");
-    let mut seeds: Vec<Vec<u8>> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| std::fs::read(e.unwrap().path()).unwrap())
-        .collect();
-    seeds.sort();
-    seeds
+    seeds_in("rgb_file")
 }
 
 proptest! {
@@ -151,13 +158,7 @@ proptest! {
 /// written by numpy: float64 and float32, C and Fortran order, both byte orders, one colour, four
 /// channels).
 fn npy_seeds() -> Vec<Vec<u8>> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/rgb_npy");
-    let mut seeds: Vec<Vec<u8>> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| std::fs::read(e.unwrap().path()).unwrap())
-        .collect();
-    seeds.sort();
-    seeds
+    seeds_in("rgb_npy")
 }
 
 proptest! {

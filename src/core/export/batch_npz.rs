@@ -50,47 +50,14 @@ impl NamedArray {
 
     /// Writes the array as one `.npy` file's bytes.
     fn write_npy<W: Write>(&self, w: W) -> std::io::Result<()> {
-        fn dtype(text: &str) -> DType {
-            DType::Plain(text.parse().expect("a valid type string"))
-        }
         match &self.data {
-            ArrayData::F64(v) => {
-                let mut out = WriteOptions::<f64>::new()
-                    .dtype(dtype("<f8"))
-                    .shape(&self.shape)
-                    .writer(w)
-                    .begin_nd()?;
-                out.extend(v.iter().copied())?;
-                out.finish()
-            }
-            ArrayData::I64(v) => {
-                let mut out = WriteOptions::<i64>::new()
-                    .dtype(dtype("<i8"))
-                    .shape(&self.shape)
-                    .writer(w)
-                    .begin_nd()?;
-                out.extend(v.iter().copied())?;
-                out.finish()
-            }
-            ArrayData::Bool(v) => {
-                let mut out = WriteOptions::<bool>::new()
-                    .dtype(dtype("|b1"))
-                    .shape(&self.shape)
-                    .writer(w)
-                    .begin_nd()?;
-                out.extend(v.iter().copied())?;
-                out.finish()
-            }
+            ArrayData::F64(v) => write_values(w, "<f8", &self.shape, v),
+            ArrayData::I64(v) => write_values(w, "<i8", &self.shape, v),
+            ArrayData::Bool(v) => write_values(w, "|b1", &self.shape, v),
             ArrayData::Text(v) => {
-                // numpy's fixed-width text: as many UTF-32 units as the longest entry (at least 1).
-                let width = v
-                    .iter()
-                    .map(|s| s.chars().count())
-                    .max()
-                    .unwrap_or(0)
-                    .max(1);
+                let dtype = dtype(&format!("<U{}", text_width(v)));
                 let mut out = WriteOptions::<str>::new()
-                    .dtype(dtype(&format!("<U{width}")))
+                    .dtype(dtype)
                     .shape(&self.shape)
                     .writer(w)
                     .begin_nd()?;
@@ -112,6 +79,27 @@ impl NamedArray {
         };
         items + 4096
     }
+}
+
+/// The dtype a type string names (`<f8`, `|b1`, `<U10`).
+fn dtype(text: &str) -> DType {
+    DType::Plain(text.parse().expect("a valid type string"))
+}
+
+/// Writes `values` as one `.npy` of dtype `type_string` and shape `shape`.
+fn write_values<W: Write, T: npyz::Serialize + Copy>(
+    w: W,
+    type_string: &str,
+    shape: &[u64],
+    values: &[T],
+) -> std::io::Result<()> {
+    let mut out = WriteOptions::<T>::new()
+        .dtype(dtype(type_string))
+        .shape(shape)
+        .writer(w)
+        .begin_nd()?;
+    out.extend(values.iter().copied())?;
+    out.finish()
 }
 
 /// numpy's fixed-width text (`<U`): as many UTF-32 units (chars) as the longest entry, at least 1.
