@@ -218,15 +218,15 @@ fn a_dim_pixel_of_a_ray_cut_short_reads_the_scaled_entry() {
     let mut setup = setup_with(&["nonneg"], Some(1e-12));
     setup.solver.fallback = false;
     let target = pixel_target(&setup.space, bright);
-    let residual_at = |setup: &Setup, cap: usize| {
+    let capped_at = |setup: &Setup, cap: usize| {
         let mut capped = setup.clone();
         capped.solver.max_steps = cap;
         reconstruct(&target, &capped).unwrap()
     };
     let cap = 5;
     let (before, at) = (
-        residual_at(&setup, cap - 1).residual,
-        residual_at(&setup, cap).residual,
+        capped_at(&setup, cap - 1).residual,
+        capped_at(&setup, cap).residual,
     );
     assert!(
         k * before < at && at < before,

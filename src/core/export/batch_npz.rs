@@ -146,17 +146,7 @@ pub fn write_npy(path: &Path, array: &NamedArray) -> Result<()> {
 
 /// The spectra of a batch as one (N, L) float64 array named `values`.
 pub fn spectra_array(spectra: &[&[f64]]) -> Result<NamedArray> {
-    let l = spectra.first().map_or(0, |s| s.len());
-    if spectra.iter().any(|s| s.len() != l) {
-        return Err(Error::BadArgument(
-            "spectra of different lengths cannot be one array".into(),
-        ));
-    }
-    Ok(NamedArray::new(
-        "values",
-        &[spectra.len(), l],
-        ArrayData::F64(spectra.concat()),
-    ))
+    matrix("values", spectra)
 }
 
 /// The rows of a field of every record, as one (N, K) array (K the common length).
@@ -174,6 +164,30 @@ fn matrix(name: &str, rows: &[&[f64]]) -> Result<NamedArray> {
         &[rows.len(), k],
         ArrayData::F64(rows.concat()),
     ))
+}
+
+/// The arrays every record has, first: `wavelengths_nm` (L,), then `values` (N, L), `target` and
+/// `achieved` (N, C), from each record's (values, target, achieved).
+fn grid_and_spectra<'a>(
+    wavelengths_nm: &[f64],
+    rows: impl Iterator<Item = (&'a [f64], &'a [f64], &'a [f64])>,
+) -> Result<Vec<NamedArray>> {
+    let (mut values, mut target, mut achieved) = (Vec::new(), Vec::new(), Vec::new());
+    for (v, t, a) in rows {
+        values.push(v);
+        target.push(t);
+        achieved.push(a);
+    }
+    Ok(vec![
+        NamedArray::new(
+            "wavelengths_nm",
+            &[wavelengths_nm.len()],
+            ArrayData::F64(wavelengths_nm.to_vec()),
+        ),
+        matrix("values", &values)?,
+        matrix("target", &target)?,
+        matrix("achieved", &achieved)?,
+    ])
 }
 
 /// The solver's records as arrays, N = `records.len()`, L wavelengths, C channels:
@@ -200,36 +214,19 @@ pub fn solution_arrays(records: &[SolutionRecord], settings_json: &str) -> Resul
     let column = |f: fn(&SolutionRecord) -> f64| records.iter().map(f).collect::<Vec<_>>();
     let text = |f: fn(&SolutionRecord) -> String| records.iter().map(f).collect::<Vec<_>>();
     let channels = records.first().map_or(0, |r| r.target.len());
-    let mut arrays = vec![
-        NamedArray::new(
-            "wavelengths_nm",
-            &[records.first().map_or(0, |r| r.wavelengths_nm.len())],
-            ArrayData::F64(
-                records
-                    .first()
-                    .map(|r| r.wavelengths_nm.clone())
-                    .unwrap_or_default(),
-            ),
-        ),
-        matrix(
-            "values",
-            &records.iter().map(|r| &r.values[..]).collect::<Vec<_>>(),
-        )?,
-        matrix(
-            "target",
-            &records.iter().map(|r| &r.target[..]).collect::<Vec<_>>(),
-        )?,
-        matrix(
-            "achieved",
-            &records.iter().map(|r| &r.achieved[..]).collect::<Vec<_>>(),
-        )?,
+    let grid = records.first().map_or(&[][..], |r| &r.wavelengths_nm[..]);
+    let rows = records
+        .iter()
+        .map(|r| (&r.values[..], &r.target[..], &r.achieved[..]));
+    let mut arrays = grid_and_spectra(grid, rows)?;
+    arrays.extend([
         NamedArray::new("residual", &[n], ArrayData::F64(column(|r| r.residual))),
         NamedArray::new(
             "relative_residual",
             &[n],
             ArrayData::F64(column(|r| r.relative_residual)),
         ),
-    ];
+    ]);
     let de: Option<Vec<f64>> = records.iter().map(|r| r.de2000).collect();
     if let Some(de) = de {
         arrays.push(NamedArray::new("de2000", &[n], ArrayData::F64(de)));
@@ -303,24 +300,12 @@ pub fn method_arrays(records: &[MethodRecord]) -> Result<Vec<NamedArray>> {
             ArrayData::Text(vec![first.map(f).unwrap_or_default()]),
         )
     };
-    Ok(vec![
-        NamedArray::new(
-            "wavelengths_nm",
-            &[first.map_or(0, |r| r.wavelengths_nm.len())],
-            ArrayData::F64(first.map(|r| r.wavelengths_nm.clone()).unwrap_or_default()),
-        ),
-        matrix(
-            "values",
-            &records.iter().map(|r| &r.values[..]).collect::<Vec<_>>(),
-        )?,
-        matrix(
-            "target",
-            &records.iter().map(|r| &r.target[..]).collect::<Vec<_>>(),
-        )?,
-        matrix(
-            "achieved",
-            &records.iter().map(|r| &r.achieved[..]).collect::<Vec<_>>(),
-        )?,
+    let grid = first.map_or(&[][..], |r| &r.wavelengths_nm[..]);
+    let rows = records
+        .iter()
+        .map(|r| (&r.values[..], &r.target[..], &r.achieved[..]));
+    let mut arrays = grid_and_spectra(grid, rows)?;
+    arrays.extend([
         NamedArray::new("residual", &[n], ArrayData::F64(column(|r| r.residual))),
         NamedArray::new("de2000", &[n], ArrayData::F64(column(|r| r.de2000))),
         NamedArray::new(
@@ -337,5 +322,6 @@ pub fn method_arrays(records: &[MethodRecord]) -> Result<Vec<NamedArray>> {
         scalar("method", |r| r.method.clone()),
         scalar("settings", |r| r.settings.clone()),
         scalar("frame", |r| r.frame.clone()),
-    ])
+    ]);
+    Ok(arrays)
 }
