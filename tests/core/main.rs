@@ -1,5 +1,6 @@
 //! Tests of the core (the science), headless and without any UI crate: one module per subject.
 
+mod carried_residual;
 mod colorchecker;
 mod constraint_contracts;
 mod constraints;

@@ -25,8 +25,8 @@ use crate::core::solve::scale::{
     max_abs, scale_of, scaled_settings, scaled_target, unscale, NORMAL_EXPONENT,
 };
 use crate::core::solve::stall::{sweeps_left, StallRule, SweepHistory, SweepVerdict};
+use crate::core::solve::step::{recompute_residual, step, Kernel};
 use crate::core::solve::system::System;
-use crate::core::spectra::grid::{integrate, integrate_rows, MAX_FUSED_CHANNELS};
 use crate::core::spectra::space::{Achieved, Target};
 use std::borrow::Borrow;
 use std::sync::Arc;
@@ -54,6 +54,8 @@ pub struct Run<S: Borrow<System>> {
     residual: Vec<f64>,
     norm: f64,
     steps: usize,
+    /// steps mod N, kept by counting (a division per step costs as much as a step's sums).
+    in_sweep: usize,
     last: Option<(usize, f64)>,
     /// The residual norms at the ends of the sweeps (the stall rule's history).
     sweeps: SweepHistory,
@@ -64,38 +66,8 @@ pub struct Run<S: Borrow<System>> {
     status: Option<Status>,
     started: Instant,
     kernel: Kernel,
-}
-
-/// How a step applies the constraint. The plain bounds are applied in the same pass as the
-/// update, S := clamp(S + k·Base_c), which is the same arithmetic as an update followed by
-/// [`Chain::apply`](crate::core::solve::constraint::Chain::apply) for that one link (bit for bit), in one
-/// pass over S instead of two; any other chain is applied after the update.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Kernel {
-    /// No constraint.
-    Free,
-    /// S ≥ 0 alone: max(0, ·), as [`crate::core::solve::constraint::nonneg`] does.
-    NonNegative,
-    /// One box: clamp(·, lo, hi), as the box constraint does.
-    Box(f64, f64),
-    /// Anything else: the chain itself.
-    Chain,
-}
-
-impl Kernel {
-    fn of(system: &System) -> Self {
-        match system.constraint.links() {
-            [] => Kernel::Free,
-            // (By its bounds, not its spelling: no allocation per run. A single plain bound is
-            // S ≥ 0 or a box; for finite values max(0, ·) and clamp(·, 0, ∞) agree.)
-            [only] => match only.bounds() {
-                Some((lo, hi)) if lo == 0.0 && hi == f64::INFINITY => Kernel::NonNegative,
-                Some((lo, hi)) => Kernel::Box(lo, hi),
-                None => Kernel::Chain,
-            },
-            _ => Kernel::Chain,
-        }
-    }
+    /// Recompute the residual from S after every step (the paper's arithmetic, [`Run::recomputing`]).
+    recompute: bool,
 }
 
 impl System {
@@ -161,6 +133,7 @@ impl<S: Borrow<System>> Run<S> {
             residual: target.0.clone(),
             norm: target.norm(),
             steps: 0,
+            in_sweep: 0,
             last: None,
             sweeps: SweepHistory::new(target.norm()),
             initial_norm: target.norm(),
@@ -168,17 +141,21 @@ impl<S: Borrow<System>> Run<S> {
             status: None,
             started: Instant::now(),
             kernel,
+            recompute: false,
         };
         // S₀ = 0 passes through the constraint too (a box with LO > 0 does not contain 0), so
         // that even a run that is converged at the start returns an allowed spectrum.
         let sys: &System = run.system.borrow();
         if !sys.constraint.is_empty() {
             sys.constraint.apply(&mut run.values, sys.grid());
-            let achieved = sys.response.response(&run.values);
-            for (r, (t, a)) in run.residual.iter_mut().zip(target.0.iter().zip(&achieved)) {
-                *r = t - a;
+            // (Most constraints leave S₀ = 0, whose colour is 0: the residual stays t.)
+            if run.values.iter().any(|&v| v != 0.0) {
+                let achieved = sys.response.response(&run.values);
+                for (r, (t, a)) in run.residual.iter_mut().zip(target.0.iter().zip(&achieved)) {
+                    *r = t - a;
+                }
             }
-            run.norm = run.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
+            run.norm = norm(&run.residual);
             run.sweeps = SweepHistory::new(run.norm);
             run.initial_norm = run.norm;
             run.previous_sweep = run.values.clone();
@@ -189,16 +166,23 @@ impl<S: Borrow<System>> Run<S> {
         Ok(run)
     }
 
+    /// The same run with the residual recomputed from S after every step, as the paper writes
+    /// it, instead of carried from step to step ([`crate::core::solve::step`]). Slower; the
+    /// reference that the carried residual is tested against.
+    pub fn recomputing(mut self) -> Self {
+        self.recompute = true;
+        self
+    }
+
     /// Performs one correction step; false (and nothing done) once the run has ended.
     pub fn advance(&mut self) -> bool {
         if self.status.is_some() {
             return false;
         }
         let sys: &System = self.system.borrow();
-        let (n, l) = (sys.channels(), sys.samples());
-        let step = sys.grid().step_nm();
+        let n = sys.channels();
         let c = match self.settings.order {
-            ChannelOrder::Cyclic => self.steps % n,
+            ChannelOrder::Cyclic => self.in_sweep,
             ChannelOrder::LargestResidual => (0..n)
                 .max_by(|&a, &b| {
                     self.residual[a]
@@ -208,34 +192,36 @@ impl<S: Borrow<System>> Run<S> {
                 })
                 .unwrap_or(0),
         };
-        // k = diff / ∫Base_c·c dλ (times ω, 1 in the paper); S := Constrain(S + k·Base_c).
+        // k = diff / ∫Base_c·c dλ (times ω, 1 in the paper); S := Constrain(S + k·Base_c), and
+        // the residual after it ([`crate::core::solve::step`]).
         let k = self.settings.relaxation * self.residual[c] / sys.denominators[c];
-        let basis = &sys.basis_flat[c * l..(c + 1) * l];
-        let update = self.values.iter_mut().zip(basis);
-        match self.kernel {
-            Kernel::Free => update.for_each(|(s, b)| *s += k * b),
-            Kernel::NonNegative => update.for_each(|(s, b)| *s = (*s + k * b).max(0.0)),
-            Kernel::Box(lo, hi) => update.for_each(|(s, b)| *s = (*s + k * b).clamp(lo, hi)),
-            Kernel::Chain => {
-                update.for_each(|(s, b)| *s += k * b);
-                sys.constraint.apply(&mut self.values, sys.grid());
-            }
-        }
-        // The whole residual is recomputed: a constraint changes S everywhere, not along Base_c.
-        // (All channels in one pass over S: the same sums as one `integrate` per channel.)
-        if n <= MAX_FUSED_CHANNELS {
-            let mut sums = [0.0f64; MAX_FUSED_CHANNELS];
-            integrate_rows(&self.values, &sys.response_flat, step, &mut sums[..n]);
-            for (i, r) in self.residual.iter_mut().enumerate() {
-                *r = self.target.0[i] - sums[i];
-            }
+        let target = &self.target.0;
+        let carried = step(
+            sys,
+            self.kernel,
+            self.recompute,
+            c,
+            k,
+            &mut self.values,
+            target,
+            &mut self.residual,
+        );
+        self.norm = norm(&self.residual);
+        // A residual carried from step to step is recomputed from S wherever a decision rests
+        // on it: the end of a sweep (the stall rule), a claim of convergence or divergence, a
+        // non-finite value. Between those, only the next k depends on it.
+        self.in_sweep = if self.in_sweep + 1 == n {
+            0
         } else {
-            for (i, r) in self.residual.iter_mut().enumerate() {
-                let curve = &sys.response_flat[i * l..(i + 1) * l];
-                *r = self.target.0[i] - integrate(&self.values, curve, step);
-            }
+            self.in_sweep + 1
+        };
+        let sweep_ends = self.in_sweep == 0;
+        let decides =
+            !(self.norm > self.threshold && self.norm <= DIVERGENCE_LIMIT * self.initial_norm);
+        if carried && (sweep_ends || decides) {
+            recompute_residual(sys, &self.values, target, &mut self.residual);
+            self.norm = norm(&self.residual);
         }
-        self.norm = self.residual.iter().map(|r| r * r).sum::<f64>().sqrt();
         self.steps += 1;
         self.last = Some((c, k));
         self.status = self.stop_reason();
@@ -259,7 +245,7 @@ impl<S: Borrow<System>> Run<S> {
             return Some(Status::StepCap);
         }
         let n = self.system.borrow().channels();
-        if self.steps.is_multiple_of(n) {
+        if self.in_sweep == 0 {
             // A sweep that ends exactly where the last one ended will repeat forever: the
             // constraint undoes the corrections (e.g. one step's k·Base_c is negative wherever S
             // lives, the clamp wipes S to 0, and every sweep restarts from there). Stop now.
@@ -417,6 +403,12 @@ impl<S: Borrow<System>> Run<S> {
         end.reachability = reachability;
         end
     }
+}
+
+/// ‖r‖₂.
+#[inline]
+fn norm(r: &[f64]) -> f64 {
+    r.iter().map(|r| r * r).sum::<f64>().sqrt()
 }
 
 impl<S: Borrow<System>> Iterator for Run<S> {

@@ -6,6 +6,7 @@
 //! | [`settings`] | what a run is held to: tolerance, channel order, stopping rules, the fallback |
 //! | [`outcome`] | how a solve ended: status, where the spectrum came from, the solution |
 //! | [`cycle`] | the paper's iterative method as a step-by-step iterator |
+//! | `step` | one step's arithmetic: the update, the clamp and the residual that follows them |
 //! | [`stall`] | the cycle's stall rule, a pure function of the residuals at the sweeps' ends |
 //! | [`bvls`] | bounded-variable least squares: the nearest colour a constraint can reach |
 //! | [`dual_newton`] | the minimum-norm spectrum under bounds, by Newton's method on the dual |
@@ -26,6 +27,7 @@ pub mod record;
 pub mod scale;
 pub mod settings;
 pub mod stall;
+mod step;
 pub mod system;
 
 // The group's entry points, so callers (the CLI, the tests) need not know which file holds them.

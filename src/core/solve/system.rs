@@ -34,6 +34,9 @@ pub struct System {
     pub(crate) basis_flat: Vec<f64>,
     /// d_c = ∫ Base_c(λ)·c(λ) dλ, the denominator of the paper's k.
     pub(crate) denominators: Vec<f64>,
+    /// A·Base_c, channel by channel: `coupling[c·N + j]` = ∫ c_j(λ)·Base_c(λ) dλ, the change of
+    /// the achieved colour per unit k of an unconstrained step ([`crate::core::solve::step`]).
+    pub(crate) coupling: Vec<f64>,
 }
 
 impl System {
@@ -97,6 +100,10 @@ impl System {
             return Err(Error::SingularBasis { condition });
         }
 
+        let coupling_by_basis = (0..n)
+            .flat_map(|c| (0..n).map(move |j| (c, j)))
+            .map(|(c, j)| coupling[(j, c)])
+            .collect();
         Ok(Self {
             response: response.clone(),
             basis: basis.clone(),
@@ -104,6 +111,7 @@ impl System {
             response_flat: response.values.concat(),
             basis_flat: basis.values.concat(),
             denominators,
+            coupling: coupling_by_basis,
         })
     }
 

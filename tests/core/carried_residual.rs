@@ -1,0 +1,105 @@
+//! The cycle's carried residual (`src/core/solve/step.rs`) against the paper's arithmetic, the
+//! residual recomputed from S after every step (`Run::recomputing`): on the stress suite's
+//! targets and the ColorChecker, under every constraint kernel, the same steps, the same status
+//! and the same spectrum to 1e-12 relative.
+
+use metamer::core::report::stress::cases;
+use metamer::core::solve::scale::{scale_of, scaled_settings, scaled_target};
+use metamer::core::solve::{Settings, Setup, Status};
+use metamer::core::spectra::builtin::reflectances;
+use metamer::core::spectra::Target;
+
+/// Both runs of `target` under `setup` (scaled into the normal range, as `System::solve` does, when
+/// its magnitude needs it): (steps, status, spectrum) carried and recomputed.
+fn both(setup: &Setup, target: &Target) -> [(usize, Option<Status>, Vec<f64>); 2] {
+    let (system, target, settings) = match scale_of(target) {
+        None => (setup.system.clone(), target.clone(), setup.solver),
+        Some(s) => (
+            setup.system.scaled(s),
+            scaled_target(target, s),
+            scaled_settings(&setup.solver, s),
+        ),
+    };
+    let mut carried = system.run(&target, &settings).unwrap();
+    let mut recomputed = system.run(&target, &settings).unwrap().recomputing();
+    while carried.advance() {}
+    while recomputed.advance() {}
+    [carried, recomputed].map(|r| (r.steps(), r.status(), r.values().to_vec()))
+}
+
+/// Asserts the two runs agree (module doc); returns the steps, so a caller can check the runs did work.
+fn agree(setup: &Setup, target: &Target, what: &str) -> usize {
+    let [(steps, status, carried), (steps_ref, status_ref, reference)] = both(setup, target);
+    let size = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (i, (a, b)) in carried.iter().zip(&reference).enumerate() {
+        assert!(
+            (a - b).abs() <= 1e-12 * size,
+            "{what}: sample {i}: {a} carried, {b} recomputed"
+        );
+    }
+    // The same status, and the same steps; except that where the tolerance lies at rounding
+    // level (the stress suite asks for 1e-15), the last bits of a sum decide on which step the
+    // residual first passes it, and both runs are then converged at the same spectrum.
+    assert_eq!(status, status_ref, "{what}");
+    let at_rounding = status == Some(Status::Converged) && steps.abs_diff(steps_ref) <= 4;
+    assert!(
+        steps == steps_ref || at_rounding,
+        "{what}: {steps} steps, {steps_ref} recomputing"
+    );
+    steps
+}
+
+#[test]
+fn the_stress_suite_takes_the_same_steps_to_the_same_spectra() {
+    let mut steps = 0;
+    let mut kernels = std::collections::BTreeSet::new();
+    for case in cases().unwrap() {
+        for solver in ["cycle", "cycle-sor"] {
+            let settings = Settings {
+                solver: solver.into(),
+                ..case.settings.clone()
+            };
+            let setup = settings.prepare().unwrap();
+            kernels.insert(settings.constraints.join(" "));
+            steps += agree(
+                &setup,
+                &case.target,
+                &format!("{} {} {solver}", case.group, case.name),
+            );
+        }
+    }
+    assert!(steps > 10_000, "{steps} steps in all");
+    // S ≥ 0 and a box both took part (the ColorChecker test adds no constraint and a chain).
+    assert!(kernels.len() >= 2, "{kernels:?}");
+}
+
+#[test]
+fn the_colorchecker_takes_the_same_steps_to_the_same_spectra() {
+    for (mode, constraints) in [
+        ("reflectance:d65", vec!["nonneg"]),
+        ("reflectance:d65", vec!["box:0,1"]),
+        ("reflectance:a", vec!["none"]),
+        ("emission", vec!["nonneg"]),
+        ("reflectance:d65", vec!["box:0,1", "smooth:10"]),
+    ] {
+        let setup = Settings {
+            mode: mode.into(),
+            constraints: constraints.iter().map(|c| c.to_string()).collect(),
+            ..Settings::default()
+        }
+        .prepare()
+        .unwrap();
+        let patches = reflectances("colorchecker")
+            .unwrap()
+            .on_grid(&setup.settings.grid);
+        for (i, r) in patches.values.iter().enumerate() {
+            let target = setup.space.target_of(r);
+            let steps = agree(
+                &setup,
+                &target,
+                &format!("{mode} {constraints:?} patch {i}"),
+            );
+            assert!(steps > 0);
+        }
+    }
+}
