@@ -57,7 +57,7 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
         }
         Sink::Npz(path) => write_npz(
             &path,
-            &solution_arrays(&records().collect::<Vec<_>>(), &settings_json.to_string())?,
+            &solution_arrays(&solutions, &setup, &settings_json.to_string())?,
         ),
         Sink::Npy(path) => write_npy(&path, &spectra_array(&spectra)?),
     }

@@ -10,7 +10,10 @@
 use crate::core::error::{Error, Result};
 use crate::core::methods::record::MethodRecord;
 use crate::core::partial_file::{write_error, PartialFile};
+#[cfg(doc)]
 use crate::core::solve::record::SolutionRecord;
+use crate::core::solve::record::{de2000, relative_residual, setup_notes, solution_notes};
+use crate::core::solve::{Reachability, Setup, Solution};
 use npyz::{DType, WriteOptions, WriterBuilder};
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -86,20 +89,54 @@ fn dtype(text: &str) -> DType {
     DType::Plain(text.parse().expect("a valid type string"))
 }
 
-/// Writes `values` as one `.npy` of dtype `type_string` and shape `shape`.
-fn write_values<W: Write, T: npyz::Serialize + Copy>(
-    w: W,
+/// Writes `values` as one `.npy` of dtype `type_string` and shape `shape`: npyz writes the header,
+/// then the little-endian bytes go out in blocks (npyz would write them one value at a time, which
+/// was most of the time of a large batch's file).
+fn write_values<W: Write, T: LittleEndian>(
+    mut w: W,
     type_string: &str,
     shape: &[u64],
     values: &[T],
 ) -> std::io::Result<()> {
-    let mut out = WriteOptions::<T>::new()
+    WriteOptions::new_header_only()
         .dtype(dtype(type_string))
         .shape(shape)
-        .writer(w)
-        .begin_nd()?;
-    out.extend(values.iter().copied())?;
-    out.finish()
+        .writer(&mut w)
+        .write_header_only()?;
+    let mut block = Vec::with_capacity(BLOCK_VALUES * 8);
+    for chunk in values.chunks(BLOCK_VALUES) {
+        block.clear();
+        chunk.iter().for_each(|v| v.put(&mut block));
+        w.write_all(&block)?;
+    }
+    Ok(())
+}
+
+/// Values per block of [`write_values`].
+const BLOCK_VALUES: usize = 8192;
+
+/// A value as the bytes of its `.npy` dtype (`<f8`, `<i8`, `|b1`).
+trait LittleEndian: Copy {
+    /// Appends the value's bytes.
+    fn put(self, out: &mut Vec<u8>);
+}
+
+impl LittleEndian for f64 {
+    fn put(self, out: &mut Vec<u8>) {
+        out.extend_from_slice(&self.to_le_bytes());
+    }
+}
+
+impl LittleEndian for i64 {
+    fn put(self, out: &mut Vec<u8>) {
+        out.extend_from_slice(&self.to_le_bytes());
+    }
+}
+
+impl LittleEndian for bool {
+    fn put(self, out: &mut Vec<u8>) {
+        out.push(u8::from(self));
+    }
 }
 
 /// numpy's fixed-width text (`<U`): as many UTF-32 units (chars) as the longest entry, at least 1.
@@ -123,10 +160,15 @@ pub fn write_npz(path: &Path, arrays: &[NamedArray]) -> Result<()> {
             .large_file(array.size_bound() >= u64::from(u32::MAX));
         zip.start_file(npyz::npz::file_name_from_array_name(&array.name), options)
             .map_err(|e| write_error(path, e))?;
-        // Buffered: npyz writes value by value, and each write to a zip entry updates its CRC.
-        let mut entry = BufWriter::with_capacity(1 << 20, &mut zip);
-        array.write_npy(&mut entry).map_err(failed)?;
-        entry.flush().map_err(failed)?;
+        if let ArrayData::Text(_) = array.data {
+            // npyz writes text char by char: into memory, then into the entry (and its CRC) at once.
+            let mut bytes = Vec::with_capacity(array.size_bound() as usize);
+            array.write_npy(&mut bytes).map_err(failed)?;
+            zip.write_all(&bytes).map_err(failed)?;
+        } else {
+            // Numbers go out in blocks already (`write_values`).
+            array.write_npy(&mut zip).map_err(failed)?;
+        }
     }
     let out = zip.finish().map_err(|e| write_error(path, e))?;
     let file = out.into_inner().map_err(|e| write_error(path, e.error()))?;
@@ -190,7 +232,10 @@ fn grid_and_spectra<'a>(
     ])
 }
 
-/// The solver's records as arrays, N = `records.len()`, L wavelengths, C channels:
+/// The solver's results as arrays, N = `solutions.len()`, L wavelengths, C channels: the fields
+/// of each one's [`SolutionRecord`], computed by the same functions ([`relative_residual`],
+/// [`de2000`], the notes), without building a record per colour (for a large batch that was the
+/// larger part of the time).
 ///
 /// | name | shape, dtype | what |
 /// |------|--------------|------|
@@ -209,74 +254,93 @@ fn grid_and_spectra<'a>(
 /// | `settings` | () U | the settings as JSON (`settings_json`) |
 ///
 /// (NaN marks "not decided" only beside `reachability_decided`, which says so.)
-pub fn solution_arrays(records: &[SolutionRecord], settings_json: &str) -> Result<Vec<NamedArray>> {
-    let n = records.len();
-    let column = |f: fn(&SolutionRecord) -> f64| records.iter().map(f).collect::<Vec<_>>();
-    let text = |f: fn(&SolutionRecord) -> String| records.iter().map(f).collect::<Vec<_>>();
-    let channels = records.first().map_or(0, |r| r.target.len());
-    let grid = records.first().map_or(&[][..], |r| &r.wavelengths_nm[..]);
-    let rows = records
+pub fn solution_arrays(
+    solutions: &[Solution],
+    setup: &Setup,
+    settings_json: &str,
+) -> Result<Vec<NamedArray>> {
+    let n = solutions.len();
+    let column = |f: &dyn Fn(&Solution) -> f64| solutions.iter().map(f).collect::<Vec<_>>();
+    let text = |f: fn(&Solution) -> &'static str| {
+        solutions
+            .iter()
+            .map(|s| f(s).to_string())
+            .collect::<Vec<_>>()
+    };
+    let channels = setup.space.channels();
+    let grid = setup.settings.grid.wavelengths_nm();
+    let rows = solutions
         .iter()
-        .map(|r| (&r.values[..], &r.target[..], &r.achieved[..]));
-    let mut arrays = grid_and_spectra(grid, rows)?;
+        .map(|s| (&s.values[..], &s.target.0[..], &s.achieved.0[..]));
+    let mut arrays = grid_and_spectra(&grid, rows)?;
     arrays.extend([
-        NamedArray::new("residual", &[n], ArrayData::F64(column(|r| r.residual))),
+        NamedArray::new("residual", &[n], ArrayData::F64(column(&|s| s.residual))),
         NamedArray::new(
             "relative_residual",
             &[n],
-            ArrayData::F64(column(|r| r.relative_residual)),
+            ArrayData::F64(column(&relative_residual)),
         ),
     ]);
-    let de: Option<Vec<f64>> = records.iter().map(|r| r.de2000).collect();
+    let de: Option<Vec<f64>> = solutions.iter().map(|s| de2000(s, setup)).collect();
     if let Some(de) = de {
         arrays.push(NamedArray::new("de2000", &[n], ArrayData::F64(de)));
     }
-    let nearest: Vec<f64> = records
+    fn reach(s: &Solution) -> Option<&Reachability> {
+        s.reachability.as_ref()
+    }
+    let nearest: Vec<f64> = solutions
         .iter()
-        .flat_map(|r| match &r.nearest_reachable {
-            Some(v) if v.len() == channels => v.clone(),
+        .flat_map(|s| match reach(s) {
+            Some(r) if r.nearest.len() == channels => r.nearest.clone(),
             _ => vec![f64::NAN; channels],
+        })
+        .collect();
+    // The settings' notes are the same for every row; each row adds its own.
+    let setup_notes = setup_notes(setup);
+    let notes = solutions
+        .iter()
+        .map(|s| {
+            let mut all = setup_notes.clone();
+            all.extend(solution_notes(s));
+            all.join("\n")
         })
         .collect();
     arrays.extend([
         NamedArray::new(
             "steps",
             &[n],
-            ArrayData::I64(records.iter().map(|r| r.steps as i64).collect()),
+            ArrayData::I64(solutions.iter().map(|s| s.steps as i64).collect()),
         ),
-        NamedArray::new(
-            "status",
-            &[n],
-            ArrayData::Text(text(|r| r.status.name().to_string())),
-        ),
+        NamedArray::new("status", &[n], ArrayData::Text(text(|s| s.status.name()))),
         NamedArray::new(
             "spectrum_from",
             &[n],
-            ArrayData::Text(text(|r| r.spectrum_from.name().to_string())),
+            ArrayData::Text(text(|s| s.finish.name())),
         ),
         NamedArray::new(
             "reachability_decided",
             &[n],
-            ArrayData::Bool(
-                records
-                    .iter()
-                    .map(|r| r.distance_to_reachable.is_some())
-                    .collect(),
-            ),
+            ArrayData::Bool(solutions.iter().map(|s| reach(s).is_some()).collect()),
         ),
         NamedArray::new("nearest_reachable", &[n, channels], ArrayData::F64(nearest)),
         NamedArray::new(
             "distance_to_reachable",
             &[n],
-            ArrayData::F64(column(|r| r.distance_to_reachable.unwrap_or(f64::NAN))),
+            ArrayData::F64(column(&|s| reach(s).map_or(f64::NAN, |r| r.distance))),
         ),
         NamedArray::new(
             "distance_lower_bound",
             &[n],
-            ArrayData::F64(column(|r| r.distance_lower_bound.unwrap_or(f64::NAN))),
+            ArrayData::F64(column(&|s| {
+                reach(s).map_or(f64::NAN, |r| r.distance_lower_bound)
+            })),
         ),
-        NamedArray::new("elapsed_s", &[n], ArrayData::F64(column(|r| r.elapsed_s))),
-        NamedArray::new("notes", &[n], ArrayData::Text(text(|r| r.notes.join("\n")))),
+        NamedArray::new(
+            "elapsed_s",
+            &[n],
+            ArrayData::F64(column(&|s| s.elapsed.as_secs_f64())),
+        ),
+        NamedArray::new("notes", &[n], ArrayData::Text(notes)),
         NamedArray::new(
             "settings",
             &[],

@@ -48,8 +48,6 @@ pub struct SolutionRecord {
 impl SolutionRecord {
     /// The record of `s`, solved under `setup`.
     pub fn of(s: &Solution, setup: &Setup) -> Self {
-        let space = &setup.space;
-        let norm = s.target.norm();
         let reach = s.reachability.as_ref();
         SolutionRecord {
             wavelengths_nm: setup.settings.grid.wavelengths_nm(),
@@ -57,12 +55,8 @@ impl SolutionRecord {
             target: s.target.0.clone(),
             achieved: s.achieved.0.clone(),
             residual: s.residual,
-            relative_residual: if norm > 0.0 {
-                s.residual / norm
-            } else {
-                s.residual
-            },
-            de2000: (space.channels() == 3).then(|| space.delta_e(&s.target.0, &s.achieved.0)),
+            relative_residual: relative_residual(s),
+            de2000: de2000(s, setup),
             steps: s.steps,
             status: s.status,
             spectrum_from: s.finish,
@@ -78,6 +72,22 @@ impl SolutionRecord {
             },
         }
     }
+}
+
+/// ‖target − achieved‖ / ‖target‖, the record's `relative_residual` (the residual itself for black).
+pub fn relative_residual(s: &Solution) -> f64 {
+    let norm = s.target.norm();
+    if norm > 0.0 {
+        s.residual / norm
+    } else {
+        s.residual
+    }
+}
+
+/// ΔE2000 between target and achieved, the record's `de2000`: for three-channel spaces only.
+pub fn de2000(s: &Solution, setup: &Setup) -> Option<f64> {
+    let space = &setup.space;
+    (space.channels() == 3).then(|| space.delta_e(&s.target.0, &s.achieved.0))
 }
 
 /// What the user should know about how this solution ended, beyond its status.
