@@ -1,7 +1,9 @@
 //! `cargo bench --bench solve`: the paper's cycle on the 24 ColorChecker colours (D65, linear
 //! sRGB, Base = response curves, S ≥ 0, relative ε = 1e-6), the setting of METHOD.md's measurements.
 //! Criterion reports the time for all 24; divide by 24 for the time per colour. Also: the exact
-//! solver on the 379 colours of the monochromatic stress sweep.
+//! solver on the 379 colours of the monochromatic stress sweep, and a batch of 20 000 colours in
+//! one process and one thread (the seeded colours of `examples/batch_colours.rs`, as linear sRGB,
+//! the defaults: emission, S ≥ 0), for the time per colour of a large batch without its files.
 
 // criterion_group! defines an undocumented public function.
 #![allow(missing_docs)]
@@ -74,5 +76,30 @@ fn monochromatic(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, colorchecker, monochromatic);
+/// 20 000 colours, each 0.02 + 0.88·U(0, 1) per channel from the seed 2026 (as
+/// `examples/batch_colours.rs` writes them), solved one after another with the default settings.
+fn batch(c: &mut Criterion) {
+    use metamer::core::spectra::srgb::LinearSrgb;
+    use rand::{Rng, SeedableRng};
+    let setup = Settings::default().prepare().unwrap();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(2026);
+    let targets: Vec<_> = (0..20_000)
+        .map(|_| {
+            let rgb = std::array::from_fn(|_| 0.02 + 0.88 * rng.random::<f64>());
+            setup.space.target_from_linear_srgb(LinearSrgb(rgb))
+        })
+        .collect();
+    let mut group = c.benchmark_group("batch");
+    group.sample_size(10);
+    group.bench_function("cycle_nonneg_20000", |b| {
+        b.iter(|| {
+            for t in &targets {
+                black_box(reconstruct(black_box(t), &setup).unwrap());
+            }
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, colorchecker, monochromatic, batch);
 criterion_main!(benches);

@@ -50,7 +50,12 @@ impl SweepHistory {
     /// A history holding r₀, the residual norm before the first step.
     pub fn new(initial_norm: f64) -> Self {
         Self {
-            norms: vec![initial_norm],
+            norms: {
+                // (Room for the sweeps of most runs, so that few grow it.)
+                let mut norms = Vec::with_capacity(64);
+                norms.push(initial_norm);
+                norms
+            },
             best_before_window: f64::INFINITY,
         }
     }
@@ -72,9 +77,11 @@ impl SweepHistory {
         if recent > self.best_before_window * (1.0 - rule.min_progress) {
             return SweepVerdict::NoProgress;
         }
-        let rate = (recent / self.best_before_window).powf(1.0 / w as f64);
-        if rule.threshold > 0.0 && rate < 1.0 {
-            let sweeps_needed = (rule.threshold / recent).ln() / rate.ln();
+        // log ρ = log(recent / best_before) / w: the rate's logarithm without the power (the
+        // rule runs at the end of every sweep, and a power is two logarithms' work).
+        let log_rate = (recent / self.best_before_window).ln() / w as f64;
+        if rule.threshold > 0.0 && log_rate < 0.0 {
+            let sweeps_needed = (rule.threshold / recent).ln() / log_rate;
             if sweeps_needed > sweeps_left {
                 return SweepVerdict::TooSlow;
             }
