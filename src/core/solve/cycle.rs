@@ -325,7 +325,9 @@ impl<S: Borrow<System>> Run<S> {
     /// Runs to the end and returns the solution, its colour and residual recomputed from the spectrum.
     pub fn finish(mut self) -> Solution {
         while self.advance() {}
-        let end = self.conclusion();
+        // (The run's spectrum moves into the solution instead of being copied.)
+        let values = std::mem::take(&mut self.values);
+        let end = self.end(values);
         Solution {
             values: end.values,
             target: self.target,
@@ -353,9 +355,14 @@ impl<S: Borrow<System>> Run<S> {
     ///    A run that hit the step cap or diverged keeps its own iterate: those are lessons about
     ///    the method, not failures to hide.
     pub fn conclusion(&self) -> Conclusion {
+        self.end(self.values.clone())
+    }
+
+    /// [`Run::conclusion`] for `values`, the run's current spectrum.
+    fn end(&self, values: Vec<f64>) -> Conclusion {
         let sys: &System = self.system.borrow();
         let colour_of = |v: &[f64]| Achieved(sys.response.response(v));
-        let achieved = colour_of(&self.values);
+        let achieved = colour_of(&values);
         let residual = self.target.distance(&achieved);
         let mut status = self
             .status
@@ -367,7 +374,7 @@ impl<S: Borrow<System>> Run<S> {
             None
         };
         let mut end = Conclusion {
-            values: self.values.clone(),
+            values,
             achieved,
             residual,
             status,
