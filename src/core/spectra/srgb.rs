@@ -75,8 +75,12 @@ pub fn rgb_to_xyz_matrix(primaries_xy: [[f64; 2]; 3], white_xy: [f64; 2]) -> Mat
 }
 
 /// Linear sRGB → XYZ (D65 white, Y = 1 for RGB = (1, 1, 1)).
+///
+/// (Computed once: every pixel's target goes through it, and deriving it inverts a matrix.)
 pub fn srgb_to_xyz_matrix() -> Matrix3<f64> {
-    rgb_to_xyz_matrix(SRGB_PRIMARIES_XY, SRGB_WHITE_XY)
+    static MATRIX: std::sync::LazyLock<Matrix3<f64>> =
+        std::sync::LazyLock::new(|| rgb_to_xyz_matrix(SRGB_PRIMARIES_XY, SRGB_WHITE_XY));
+    *MATRIX
 }
 
 /// XYZ → linear sRGB, the inverse of [`srgb_to_xyz_matrix`].
