@@ -103,3 +103,51 @@ fn the_colorchecker_takes_the_same_steps_to_the_same_spectra() {
         }
     }
 }
+
+/// What the carried residual promises step by step, on an unconstrained run (the kernel that
+/// carries it): within a sweep it is the residual recomputed from the spectrum to a few units of
+/// rounding of ‖t‖, and at every sweep's end it is that residual exactly (the stall rule reads it).
+#[test]
+fn the_carried_residual_is_the_recomputed_one_to_rounding_and_exact_at_each_sweep_end() {
+    let setup = Settings {
+        mode: "reflectance:d65".into(),
+        constraints: vec!["none".into()],
+        // Far below reach, so that runs go on for many sweeps and rounding could gather.
+        rel_eps: Some(1e-300),
+        max_steps: 600,
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let patches = reflectances("colorchecker")
+        .unwrap()
+        .on_grid(&setup.settings.grid);
+    let n = setup.system.channels();
+    let mut checked = 0;
+    for (i, r) in patches.values.iter().enumerate() {
+        let target = setup.space.target_of(r);
+        let size = target.norm();
+        let mut run = setup.system.run(&target, &setup.solver).unwrap();
+        while let Some(report) = run.next() {
+            let achieved = setup.system.response.response(run.values());
+            let recomputed: Vec<f64> = target.0.iter().zip(&achieved).map(|(t, a)| t - a).collect();
+            if report.step % n == 0 {
+                assert_eq!(
+                    report.residual, recomputed,
+                    "patch {i}, step {}",
+                    report.step
+                );
+            } else {
+                for (c, r) in report.residual.iter().zip(&recomputed) {
+                    assert!(
+                        (c - r).abs() <= 1e-13 * size,
+                        "patch {i}, step {}: carried {c}, recomputed {r}",
+                        report.step
+                    );
+                }
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 24 * 30, "{checked} steps checked");
+}
