@@ -4,7 +4,7 @@
 //! the fuzzing: a few thousand cases per run, in plain `cargo test`.
 
 use metamer::core::image::LinearImage;
-use metamer::core::spectra::colour_npy::colour_array;
+use metamer::core::spectra::colour_npy::{colour_array, header_depth, MAX_HEADER_DEPTH};
 use metamer::core::spectra::colour_rows::colour_rows;
 use metamer::core::spectra::csv_curves::parse_csv;
 use proptest::prelude::*;
@@ -222,4 +222,33 @@ fn an_exr_declaring_a_huge_image_is_refused_before_decoding() {
     for seed in image_seeds() {
         LinearImage::from_bytes("seed", &seed).unwrap();
     }
+}
+
+/// What the fuzz target `rgb_npy` found: a 200-byte `.npy` (a mutated seed) whose header nests
+/// brackets about twenty deep; npyz's parser of the header's Python literal backtracked on it for
+/// half a minute before refusing it. It is refused from its nesting now, before npyz reads it,
+/// and the seeds (numpy's own headers, two deep) still read.
+#[test]
+fn an_npy_header_nested_too_deep_is_refused_before_parsing() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/npy_nested_header.npy");
+    let bytes = std::fs::read(&path).unwrap();
+    assert!(header_depth(&bytes).unwrap() > MAX_HEADER_DEPTH);
+    let e = colour_array(&bytes).unwrap_err().to_string();
+    assert!(e.contains("nests brackets") && e.contains("deep"), "{e}");
+    for seed in npy_seeds() {
+        assert_eq!(header_depth(&seed), Some(2));
+        colour_array(&seed).unwrap();
+    }
+    // Not a .npy at all: no depth, and npyz's own refusal.
+    assert_eq!(header_depth(b"r,g,b\n"), None);
+    // A header npyz cannot parse: its error, which it draws over several lines, in one.
+    let mut broken = npy_seeds()[0].clone();
+    let at = broken.windows(6).position(|w| w == b"'shape").unwrap();
+    broken[at + 10] = b'+';
+    let e = colour_array(&broken).unwrap_err().to_string();
+    assert!(
+        !e.contains('\n') && e.starts_with("not a NumPy .npy array"),
+        "{e}"
+    );
 }

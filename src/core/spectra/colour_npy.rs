@@ -6,14 +6,84 @@
 //! the numbers mean, and how many a row must have, is the caller's (as for [`super::colour_rows`]).
 //! Anything else (integers, strings, a structured or pickled array, three or more dimensions, no
 //! colour, a file that ends early) is refused with what was found.
+//!
+//! The header is a Python literal, which npyz parses with a backtracking grammar: brackets nested
+//! a few dozen deep took it half a minute on a 200-byte file (found by the fuzz target `rgb_npy`).
+//! A real header is a dict holding a shape tuple, two deep, so a header nested deeper than
+//! [`MAX_HEADER_DEPTH`] is refused before npyz reads it ([`header_depth`]).
 
 use crate::core::error::{Error, Result};
 use npyz::{DType, NpyFile, Order, TypeChar};
 
+/// How deep brackets may nest in a header: 2 for any array of plain numbers (the dict, the shape
+/// tuple), 4 for a structured dtype (a list of field tuples with their shapes), with room.
+pub const MAX_HEADER_DEPTH: usize = 6;
+
+/// The deepest nesting of `(`, `[` and `{` in the header of a `.npy` file's bytes, or `None` when
+/// the bytes do not begin as one (npyz then says what is wrong).
+///
+/// The format: the magic `\x93NUMPY`, a major and a minor version byte, the header's length
+/// (2 bytes little-endian in version 1, 4 in versions 2 and 3), then the header's text. Brackets
+/// inside quoted strings count too, which can only refuse more.
+pub fn header_depth(bytes: &[u8]) -> Option<usize> {
+    let rest = bytes.strip_prefix(b"\x93NUMPY")?;
+    let (&major, rest) = rest.split_first()?;
+    let rest = rest.get(1..)?;
+    let (len, header) = match major {
+        1 => (
+            u16::from_le_bytes(rest.get(..2)?.try_into().ok()?) as usize,
+            &rest[2..],
+        ),
+        _ => (
+            u32::from_le_bytes(rest.get(..4)?.try_into().ok()?) as usize,
+            &rest[4..],
+        ),
+    };
+    let header = &header[..len.min(header.len())];
+    let (mut depth, mut deepest) = (0usize, 0usize);
+    for &b in header {
+        match b {
+            b'(' | b'[' | b'{' => {
+                depth += 1;
+                deepest = deepest.max(depth);
+            }
+            b')' | b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    Some(deepest)
+}
+
+/// A message of several lines (npyz's header parser draws the place of a syntax error over
+/// several) as one: its first line and its last, which says what was expected.
+fn one_line(message: &str) -> String {
+    let lines: Vec<&str> = message
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    match lines[..] {
+        [] => String::new(),
+        [only] => only.to_string(),
+        [first, .., last] => format!("{first} … {}", last.trim_start_matches("= ")),
+    }
+}
+
 /// The colours of a `.npy` file's bytes, one row each, in array order.
 pub fn colour_array(bytes: &[u8]) -> Result<Vec<Vec<f64>>> {
     let bad = |why: String| Error::BadArgument(why);
-    let file = NpyFile::new(bytes).map_err(|e| bad(format!("not a NumPy .npy array: {e}")))?;
+    if let Some(depth) = header_depth(bytes).filter(|&d| d > MAX_HEADER_DEPTH) {
+        return Err(bad(format!(
+            "not a NumPy .npy array: its header nests brackets {depth} deep (a NumPy header is a \
+             dict holding a shape tuple, 2 deep)"
+        )));
+    }
+    let file = NpyFile::new(bytes).map_err(|e| {
+        bad(format!(
+            "not a NumPy .npy array: {}",
+            one_line(&e.to_string())
+        ))
+    })?;
     let shape = file.shape().to_vec();
     let (rows, columns) = match shape[..] {
         [c] => (1, c),
