@@ -27,6 +27,18 @@ fn both(setup: &Setup, target: &Target) -> [(usize, Option<Status>, Vec<f64>); 2
     [carried, recomputed].map(|r| (r.steps(), r.status(), r.values().to_vec()))
 }
 
+/// The 24 ColorChecker patches' colours under `setup`.
+fn colorchecker(setup: &Setup) -> Vec<Target> {
+    let patches = reflectances("colorchecker")
+        .unwrap()
+        .on_grid(&setup.settings.grid);
+    patches
+        .values
+        .iter()
+        .map(|r| setup.space.target_of(r))
+        .collect()
+}
+
 /// Asserts the two runs agree (module doc); returns the steps, so a caller can check the runs did work.
 fn agree(setup: &Setup, target: &Target, what: &str) -> usize {
     let [(steps, status, carried), (steps_ref, status_ref, reference)] = both(setup, target);
@@ -89,16 +101,8 @@ fn the_colorchecker_takes_the_same_steps_to_the_same_spectra() {
         }
         .prepare()
         .unwrap();
-        let patches = reflectances("colorchecker")
-            .unwrap()
-            .on_grid(&setup.settings.grid);
-        for (i, r) in patches.values.iter().enumerate() {
-            let target = setup.space.target_of(r);
-            let steps = agree(
-                &setup,
-                &target,
-                &format!("{mode} {constraints:?} patch {i}"),
-            );
+        for (i, target) in colorchecker(&setup).iter().enumerate() {
+            let steps = agree(&setup, target, &format!("{mode} {constraints:?} patch {i}"));
             assert!(steps > 0);
         }
     }
@@ -119,13 +123,9 @@ fn the_carried_residual_is_the_recomputed_one_to_rounding_and_exact_at_each_swee
     }
     .prepare()
     .unwrap();
-    let patches = reflectances("colorchecker")
-        .unwrap()
-        .on_grid(&setup.settings.grid);
     let n = setup.system.channels();
     let mut checked = 0;
-    for (i, r) in patches.values.iter().enumerate() {
-        let target = setup.space.target_of(r);
+    for (i, target) in colorchecker(&setup).into_iter().enumerate() {
         let size = target.norm();
         let mut run = setup.system.run(&target, &setup.solver).unwrap();
         while let Some(report) = run.next() {

@@ -91,19 +91,17 @@ pub(crate) fn step(
             Kernel::Box(lo, hi) => Some((lo, hi)),
             _ => None,
         };
-        if let Some((lo, hi)) = bounds {
+        // (A system has at least one channel; more than four take the general path below.)
+        if let Some((lo, hi)) = bounds.filter(|_| n <= MAX_FUSED_CHANNELS) {
             let (rows, step) = (&system.response_flat, system.grid().step_nm());
             let (s, r) = (&mut *values, &mut *residual);
-            let fused = match n {
+            match n {
                 1 => fused_clamp::<1>(s, basis, rows, k, lo, hi, step, target, r),
                 2 => fused_clamp::<2>(s, basis, rows, k, lo, hi, step, target, r),
                 3 => fused_clamp::<3>(s, basis, rows, k, lo, hi, step, target, r),
-                4 => fused_clamp::<4>(s, basis, rows, k, lo, hi, step, target, r),
-                _ => false,
-            };
-            if fused {
-                return false;
+                _ => fused_clamp::<4>(s, basis, rows, k, lo, hi, step, target, r),
             }
+            return false;
         }
     }
     let update = values.iter_mut().zip(basis);
@@ -141,8 +139,7 @@ fn add_scaled(values: &mut [f64], basis: &[f64], k: f64) {
     }
 }
 
-/// S := clamp(S + k·B, lo, hi) and r := t − A·S′ in one pass over S, for N channels; returns
-/// true (the dispatcher's `match` reads it).
+/// S := clamp(S + k·B, lo, hi) and r := t − A·S′ in one pass over S, for N channels.
 ///
 /// Per block of [`LANES`] samples: the updated samples, then each channel's lane sums
 /// `acc[j][lane] += c_j(λ)·S′(λ)`; the tail of the grid goes into lane 0. Then
@@ -163,7 +160,7 @@ fn fused_clamp<const N: usize>(
     step_nm: f64,
     target: &[f64],
     residual: &mut [f64],
-) -> bool {
+) {
     let l = values.len();
     assert!(basis.len() == l && rows.len() == N * l && residual.len() == N);
     let rows: [&[f64]; N] = std::array::from_fn(|j| &rows[j * l..(j + 1) * l]);
@@ -203,7 +200,6 @@ fn fused_clamp<const N: usize>(
         let sum = ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
         *r = t - sum * step_nm;
     }
-    true
 }
 
 /// The lanes of [`fused_clamp`]'s sums: two AVX2 registers per channel.
