@@ -176,6 +176,18 @@ pub enum RgbSpace {
     Srgb,
 }
 
+impl RgbSpace {
+    /// The core's name for the same choice.
+    pub fn input(self) -> metamer::core::spectra::colour_input::ColourInput {
+        use metamer::core::spectra::colour_input::ColourInput;
+        match self {
+            Self::Target => ColourInput::Target,
+            Self::LinearSrgb => ColourInput::LinearSrgb,
+            Self::Srgb => ColourInput::Srgb,
+        }
+    }
+}
+
 /// The flags that choose the problem and the solver, shared by `reconstruct`, `slices`, `cube`.
 #[derive(Debug, Args)]
 pub struct SolverFlags {

@@ -15,7 +15,6 @@ use metamer::core::solve::{reconstruct, Settings, Setup};
 use metamer::core::spectra::colour_npy::colour_array;
 use metamer::core::spectra::colour_rows::{colour_rows, numbers};
 use metamer::core::spectra::Target;
-use metamer::core::spectra::{EncodedSrgb, LinearSrgb};
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -246,40 +245,7 @@ fn target_of_values(
     space: RgbSpace,
     at: &str,
 ) -> Result<Target, Error> {
-    let channels = match space {
-        RgbSpace::Target => setup.space.channels(),
-        RgbSpace::LinearSrgb | RgbSpace::Srgb => 3,
-    };
-    if values.len() != channels {
-        return Err(Error::Mismatch {
-            what: format!("{at}target components (one per response channel)"),
-            expected: channels,
-            found: values.len(),
-        });
-    }
-    let given = Target(values);
-    given
-        .validate()
-        .map_err(|e| Error::BadArgument(format!("{at}{e}")))?;
-    if space == RgbSpace::Srgb {
-        // Encoded sRGB is 0–1; 128 is an 8-bit value, which would silently become a target of 1e5.
-        if let Some(v) = given.0.iter().find(|v| !(0.0..=1.0).contains(*v)) {
-            return Err(Error::BadArgument(format!(
-                "{at}encoded sRGB is 0–1, got {v}: divide 8-bit values by 255 (or give \
-                 --rgb-space linear-srgb for a linear value)"
-            )));
-        }
-    }
-    let rgb = |v: &[f64]| [v[0], v[1], v[2]];
-    Ok(match space {
-        RgbSpace::Target => given,
-        RgbSpace::LinearSrgb => setup
-            .space
-            .target_from_linear_srgb(LinearSrgb(rgb(&given.0))),
-        RgbSpace::Srgb => setup
-            .space
-            .target_from_linear_srgb(EncodedSrgb(rgb(&given.0)).to_linear()),
-    })
+    space.input().target(values, &setup.space, at)
 }
 
 /// Every target of a CSV file (the format of [`colour_rows`]: rows `r,g,b`, an optional header

@@ -12,6 +12,7 @@ mod envelope;
 mod errors;
 mod exact_contracts;
 mod extreme_scales;
+mod given_curves;
 mod image_export;
 mod image_work;
 mod loader_mutations;

@@ -34,6 +34,6 @@ pub mod system;
 pub use constraint::Chain;
 pub use control::{Cancelled, Control};
 pub use cycle::{ChannelOrder, Conclusion, Finish, Solution, SolverSettings, Status, Tolerance};
-pub use reconstruct::{reconstruct, Settings, Setup, SolverKind};
+pub use reconstruct::{reconstruct, GivenCurves, Settings, Setup, SolverKind};
 pub use record::SolutionRecord;
 pub use system::{Reachability, System};

@@ -13,6 +13,7 @@ use crate::core::solve::dual_newton::dual_newton;
 use crate::core::solve::scale::{scale_of, scaled_settings, scaled_target, unscale};
 use crate::core::solve::system::{Reachability, System};
 use crate::core::spectra::basis::{dual_basis, BasisSpec};
+use crate::core::spectra::curve_set::CurveSet;
 use crate::core::spectra::grid::WavelengthGrid;
 use crate::core::spectra::space::{load_response, Mode, ResponseSpace, Target};
 use serde::{Deserialize, Serialize};
@@ -131,15 +132,43 @@ pub struct Setup {
     pub kind: SolverKind,
 }
 
+/// Curves given as data instead of by name: what [`Settings::prepare_with`] uses in place of
+/// loading [`Settings::response`], [`Settings::basis`] or the mode's illuminant, whose names then
+/// only label them (the Python package passes numpy arrays and colour-science objects this way).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct GivenCurves {
+    /// The response curves, one per channel.
+    pub response: Option<CurveSet>,
+    /// The basis functions, one per channel.
+    pub basis: Option<CurveSet>,
+    /// Reflectance mode's illuminant (its first curve).
+    pub illuminant: Option<CurveSet>,
+}
+
 impl Settings {
     /// Loads and checks everything the settings name; every problem is an error here, before solving.
     pub fn prepare(&self) -> Result<Setup> {
+        self.prepare_with(&GivenCurves::default())
+    }
+
+    /// As [`Settings::prepare`], with the curves in `given` used instead of the ones the settings
+    /// name (each one given replaces its name's loading; the rest is the same path).
+    pub fn prepare_with(&self, given: &GivenCurves) -> Result<Setup> {
         let kind = SolverKind::parse(&self.solver)?;
         let mode = Mode::parse(&self.mode)?;
-        let space = ResponseSpace::new(&load_response(&self.response)?, &self.grid, mode)?;
+        let response = match &given.response {
+            Some(set) => set.clone(),
+            None => load_response(&self.response)?,
+        };
+        let space =
+            ResponseSpace::with_illuminant(&response, &self.grid, mode, given.illuminant.as_ref())?;
+        let basis_spec = match &given.basis {
+            Some(set) => BasisSpec::Given(set.clone()),
+            None => BasisSpec::parse(&self.basis)?,
+        };
         // Base = response means the curves the solver integrates against: in reflectance mode the
         // illuminant-weighted ones, so that the unconstrained cycle is still the minimum-norm solution.
-        let mut basis = BasisSpec::parse(&self.basis)?.build(&space.effective)?;
+        let mut basis = basis_spec.build(&space.effective)?;
         if self.dual_basis {
             basis = dual_basis(&space.effective, &basis)?;
         }

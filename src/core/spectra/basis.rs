@@ -30,7 +30,7 @@
 use crate::core::error::{Error, Result};
 use crate::core::spectra::builtin;
 use crate::core::spectra::csv_curves::load_csv_path;
-use crate::core::spectra::curve_set::Curves;
+use crate::core::spectra::curve_set::{CurveSet, Curves};
 use crate::core::spectra::grid::WavelengthGrid;
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -50,6 +50,9 @@ pub enum BasisSpec {
     LeastSlope(f64),
     /// Curves from a CSV file, one per channel.
     Csv(PathBuf),
+    /// Curves given as data (the Python package's arrays), one per channel, resampled onto the
+    /// grid as a file's are. Never read from a name: [`BasisSpec::spec`] gives the set's name.
+    Given(CurveSet),
 }
 
 /// The built-in basis names, with a one-line description each.
@@ -142,6 +145,7 @@ impl BasisSpec {
             ),
             Self::LeastSlope(l) => format!("least-slope:{l}"),
             Self::Csv(p) => p.display().to_string(),
+            Self::Given(set) => set.name.clone(),
         }
     }
 
@@ -198,6 +202,7 @@ impl BasisSpec {
                 ..response.clone()
             },
             Self::Csv(path) => load_csv_path(path)?.on_grid(&grid),
+            Self::Given(set) => set.on_grid(&grid),
         };
         if curves.len() != n {
             return Err(Error::Mismatch {

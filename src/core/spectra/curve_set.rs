@@ -57,6 +57,68 @@ impl CurveSet {
         }
     }
 
+    /// A curve set from samples held in memory (the Python package's arrays), checked as the CSV
+    /// loader checks a file: at least one curve and two samples, strictly increasing finite
+    /// wavelengths, one finite value per wavelength in every curve, one label per curve.
+    pub fn from_samples(
+        name: &str,
+        wavelengths_nm: Vec<f64>,
+        labels: Vec<String>,
+        columns: Vec<Vec<f64>>,
+    ) -> Result<CurveSet> {
+        let bad = |why: String| Error::BadArgument(format!("curves `{name}`: {why}"));
+        if columns.is_empty() {
+            return Err(bad("no curves".into()));
+        }
+        if labels.len() != columns.len() {
+            return Err(bad(format!(
+                "{} labels for {} curves",
+                labels.len(),
+                columns.len()
+            )));
+        }
+        if wavelengths_nm.len() < 2 {
+            return Err(bad(format!(
+                "{} wavelength(s): a curve needs at least two samples to be interpolated",
+                wavelengths_nm.len()
+            )));
+        }
+        if let Some(i) = wavelengths_nm.iter().position(|w| !w.is_finite()) {
+            return Err(bad(format!(
+                "wavelength {i} is {}: wavelengths must be finite nm",
+                wavelengths_nm[i]
+            )));
+        }
+        if let Some(i) = wavelengths_nm.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(bad(format!(
+                "wavelengths must increase strictly: {} nm (sample {i}) is followed by {} nm",
+                wavelengths_nm[i],
+                wavelengths_nm[i + 1]
+            )));
+        }
+        for (c, column) in columns.iter().enumerate() {
+            if column.len() != wavelengths_nm.len() {
+                return Err(Error::Mismatch {
+                    what: format!("samples in curve {c} (`{}`) of `{name}`", labels[c]),
+                    expected: wavelengths_nm.len(),
+                    found: column.len(),
+                });
+            }
+            if let Some(i) = column.iter().position(|v| !v.is_finite()) {
+                return Err(bad(format!(
+                    "curve {c} (`{}`) is {} at {} nm: every value must be finite",
+                    labels[c], column[i], wavelengths_nm[i]
+                )));
+            }
+        }
+        Ok(CurveSet {
+            name: name.to_string(),
+            wavelengths_nm,
+            labels,
+            columns,
+        })
+    }
+
     /// The curve whose label is `label`.
     pub fn column(&self, label: &str) -> Option<&[f64]> {
         self.labels

@@ -6,6 +6,7 @@
 //! | [`curve_set`] | named curves at any wavelengths ([`curve_set::CurveSet`]) and on a grid ([`curve_set::Curves`]) |
 //! | [`csv_curves`] | curve sets read from CSV, every problem reported with its file and line |
 //! | [`colour_rows`] | files of colours, one per row (`reconstruct --rgb-file`) |
+//! | [`colour_input`] | what a user's colour numbers are (a target, linear or encoded sRGB) and the target they name |
 //! | [`colour_npy`] | colours from a NumPy `.npy` array (`reconstruct --rgb-file X.npy`) |
 //! | [`builtin`] | the built-in response sets, illuminants and reflectances (`assets/curves/`) |
 //! | [`basis`] | the basis functions the solver moves along |
@@ -16,6 +17,7 @@
 pub mod basis;
 pub mod builtin;
 pub mod colorimetry;
+pub mod colour_input;
 pub mod colour_npy;
 pub mod colour_rows;
 pub mod csv_curves;

@@ -191,6 +191,27 @@ pub fn load_illuminant(spec: &str) -> Result<CurveSet> {
 impl ResponseSpace {
     /// The response curves `raw` (any set, resampled onto `grid`) read in `mode`.
     pub fn new(raw: &CurveSet, grid: &WavelengthGrid, mode: Mode) -> Result<Self> {
+        Self::with_illuminant(raw, grid, mode, None)
+    }
+
+    /// As [`ResponseSpace::new`], with reflectance mode's illuminant given as data (`illuminant`,
+    /// its first curve) instead of loaded by the name in `mode`, which then only labels it (the
+    /// Python package's arrays). An illuminant given in emission mode is an error: nothing lights
+    /// a light.
+    pub fn with_illuminant(
+        raw: &CurveSet,
+        grid: &WavelengthGrid,
+        mode: Mode,
+        illuminant: Option<&CurveSet>,
+    ) -> Result<Self> {
+        let illuminant_given = illuminant;
+        if let (Mode::Emission, Some(given)) = (&mode, illuminant_given) {
+            return Err(Error::BadArgument(format!(
+                "an illuminant (`{}`) was given in emission mode: the spectra are lights, not \
+                 reflectances; use reflectance mode",
+                given.name
+            )));
+        }
         let raw = raw.on_grid(grid);
         raw.check_shape(grid, raw.len(), "response")?;
         if raw.is_empty() {
@@ -203,7 +224,10 @@ impl ResponseSpace {
                 (raw.clone(), xyz_raw, white)
             }
             Mode::Reflectance { illuminant } => {
-                let ill = load_illuminant(illuminant)?.on_grid(grid);
+                let ill = match illuminant_given {
+                    Some(given) => given.select(&[0]).on_grid(grid),
+                    None => load_illuminant(illuminant)?.on_grid(grid),
+                };
                 let power = &ill.values[0];
                 if let Some(bad) = power.iter().find(|p| !p.is_finite() || **p < 0.0) {
                     return Err(Error::BadArgument(format!(

@@ -1,0 +1,270 @@
+"""Metamer from Python: reconstruct light spectra from colours, on numpy arrays.
+
+The functions call Metamer's Rust core, the same code as the ``metamer`` command line and the
+explorer: the paper's per-channel cycle with any basis and constraint chain, the exact ``newton``
+solver, the reference methods, the envelope of a metamer set and the mismatch table.
+
+Example — the ColorChecker's colours under D65, back to reflectances in [0, 1]::
+
+    >>> import numpy as np, metamer
+    >>> rgb = np.array([[0.18, 0.18, 0.18], [0.6, 0.2, 0.1]])      # linear sRGB
+    >>> r = metamer.reconstruct(rgb, mode="reflectance:d65", constraints=("box:0,1",))
+    >>> r.status.tolist()
+    ['converged', 'converged']
+    >>> r.values.shape                                               # 380–780 nm at 5 nm
+    (2, 81)
+    >>> sds = r.to_sds()            # colour.SpectralDistribution objects (with colour-science)
+
+Errors in the input are ``ValueError`` with the core's one-line message; a row of NaN gets the
+status ``invalid_input`` instead of failing the batch (``invalid="raise"`` to fail it).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Iterable, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _metamer
+from ._curves import CurveSet, curve_tuple, grid_arguments, label_of
+from ._results import Envelope, MethodResult, MismatchRow, Reconstruction
+
+__all__ = [
+    "CurveSet",
+    "Envelope",
+    "MethodResult",
+    "MismatchRow",
+    "Reconstruction",
+    "builtin",
+    "catalogue",
+    "envelope",
+    "method",
+    "mismatch",
+    "reconstruct",
+]
+
+__version__ = _metamer.__version__
+
+Curves = Union[str, CurveSet, Any]
+"""A built-in name or CSV path, a :class:`CurveSet`, a colour-science spectral distribution or a
+``(wavelengths, values)`` pair."""
+
+
+def _colours(rgb: Any, what: str = "rgb") -> Tuple[np.ndarray, Tuple[int, ...]]:
+    """``rgb`` (..., N) as a C-contiguous (n, N) float64 array, and its leading shape."""
+    array = np.asarray(rgb, dtype=np.float64)
+    if array.ndim == 0:
+        raise ValueError(f"{what}: expected an array of shape (..., channels), got a scalar")
+    lead = array.shape[:-1]
+    return np.ascontiguousarray(array.reshape(-1, array.shape[-1])), lead
+
+
+def _mode(mode: str, illuminant: Curves) -> str:
+    """The mode spelling: ``illuminant`` (a name, or data labelled by its name) makes it
+    reflectance under that illuminant."""
+    if illuminant is None:
+        return mode
+    name = label_of(illuminant, "illuminant")
+    if mode == "emission" and not isinstance(illuminant, str):
+        # The core refuses an illuminant in emission mode with its own message.
+        return mode
+    return f"reflectance:{name}"
+
+
+def _constraints(constraints: Union[str, Iterable[str]]) -> List[str]:
+    if isinstance(constraints, str):
+        return [constraints]
+    return [str(c) for c in constraints]
+
+
+def reconstruct(
+    rgb: Any,
+    *,
+    response: Curves = "srgb",
+    basis: Curves = "response",
+    constraints: Union[str, Sequence[str]] = ("nonneg",),
+    mode: str = "emission",
+    illuminant: Curves = None,
+    rel_eps: Optional[float] = 1e-6,
+    eps: Optional[float] = None,
+    max_steps: int = 100_000,
+    solver: str = "cycle",
+    order: str = "cyclic",
+    wavelengths: Any = None,
+    rgb_space: str = "target",
+    dual_basis: bool = False,
+    fallback: bool = True,
+    invalid: str = "status",
+) -> Reconstruction:
+    """Reconstructs a spectrum for every colour of ``rgb``, in parallel with the GIL released.
+
+    Parameters
+    ----------
+    rgb
+        Colours, shape (..., N): N response values each (``rgb_space="target"``), or linear
+        (``"linear-srgb"``) or encoded (``"srgb"``, 0–1) sRGB pixels mapped into the space.
+    response, basis
+        A built-in name (:func:`catalogue`), a CSV path, or curves as data (a
+        ``colour.MultiSpectralDistributions``, a :class:`CurveSet`, or ``(wavelengths, values)``).
+        ``basis="response"`` uses the response curves themselves (the paper's choice).
+    constraints
+        The chain applied after each step, in order: ``none``, ``nonneg``, ``box:LO,HI``,
+        ``slope:D``, ``smooth:S``, ``band:LO,HI``.
+    mode, illuminant
+        ``"emission"`` (spectra are lights) or ``"reflectance:NAME"``; ``illuminant`` given as a
+        name or as data makes it reflectance under that illuminant.
+    rel_eps, eps
+        Converged when ‖t − achieved‖ ≤ max(eps, rel_eps·‖t‖); each given one must be > 0.
+    max_steps, solver, order
+        The step cap; ``"cycle"``, ``"cycle-sor"`` or ``"newton"``; ``"cyclic"`` or
+        ``"largest-residual"``.
+    wavelengths
+        The grid: None (380–780 nm at 5 nm), ``(start, end, step)`` in nm, or uniformly spaced
+        samples.
+    dual_basis, fallback
+        Use the basis's biorthogonal dual; finish a stalled cycle by bounded least squares.
+    invalid
+        ``"status"``: a row that is no target gets the status ``invalid_input``; ``"raise"``:
+        the first such row raises ``ValueError``.
+
+    Returns
+    -------
+    Reconstruction
+        ``values`` (..., L), ``status``, ``residual``, ``steps`` (...), ``achieved`` (..., N),
+        ``wavelengths`` (L) and more; the same numbers ``metamer reconstruct`` prints.
+
+    Example
+    -------
+    >>> r = metamer.reconstruct([0.2, 0.4, 0.1])        # one colour, S ≥ 0 emission
+    >>> str(r.status), r.values.shape
+    ('converged', (81,))
+    """
+    if invalid not in ("status", "raise"):
+        raise ValueError(f"invalid={invalid!r}: expected 'status' or 'raise'")
+    flat, lead = _colours(rgb)
+    raw = _metamer.reconstruct(
+        flat,
+        response=label_of(response, "response"),
+        basis=label_of(basis, "basis"),
+        constraints=_constraints(constraints),
+        mode=_mode(mode, illuminant),
+        eps=eps,
+        rel_eps=rel_eps,
+        max_steps=int(max_steps),
+        order=order,
+        solver=solver,
+        dual_basis=bool(dual_basis),
+        fallback=bool(fallback),
+        rgb_space=rgb_space,
+        raise_invalid=invalid == "raise",
+        response_curves=curve_tuple(response, "response"),
+        basis_curves=curve_tuple(basis, "basis"),
+        illuminant_curves=curve_tuple(illuminant, "illuminant"),
+        **grid_arguments(wavelengths),
+    )
+    return Reconstruction._of(raw, lead)
+
+
+def method(
+    name: str, rgb: Any, *, rel_eps: Optional[float] = None, rgb_space: str = "target"
+) -> MethodResult:
+    """A reference method (``catalogue()["methods"]``) on every colour of ``rgb`` (..., 3), in
+    the methods' common frame: reflectance under D65, linear sRGB, 380–780 nm at 5 nm.
+
+    ``rel_eps`` sets an iterative method's tolerance (default 1e-6). A row that is no target
+    raises ``ValueError`` naming the row.
+
+    >>> metamer.method("smits1999", [0.5, 0.3, 0.2]).values.shape
+    (81,)
+    """
+    flat, lead = _colours(rgb)
+    raw = _metamer.method(name, flat, rel_eps=rel_eps, rgb_space=rgb_space)
+    return MethodResult._of(raw, lead)
+
+
+def envelope(
+    rgb: Any,
+    *,
+    response: Curves = "srgb",
+    constraints: Union[str, Sequence[str]] = ("nonneg",),
+    mode: str = "emission",
+    illuminant: Curves = None,
+    wavelengths: Any = None,
+    rgb_space: str = "target",
+    window_nm: Optional[float] = None,
+) -> Envelope:
+    """The envelope of the metamer set of one colour: at each wavelength, the lowest and highest
+    value any spectrum with this colour under the constraints takes (exact linear programmes).
+
+    ``window_nm`` bounds the mean over windows of that width instead of single samples.
+
+    >>> e = metamer.envelope([0.5, 0.5, 0.5], mode="reflectance:d65", constraints="box:0,1")
+    >>> e.status, bool((e.lower <= e.upper).all())
+    ('solved', True)
+    """
+    values = np.asarray(rgb, dtype=np.float64)
+    if values.ndim != 1:
+        raise ValueError(f"rgb: the envelope is of one colour, shape (N,); got {values.shape}")
+    raw = _metamer.envelope(
+        np.ascontiguousarray(values),
+        response=label_of(response, "response"),
+        constraints=_constraints(constraints),
+        mode=_mode(mode, illuminant),
+        rgb_space=rgb_space,
+        window_nm=window_nm,
+        response_curves=curve_tuple(response, "response"),
+        illuminant_curves=curve_tuple(illuminant, "illuminant"),
+        **grid_arguments(wavelengths),
+    )
+    return Envelope._of(raw)
+
+
+def mismatch(
+    spectra: Any,
+    viewings: Sequence[Union[Tuple[str, str], Tuple[str, str, str]]],
+    *,
+    wavelengths: Any = None,
+) -> List[MismatchRow]:
+    """The colour of each spectrum (rows of ``spectra``, (n, L)) under each viewing, and its
+    CIEDE2000 difference from spectrum 0 under that viewing: metamers under one viewing that part
+    under another.
+
+    A viewing is ``(response, mode)`` or ``(label, response, mode)``, e.g.
+    ``("srgb", "reflectance:f11")``.
+
+    >>> r = metamer.reconstruct([[0.5, 0.4, 0.3]] * 2, mode="reflectance:d65",
+    ...                         constraints=[("box:0,1",), ("nonneg",)][0])
+    >>> rows = metamer.mismatch(r.values, [("srgb", "reflectance:d65"), ("srgb", "reflectance:a")])
+    """
+    array = np.ascontiguousarray(np.asarray(spectra, dtype=np.float64))
+    if array.ndim == 1:
+        array = array[None, :]
+    if array.ndim != 2:
+        raise ValueError(f"spectra: expected shape (n, samples), got {array.shape}")
+    triples = []
+    for v in viewings:
+        v = tuple(v)
+        if len(v) == 2:
+            triples.append((f"{v[0]}, {v[1]}", v[0], v[1]))
+        elif len(v) == 3:
+            triples.append(v)
+        else:
+            raise ValueError(f"a viewing is (response, mode) or (label, response, mode); got {v!r}")
+    rows = _metamer.mismatch(array, viewings=triples, **grid_arguments(wavelengths))
+    return [MismatchRow(**row) for row in rows]
+
+
+def catalogue() -> dict:
+    """Every built-in name by kind, with a one-line description each (``metamer curves``):
+    ``responses``, ``bases``, ``constraints``, ``illuminants``, ``reflectances``, ``solvers``,
+    ``methods``, ``orders``, ``rgb_spaces``."""
+    return {kind: dict(rows) for kind, rows in _metamer.catalogue().items()}
+
+
+def builtin(kind: str, name: str) -> CurveSet:
+    """A built-in curve set as shipped (``kind``: ``response``, ``illuminant`` or
+    ``reflectances``), e.g. ``builtin("reflectances", "colorchecker")``."""
+    set_name, wavelengths, labels, columns = _metamer.builtin_curves(kind, name)
+    return CurveSet(
+        set_name, np.asarray(wavelengths), tuple(labels), np.asarray(columns, dtype=np.float64).T
+    )

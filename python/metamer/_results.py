@@ -1,0 +1,233 @@
+"""What Metamer's functions return: arrays shaped like the input, with their names.
+
+Each result keeps the leading shape of the colours it was given: ``rgb`` of shape (..., N) gives
+``values`` of shape (..., L), ``status`` of shape (...), and so on. A single colour (shape (N,))
+gives scalars and a one-dimensional spectrum.
+"""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional, Tuple
+
+import numpy as np
+
+from ._curves import _colour
+
+
+def _shaped(array: np.ndarray, lead: Tuple[int, ...]) -> np.ndarray:
+    """``array`` (n, ...) with its first axis unflattened to ``lead``."""
+    return np.asarray(array).reshape(lead + np.asarray(array).shape[1:])
+
+
+def _sds(values: np.ndarray, wavelengths: np.ndarray, names: List[str]):
+    colour = _colour()
+    flat = values.reshape(-1, values.shape[-1])
+    return [
+        colour.SpectralDistribution(row, wavelengths, name=name)
+        for row, name in zip(flat, names)
+    ]
+
+
+def _msds(values: np.ndarray, wavelengths: np.ndarray, name: str):
+    colour = _colour()
+    flat = values.reshape(-1, values.shape[-1])
+    return colour.MultiSpectralDistributions(
+        flat.T, wavelengths, name=name, labels=[str(i) for i in range(flat.shape[0])]
+    )
+
+
+@dataclass(frozen=True)
+class Reconstruction:
+    """Spectra reconstructed by :func:`metamer.reconstruct`, one per colour.
+
+    ``status`` is one of ``converged``, ``step_cap``, ``stalled``, ``diverged``,
+    ``infeasible`` (as ``metamer reconstruct`` prints it), or ``invalid_input`` for a row whose
+    numbers are no target (NaN, infinite): that row's spectrum and numbers are NaN and
+    ``errors`` says why. ``converged`` only when the residual recomputed from the returned
+    spectrum is within the tolerance.
+    """
+
+    values: np.ndarray
+    """The spectra, (..., L)."""
+    wavelengths: np.ndarray
+    """The grid, nm (L)."""
+    target: np.ndarray
+    """The colours solved for, in the response space (..., N)."""
+    achieved: np.ndarray
+    """The colour of each returned spectrum, recomputed (..., N)."""
+    residual: np.ndarray
+    """‖target − achieved‖ (...)."""
+    relative_residual: np.ndarray
+    """‖target − achieved‖ / ‖target‖ (...; the residual itself for black)."""
+    de2000: np.ndarray
+    """CIEDE2000 between target and achieved (...; NaN unless the space has three channels)."""
+    steps: np.ndarray
+    """Correction steps taken (..., int64; one step corrects one channel)."""
+    status: np.ndarray
+    """How each solve ended (..., str)."""
+    spectrum_from: np.ndarray
+    """``solver``, ``exact_fallback`` or ``nearest_reachable`` (..., str)."""
+    elapsed_s: np.ndarray
+    """Solve time per colour, s (...)."""
+    notes: List[List[str]] = field(repr=False)
+    """What each row's user should know beyond its status (flat, in row order)."""
+    errors: Dict[int, str] = field(repr=False)
+    """Flat row index → why that row is ``invalid_input``."""
+    settings: Dict[str, object] = field(repr=False)
+    """The settings, as ``metamer reconstruct`` prints them."""
+
+    @classmethod
+    def _of(cls, raw: dict, lead: Tuple[int, ...]) -> "Reconstruction":
+        shaped = {
+            k: _shaped(raw[k], lead)
+            for k in (
+                "values",
+                "target",
+                "achieved",
+                "residual",
+                "relative_residual",
+                "de2000",
+                "steps",
+                "elapsed_s",
+            )
+        }
+        return cls(
+            wavelengths=np.asarray(raw["wavelengths"]),
+            status=_shaped(np.array(raw["status"], dtype=str), lead),
+            spectrum_from=_shaped(np.array(raw["spectrum_from"], dtype=str), lead),
+            notes=raw["notes"],
+            errors=dict(raw["errors"]),
+            settings=json.loads(raw["settings"]),
+            **shaped,
+        )
+
+    @property
+    def shape(self) -> Tuple[int, ...]:
+        """The leading shape of the colours (``()`` for one colour)."""
+        return self.status.shape
+
+    @property
+    def converged(self) -> np.ndarray:
+        """True where the status is ``converged`` (...)."""
+        return self.status == "converged"
+
+    def to_sds(self) -> list:
+        """The spectra as a flat list of ``colour.SpectralDistribution`` (needs colour-science)."""
+        names = [f"metamer {i}: {s}" for i, s in enumerate(self.status.reshape(-1))]
+        return _sds(self.values, self.wavelengths, names)
+
+    def to_msds(self):
+        """The spectra as one ``colour.MultiSpectralDistributions``, a column per colour."""
+        return _msds(self.values, self.wavelengths, "metamer reconstruct")
+
+    def __repr__(self) -> str:
+        counts = ", ".join(f"{k}: {v}" for k, v in sorted(Counter(self.status.reshape(-1)).items()))
+        return (
+            f"Reconstruction(shape={self.shape}, samples={self.wavelengths.size} "
+            f"({self.wavelengths[0]:g}–{self.wavelengths[-1]:g} nm), {counts or 'empty'})"
+        )
+
+
+@dataclass(frozen=True)
+class MethodResult:
+    """Reflectances recovered by a reference method (:func:`metamer.method`), in the methods'
+    common frame: reflectance under D65, linear sRGB, 380–780 nm at 5 nm."""
+
+    method: str
+    """The method's name."""
+    settings: str
+    """Its parameters, as ``metamer reconstruct --method`` prints them."""
+    values: np.ndarray
+    """The reflectances (..., L); a method may leave [0, 1] where it allows."""
+    wavelengths: np.ndarray
+    """The grid, nm (L)."""
+    target: np.ndarray
+    """The colours (..., 3)."""
+    achieved: np.ndarray
+    """The colour of each reflectance, recomputed (..., 3)."""
+    residual: np.ndarray
+    """‖target − achieved‖ (...)."""
+    de2000: np.ndarray
+    """CIEDE2000 between target and achieved (...)."""
+    iterations: np.ndarray
+    """Iterations taken (...; 0 for a closed-form method)."""
+    converged: np.ndarray
+    """Whether the method met its accuracy (...; closed forms always do what they do)."""
+    elapsed_s: np.ndarray
+    """Time per colour, s (...)."""
+
+    @classmethod
+    def _of(cls, raw: dict, lead: Tuple[int, ...]) -> "MethodResult":
+        keys = ("values", "target", "achieved", "residual", "de2000", "iterations", "converged",
+                "elapsed_s")
+        return cls(
+            method=raw["method"],
+            settings=raw["settings"],
+            wavelengths=np.asarray(raw["wavelengths"]),
+            **{k: _shaped(raw[k], lead) for k in keys},
+        )
+
+    def to_sds(self) -> list:
+        """The reflectances as a flat list of ``colour.SpectralDistribution``."""
+        n = int(np.prod(self.converged.shape))
+        return _sds(self.values, self.wavelengths, [f"{self.method} {i}" for i in range(n)])
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """The envelope of a metamer set (:func:`metamer.envelope`): at each wavelength the lowest and
+    highest value that any spectrum with the colour under the constraints takes."""
+
+    status: str
+    """``solved``, ``unbounded`` (some bound is infinite) or ``infeasible`` (no spectrum)."""
+    lower: Optional[np.ndarray]
+    """The lowest value per wavelength (L; −inf where unbounded; None when infeasible)."""
+    upper: Optional[np.ndarray]
+    """The highest value per wavelength (L; +inf where unbounded; None when infeasible)."""
+    reason: Optional[str]
+    """Why there are no bounds, when infeasible."""
+    wavelengths: np.ndarray
+    """The grid (or the window centres), nm."""
+    target: np.ndarray
+    """The colour, in the response space."""
+    window_nm: Optional[float]
+    """The window each bound is a mean over, nm (None: single samples)."""
+    samples_at_constraint_limits: Optional[int]
+    """How many samples' bounds are the constraint's own limits."""
+    programmes_at_reduced_accuracy: int
+    """Linear programmes solved only at the reduced accuracy."""
+    elapsed_s: float
+    """Time for all programmes, s."""
+    settings: Dict[str, object] = field(repr=False)
+    """What defines the set: response, constraints, mode, grid."""
+
+    @classmethod
+    def _of(cls, raw: dict) -> "Envelope":
+        raw = dict(raw)
+        raw["settings"] = json.loads(raw["settings"])
+        return cls(**raw)
+
+
+@dataclass(frozen=True)
+class MismatchRow:
+    """The colours of some spectra under one viewing (:func:`metamer.mismatch`)."""
+
+    label: str
+    """What the viewing is called."""
+    response: str
+    """Its response set."""
+    mode: str
+    """Its mode (``emission`` or ``reflectance:ILLUMINANT``)."""
+    xyz: np.ndarray
+    """What the response set reports, in XYZ (n, 3)."""
+    lab: np.ndarray
+    """CIELAB against the viewing's white (n, 3)."""
+    srgb8: np.ndarray
+    """The display colour, sRGB-encoded 8-bit after clipping (n, 3, uint8)."""
+    clipped: np.ndarray
+    """Whether the colour lay outside the sRGB gamut before clipping (n)."""
+    delta_e: np.ndarray
+    """CIEDE2000 from spectrum 0 under this viewing (n)."""
