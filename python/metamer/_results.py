@@ -72,8 +72,10 @@ class Reconstruction:
     """``solver``, ``exact_fallback`` or ``nearest_reachable`` (..., str)."""
     elapsed_s: np.ndarray
     """Solve time per colour, s (...)."""
-    notes: List[List[str]] = field(repr=False)
-    """What each row's user should know beyond its status (flat, in row order)."""
+    notes: Dict[int, List[str]] = field(repr=False)
+    """Flat row index → what that row's user should know beyond its status (rows with notes)."""
+    setup_notes: List[str] = field(repr=False)
+    """What to know about how the settings were read (e.g. curves resampled onto the grid)."""
     errors: Dict[int, str] = field(repr=False)
     """Flat row index → why that row is ``invalid_input``."""
     settings: Dict[str, object] = field(repr=False)
@@ -98,7 +100,8 @@ class Reconstruction:
             wavelengths=np.asarray(raw["wavelengths"]),
             status=_shaped(np.array(raw["status"], dtype=str), lead),
             spectrum_from=_shaped(np.array(raw["spectrum_from"], dtype=str), lead),
-            notes=raw["notes"],
+            notes=dict(raw["notes"]),
+            setup_notes=list(raw["setup_notes"]),
             errors=dict(raw["errors"]),
             settings=json.loads(raw["settings"]),
             **shaped,

@@ -27,8 +27,8 @@ const INVALID: &str = "invalid_input";
 ///
 /// Returns a dict of flat arrays: `values` (n × L), `target`, `achieved` (n × N), `residual`,
 /// `relative_residual`, `de2000` (three-channel spaces; NaN for invalid rows), `elapsed_s` (n),
-/// `steps` (n, int64), `status`, `spectrum_from`, `notes` (lists of n str), `errors`
-/// (row → message), `wavelengths` (L) and `settings` (the JSON the CLI prints).
+/// `steps` (n, int64), `status`, `spectrum_from` (lists of n str), `notes` (row → that row's
+/// notes, where it has any), `setup_notes` (the settings' own), `errors` (row → message), `wavelengths` (L) and `settings` (the JSON the CLI prints).
 #[pyfunction]
 #[pyo3(signature = (rgb, *, response, basis, constraints, mode, eps, rel_eps, max_steps, order,
     solver, wavelengths, grid_range, dual_basis, fallback, rgb_space, raise_invalid,
@@ -103,9 +103,9 @@ pub(crate) fn reconstruct<'py>(
     let mut achieved = Vec::with_capacity(n * channels);
     let (mut residual, mut relative, mut de, mut elapsed, mut steps) =
         (vec![], vec![], vec![], vec![], vec![]);
-    let (mut status, mut from, mut notes) = (vec![], vec![], vec![]);
-    let errors = PyDict::new(py);
-    let shared_notes = setup_notes(&setup);
+    let (mut status, mut from) = (vec![], vec![]);
+    // Notes are few: the settings' once, and a row's own only where it has any.
+    let (errors, notes) = (PyDict::new(py), PyDict::new(py));
     for (i, row) in solved.iter().enumerate() {
         match row {
             Ok(s) => {
@@ -119,9 +119,10 @@ pub(crate) fn reconstruct<'py>(
                 steps.push(s.steps as i64);
                 status.push(s.status.name().to_string());
                 from.push(s.finish.name().to_string());
-                let mut all = shared_notes.clone();
-                all.extend(solution_notes(s));
-                notes.push(all);
+                let own = solution_notes(s);
+                if !own.is_empty() {
+                    notes.set_item(i, own)?;
+                }
             }
             Err(message) => {
                 values.extend(nan_row(samples));
@@ -133,7 +134,6 @@ pub(crate) fn reconstruct<'py>(
                 steps.push(0);
                 status.push(INVALID.to_string());
                 from.push("none".to_string());
-                notes.push(vec![message.clone()]);
                 errors.set_item(i, message)?;
             }
         }
@@ -153,6 +153,7 @@ pub(crate) fn reconstruct<'py>(
     out.set_item("status", status)?;
     out.set_item("spectrum_from", from)?;
     out.set_item("notes", notes)?;
+    out.set_item("setup_notes", setup_notes(&setup))?;
     out.set_item("errors", errors)?;
     out.set_item(
         "wavelengths",

@@ -25,9 +25,13 @@ fn settings() -> Settings {
 
 #[test]
 fn given_response_basis_and_illuminant_solve_as_the_same_curves_by_name() {
-    let by_name = settings().prepare().unwrap();
+    // Under A the built-in illuminant is used as it is, so its data are the same problem.
+    let under_a = || Settings {
+        mode: "reflectance:a".into(),
+        ..settings()
+    };
+    let by_name = under_a().prepare().unwrap();
     let srgb = builtin::response("srgb").unwrap();
-    let d65 = builtin::illuminant("d65").unwrap();
     let given = GivenCurves {
         response: Some(CurveSet {
             name: "my srgb".into(),
@@ -35,11 +39,11 @@ fn given_response_basis_and_illuminant_solve_as_the_same_curves_by_name() {
         }),
         basis: None,
         illuminant: Some(CurveSet {
-            name: "my d65".into(),
-            ..d65
+            name: "my a".into(),
+            ..builtin::illuminant("a").unwrap()
         }),
     };
-    let by_data = settings().prepare_with(&given).unwrap();
+    let by_data = under_a().prepare_with(&given).unwrap();
     for rgb in [[0.18, 0.18, 0.18], [0.6, 0.2, 0.1], [0.05, 0.3, 0.7]] {
         let t = by_name.space.target_from_linear_srgb(LinearSrgb(rgb));
         assert_eq!(t, by_data.space.target_from_linear_srgb(LinearSrgb(rgb)));
@@ -69,6 +73,37 @@ fn given_response_basis_and_illuminant_solve_as_the_same_curves_by_name() {
 }
 
 #[test]
+fn d65_given_as_data_keeps_its_own_white_and_the_built_in_d65_the_standard_s() {
+    // The built-in `d65` is balanced to the sRGB standard's white, so that pixel white is exact;
+    // the same samples given as data (colour-science's D65, say) integrate as they are, as
+    // colour-science integrates them: ρ ≡ 1 then has the discrete white.
+    let d65 = builtin::illuminant("d65").unwrap();
+    let given = GivenCurves {
+        illuminant: Some(CurveSet {
+            name: "D65".into(),
+            ..d65
+        }),
+        ..GivenCurves::default()
+    };
+    let by_name = settings().prepare().unwrap();
+    let by_data = settings().prepare_with(&given).unwrap();
+    let ones = vec![1.0; by_name.settings.grid.len()];
+    let nominal = by_name.space.xyz.response(&ones);
+    let discrete = by_data.space.xyz.response(&ones);
+    let standard = [0.3127 / 0.3290, 1.0, (1.0 - 0.3127 - 0.3290) / 0.3290];
+    for k in 0..3 {
+        assert!((nominal[k] - standard[k]).abs() < 1e-12, "{nominal:?}");
+    }
+    // The discrete white differs from the standard's in the fifth digit (METHOD.md).
+    assert!((discrete[0] - standard[0]).abs() > 1e-6, "{discrete:?}");
+    assert!(
+        (discrete[1] - 1.0).abs() < 1e-12,
+        "Y of the perfect reflector is 1"
+    );
+    assert_eq!(by_data.space.white.0.to_vec(), discrete);
+}
+
+#[test]
 fn a_given_illuminant_changes_the_problem_and_is_refused_in_emission_mode() {
     let d65 = settings().prepare().unwrap();
     let a = GivenCurves {
@@ -79,7 +114,10 @@ fn a_given_illuminant_changes_the_problem_and_is_refused_in_emission_mode() {
     // The illuminant weighs the effective curves: a different problem, not a relabelled one.
     assert_ne!(d65.space.effective.values, under_a.space.effective.values);
     let e = Settings::default().prepare_with(&a).unwrap_err();
-    assert!(message(e).contains("emission mode"), "the message names the mode");
+    assert!(
+        message(e).contains("emission mode"),
+        "the message names the mode"
+    );
 }
 
 #[test]
@@ -92,7 +130,9 @@ fn bad_sample_arrays_are_refused_with_what_is_wrong() {
     let (w, c) = ok();
     assert!(try_set(w, one(), c).is_ok());
     let (w, _) = ok();
-    assert!(try_set(w, vec![], vec![]).unwrap_err().contains("no curves"));
+    assert!(try_set(w, vec![], vec![])
+        .unwrap_err()
+        .contains("no curves"));
     let (w, c) = ok();
     assert!(try_set(w, vec!["a".into(), "b".into()], c)
         .unwrap_err()
@@ -147,7 +187,10 @@ fn colour_inputs_name_the_targets_the_cli_reads() {
     );
     let e = encoded.target(vec![128.0, 0.0, 0.0], space, "row 7: ");
     let text = message(e.unwrap_err());
-    assert!(text.starts_with("row 7: encoded sRGB is 0–1, got 128"), "{text}");
+    assert!(
+        text.starts_with("row 7: encoded sRGB is 0–1, got 128"),
+        "{text}"
+    );
     let nan = ColourInput::Target.target(vec![f64::NAN, 0.0, 0.0], space, "row 2: ");
     assert!(message(nan.unwrap_err()).starts_with("row 2: target channel 0 is NaN"));
     let short = ColourInput::Target.target(vec![0.1, 0.2], space, "");

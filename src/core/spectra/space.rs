@@ -250,8 +250,14 @@ impl ResponseSpace {
                         .collect(),
                     ..c.clone()
                 };
-                let balanced =
-                    white_balanced(&weigh(&raw), &weigh(&xyz_raw), &raw, &xyz_raw, illuminant)?;
+                let balanced = white_balanced(
+                    &weigh(&raw),
+                    &weigh(&xyz_raw),
+                    &raw,
+                    &xyz_raw,
+                    illuminant,
+                    illuminant_given.is_none(),
+                )?;
                 (balanced.effective, balanced.xyz, balanced.white)
             }
         };
@@ -359,11 +365,12 @@ struct Balanced {
     white: Xyz,
 }
 
-/// The nominal white of an illuminant, Y = 1: for D65 the sRGB standard's (0.3127, 0.3290), which
-/// pixel white means; for any other illuminant its own white on this grid (`discrete`), which
-/// leaves its curves as they are.
-fn nominal_white(illuminant: &str, discrete: [f64; 3]) -> [f64; 3] {
-    if illuminant.eq_ignore_ascii_case("d65") {
+/// The nominal white of an illuminant, Y = 1: for the built-in D65 the sRGB standard's
+/// (0.3127, 0.3290), which pixel white means; for any other illuminant, and for one given as data
+/// whatever its label (`by_name` false), its own white on this grid (`discrete`), which leaves its
+/// curves as they are — so colour-science's D65 integrates exactly as colour-science does.
+fn nominal_white(illuminant: &str, by_name: bool, discrete: [f64; 3]) -> [f64; 3] {
+    if by_name && illuminant.eq_ignore_ascii_case("d65") {
         let w = xy_to_xyz_unit(SRGB_WHITE_XY);
         [w[0], w[1], w[2]]
     } else {
@@ -379,11 +386,12 @@ fn white_balanced(
     raw: &Curves,
     xyz_raw: &Curves,
     illuminant: &str,
+    by_name: bool,
 ) -> Result<Balanced> {
     let ones = vec![1.0; lit.grid.len()];
     let discrete = xyz_lit.response(&ones);
     let discrete = [discrete[0], discrete[1], discrete[2]];
-    let nominal = nominal_white(illuminant, discrete);
+    let nominal = nominal_white(illuminant, by_name, discrete);
     let gain = |c: &Curves, g: &[f64]| Curves {
         values: c
             .values

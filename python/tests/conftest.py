@@ -1,0 +1,53 @@
+"""Shared fixtures: the command-line binary the package is compared with, and test colours."""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def _binary():
+    given = os.environ.get("METAMER_BIN")
+    if given:
+        return pathlib.Path(given)
+    for profile in ("release", "debug"):
+        candidate = ROOT / "target" / profile / "metamer"
+        if candidate.exists():
+            return candidate
+    return None
+
+
+@pytest.fixture(scope="session")
+def cli():
+    """Runs ``metamer ARGS…`` and returns its JSON lines as dicts. CI builds the binary first
+    (``cargo test``) and sets METAMER_REQUIRE_CLI, so there a missing binary fails instead of
+    skipping."""
+    binary = _binary()
+    if binary is None or not binary.exists():
+        if os.environ.get("METAMER_REQUIRE_CLI"):
+            pytest.fail(f"no metamer binary (looked for {binary or 'target/*/metamer'})")
+        pytest.skip("no metamer binary: cargo build first, or set METAMER_BIN")
+
+    def run(*args: str):
+        done = subprocess.run(
+            [str(binary), *args], capture_output=True, text=True, check=False
+        )
+        if done.returncode != 0:
+            raise AssertionError(f"metamer {' '.join(args)} failed: {done.stderr.strip()}")
+        return [json.loads(line) for line in done.stdout.splitlines() if line.strip()]
+
+    return run
+
+
+@pytest.fixture(scope="session")
+def seeded_rgb():
+    """200 seeded linear-sRGB colours inside the cube (reachable by S ≥ 0 lights and [0, 1]
+    reflectances alike)."""
+    return np.random.default_rng(7).uniform(0.02, 0.95, size=(200, 3))
