@@ -142,12 +142,17 @@ def reconstruct(
     if invalid not in ("status", "raise"):
         raise ValueError(f"invalid={invalid!r}: expected 'status' or 'raise'")
     flat, lead = _colours(rgb)
+    space = dict(
+        response=label_of(response, "response"),
+        mode=_mode(mode, illuminant),
+        response_curves=curve_tuple(response, "response"),
+        illuminant_curves=curve_tuple(illuminant, "illuminant"),
+        **grid_arguments(wavelengths),
+    )
     raw = _metamer.reconstruct(
         flat,
-        response=label_of(response, "response"),
         basis=label_of(basis, "basis"),
         constraints=_constraints(constraints),
-        mode=_mode(mode, illuminant),
         eps=eps,
         rel_eps=rel_eps,
         max_steps=int(max_steps),
@@ -157,12 +162,10 @@ def reconstruct(
         fallback=bool(fallback),
         rgb_space=rgb_space,
         raise_invalid=invalid == "raise",
-        response_curves=curve_tuple(response, "response"),
         basis_curves=curve_tuple(basis, "basis"),
-        illuminant_curves=curve_tuple(illuminant, "illuminant"),
-        **grid_arguments(wavelengths),
+        **space,
     )
-    return Reconstruction._of(raw, lead)
+    return Reconstruction._of(raw, lead, space)
 
 
 def method(

@@ -7,6 +7,7 @@ gives scalars and a one-dimensional spectrum.
 
 from __future__ import annotations
 
+import functools
 import json
 from collections import Counter
 from dataclasses import dataclass, field
@@ -14,6 +15,7 @@ from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
+from . import _metamer
 from ._curves import _colour
 
 
@@ -62,8 +64,6 @@ class Reconstruction:
     """‖target − achieved‖ (...)."""
     relative_residual: np.ndarray
     """‖target − achieved‖ / ‖target‖ (...; the residual itself for black)."""
-    de2000: np.ndarray
-    """CIEDE2000 between target and achieved (...; NaN unless the space has three channels)."""
     steps: np.ndarray
     """Correction steps taken (..., int64; one step corrects one channel)."""
     status: np.ndarray
@@ -80,9 +80,20 @@ class Reconstruction:
     """Flat row index → why that row is ``invalid_input``."""
     settings: Dict[str, object] = field(repr=False)
     """The settings, as ``metamer reconstruct`` prints them."""
+    _space: dict = field(repr=False, compare=False)
+    """What names the response space (for :attr:`de2000`, computed on first use)."""
+
+    @functools.cached_property
+    def de2000(self) -> np.ndarray:
+        """CIEDE2000 between target and achieved (...), in the space's CIELAB, as ``metamer
+        reconstruct``'s ``de2000``; computed on first use (it costs as much as a few steps of
+        the solve). NaN for invalid rows; ``ValueError`` unless the space has three channels."""
+        flat = lambda a: np.ascontiguousarray(a.reshape(-1, a.shape[-1]))  # noqa: E731
+        de = _metamer.delta_e(flat(self.target), flat(self.achieved), **self._space)
+        return de.reshape(self.shape)
 
     @classmethod
-    def _of(cls, raw: dict, lead: Tuple[int, ...]) -> "Reconstruction":
+    def _of(cls, raw: dict, lead: Tuple[int, ...], space: dict) -> "Reconstruction":
         shaped = {
             k: _shaped(raw[k], lead)
             for k in (
@@ -91,7 +102,6 @@ class Reconstruction:
                 "achieved",
                 "residual",
                 "relative_residual",
-                "de2000",
                 "steps",
                 "elapsed_s",
             )
@@ -104,6 +114,7 @@ class Reconstruction:
             setup_notes=list(raw["setup_notes"]),
             errors=dict(raw["errors"]),
             settings=json.loads(raw["settings"]),
+            _space=space,
             **shaped,
         )
 

@@ -8,7 +8,7 @@
 //! | file | what it holds |
 //! |------|---------------|
 //! | `inputs` | grids, curve sets given as data, the settings: Python values → core types |
-//! | `solve` | `reconstruct`: many colours through the cycle or `newton`, in parallel, GIL released |
+//! | `solve` | `reconstruct`: many colours through the cycle or `newton`, in parallel, GIL released; their ΔE₀₀ when asked |
 //! | `tools` | reference methods, the envelope, the mismatch table, the built-in catalogue |
 
 mod inputs;
@@ -32,6 +32,7 @@ pub(crate) fn py_error(e: metamer::core::error::Error) -> PyErr {
 #[pymodule]
 fn _metamer(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(solve::reconstruct, m)?)?;
+    m.add_function(wrap_pyfunction!(solve::delta_e, m)?)?;
     m.add_function(wrap_pyfunction!(tools::method, m)?)?;
     m.add_function(wrap_pyfunction!(tools::envelope, m)?)?;
     m.add_function(wrap_pyfunction!(tools::mismatch, m)?)?;

@@ -10,7 +10,7 @@ use crate::inputs::{problem, CurveTuple};
 use crate::py_error;
 use metamer::core::error::Error;
 use metamer::core::names::Choice;
-use metamer::core::solve::record::{de2000, relative_residual, setup_notes, solution_notes};
+use metamer::core::solve::record::{relative_residual, setup_notes, solution_notes};
 use metamer::core::solve::{reconstruct as solve_one, Solution};
 use metamer::core::spectra::colour_input::ColourInput;
 use numpy::ndarray::Array2;
@@ -23,10 +23,43 @@ use rayon::prelude::*;
 /// The status of a row whose numbers are no target.
 const INVALID: &str = "invalid_input";
 
+/// How one row came out: solved, or no target (with the core's message).
+enum Row {
+    Solved(Numbers),
+    Invalid(String),
+}
+
+/// A solved row's numbers beside its spectrum, computed by the worker that solved it. (ΔE₀₀ is
+/// not among them: it costs as much as a few steps, so `delta_e` computes it when asked.)
+struct Numbers {
+    residual: f64,
+    relative_residual: f64,
+    elapsed_s: f64,
+    steps: i64,
+    status: &'static str,
+    spectrum_from: &'static str,
+    notes: Vec<String>,
+}
+
+impl Numbers {
+    /// The record's numbers of `s` (the same functions as `metamer reconstruct`'s record).
+    fn of(s: &Solution) -> Self {
+        Numbers {
+            residual: s.residual,
+            relative_residual: relative_residual(s),
+            elapsed_s: s.elapsed.as_secs_f64(),
+            steps: s.steps as i64,
+            status: s.status.name(),
+            spectrum_from: s.finish.name(),
+            notes: solution_notes(s),
+        }
+    }
+}
+
 /// Reconstructs a spectrum for every row of `rgb` (n × channels, C-contiguous float64).
 ///
 /// Returns a dict of flat arrays: `values` (n × L), `target`, `achieved` (n × N), `residual`,
-/// `relative_residual`, `de2000` (three-channel spaces; NaN for invalid rows), `elapsed_s` (n),
+/// `relative_residual`, `elapsed_s` (n),
 /// `steps` (n, int64), `status`, `spectrum_from` (lists of n str), `notes` (row → that row's
 /// notes, where it has any), `setup_notes` (the settings' own), `errors` (row → message), `wavelengths` (L) and `settings` (the JSON the CLI prints).
 #[pyfunction]
@@ -77,63 +110,70 @@ pub(crate) fn reconstruct<'py>(
     let rows = rgb.as_array();
     let (n, given_channels) = rows.dim();
     let flat: Vec<f64> = rows.iter().copied().collect();
+    let (channels, samples) = (setup.space.channels(), setup.settings.grid.len());
+    // Each row's spectrum and colours are written in place by the worker that solves it; the
+    // rows that are no target keep these NaNs.
+    let mut values = vec![f64::NAN; n * samples];
+    let mut target = vec![f64::NAN; n * channels];
+    let mut achieved = vec![f64::NAN; n * channels];
     // The solve holds no Python object: other Python threads run meanwhile.
-    let outcome: Result<Vec<Result<Solution, String>>, Error> = py.detach(|| {
-        (0..n)
-            .into_par_iter()
-            .map(|i| {
-                let row = flat[i * given_channels..(i + 1) * given_channels].to_vec();
-                match input.target(row, &setup.space, &format!("row {i}: ")) {
-                    Ok(target) => solve_one(&target, &setup).map(Ok),
-                    Err(e) => Ok(Err(e.to_string())),
-                }
+    let outcome: Result<Vec<Row>, Error> = py.detach(|| {
+        values
+            .par_chunks_mut(samples.max(1))
+            .zip(target.par_chunks_mut(channels.max(1)))
+            .zip(achieved.par_chunks_mut(channels.max(1)))
+            .enumerate()
+            .map(|(i, ((v, t), a))| {
+                let given = flat[i * given_channels..(i + 1) * given_channels].to_vec();
+                // (The row is named only in an error: "row i: " + the core's message is what
+                // the core writes with `at` = "row i: ", without formatting it for every row.)
+                let goal = match input.target(given, &setup.space, "") {
+                    Ok(goal) => goal,
+                    Err(e) => return Ok(Row::Invalid(format!("row {i}: {e}"))),
+                };
+                let s = solve_one(&goal, &setup)?;
+                v.copy_from_slice(&s.values);
+                t.copy_from_slice(&s.target.0);
+                a.copy_from_slice(&s.achieved.0);
+                Ok(Row::Solved(Numbers::of(&s)))
             })
             .collect()
     });
     let solved = outcome.map_err(py_error)?;
     if raise_invalid {
-        if let Some(Err(message)) = solved.iter().find(|r| r.is_err()) {
+        if let Some(Row::Invalid(message)) = solved.iter().find(|r| matches!(r, Row::Invalid(_))) {
             return Err(PyValueError::new_err(message.clone()));
         }
     }
-    let (channels, samples) = (setup.space.channels(), setup.settings.grid.len());
-    let nan_row = |len: usize| vec![f64::NAN; len];
-    let mut values = Vec::with_capacity(n * samples);
-    let mut target = Vec::with_capacity(n * channels);
-    let mut achieved = Vec::with_capacity(n * channels);
-    let (mut residual, mut relative, mut de, mut elapsed, mut steps) =
-        (vec![], vec![], vec![], vec![], vec![]);
-    let (mut status, mut from) = (vec![], vec![]);
+    let (mut residual, mut relative, mut elapsed, mut steps) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    let (mut status, mut from) = (Vec::with_capacity(n), Vec::with_capacity(n));
     // Notes are few: the settings' once, and a row's own only where it has any.
     let (errors, notes) = (PyDict::new(py), PyDict::new(py));
-    for (i, row) in solved.iter().enumerate() {
+    for (i, row) in solved.into_iter().enumerate() {
         match row {
-            Ok(s) => {
-                values.extend_from_slice(&s.values);
-                target.extend_from_slice(&s.target.0);
-                achieved.extend_from_slice(&s.achieved.0);
+            Row::Solved(s) => {
                 residual.push(s.residual);
-                relative.push(relative_residual(s));
-                de.push(de2000(s, &setup).unwrap_or(f64::NAN));
-                elapsed.push(s.elapsed.as_secs_f64());
-                steps.push(s.steps as i64);
-                status.push(s.status.name().to_string());
-                from.push(s.finish.name().to_string());
-                let own = solution_notes(s);
-                if !own.is_empty() {
-                    notes.set_item(i, own)?;
+                relative.push(s.relative_residual);
+                elapsed.push(s.elapsed_s);
+                steps.push(s.steps);
+                status.push(s.status);
+                from.push(s.spectrum_from);
+                if !s.notes.is_empty() {
+                    notes.set_item(i, s.notes)?;
                 }
             }
-            Err(message) => {
-                values.extend(nan_row(samples));
-                target.extend(nan_row(channels));
-                achieved.extend(nan_row(channels));
-                for column in [&mut residual, &mut relative, &mut de, &mut elapsed] {
+            Row::Invalid(message) => {
+                for column in [&mut residual, &mut relative, &mut elapsed] {
                     column.push(f64::NAN);
                 }
                 steps.push(0);
-                status.push(INVALID.to_string());
-                from.push("none".to_string());
+                status.push(INVALID);
+                from.push("none");
                 errors.set_item(i, message)?;
             }
         }
@@ -147,7 +187,6 @@ pub(crate) fn reconstruct<'py>(
     out.set_item("achieved", matrix(achieved, channels).into_pyarray(py))?;
     out.set_item("residual", residual.into_pyarray(py))?;
     out.set_item("relative_residual", relative.into_pyarray(py))?;
-    out.set_item("de2000", de.into_pyarray(py))?;
     out.set_item("elapsed_s", elapsed.into_pyarray(py))?;
     out.set_item("steps", steps.into_pyarray(py))?;
     out.set_item("status", status)?;
@@ -163,4 +202,76 @@ pub(crate) fn reconstruct<'py>(
     settings["rgb_space"] = input.name().into();
     out.set_item("settings", settings.to_string())?;
     Ok(out)
+}
+
+/// CIEDE2000 between each row of `target` and of `achieved` (n × 3, in the response space of the
+/// settings named), as `metamer reconstruct`'s `de2000`: the colours taken to XYZ and CIELAB by
+/// the space's own mapping and white. NaN for a row with a NaN; an error unless the space has
+/// three channels.
+#[pyfunction]
+#[pyo3(signature = (target, achieved, *, response, mode, wavelengths, grid_range,
+    response_curves=None, illuminant_curves=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn delta_e<'py>(
+    py: Python<'py>,
+    target: PyReadonlyArray2<'py, f64>,
+    achieved: PyReadonlyArray2<'py, f64>,
+    response: String,
+    mode: String,
+    wavelengths: Option<Vec<f64>>,
+    grid_range: Option<(f64, f64, f64)>,
+    response_curves: Option<CurveTuple>,
+    illuminant_curves: Option<CurveTuple>,
+) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+    let defaults = metamer::core::solve::Settings::default();
+    let problem = problem(
+        response,
+        defaults.basis.clone(),
+        defaults.constraints.clone(),
+        mode,
+        defaults.eps,
+        defaults.rel_eps,
+        defaults.max_steps,
+        defaults.order.clone(),
+        defaults.solver.clone(),
+        wavelengths,
+        grid_range,
+        false,
+        true,
+        (response_curves, None, illuminant_curves),
+    )?;
+    let space = problem.prepare()?.space;
+    if space.channels() != 3 {
+        return Err(PyValueError::new_err(format!(
+            "ΔE2000 is for three-channel spaces; this one has {}",
+            space.channels()
+        )));
+    }
+    let (t, a) = (target.as_array(), achieved.as_array());
+    if t.dim() != a.dim() || t.ncols() != 3 {
+        return Err(PyValueError::new_err(format!(
+            "target {:?} and achieved {:?}: expected two arrays of shape (n, 3)",
+            t.dim(),
+            a.dim()
+        )));
+    }
+    let pairs: Vec<([f64; 3], [f64; 3])> = t
+        .rows()
+        .into_iter()
+        .zip(a.rows())
+        .map(|(t, a)| ([t[0], t[1], t[2]], [a[0], a[1], a[2]]))
+        .collect();
+    let de: Vec<f64> = py.detach(|| {
+        pairs
+            .par_iter()
+            .map(|(t, a)| {
+                if t.iter().chain(a).all(|v| v.is_finite()) {
+                    space.delta_e(t, a)
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect()
+    });
+    Ok(de.into_pyarray(py))
 }

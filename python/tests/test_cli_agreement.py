@@ -60,6 +60,7 @@ def test_same_spectra_status_and_steps_as_the_cli(cli, tmp_path, keywords, flags
         assert r.steps[i] == record["steps"]
         np.testing.assert_allclose(r.residual[i], record["residual"], rtol=1e-12, atol=1e-300)
         np.testing.assert_array_equal(r.wavelengths, record["wavelengths_nm"])
+        np.testing.assert_allclose(r.de2000[i], record["de2000"], rtol=1e-12, atol=1e-300)
     # The settings are recorded as the CLI records them.
     cli_settings = dict(records[0]["settings"])
     assert r.settings == cli_settings
