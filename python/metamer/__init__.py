@@ -135,6 +135,7 @@ def reconstruct(
 
     Example
     -------
+    >>> import metamer
     >>> r = metamer.reconstruct([0.2, 0.4, 0.1])        # one colour, S ≥ 0 emission
     >>> str(r.status), r.values.shape
     ('converged', (81,))
@@ -177,6 +178,7 @@ def method(
     ``rel_eps`` sets an iterative method's tolerance (default 1e-6). A row that is no target
     raises ``ValueError`` naming the row.
 
+    >>> import metamer
     >>> metamer.method("smits1999", [0.5, 0.3, 0.2]).values.shape
     (81,)
     """
@@ -201,6 +203,7 @@ def envelope(
 
     ``window_nm`` bounds the mean over windows of that width instead of single samples.
 
+    >>> import metamer
     >>> e = metamer.envelope([0.5, 0.5, 0.5], mode="reflectance:d65", constraints="box:0,1")
     >>> e.status, bool((e.lower <= e.upper).all())
     ('solved', True)
@@ -235,9 +238,17 @@ def mismatch(
     A viewing is ``(response, mode)`` or ``(label, response, mode)``, e.g.
     ``("srgb", "reflectance:f11")``.
 
-    >>> r = metamer.reconstruct([[0.5, 0.4, 0.3]] * 2, mode="reflectance:d65",
-    ...                         constraints=[("box:0,1",), ("nonneg",)][0])
-    >>> rows = metamer.mismatch(r.values, [("srgb", "reflectance:d65"), ("srgb", "reflectance:a")])
+    Two reflectances with the same colour under D65 (the plain cycle's and the smooth preset's)
+    part under tungsten light::
+
+    >>> import metamer
+    >>> kw = dict(mode="reflectance:d65", constraints="box:0,1")
+    >>> a = metamer.reconstruct([0.35, 0.25, 0.15], **kw)
+    >>> b = metamer.reconstruct([0.35, 0.25, 0.15], basis="least-slope:40", **kw)
+    >>> d65, tungsten = metamer.mismatch(
+    ...     [a.values, b.values], [("srgb", "reflectance:d65"), ("srgb", "reflectance:a")])
+    >>> bool(d65.delta_e[1] < 1e-3), bool(tungsten.delta_e[1] > 0.1)
+    (True, True)
     """
     array = np.ascontiguousarray(np.asarray(spectra, dtype=np.float64))
     if array.ndim == 1:
