@@ -21,13 +21,14 @@ status ``invalid_input`` instead of failing the batch (``invalid="raise"`` to fa
 
 from __future__ import annotations
 
+import os
 from typing import Any, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _metamer
 from ._curves import CurveSet, curve_tuple, grid_arguments, label_of
-from ._results import Envelope, MethodResult, MismatchRow, Reconstruction
+from ._results import Envelope, MethodResult, MismatchRow, Reconstruction, Slices
 
 __all__ = [
     "CurveSet",
@@ -35,12 +36,14 @@ __all__ = [
     "MethodResult",
     "MismatchRow",
     "Reconstruction",
+    "Slices",
     "builtin",
     "catalogue",
     "envelope",
     "method",
     "mismatch",
     "reconstruct",
+    "slices",
 ]
 
 __version__ = _metamer.__version__
@@ -167,6 +170,78 @@ def reconstruct(
         **space,
     )
     return Reconstruction._of(raw, lead, space)
+
+
+def slices(
+    image: Any,
+    at_nm: Sequence[float] = (450.0, 550.0, 650.0),
+    *,
+    rgb_space: str = "srgb",
+    stride: int = 1,
+    response: Curves = "srgb",
+    basis: Curves = "response",
+    constraints: Union[str, Sequence[str]] = ("box:0,1",),
+    mode: str = "reflectance:d65",
+    illuminant: Curves = None,
+    rel_eps: Optional[float] = 1e-6,
+    eps: Optional[float] = None,
+    max_steps: int = 100_000,
+    solver: str = "cycle",
+    order: str = "cyclic",
+    wavelengths: Any = None,
+    dual_basis: bool = False,
+    fallback: bool = True,
+) -> Slices:
+    """Monochromatic slices of a whole image at ``at_nm``, as in the paper's Fig. 2: each pixel's
+    reconstructed spectrum read at each wavelength, through Metamer's image engine (every distinct
+    colour solved once, in parallel; only these wavelengths kept). Ctrl-C cancels.
+
+    ``image`` is a file (PNG, JPEG, TIFF, EXR, HDR) or pixels of shape (H, W, 3): uint8 or uint16
+    sRGB codes, or floats — sRGB-encoded 0–1 (``rgb_space="srgb"``, the default) or linear
+    (``"linear-srgb"``). The defaults read a photo's pixels as surfaces under daylight:
+    reflectance under D65 in [0, 1], as ``metamer slices`` does. ``stride`` reads every n-th
+    pixel in each direction (a preview).
+
+    >>> import numpy as np, metamer
+    >>> s = metamer.slices(np.full((2, 3, 3), 128, dtype=np.uint8), (450, 650))
+    >>> s.planes.shape, s.colours, s.counts["converged"]
+    ((2, 2, 3), 1, 6)
+    """
+    if rgb_space not in ("srgb", "linear-srgb"):
+        raise ValueError(f"rgb_space={rgb_space!r}: an image is 'srgb' or 'linear-srgb'")
+    if isinstance(image, (str, os.PathLike)):
+        file, pixels = os.fspath(image), None
+    else:
+        file = None
+        pixels = np.asarray(image)
+        if pixels.dtype not in (np.uint8, np.uint16):
+            pixels = pixels.astype(np.float64)
+        pixels = np.ascontiguousarray(pixels)
+        if pixels.ndim != 3:
+            raise ValueError(f"image pixels: expected shape (height, width, 3), got {pixels.shape}")
+    raw = _metamer.slices(
+        [float(w) for w in at_nm],
+        file=file,
+        pixels=pixels,
+        encoded=rgb_space == "srgb",
+        stride=int(stride),
+        response=label_of(response, "response"),
+        basis=label_of(basis, "basis"),
+        constraints=_constraints(constraints),
+        mode=_mode(mode, illuminant),
+        eps=eps,
+        rel_eps=rel_eps,
+        max_steps=int(max_steps),
+        order=order,
+        solver=solver,
+        dual_basis=bool(dual_basis),
+        fallback=bool(fallback),
+        response_curves=curve_tuple(response, "response"),
+        basis_curves=curve_tuple(basis, "basis"),
+        illuminant_curves=curve_tuple(illuminant, "illuminant"),
+        **grid_arguments(wavelengths),
+    )
+    return Slices._of(raw)
 
 
 def method(

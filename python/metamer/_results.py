@@ -245,3 +245,34 @@ class MismatchRow:
     """Whether the colour lay outside the sRGB gamut before clipping (n)."""
     delta_e: np.ndarray
     """CIEDE2000 from spectrum 0 under this viewing (n)."""
+
+
+@dataclass(frozen=True)
+class Slices:
+    """Monochromatic slices of an image (:func:`metamer.slices`), as in the paper's Fig. 2: the
+    reconstructed spectra read at some wavelengths, S(x, y, λ)."""
+
+    planes: np.ndarray
+    """One plane per wavelength (k, H′, W′; float32); NaN where a pixel is no colour."""
+    wavelengths: Tuple[float, ...]
+    """The wavelengths, nm."""
+    peak: float
+    """The largest finite value over all planes."""
+    white: float
+    """The 99th percentile of the finite values: a display scale a few extreme pixels do not set."""
+    colours: int
+    """Distinct colours solved (each once)."""
+    stride: int
+    """1 at full resolution; n when every n-th pixel in each direction was read."""
+    counts: Dict[str, int]
+    """Pixels by status (``exact_fallback`` and ``nearest_reachable`` are among the converged and
+    the infeasible)."""
+    settings: Dict[str, object] = field(repr=False)
+    """The settings the image was solved with."""
+
+    @classmethod
+    def _of(cls, raw: dict) -> "Slices":
+        raw = dict(raw)
+        raw["settings"] = json.loads(raw["settings"])
+        raw["wavelengths"] = tuple(raw["wavelengths"])
+        return cls(**raw)

@@ -9,8 +9,10 @@
 //! |------|---------------|
 //! | `inputs` | grids, curve sets given as data, the settings: Python values → core types |
 //! | `solve` | `reconstruct`: many colours through the cycle or `newton`, in parallel, GIL released; their ΔE₀₀ when asked |
+//! | `images` | `slices`: monochromatic slices of a whole image through the image engine, Ctrl-C cancels |
 //! | `tools` | reference methods, the envelope, the mismatch table, the built-in catalogue |
 
+mod images;
 mod inputs;
 mod solve;
 mod tools;
@@ -33,6 +35,7 @@ pub(crate) fn py_error(e: metamer::core::error::Error) -> PyErr {
 fn _metamer(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(solve::reconstruct, m)?)?;
     m.add_function(wrap_pyfunction!(solve::delta_e, m)?)?;
+    m.add_function(wrap_pyfunction!(images::slices, m)?)?;
     m.add_function(wrap_pyfunction!(tools::method, m)?)?;
     m.add_function(wrap_pyfunction!(tools::envelope, m)?)?;
     m.add_function(wrap_pyfunction!(tools::mismatch, m)?)?;

@@ -10,6 +10,7 @@
 use crate::core::image::distinct::View;
 use crate::core::image::engine::{solve_view, Reading};
 use crate::core::image::linear::LinearImage;
+use crate::core::image::pixel::StatusCounts;
 use crate::core::solve::control::{Cancelled, Control};
 use crate::core::solve::reconstruct::Setup;
 use crate::core::spectra::builtin;
@@ -36,6 +37,8 @@ pub struct Slices {
     pub white: f32,
     /// Distinct colours solved.
     pub colours: usize,
+    /// How the pixels read ended, each pixel counted once (a pixel's status is its colour's).
+    pub counts: StatusCounts,
 }
 
 /// Computes the slices of `image` at `wavelengths_nm`, reading every `stride`-th pixel, through the
@@ -56,12 +59,11 @@ pub fn compute_slices(
     let mut planes = vec![vec![f32::NAN; view.len()]; k];
     let mut values = vec![0.0f32; k];
     let mut peak = 0.0f32;
+    let mut counts = StatusCounts::default();
     for j in 0..view.len() {
-        if solved
-            .read_pixel(setup, image, j, &mut values)
-            .status
-            .is_some()
-        {
+        let outcome = solved.read_pixel(setup, image, j, &mut values);
+        counts.add(&outcome);
+        if outcome.status.is_some() {
             for (plane, v) in planes.iter_mut().zip(&values) {
                 plane[j] = *v;
                 if v.is_finite() {
@@ -80,6 +82,7 @@ pub fn compute_slices(
         peak,
         white,
         colours: solved.colours(),
+        counts,
     })
 }
 
