@@ -70,6 +70,15 @@ class Reconstruction:
     """How each solve ended (..., str)."""
     spectrum_from: np.ndarray
     """``solver``, ``exact_fallback`` or ``nearest_reachable`` (..., str)."""
+    reachability_decided: np.ndarray
+    """Whether reachability was decided (...; a run under bounds that did not converge)."""
+    nearest_reachable: np.ndarray
+    """The nearest colour the constraint allows (..., N; NaN where not decided)."""
+    distance_to_reachable: np.ndarray
+    """‖target − nearest reachable‖ (...; NaN where not decided)."""
+    distance_lower_bound: np.ndarray
+    """A proven lower bound on that distance: ``infeasible`` only when it exceeds the tolerance
+    (...; NaN where not decided)."""
     elapsed_s: np.ndarray
     """Solve time per colour, s (...)."""
     notes: Dict[int, List[str]] = field(repr=False)
@@ -104,6 +113,10 @@ class Reconstruction:
                 "relative_residual",
                 "steps",
                 "elapsed_s",
+                "reachability_decided",
+                "nearest_reachable",
+                "distance_to_reachable",
+                "distance_lower_bound",
             )
         }
         return cls(
@@ -201,6 +214,11 @@ class Envelope:
     """The lowest value per wavelength (L; −inf where unbounded; None when infeasible)."""
     upper: Optional[np.ndarray]
     """The highest value per wavelength (L; +inf where unbounded; None when infeasible)."""
+    lowest: Optional[np.ndarray]
+    """For each bound, a spectrum with the colour that attains ``lower`` there (one row per
+    bound × L; NaN rows where unbounded; None when infeasible): a metamer at the edge of the set."""
+    highest: Optional[np.ndarray]
+    """The same for ``upper``."""
     reason: Optional[str]
     """Why there are no bounds, when infeasible."""
     wavelengths: np.ndarray

@@ -39,6 +39,9 @@ struct Numbers {
     status: &'static str,
     spectrum_from: &'static str,
     notes: Vec<String>,
+    /// Where reachability was decided (a run under bounds that did not converge): the nearest
+    /// reachable colour, the distance to it and its proven lower bound.
+    reach: Option<(Vec<f64>, f64, f64)>,
 }
 
 impl Numbers {
@@ -52,6 +55,10 @@ impl Numbers {
             status: s.status.name(),
             spectrum_from: s.finish.name(),
             notes: solution_notes(s),
+            reach: s
+                .reachability
+                .as_ref()
+                .map(|r| (r.nearest.clone(), r.distance, r.distance_lower_bound)),
         }
     }
 }
@@ -60,7 +67,8 @@ impl Numbers {
 ///
 /// Returns a dict of flat arrays: `values` (n × L), `target`, `achieved` (n × N), `residual`,
 /// `relative_residual`, `elapsed_s` (n),
-/// `steps` (n, int64), `status`, `spectrum_from` (lists of n str), `notes` (row → that row's
+/// `steps` (n, int64), `reachability_decided` (n, bool) with `nearest_reachable` (n × N),
+/// `distance_to_reachable` and `distance_lower_bound` (n; NaN where not decided), `status`, `spectrum_from` (lists of n str), `notes` (row → that row's
 /// notes, where it has any), `setup_notes` (the settings' own), `errors` (row → message), `wavelengths` (L) and `settings` (the JSON the CLI prints).
 #[pyfunction]
 #[pyo3(signature = (rgb, *, response, basis, constraints, mode, eps, rel_eps, max_steps, order,
@@ -152,6 +160,11 @@ pub(crate) fn reconstruct<'py>(
         Vec::with_capacity(n),
     );
     let (mut status, mut from) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    // Reachability, where it was decided; NaN elsewhere beside `reachability_decided`, as in the
+    // CLI's `.npz`.
+    let mut decided = vec![false; n];
+    let mut nearest = vec![f64::NAN; n * channels];
+    let (mut distance, mut bound) = (vec![f64::NAN; n], vec![f64::NAN; n]);
     // Notes are few: the settings' once, and a row's own only where it has any.
     let (errors, notes) = (PyDict::new(py), PyDict::new(py));
     for (i, row) in solved.into_iter().enumerate() {
@@ -165,6 +178,13 @@ pub(crate) fn reconstruct<'py>(
                 from.push(s.spectrum_from);
                 if !s.notes.is_empty() {
                     notes.set_item(i, s.notes)?;
+                }
+                if let Some((colour, d, lower)) = s.reach {
+                    decided[i] = true;
+                    if colour.len() == channels {
+                        nearest[i * channels..(i + 1) * channels].copy_from_slice(&colour);
+                    }
+                    (distance[i], bound[i]) = (d, lower);
                 }
             }
             Row::Invalid(message) => {
@@ -189,6 +209,13 @@ pub(crate) fn reconstruct<'py>(
     out.set_item("relative_residual", relative.into_pyarray(py))?;
     out.set_item("elapsed_s", elapsed.into_pyarray(py))?;
     out.set_item("steps", steps.into_pyarray(py))?;
+    out.set_item("reachability_decided", decided.into_pyarray(py))?;
+    out.set_item(
+        "nearest_reachable",
+        matrix(nearest, channels).into_pyarray(py),
+    )?;
+    out.set_item("distance_to_reachable", distance.into_pyarray(py))?;
+    out.set_item("distance_lower_bound", bound.into_pyarray(py))?;
     out.set_item("status", status)?;
     out.set_item("spectrum_from", from)?;
     out.set_item("notes", notes)?;

@@ -103,7 +103,8 @@ pub(crate) fn method<'py>(
 /// The envelope of the metamer set of one colour: at each wavelength the lowest and highest
 /// value any spectrum with that colour under the constraints takes (linear programmes, exact).
 ///
-/// Returns `lower`, `upper` (L; −inf / +inf where unbounded; `None` when infeasible), `status`
+/// Returns `lower`, `upper` (L; −inf / +inf where unbounded; `None` when infeasible), `lowest`,
+/// `highest` (one spectrum per bound attaining it, × L; NaN rows where unbounded), `status`
 /// (`solved`, `unbounded`, `infeasible`), `reason` (why infeasible, else `None`),
 /// `samples_at_constraint_limits`, `programmes_at_reduced_accuracy`, `target`, `wavelengths`,
 /// `window_nm`, `elapsed_s` and `settings` (JSON).
@@ -156,6 +157,8 @@ pub(crate) fn envelope<'py>(
     if infeasible {
         out.set_item("lower", py.None())?;
         out.set_item("upper", py.None())?;
+        out.set_item("lowest", py.None())?;
+        out.set_item("highest", py.None())?;
         let reason = infeasible_reason(&e, &setup.system.constraint);
         out.set_item("reason", reason)?;
         out.set_item("samples_at_constraint_limits", py.None())?;
@@ -164,6 +167,19 @@ pub(crate) fn envelope<'py>(
         let upper = bound(&e.upper, f64::INFINITY);
         out.set_item("lower", lower.into_pyarray(py))?;
         out.set_item("upper", upper.into_pyarray(py))?;
+        let samples = setup.settings.grid.len();
+        let spectra = |which: &[Option<Vec<f64>>]| {
+            let data: Vec<f64> = which
+                .iter()
+                .flat_map(|s| match s {
+                    Some(v) if v.len() == samples => v.clone(),
+                    _ => vec![f64::NAN; samples],
+                })
+                .collect();
+            Array2::from_shape_vec((which.len(), samples), data).expect("one spectrum per bound")
+        };
+        out.set_item("lowest", spectra(&e.lowest).into_pyarray(py))?;
+        out.set_item("highest", spectra(&e.highest).into_pyarray(py))?;
         out.set_item("reason", py.None())?;
         out.set_item("samples_at_constraint_limits", e.at_region_limits())?;
     }

@@ -61,9 +61,29 @@ def test_same_spectra_status_and_steps_as_the_cli(cli, tmp_path, keywords, flags
         np.testing.assert_allclose(r.residual[i], record["residual"], rtol=1e-12, atol=1e-300)
         np.testing.assert_array_equal(r.wavelengths, record["wavelengths_nm"])
         np.testing.assert_allclose(r.de2000[i], record["de2000"], rtol=1e-12, atol=1e-300)
+        assert bool(r.reachability_decided[i]) == (record["distance_to_reachable"] is not None)
+        if record["distance_to_reachable"] is not None:
+            for name in ("nearest_reachable", "distance_to_reachable", "distance_lower_bound"):
+                np.testing.assert_allclose(
+                    getattr(r, name)[i], record[name], rtol=1e-12, atol=1e-300
+                )
     # The settings are recorded as the CLI records them.
     cli_settings = dict(records[0]["settings"])
     assert r.settings == cli_settings
+
+
+def test_an_unreachable_colour_reads_infeasible_with_its_distance_as_in_the_cli(cli, tmp_path):
+    flags = ["--mode", "reflectance:d65", "--constraint", "box:0,1"]
+    colours = np.array([[1.6, 0.1, 0.1], [0.2, 0.2, 0.2]])
+    records = cli("reconstruct", "--rgb-file", str(_csv(tmp_path, colours)), *flags)
+    r = metamer.reconstruct(colours, mode="reflectance:d65", constraints="box:0,1")
+    assert r.status.tolist() == [rec["status"] for rec in records] == ["infeasible", "converged"]
+    assert r.reachability_decided.tolist() == [True, False]
+    assert r.distance_lower_bound[0] > 1e-6 * np.linalg.norm(colours[0])
+    np.testing.assert_allclose(r.distance_to_reachable[0], records[0]["distance_to_reachable"],
+                               rtol=1e-12)
+    np.testing.assert_allclose(r.nearest_reachable[0], records[0]["nearest_reachable"], rtol=1e-12)
+    assert np.isnan(r.nearest_reachable[1]).all() and records[1]["distance_to_reachable"] is None
 
 
 def test_curves_given_as_data_solve_as_the_same_curves_by_name(cli, tmp_path):
@@ -103,8 +123,20 @@ def test_the_envelope_agrees_with_the_cli(cli):
     np.testing.assert_allclose(e.lower, record["lower"], rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(e.upper, record["upper"], rtol=1e-12, atol=1e-15)
     assert e.samples_at_constraint_limits == record["samples_at_constraint_limits"]
+    # The spectra at the bounds are metamers of the colour, each attaining its bound.
+    assert e.lowest.shape == e.highest.shape == (81, 81)
+    i = 40
+    for spectra, bounds in ((e.lowest, e.lower), (e.highest, e.upper)):
+        np.testing.assert_allclose(spectra[i, i], bounds[i], atol=1e-7)
+        assert spectra.min() >= -1e-9 and spectra.max() <= 1 + 1e-9
+    colours = metamer.mismatch(e.highest[[10, 40, 70]], [("srgb", "reflectance:d65")])[0]
+    target = metamer.mismatch(
+        metamer.reconstruct([0.4, 0.3, 0.2], mode="reflectance:d65", constraints="box:0,1").values,
+        [("srgb", "reflectance:d65")],
+    )[0]
+    np.testing.assert_allclose(colours.xyz, np.broadcast_to(target.xyz, (3, 3)), atol=1e-6)
     (infeasible,) = cli("envelope", "--rgb", "1.5,0.1,0.1", *flags)
     e = metamer.envelope([1.5, 0.1, 0.1], mode="reflectance:d65", constraints="box:0,1")
     assert e.status == infeasible["status"] == "infeasible"
-    assert e.lower is None and e.upper is None
+    assert e.lower is None and e.upper is None and e.lowest is None
     assert e.reason == infeasible["reason"]
