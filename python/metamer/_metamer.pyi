@@ -72,3 +72,27 @@ def mismatch(
 ) -> List[Dict[str, object]]: ...
 def catalogue() -> Dict[str, List[Tuple[str, str]]]: ...
 def builtin_curves(kind: str, name: str) -> CurveTuple: ...
+def slices(
+    at_nm: Sequence[float],
+    *,
+    file: Optional[str],
+    pixels: Optional[np.ndarray],
+    encoded: bool,
+    stride: int,
+    response: str,
+    basis: str,
+    constraints: Sequence[str],
+    mode: str,
+    eps: Optional[float],
+    rel_eps: Optional[float],
+    max_steps: int,
+    order: str,
+    solver: str,
+    wavelengths: Optional[Sequence[float]],
+    grid_range: Optional[GridRange],
+    dual_basis: bool,
+    fallback: bool,
+    response_curves: Optional[CurveTuple] = None,
+    basis_curves: Optional[CurveTuple] = None,
+    illuminant_curves: Optional[CurveTuple] = None,
+) -> Dict[str, object]: ...
