@@ -80,6 +80,42 @@ def _constraints(constraints: Union[str, Iterable[str]]) -> List[str]:
     return [str(c) for c in constraints]
 
 
+def _problem(
+    *,
+    response: Curves = "srgb",
+    basis: Curves = "response",
+    constraints: Union[str, Sequence[str]] = ("nonneg",),
+    mode: str = "emission",
+    illuminant: Curves = None,
+    rel_eps: Optional[float] = 1e-6,
+    eps: Optional[float] = None,
+    max_steps: int = 100_000,
+    solver: str = "cycle",
+    order: str = "cyclic",
+    wavelengths: Any = None,
+    dual_basis: bool = False,
+    fallback: bool = True,
+) -> dict:
+    """The problem's keywords as the dict every binding takes (the CLI's flags, by name)."""
+    return dict(
+        response=label_of(response, "response"),
+        basis=label_of(basis, "basis"),
+        constraints=_constraints(constraints),
+        mode=_mode(mode, illuminant),
+        eps=eps,
+        rel_eps=rel_eps,
+        max_steps=int(max_steps),
+        order=order,
+        solver=solver,
+        dual_basis=bool(dual_basis),
+        fallback=bool(fallback),
+        response_curves=curve_tuple(response, "response"),
+        basis_curves=curve_tuple(basis, "basis"),
+        illuminant_curves=curve_tuple(illuminant, "illuminant"),
+        **grid_arguments(wavelengths),
+    )
+
+
 def reconstruct(
     rgb: Any,
     *,
@@ -146,30 +182,25 @@ def reconstruct(
     if invalid not in ("status", "raise"):
         raise ValueError(f"invalid={invalid!r}: expected 'status' or 'raise'")
     flat, lead = _colours(rgb)
-    space = dict(
-        response=label_of(response, "response"),
-        mode=_mode(mode, illuminant),
-        response_curves=curve_tuple(response, "response"),
-        illuminant_curves=curve_tuple(illuminant, "illuminant"),
-        **grid_arguments(wavelengths),
+    problem = _problem(
+        response=response,
+        basis=basis,
+        constraints=constraints,
+        mode=mode,
+        illuminant=illuminant,
+        rel_eps=rel_eps,
+        eps=eps,
+        max_steps=max_steps,
+        solver=solver,
+        order=order,
+        wavelengths=wavelengths,
+        dual_basis=dual_basis,
+        fallback=fallback,
     )
     raw = _metamer.reconstruct(
-        flat,
-        basis=label_of(basis, "basis"),
-        constraints=_constraints(constraints),
-        eps=eps,
-        rel_eps=rel_eps,
-        max_steps=int(max_steps),
-        order=order,
-        solver=solver,
-        dual_basis=bool(dual_basis),
-        fallback=bool(fallback),
-        rgb_space=rgb_space,
-        raise_invalid=invalid == "raise",
-        basis_curves=curve_tuple(basis, "basis"),
-        **space,
+        flat, problem=problem, rgb_space=rgb_space, raise_invalid=invalid == "raise"
     )
-    return Reconstruction._of(raw, lead, space)
+    return Reconstruction._of(raw, lead, problem)
 
 
 def slices(
@@ -219,27 +250,28 @@ def slices(
         pixels = np.ascontiguousarray(pixels)
         if pixels.ndim != 3:
             raise ValueError(f"image pixels: expected shape (height, width, 3), got {pixels.shape}")
+    problem = _problem(
+        response=response,
+        basis=basis,
+        constraints=constraints,
+        mode=mode,
+        illuminant=illuminant,
+        rel_eps=rel_eps,
+        eps=eps,
+        max_steps=max_steps,
+        solver=solver,
+        order=order,
+        wavelengths=wavelengths,
+        dual_basis=dual_basis,
+        fallback=fallback,
+    )
     raw = _metamer.slices(
         [float(w) for w in at_nm],
         file=file,
         pixels=pixels,
         encoded=rgb_space == "srgb",
         stride=int(stride),
-        response=label_of(response, "response"),
-        basis=label_of(basis, "basis"),
-        constraints=_constraints(constraints),
-        mode=_mode(mode, illuminant),
-        eps=eps,
-        rel_eps=rel_eps,
-        max_steps=int(max_steps),
-        order=order,
-        solver=solver,
-        dual_basis=bool(dual_basis),
-        fallback=bool(fallback),
-        response_curves=curve_tuple(response, "response"),
-        basis_curves=curve_tuple(basis, "basis"),
-        illuminant_curves=curve_tuple(illuminant, "illuminant"),
-        **grid_arguments(wavelengths),
+        problem=problem,
     )
     return Slices._of(raw)
 
@@ -286,16 +318,15 @@ def envelope(
     values = np.asarray(rgb, dtype=np.float64)
     if values.ndim != 1:
         raise ValueError(f"rgb: the envelope is of one colour, shape (N,); got {values.shape}")
+    problem = _problem(
+        response=response,
+        constraints=constraints,
+        mode=mode,
+        illuminant=illuminant,
+        wavelengths=wavelengths,
+    )
     raw = _metamer.envelope(
-        np.ascontiguousarray(values),
-        response=label_of(response, "response"),
-        constraints=_constraints(constraints),
-        mode=_mode(mode, illuminant),
-        rgb_space=rgb_space,
-        window_nm=window_nm,
-        response_curves=curve_tuple(response, "response"),
-        illuminant_curves=curve_tuple(illuminant, "illuminant"),
-        **grid_arguments(wavelengths),
+        np.ascontiguousarray(values), problem=problem, rgb_space=rgb_space, window_nm=window_nm
     )
     return Envelope._of(raw)
 

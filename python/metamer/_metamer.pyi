@@ -4,7 +4,7 @@ Use the package's functions (``metamer.reconstruct`` and the rest); these take f
 C-contiguous float64 arrays and return dicts of arrays.
 """
 
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple, TypedDict
 
 import numpy as np
 import numpy.typing as npt
@@ -14,54 +14,46 @@ __version__: str
 CurveTuple = Tuple[str, Sequence[float], Sequence[str], Sequence[Sequence[float]]]
 GridRange = Tuple[float, float, float]
 
+class Problem(TypedDict):
+    """What every call names about the problem (``metamer._problem`` builds it)."""
+
+    response: str
+    basis: str
+    constraints: Sequence[str]
+    mode: str
+    eps: Optional[float]
+    rel_eps: Optional[float]
+    max_steps: int
+    order: str
+    solver: str
+    wavelengths: Optional[Sequence[float]]
+    grid_range: Optional[GridRange]
+    dual_basis: bool
+    fallback: bool
+    response_curves: Optional[CurveTuple]
+    basis_curves: Optional[CurveTuple]
+    illuminant_curves: Optional[CurveTuple]
+
 def reconstruct(
-    rgb: npt.NDArray[np.float64],
-    *,
-    response: str,
-    basis: str,
-    constraints: Sequence[str],
-    mode: str,
-    eps: Optional[float],
-    rel_eps: Optional[float],
-    max_steps: int,
-    order: str,
-    solver: str,
-    wavelengths: Optional[Sequence[float]],
-    grid_range: Optional[GridRange],
-    dual_basis: bool,
-    fallback: bool,
-    rgb_space: str,
-    raise_invalid: bool,
-    response_curves: Optional[CurveTuple] = None,
-    basis_curves: Optional[CurveTuple] = None,
-    illuminant_curves: Optional[CurveTuple] = None,
+    rgb: npt.NDArray[np.float64], *, problem: Problem, rgb_space: str, raise_invalid: bool
 ) -> Dict[str, object]: ...
 def delta_e(
-    target: npt.NDArray[np.float64],
-    achieved: npt.NDArray[np.float64],
-    *,
-    response: str,
-    mode: str,
-    wavelengths: Optional[Sequence[float]],
-    grid_range: Optional[GridRange],
-    response_curves: Optional[CurveTuple] = None,
-    illuminant_curves: Optional[CurveTuple] = None,
+    target: npt.NDArray[np.float64], achieved: npt.NDArray[np.float64], *, problem: Problem
 ) -> npt.NDArray[np.float64]: ...
+def slices(
+    at_nm: Sequence[float],
+    *,
+    file: Optional[str],
+    pixels: Optional[np.ndarray],
+    encoded: bool,
+    stride: int,
+    problem: Problem,
+) -> Dict[str, object]: ...
 def method(
     name: str, rgb: npt.NDArray[np.float64], *, rel_eps: Optional[float], rgb_space: str
 ) -> Dict[str, object]: ...
 def envelope(
-    rgb: npt.NDArray[np.float64],
-    *,
-    response: str,
-    constraints: Sequence[str],
-    mode: str,
-    wavelengths: Optional[Sequence[float]],
-    grid_range: Optional[GridRange],
-    rgb_space: str,
-    window_nm: Optional[float],
-    response_curves: Optional[CurveTuple] = None,
-    illuminant_curves: Optional[CurveTuple] = None,
+    rgb: npt.NDArray[np.float64], *, problem: Problem, rgb_space: str, window_nm: Optional[float]
 ) -> Dict[str, object]: ...
 def mismatch(
     spectra: npt.NDArray[np.float64],
@@ -72,27 +64,3 @@ def mismatch(
 ) -> List[Dict[str, object]]: ...
 def catalogue() -> Dict[str, List[Tuple[str, str]]]: ...
 def builtin_curves(kind: str, name: str) -> CurveTuple: ...
-def slices(
-    at_nm: Sequence[float],
-    *,
-    file: Optional[str],
-    pixels: Optional[np.ndarray],
-    encoded: bool,
-    stride: int,
-    response: str,
-    basis: str,
-    constraints: Sequence[str],
-    mode: str,
-    eps: Optional[float],
-    rel_eps: Optional[float],
-    max_steps: int,
-    order: str,
-    solver: str,
-    wavelengths: Optional[Sequence[float]],
-    grid_range: Optional[GridRange],
-    dual_basis: bool,
-    fallback: bool,
-    response_curves: Optional[CurveTuple] = None,
-    basis_curves: Optional[CurveTuple] = None,
-    illuminant_curves: Optional[CurveTuple] = None,
-) -> Dict[str, object]: ...

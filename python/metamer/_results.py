@@ -89,8 +89,8 @@ class Reconstruction:
     """Flat row index → why that row is ``invalid_input``."""
     settings: Dict[str, object] = field(repr=False)
     """The settings, as ``metamer reconstruct`` prints them."""
-    _space: dict = field(repr=False, compare=False)
-    """What names the response space (for :attr:`de2000`, computed on first use)."""
+    _problem: dict = field(repr=False, compare=False)
+    """The problem it was solved for (its response space gives :attr:`de2000` on first use)."""
 
     @functools.cached_property
     def de2000(self) -> np.ndarray:
@@ -98,11 +98,11 @@ class Reconstruction:
         reconstruct``'s ``de2000``; computed on first use (it costs as much as a few steps of
         the solve). NaN for invalid rows; ``ValueError`` unless the space has three channels."""
         flat = lambda a: np.ascontiguousarray(a.reshape(-1, a.shape[-1]))  # noqa: E731
-        de = _metamer.delta_e(flat(self.target), flat(self.achieved), **self._space)
+        de = _metamer.delta_e(flat(self.target), flat(self.achieved), problem=self._problem)
         return de.reshape(self.shape)
 
     @classmethod
-    def _of(cls, raw: dict, lead: Tuple[int, ...], space: dict) -> "Reconstruction":
+    def _of(cls, raw: dict, lead: Tuple[int, ...], problem: dict) -> "Reconstruction":
         shaped = {
             k: _shaped(raw[k], lead)
             for k in (
@@ -127,7 +127,7 @@ class Reconstruction:
             setup_notes=list(raw["setup_notes"]),
             errors=dict(raw["errors"]),
             settings=json.loads(raw["settings"]),
-            _space=space,
+            _problem=problem,
             **shaped,
         )
 

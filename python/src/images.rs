@@ -5,7 +5,7 @@
 //! to let Python deliver signals, so Ctrl-C (KeyboardInterrupt) cancels it through the engine's
 //! cancel flag instead of waiting for the whole image.
 
-use crate::inputs::{problem, CurveTuple};
+use crate::inputs::ProblemArgs;
 use crate::py_error;
 use metamer::core::image::linear::PixelData;
 use metamer::core::image::slices::Slices;
@@ -97,10 +97,7 @@ fn image_of(
 /// `white` (the 99th percentile), `colours` (distinct colours solved), `stride` and `counts`
 /// (pixels by status) and `settings` (JSON).
 #[pyfunction]
-#[pyo3(signature = (at_nm, *, file, pixels, encoded, stride, response, basis, constraints, mode,
-    eps, rel_eps, max_steps, order, solver, wavelengths, grid_range, dual_basis, fallback,
-    response_curves=None, basis_curves=None, illuminant_curves=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (at_nm, *, file, pixels, encoded, stride, problem))]
 pub(crate) fn slices<'py>(
     py: Python<'py>,
     at_nm: Vec<f64>,
@@ -108,40 +105,9 @@ pub(crate) fn slices<'py>(
     pixels: Option<Pixels<'py>>,
     encoded: bool,
     stride: usize,
-    response: String,
-    basis: String,
-    constraints: Vec<String>,
-    mode: String,
-    eps: Option<f64>,
-    rel_eps: Option<f64>,
-    max_steps: usize,
-    order: String,
-    solver: String,
-    wavelengths: Option<Vec<f64>>,
-    grid_range: Option<(f64, f64, f64)>,
-    dual_basis: bool,
-    fallback: bool,
-    response_curves: Option<CurveTuple>,
-    basis_curves: Option<CurveTuple>,
-    illuminant_curves: Option<CurveTuple>,
+    problem: ProblemArgs,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let setup = problem(
-        response,
-        basis,
-        constraints,
-        mode,
-        eps,
-        rel_eps,
-        max_steps,
-        order,
-        solver,
-        wavelengths,
-        grid_range,
-        dual_basis,
-        fallback,
-        (response_curves, basis_curves, illuminant_curves),
-    )?
-    .prepare()?;
+    let setup = problem.prepare()?;
     if stride == 0 {
         return Err(PyValueError::new_err("stride must be at least 1"));
     }

@@ -55,25 +55,11 @@ pub(crate) fn curve_set(tuple: Option<CurveTuple>) -> PyResult<Option<CurveSet>>
         .transpose()
 }
 
-/// Everything one call of `reconstruct` or `envelope` names, as the CLI's flags name it.
-#[derive(Debug, Clone)]
-pub(crate) struct Problem {
-    /// The core's settings (names of curves, constraints, tolerances, solver).
-    pub settings: Settings,
-    /// Curves given as data in place of the names.
-    pub given: GivenCurves,
-}
-
-impl Problem {
-    /// The setup, or a `ValueError` with the core's message.
-    pub fn prepare(&self) -> PyResult<Setup> {
-        self.settings.prepare_with(&self.given).map_err(py_error)
-    }
-}
-
-/// The problem of the keyword arguments shared by `reconstruct` and `envelope`.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn problem(
+/// Everything a call names about the problem, as the CLI's flags name it: the dict the package
+/// builds once (`metamer._problem`) and every binding takes as `problem`.
+#[derive(Debug, Clone, FromPyObject)]
+#[pyo3(from_item_all)]
+pub(crate) struct ProblemArgs {
     response: String,
     basis: String,
     constraints: Vec<String>,
@@ -87,28 +73,33 @@ pub(crate) fn problem(
     grid_range: Option<(f64, f64, f64)>,
     dual_basis: bool,
     fallback: bool,
-    curves: (Option<CurveTuple>, Option<CurveTuple>, Option<CurveTuple>),
-) -> PyResult<Problem> {
-    let (response_curves, basis_curves, illuminant_curves) = curves;
-    Ok(Problem {
-        settings: Settings {
-            response,
-            basis,
-            constraints,
-            mode,
-            eps,
-            rel_eps,
-            max_steps,
-            order,
-            solver,
-            grid: grid_of(wavelengths, grid_range)?,
-            dual_basis,
-            fallback,
-        },
-        given: GivenCurves {
-            response: curve_set(response_curves)?,
-            basis: curve_set(basis_curves)?,
-            illuminant: curve_set(illuminant_curves)?,
-        },
-    })
+    response_curves: Option<CurveTuple>,
+    basis_curves: Option<CurveTuple>,
+    illuminant_curves: Option<CurveTuple>,
+}
+
+impl ProblemArgs {
+    /// The core's setup for these arguments, or a `ValueError` with the core's message.
+    pub fn prepare(self) -> PyResult<Setup> {
+        let settings = Settings {
+            response: self.response,
+            basis: self.basis,
+            constraints: self.constraints,
+            mode: self.mode,
+            eps: self.eps,
+            rel_eps: self.rel_eps,
+            max_steps: self.max_steps,
+            order: self.order,
+            solver: self.solver,
+            grid: grid_of(self.wavelengths, self.grid_range)?,
+            dual_basis: self.dual_basis,
+            fallback: self.fallback,
+        };
+        let given = GivenCurves {
+            response: curve_set(self.response_curves)?,
+            basis: curve_set(self.basis_curves)?,
+            illuminant: curve_set(self.illuminant_curves)?,
+        };
+        settings.prepare_with(&given).map_err(py_error)
+    }
 }

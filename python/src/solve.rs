@@ -6,7 +6,7 @@
 //! lose a batch; `raise_invalid` turns the first such row into a `ValueError` instead. Every other
 //! row is [`reconstruct`]ed exactly as `metamer reconstruct` does it, with the same status rules.
 
-use crate::inputs::{problem, CurveTuple};
+use crate::inputs::ProblemArgs;
 use crate::py_error;
 use metamer::core::error::Error;
 use metamer::core::names::Choice;
@@ -71,48 +71,14 @@ impl Numbers {
 /// `distance_to_reachable` and `distance_lower_bound` (n; NaN where not decided), `status`, `spectrum_from` (lists of n str), `notes` (row → that row's
 /// notes, where it has any), `setup_notes` (the settings' own), `errors` (row → message), `wavelengths` (L) and `settings` (the JSON the CLI prints).
 #[pyfunction]
-#[pyo3(signature = (rgb, *, response, basis, constraints, mode, eps, rel_eps, max_steps, order,
-    solver, wavelengths, grid_range, dual_basis, fallback, rgb_space, raise_invalid,
-    response_curves=None, basis_curves=None, illuminant_curves=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (rgb, *, problem, rgb_space, raise_invalid))]
 pub(crate) fn reconstruct<'py>(
     py: Python<'py>,
     rgb: PyReadonlyArray2<'py, f64>,
-    response: String,
-    basis: String,
-    constraints: Vec<String>,
-    mode: String,
-    eps: Option<f64>,
-    rel_eps: Option<f64>,
-    max_steps: usize,
-    order: String,
-    solver: String,
-    wavelengths: Option<Vec<f64>>,
-    grid_range: Option<(f64, f64, f64)>,
-    dual_basis: bool,
-    fallback: bool,
+    problem: ProblemArgs,
     rgb_space: String,
     raise_invalid: bool,
-    response_curves: Option<CurveTuple>,
-    basis_curves: Option<CurveTuple>,
-    illuminant_curves: Option<CurveTuple>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let problem = problem(
-        response,
-        basis,
-        constraints,
-        mode,
-        eps,
-        rel_eps,
-        max_steps,
-        order,
-        solver,
-        wavelengths,
-        grid_range,
-        dual_basis,
-        fallback,
-        (response_curves, basis_curves, illuminant_curves),
-    )?;
     let setup = problem.prepare()?;
     let input = ColourInput::parse(&rgb_space).map_err(py_error)?;
     let rows = rgb.as_array();
@@ -231,42 +197,18 @@ pub(crate) fn reconstruct<'py>(
     Ok(out)
 }
 
-/// CIEDE2000 between each row of `target` and of `achieved` (n × 3, in the response space of the
-/// settings named), as `metamer reconstruct`'s `de2000`: the colours taken to XYZ and CIELAB by
+/// CIEDE2000 between each row of `target` and of `achieved` (n × 3, in the response space
+/// `problem` names), as `metamer reconstruct`'s `de2000`: the colours taken to XYZ and CIELAB by
 /// the space's own mapping and white. NaN for a row with a NaN; an error unless the space has
 /// three channels.
 #[pyfunction]
-#[pyo3(signature = (target, achieved, *, response, mode, wavelengths, grid_range,
-    response_curves=None, illuminant_curves=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (target, achieved, *, problem))]
 pub(crate) fn delta_e<'py>(
     py: Python<'py>,
     target: PyReadonlyArray2<'py, f64>,
     achieved: PyReadonlyArray2<'py, f64>,
-    response: String,
-    mode: String,
-    wavelengths: Option<Vec<f64>>,
-    grid_range: Option<(f64, f64, f64)>,
-    response_curves: Option<CurveTuple>,
-    illuminant_curves: Option<CurveTuple>,
+    problem: ProblemArgs,
 ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-    let defaults = metamer::core::solve::Settings::default();
-    let problem = problem(
-        response,
-        defaults.basis.clone(),
-        defaults.constraints.clone(),
-        mode,
-        defaults.eps,
-        defaults.rel_eps,
-        defaults.max_steps,
-        defaults.order.clone(),
-        defaults.solver.clone(),
-        wavelengths,
-        grid_range,
-        false,
-        true,
-        (response_curves, None, illuminant_curves),
-    )?;
     let space = problem.prepare()?.space;
     if space.channels() != 3 {
         return Err(PyValueError::new_err(format!(

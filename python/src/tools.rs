@@ -2,7 +2,8 @@
 //! of a metamer set, the mismatch table of spectra under several viewings, and the catalogue of
 //! built-in names and curves.
 
-use crate::inputs::{problem, CurveTuple};
+use crate::inputs::CurveTuple;
+use crate::inputs::ProblemArgs;
 use crate::py_error;
 use metamer::core::error::Error;
 use metamer::core::metamers::envelope_record::infeasible_reason;
@@ -109,39 +110,14 @@ pub(crate) fn method<'py>(
 /// `samples_at_constraint_limits`, `programmes_at_reduced_accuracy`, `target`, `wavelengths`,
 /// `window_nm`, `elapsed_s` and `settings` (JSON).
 #[pyfunction]
-#[pyo3(signature = (rgb, *, response, constraints, mode, wavelengths, grid_range, rgb_space, window_nm,
-    response_curves=None, illuminant_curves=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (rgb, *, problem, rgb_space, window_nm))]
 pub(crate) fn envelope<'py>(
     py: Python<'py>,
     rgb: PyReadonlyArray1<'py, f64>,
-    response: String,
-    constraints: Vec<String>,
-    mode: String,
-    wavelengths: Option<Vec<f64>>,
-    grid_range: Option<(f64, f64, f64)>,
+    problem: ProblemArgs,
     rgb_space: &str,
     window_nm: Option<f64>,
-    response_curves: Option<CurveTuple>,
-    illuminant_curves: Option<CurveTuple>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let defaults = metamer::core::solve::Settings::default();
-    let problem = problem(
-        response,
-        defaults.basis.clone(),
-        constraints,
-        mode,
-        defaults.eps,
-        defaults.rel_eps,
-        defaults.max_steps,
-        defaults.order.clone(),
-        defaults.solver.clone(),
-        wavelengths,
-        grid_range,
-        false,
-        true,
-        (response_curves, None, illuminant_curves),
-    )?;
     let setup = problem.prepare()?;
     let input = ColourInput::parse(rgb_space).map_err(py_error)?;
     let values = rgb.as_array().to_vec();
