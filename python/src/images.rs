@@ -1,11 +1,11 @@
 //! `slices`: monochromatic slices of a whole image, as in the paper's Fig. 2, through the core's
 //! image engine (each distinct colour solved once, only the asked wavelengths kept).
 //!
-//! The work runs on its own thread with the GIL released; the calling thread wakes every 50 ms
-//! to let Python deliver signals, so Ctrl-C (KeyboardInterrupt) cancels it through the engine's
-//! cancel flag instead of waiting for the whole image.
+//! The work runs with the GIL released and Ctrl-C (KeyboardInterrupt) cancels it through the
+//! engine's cancel flag ([`crate::interrupt`]) instead of waiting for the whole image.
 
 use crate::inputs::ProblemArgs;
+use crate::interrupt::cancellable;
 use crate::py_error;
 use metamer::core::image::linear::PixelData;
 use metamer::core::image::slices::Slices;
@@ -17,8 +17,6 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Duration;
 
 /// An image as Python gives it: a file, or pixels (H × W × 3) with how to read them.
 #[derive(FromPyObject)]
@@ -117,34 +115,15 @@ pub(crate) fn slices<'py>(
         ));
     }
     let image = image_of(file, pixels, encoded)?;
-    let cancel = AtomicBool::new(false);
     let progress = |_: f32| {};
-    let control = Control {
-        cancel: &cancel,
-        progress: &progress,
-    };
-    let mut interrupted: Option<PyErr> = None;
-    let result = py.detach(|| {
-        std::thread::scope(|scope| {
-            let work = scope.spawn(|| compute_slices(&setup, &image, &at_nm, stride, &control));
-            while !work.is_finished() {
-                std::thread::sleep(Duration::from_millis(50));
-                if interrupted.is_none() {
-                    if let Err(e) = Python::attach(|py| py.check_signals()) {
-                        cancel.store(true, Ordering::Relaxed);
-                        interrupted = Some(e);
-                    }
-                }
-            }
-            work.join()
-        })
-    });
-    if let Some(e) = interrupted {
-        return Err(e);
-    }
-    let slices: Slices = result
-        .map_err(|_| PyValueError::new_err("the slice computation panicked"))?
-        .map_err(|_| py_error(metamer::core::error::Error::Cancelled))?;
+    let slices: Slices = cancellable(py, |cancel| {
+        let control = Control {
+            cancel,
+            progress: &progress,
+        };
+        compute_slices(&setup, &image, &at_nm, stride, &control)
+    })?
+    .map_err(|_| py_error(metamer::core::error::Error::Cancelled))?;
     let k = slices.planes.len();
     let flat: Vec<f32> = slices.planes.into_iter().flatten().collect();
     let planes = Array3::from_shape_vec((k, slices.height, slices.width), flat)

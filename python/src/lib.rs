@@ -7,6 +7,7 @@
 //!
 //! | file | what it holds |
 //! |------|---------------|
+//! | `interrupt` | work with the GIL released that Ctrl-C still stops |
 //! | `inputs` | grids, curve sets given as data, the settings: Python values → core types |
 //! | `solve` | `reconstruct`: many colours through the cycle or `newton`, in parallel, GIL released; their ΔE₀₀ when asked |
 //! | `images` | `slices`: monochromatic slices of a whole image through the image engine, Ctrl-C cancels |
@@ -14,6 +15,7 @@
 
 mod images;
 mod inputs;
+mod interrupt;
 mod solve;
 mod tools;
 

@@ -7,6 +7,7 @@
 //! row is [`reconstruct`]ed exactly as `metamer reconstruct` does it, with the same status rules.
 
 use crate::inputs::ProblemArgs;
+use crate::interrupt::cancellable;
 use crate::py_error;
 use metamer::core::error::Error;
 use metamer::core::names::Choice;
@@ -19,6 +20,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
+use std::sync::atomic::Ordering;
 
 /// The status of a row whose numbers are no target.
 const INVALID: &str = "invalid_input";
@@ -90,14 +92,18 @@ pub(crate) fn reconstruct<'py>(
     let mut values = vec![f64::NAN; n * samples];
     let mut target = vec![f64::NAN; n * channels];
     let mut achieved = vec![f64::NAN; n * channels];
-    // The solve holds no Python object: other Python threads run meanwhile.
-    let outcome: Result<Vec<Row>, Error> = py.detach(|| {
+    // The solve holds no Python object: other Python threads run meanwhile, and Ctrl-C stops
+    // it between rows.
+    let outcome: Result<Vec<Row>, Error> = cancellable(py, |cancel| {
         values
             .par_chunks_mut(samples.max(1))
             .zip(target.par_chunks_mut(channels.max(1)))
             .zip(achieved.par_chunks_mut(channels.max(1)))
             .enumerate()
             .map(|(i, ((v, t), a))| {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(Error::Cancelled);
+                }
                 let given = flat[i * given_channels..(i + 1) * given_channels].to_vec();
                 // (The row is named only in an error: "row i: " + the core's message is what
                 // the core writes with `at` = "row i: ", without formatting it for every row.)
@@ -112,7 +118,7 @@ pub(crate) fn reconstruct<'py>(
                 Ok(Row::Solved(Numbers::of(&s)))
             })
             .collect()
-    });
+    })?;
     let solved = outcome.map_err(py_error)?;
     if raise_invalid {
         if let Some(Row::Invalid(message)) = solved.iter().find(|r| matches!(r, Row::Invalid(_))) {

@@ -35,3 +35,27 @@ def test_a_thread_keeps_running_during_a_large_batch():
     assert finished - started > 0.05, "the batch must outlast several ticks to show anything"
     assert len(during) >= 10, (len(during), finished - started)
     assert max(np.diff([started, *during, finished])) < 0.5 * (finished - started)
+
+
+def test_ctrl_c_stops_a_large_batch():
+    import os
+    import signal
+
+    rgb = np.random.default_rng(4).uniform(0.02, 0.95, size=(1_000_000, 3))
+    started = time.perf_counter()
+    metamer.reconstruct(rgb[:50_000])
+    twentieth = time.perf_counter() - started
+    timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
+    started = time.perf_counter()
+    timer.start()
+    try:
+        metamer.reconstruct(rgb)
+    except KeyboardInterrupt:
+        pass
+    else:
+        raise AssertionError("the batch ran to its end through Ctrl-C")
+    cancelled = time.perf_counter() - started
+    timer.join()
+    # The whole batch takes about twenty times its first 50 000 colours; the cancel lands between
+    # rows, well before half of it (the output's allocation comes first, whatever happens).
+    assert cancelled < 0.2 + 0.5 * 20 * twentieth, (cancelled, twentieth)
