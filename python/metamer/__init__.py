@@ -63,15 +63,17 @@ def _colours(rgb: Any, what: str = "rgb") -> Tuple[np.ndarray, Tuple[int, ...]]:
 
 
 def _mode(mode: str, illuminant: Curves) -> str:
-    """The mode spelling: ``illuminant`` (a name, or data labelled by its name) makes it
-    reflectance under that illuminant."""
+    """The mode spelling. ``illuminant`` (a name or data) goes with ``mode="reflectance"`` and
+    names the light there: it is refused beside ``"emission"`` (nothing lights a light) and beside
+    ``"reflectance:NAME"`` (two illuminants)."""
     if illuminant is None:
         return mode
-    name = label_of(illuminant, "illuminant")
-    if mode == "emission" and not isinstance(illuminant, str):
-        # The core refuses an illuminant in emission mode with its own message.
-        return mode
-    return f"reflectance:{name}"
+    if mode != "reflectance":
+        raise ValueError(
+            f"illuminant= goes with mode='reflectance' (got mode={mode!r}): in emission mode the "
+            "spectra are lights, and 'reflectance:NAME' names an illuminant already"
+        )
+    return f"reflectance:{label_of(illuminant, 'illuminant')}"
 
 
 def _constraints(constraints: Union[str, Iterable[str]]) -> List[str]:
@@ -97,6 +99,8 @@ def _problem(
     fallback: bool = True,
 ) -> dict:
     """The problem's keywords as the dict every binding takes (the CLI's flags, by name)."""
+    if int(max_steps) < 1:
+        raise ValueError(f"max_steps must be at least 1, got {max_steps}")
     return dict(
         response=label_of(response, "response"),
         basis=label_of(basis, "basis"),
@@ -150,8 +154,10 @@ def reconstruct(
         The chain applied after each step, in order: ``none``, ``nonneg``, ``box:LO,HI``,
         ``slope:D``, ``smooth:S``, ``band:LO,HI``.
     mode, illuminant
-        ``"emission"`` (spectra are lights) or ``"reflectance:NAME"``; ``illuminant`` given as a
-        name or as data makes it reflectance under that illuminant.
+        ``"emission"`` (spectra are lights), ``"reflectance:NAME"`` (a built-in illuminant or a
+        CSV path), or ``"reflectance"`` with ``illuminant=`` a name or curves as data. Data are
+        used as they are (their own white on the grid); only the built-in ``d65`` is balanced to
+        the sRGB standard's white.
     rel_eps, eps
         Converged when ‖t − achieved‖ ≤ max(eps, rel_eps·‖t‖); each given one must be > 0.
     max_steps, solver, order
@@ -205,7 +211,7 @@ def reconstruct(
 
 def slices(
     image: Any,
-    at_nm: Sequence[float] = (450.0, 550.0, 650.0),
+    wavelengths: Sequence[float] = (450.0, 550.0, 650.0),
     *,
     rgb_space: str = "srgb",
     stride: int = 1,
@@ -219,25 +225,30 @@ def slices(
     max_steps: int = 100_000,
     solver: str = "cycle",
     order: str = "cyclic",
-    wavelengths: Any = None,
+    grid: Any = None,
     dual_basis: bool = False,
     fallback: bool = True,
 ) -> Slices:
-    """Monochromatic slices of a whole image at ``at_nm``, as in the paper's Fig. 2: each pixel's
+    """Monochromatic slices of a whole image at ``wavelengths`` (nm, within the grid), as in the
+    paper's Fig. 2 and as ``metamer slices --wavelengths`` makes them: each pixel's
     reconstructed spectrum read at each wavelength, through Metamer's image engine (every distinct
     colour solved once, in parallel; only these wavelengths kept). Ctrl-C cancels.
 
-    ``image`` is a file (PNG, JPEG, TIFF, EXR, HDR) or pixels of shape (H, W, 3): uint8 or uint16
-    sRGB codes, or floats — sRGB-encoded 0–1 (``rgb_space="srgb"``, the default) or linear
-    (``"linear-srgb"``). The defaults read a photo's pixels as surfaces under daylight:
-    reflectance under D65 in [0, 1], as ``metamer slices`` does. ``stride`` reads every n-th
-    pixel in each direction (a preview).
+    ``image`` is a file (PNG, JPEG, TIFF: sRGB-encoded; EXR, HDR: linear — the file says which,
+    ``rgb_space`` is for arrays) or pixels of shape (H, W, 3): uint8 or uint16 sRGB codes, or
+    floats, sRGB-encoded 0–1 (``rgb_space="srgb"``, the default) or linear (``"linear-srgb"``);
+    a NaN pixel is no colour and reads ``invalid_input``. The defaults read a photo's pixels as
+    surfaces under daylight: reflectance under D65 in [0, 1], as ``metamer slices`` does.
+    ``stride`` reads every n-th pixel in each direction (a preview). The solve's own grid is
+    ``grid=`` (``wavelengths=`` of :func:`reconstruct`).
 
     >>> import numpy as np, metamer
     >>> s = metamer.slices(np.full((2, 3, 3), 128, dtype=np.uint8), (450, 650))
     >>> s.planes.shape, s.colours, s.counts["converged"]
     ((2, 2, 3), 1, 6)
     """
+    if int(stride) < 1:
+        raise ValueError(f"stride must be at least 1, got {stride}")
     if rgb_space not in ("srgb", "linear-srgb"):
         raise ValueError(f"rgb_space={rgb_space!r}: an image is 'srgb' or 'linear-srgb'")
     if isinstance(image, (str, os.PathLike)):
@@ -261,19 +272,19 @@ def slices(
         max_steps=max_steps,
         solver=solver,
         order=order,
-        wavelengths=wavelengths,
+        wavelengths=grid,
         dual_basis=dual_basis,
         fallback=fallback,
     )
     raw = _metamer.slices(
-        [float(w) for w in at_nm],
+        [float(w) for w in np.atleast_1d(np.asarray(wavelengths, dtype=np.float64))],
         file=file,
         pixels=pixels,
         encoded=rgb_space == "srgb",
         stride=int(stride),
         problem=problem,
     )
-    return Slices._of(raw)
+    return Slices._of(raw, problem)
 
 
 def method(
@@ -328,7 +339,7 @@ def envelope(
     raw = _metamer.envelope(
         np.ascontiguousarray(values), problem=problem, rgb_space=rgb_space, window_nm=window_nm
     )
-    return Envelope._of(raw)
+    return Envelope._of(raw, problem)
 
 
 def mismatch(

@@ -24,6 +24,17 @@ def _shaped(array: np.ndarray, lead: Tuple[int, ...]) -> np.ndarray:
     return np.asarray(array).reshape(lead + np.asarray(array).shape[1:])
 
 
+def _settings(text: str, problem: dict) -> dict:
+    """The settings as the CLI prints them, and which curves were given as data (then the names
+    in the settings only label them, and replaying the settings by name would solve another
+    problem)."""
+    settings = json.loads(text)
+    settings["curves_given_as_data"] = [
+        k for k in ("response", "basis", "illuminant") if problem.get(f"{k}_curves") is not None
+    ]
+    return settings
+
+
 def _sds(values: np.ndarray, wavelengths: np.ndarray, names: List[str]):
     colour = _colour()
     flat = values.reshape(-1, values.shape[-1])
@@ -88,7 +99,8 @@ class Reconstruction:
     errors: Dict[int, str] = field(repr=False)
     """Flat row index → why that row is ``invalid_input``."""
     settings: Dict[str, object] = field(repr=False)
-    """The settings, as ``metamer reconstruct`` prints them."""
+    """The settings, as ``metamer reconstruct`` prints them, and ``curves_given_as_data``: which
+    of response, basis and illuminant were given as data (their names then only label them)."""
     _problem: dict = field(repr=False, compare=False)
     """The problem it was solved for (its response space gives :attr:`de2000` on first use)."""
 
@@ -126,7 +138,7 @@ class Reconstruction:
             notes=dict(raw["notes"]),
             setup_notes=list(raw["setup_notes"]),
             errors=dict(raw["errors"]),
-            settings=json.loads(raw["settings"]),
+            settings=_settings(raw["settings"], problem),
             _problem=problem,
             **shaped,
         )
@@ -237,9 +249,9 @@ class Envelope:
     """What defines the set: response, constraints, mode, grid."""
 
     @classmethod
-    def _of(cls, raw: dict) -> "Envelope":
+    def _of(cls, raw: dict, problem: dict) -> "Envelope":
         raw = dict(raw)
-        raw["settings"] = json.loads(raw["settings"])
+        raw["settings"] = _settings(raw["settings"], problem)
         return cls(**raw)
 
 
@@ -289,8 +301,8 @@ class Slices:
     """The settings the image was solved with."""
 
     @classmethod
-    def _of(cls, raw: dict) -> "Slices":
+    def _of(cls, raw: dict, problem: dict) -> "Slices":
         raw = dict(raw)
-        raw["settings"] = json.loads(raw["settings"])
+        raw["settings"] = _settings(raw["settings"], problem)
         raw["wavelengths"] = tuple(raw["wavelengths"])
         return cls(**raw)

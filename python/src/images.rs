@@ -58,7 +58,11 @@ fn image_of(
             let hw = shape(a.dim())?;
             let values: Vec<f32> = a.iter().map(|&v| v as f32).collect();
             let data = if encoded {
-                if let Some(v) = values.iter().find(|v| !(0.0..=1.0).contains(*v)) {
+                // (A NaN is no colour, not a range error: it stays NaN and reads invalid_input.)
+                if let Some(v) = values
+                    .iter()
+                    .find(|v| v.is_finite() && !(0.0..=1.0).contains(*v))
+                {
                     return Err(PyValueError::new_err(format!(
                         "encoded sRGB is 0–1, got {v}: divide 8-bit values by 255 (or give \
                          rgb_space=\"linear-srgb\" for linear values)"
@@ -113,6 +117,20 @@ pub(crate) fn slices<'py>(
         return Err(PyValueError::new_err(
             "slices: give one or more finite wavelengths, nm",
         ));
+    }
+    // The engine reads a wavelength off the grid at the nearest end; here that would label the
+    // 380 nm slice "300 nm", so it is refused instead.
+    let grid = setup.settings.grid;
+    let tolerance = 1e-9 * grid.step_nm();
+    if let Some(w) = at_nm
+        .iter()
+        .find(|&&w| w < grid.start_nm() - tolerance || w > grid.end_nm() + tolerance)
+    {
+        return Err(PyValueError::new_err(format!(
+            "slices: {w} nm is outside the grid {}–{} nm (grid= sets another)",
+            grid.start_nm(),
+            grid.end_nm()
+        )));
     }
     let image = image_of(file, pixels, encoded)?;
     let progress = |_: f32| {};

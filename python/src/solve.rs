@@ -1,9 +1,12 @@
 //! `reconstruct`: many colours through the solver the settings name, in parallel with the GIL
 //! released, each row with its own status.
 //!
-//! A row whose numbers are no target (NaN, infinite, an encoded sRGB value outside 0–1) gets the
+//! A row whose numbers are no target (NaN, infinite, an encoded sRGB value outside 0–1, a colour
+//! that maps to a non-finite target) or that the solver refuses (a spectrum beyond f64) gets the
 //! status `invalid_input`, NaN values and the core's message in `errors`, so one bad row does not
-//! lose a batch; `raise_invalid` turns the first such row into a `ValueError` instead. Every other
+//! lose a batch; `raise_invalid` turns the first such row into a `ValueError` instead (checked
+//! before solving where reading the rows tells). A wrong number of values per colour is refused
+//! whole. Every other
 //! row is [`reconstruct`]ed exactly as `metamer reconstruct` does it, with the same status rules.
 
 use crate::inputs::ProblemArgs;
@@ -87,6 +90,27 @@ pub(crate) fn reconstruct<'py>(
     let (n, given_channels) = rows.dim();
     let flat: Vec<f64> = rows.iter().copied().collect();
     let (channels, samples) = (setup.space.channels(), setup.settings.grid.len());
+    // A wrong number of values per colour is the array's shape, not a row's fault (RGBA pixels,
+    // a 4-channel set's targets): refused whole.
+    let expected = input.values_per_colour(&setup.space);
+    if given_channels != expected {
+        return Err(PyValueError::new_err(format!(
+            "rgb has {given_channels} values per colour; expected {expected} ({})",
+            match input {
+                ColourInput::Target => format!("one per channel of `{}`", setup.settings.response),
+                _ => "an sRGB pixel".to_string(),
+            }
+        )));
+    }
+    let row = |i: usize| flat[i * given_channels..(i + 1) * given_channels].to_vec();
+    if raise_invalid {
+        // Every row is read before any is solved, so a bad one fails the call at once.
+        for i in 0..n {
+            if let Err(e) = input.target(row(i), &setup.space, "") {
+                return Err(PyValueError::new_err(format!("row {i}: {e}")));
+            }
+        }
+    }
     // Each row's spectrum and colours are written in place by the worker that solves it; the
     // rows that are no target keep these NaNs.
     let mut values = vec![f64::NAN; n * samples];
@@ -104,14 +128,19 @@ pub(crate) fn reconstruct<'py>(
                 if cancel.load(Ordering::Relaxed) {
                     return Err(Error::Cancelled);
                 }
-                let given = flat[i * given_channels..(i + 1) * given_channels].to_vec();
                 // (The row is named only in an error: "row i: " + the core's message is what
                 // the core writes with `at` = "row i: ", without formatting it for every row.)
-                let goal = match input.target(given, &setup.space, "") {
+                let goal = match input.target(row(i), &setup.space, "") {
                     Ok(goal) => goal,
                     Err(e) => return Ok(Row::Invalid(format!("row {i}: {e}"))),
                 };
-                let s = solve_one(&goal, &setup)?;
+                // A colour the core cannot solve at all (e.g. a spectrum that overflows f64 once
+                // scaled back) is that row's invalid input too; only a cancel stops the batch.
+                let s = match solve_one(&goal, &setup) {
+                    Ok(s) => s,
+                    Err(Error::Cancelled) => return Err(Error::Cancelled),
+                    Err(e) => return Ok(Row::Invalid(format!("row {i}: {e}"))),
+                };
                 v.copy_from_slice(&s.values);
                 t.copy_from_slice(&s.target.0);
                 a.copy_from_slice(&s.achieved.0);
@@ -121,6 +150,7 @@ pub(crate) fn reconstruct<'py>(
     })?;
     let solved = outcome.map_err(py_error)?;
     if raise_invalid {
+        // (A row the solver refused, which reading could not tell.)
         if let Some(Row::Invalid(message)) = solved.iter().find(|r| matches!(r, Row::Invalid(_))) {
             return Err(PyValueError::new_err(message.clone()));
         }

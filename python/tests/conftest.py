@@ -17,11 +17,10 @@ def _binary():
     given = os.environ.get("METAMER_BIN")
     if given:
         return pathlib.Path(given)
-    for profile in ("release", "debug"):
-        candidate = ROOT / "target" / profile / "metamer"
-        if candidate.exists():
-            return candidate
-    return None
+    # The newest build: a stale release binary must not stand in for a fresh debug one.
+    built = [ROOT / "target" / p / "metamer" for p in ("release", "debug")]
+    built = [b for b in built if b.exists()]
+    return max(built, key=lambda b: b.stat().st_mtime) if built else None
 
 
 @pytest.fixture(scope="session")

@@ -33,9 +33,12 @@ def test_one_colour_gives_scalars_and_one_spectrum():
 
 
 def test_integer_and_float32_input_is_read_as_float64():
-    a = metamer.reconstruct(np.array([[1, 0, 0]], dtype=np.int32) * 0.5)
-    b = metamer.reconstruct(np.array([[0.5, 0, 0]], dtype=np.float32))
-    np.testing.assert_array_equal(a.values, b.values)
+    a = metamer.reconstruct(np.array([[1, 0, 0], [0, 2, 1]], dtype=np.int32))
+    b = metamer.reconstruct(np.array([[1.0, 0, 0], [0, 2, 1]], dtype=np.float32))
+    c = metamer.reconstruct([[1.0, 0.0, 0.0], [0.0, 2.0, 1.0]])
+    np.testing.assert_array_equal(a.values, c.values)
+    np.testing.assert_array_equal(b.values, c.values)
+    assert a.target.dtype == np.float64
 
 
 def test_an_empty_batch_is_an_empty_result():
@@ -94,6 +97,11 @@ def test_curve_sets_from_colour_science_objects_are_accepted():
     assert str(r.status) == "converged"
     assert r.settings["response"] == cmfs.name
     assert r.settings["mode"] == f"reflectance:{d65.name}"
+    assert r.settings["curves_given_as_data"] == ["response", "illuminant"]
+    # An illuminant by name under mode="reflectance" is the built-in one.
+    by_name = metamer.reconstruct([0.2, 0.3, 0.25], illuminant="a", mode="reflectance")
+    same = metamer.reconstruct([0.2, 0.3, 0.25], mode="reflectance:a")
+    np.testing.assert_array_equal(by_name.values, same.values)
 
 
 def test_results_convert_to_colour_science_objects(seeded_rgb):
@@ -135,3 +143,27 @@ def test_mismatch_parts_metamers_under_another_light():
     assert same.delta_e[0] == 0 and same.delta_e[1] < 1e-3
     assert other.delta_e[1] > 0.1
     assert same.xyz.shape == (2, 3) and same.srgb8.dtype == np.uint8 and other.clipped.dtype == bool
+
+
+def test_a_row_the_solver_refuses_is_that_row_s_status_not_the_batch_s():
+    # 1e308 linear sRGB maps past f64's range; a subnormal target is solved scaled.
+    rgb = np.array([[1e308, 1e308, 1e308], [0.2, 0.3, 0.1], [1e-320, 0.0, 0.0]])
+    r = metamer.reconstruct(rgb, rgb_space="linear-srgb")
+    assert r.status[0] == "invalid_input" and "too large" in r.errors[0]
+    assert r.status[1] == "converged"
+    assert r.status[2] != "invalid_input" and np.isfinite(r.values[2]).all()
+    with pytest.raises(ValueError, match="row 0: this pixel maps"):
+        metamer.reconstruct(rgb, rgb_space="linear-srgb", invalid="raise")
+
+
+def test_a_short_call_is_not_held_up_by_the_cancel_poll():
+    import time
+
+    metamer.reconstruct([0.2, 0.4, 0.1])
+    times = []
+    for _ in range(20):
+        started = time.perf_counter()
+        metamer.reconstruct([0.2, 0.4, 0.1])
+        times.append(time.perf_counter() - started)
+    # One colour is a fraction of a millisecond of work; the Ctrl-C poll interval is 50 ms.
+    assert sorted(times)[10] < 0.02, sorted(times)

@@ -69,6 +69,7 @@ def test_same_spectra_status_and_steps_as_the_cli(cli, tmp_path, keywords, flags
                 )
     # The settings are recorded as the CLI records them.
     cli_settings = dict(records[0]["settings"])
+    assert r.settings.pop("curves_given_as_data") == []
     assert r.settings == cli_settings
 
 
@@ -101,6 +102,7 @@ def test_curves_given_as_data_solve_as_the_same_curves_by_name(cli, tmp_path):
         np.testing.assert_allclose(as_data.values[i], record["values"], rtol=1e-12, atol=1e-300)
         np.testing.assert_allclose(as_pair.values[i], record["values"], rtol=1e-12, atol=1e-300)
     assert as_data.settings["response"] == lms.name
+    assert as_data.settings["curves_given_as_data"] == ["response"]
 
 
 @pytest.mark.parametrize("name", ["paper", "smits1999", "burns2020-llss", "mallett2019"])

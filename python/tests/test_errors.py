@@ -19,7 +19,8 @@ import metamer
         ({"rel_eps": -1e-6}, "rel-eps"),
         ({"rel_eps": None, "eps": float("nan")}, "eps"),
         ({"rel_eps": None}, "needs an absolute or a relative bound"),
-        ({"max_steps": 0}, "max-steps must be at least 1"),
+        ({"max_steps": 0}, "max_steps must be at least 1"),
+        ({"max_steps": -1}, "max_steps must be at least 1"),
         ({"solver": "magic"}, "unknown solver `magic`"),
         ({"solver": "newton", "constraints": ("smooth:10",)}, "solver `newton` handles"),
         ({"order": "random"}, "unknown channel order"),
@@ -34,11 +35,18 @@ def test_bad_settings_raise_value_error(keywords, message):
         metamer.reconstruct([0.2, 0.3, 0.1], **keywords)
 
 
-def test_wrong_channel_count_names_what_was_expected():
-    with pytest.raises(ValueError, match="expected 3"):
-        metamer.reconstruct(np.zeros((5, 4)), invalid="raise")
-    r = metamer.reconstruct(np.zeros((2, 4)))
-    assert r.status.tolist() == ["invalid_input"] * 2
+def test_wrong_channel_count_is_refused_whole():
+    with pytest.raises(ValueError, match="rgb has 4 values per colour; expected 3"):
+        metamer.reconstruct(np.zeros((5, 4)))
+    with pytest.raises(ValueError, match="expected 3 .an sRGB pixel"):
+        metamer.reconstruct(np.zeros((2, 4)), rgb_space="srgb", response="lms")
+    # A four-channel set takes four values per target.
+    srgb = metamer.builtin("response", "srgb")
+    bump = np.exp(-(((srgb.wavelengths - 600.0) / 10.0) ** 2))
+    four = (srgb.wavelengths, np.column_stack([srgb.values, bump]))
+    assert metamer.reconstruct(np.full((1, 4), 0.1), response=four).values.shape == (1, 81)
+    with pytest.raises(ValueError, match="rgb has 3 values per colour; expected 4"):
+        metamer.reconstruct(np.ones((2, 3)), response=four)
 
 
 def test_encoded_srgb_outside_zero_to_one_is_refused_per_row():
@@ -60,8 +68,11 @@ def test_bad_curve_arrays_are_refused_with_what_is_wrong():
         metamer.reconstruct([0.1, 0.1, 0.1], response=(w, good.T))
     with pytest.raises(TypeError, match="expected a name"):
         metamer.reconstruct([0.1, 0.1, 0.1], response=42)
-    with pytest.raises(ValueError, match="emission mode"):
-        metamer.reconstruct([0.1, 0.1, 0.1], illuminant=(w, np.ones(w.size)))
+    for mode in ("emission", "reflectance:d65"):
+        with pytest.raises(ValueError, match="illuminant= goes with mode='reflectance'"):
+            metamer.reconstruct([0.1, 0.1, 0.1], mode=mode, illuminant=(w, np.ones(w.size)))
+        with pytest.raises(ValueError, match="illuminant= goes with mode='reflectance'"):
+            metamer.reconstruct([0.1, 0.1, 0.1], mode=mode, illuminant="a")
     # A basis of the wrong channel count.
     with pytest.raises(ValueError, match="basis"):
         metamer.reconstruct([0.1, 0.1, 0.1], basis=(w, np.ones((w.size, 2))))

@@ -62,8 +62,27 @@ def test_bad_images_raise_value_error(tmp_path):
     broken.write_bytes(b"\x89PNG\r\n\x1a\n not a png")
     with pytest.raises(ValueError, match="broken.png"):
         metamer.slices(broken)
-    with pytest.raises(ValueError, match="stride"):
-        metamer.slices(np.zeros((2, 2, 3)), stride=0)
+    for stride in (0, -1):
+        with pytest.raises(ValueError, match="stride must be at least 1"):
+            metamer.slices(np.zeros((2, 2, 3)), stride=stride)
+    with pytest.raises(ValueError, match="300 nm is outside the grid 380–780 nm"):
+        metamer.slices(np.zeros((2, 2, 3)), (300, 550))
+
+
+def test_a_nan_pixel_is_no_colour_whatever_the_float_encoding():
+    pixels = np.full((2, 2, 3), 0.5)
+    pixels[0, 1] = np.nan
+    for rgb_space in ("srgb", "linear-srgb"):
+        s = metamer.slices(pixels, (550,), rgb_space=rgb_space)
+        assert s.counts["invalid_input"] == 1 and s.counts["converged"] == 3, (rgb_space, s.counts)
+        assert np.isnan(s.planes[0, 0, 1]) and np.isfinite(s.planes[0, 1, 1])
+
+
+def test_the_grid_keyword_sets_the_solve_s_grid_not_the_slices():
+    codes = np.full((1, 2, 3), 200, dtype=np.uint8)
+    coarse = metamer.slices(codes, (450, 650), grid=(400, 700, 10))
+    assert coarse.planes.shape == (2, 1, 2) and coarse.wavelengths == (450.0, 650.0)
+    assert coarse.settings["grid"] != metamer.slices(codes, (450, 650)).settings["grid"]
     with pytest.raises(ValueError, match="finite wavelengths"):
         metamer.slices(np.zeros((2, 2, 3)), (float("nan"),))
 

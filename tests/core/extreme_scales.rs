@@ -140,3 +140,24 @@ fn an_extreme_target_is_the_same_problem_as_its_scaled_copy_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn a_subnormal_target_is_solved_not_refused() {
+    // 1e-320 is below the smallest normal f64 (2⁻¹⁰²² ≈ 2.2e-308): its own power of two would
+    // underflow to 0 and the scaled target to ∞.
+    for solver in ["cycle", "newton"] {
+        let setup = settings(&["nonneg"], "emission", solver).prepare().unwrap();
+        for t in [vec![1e-320, 0.0, 0.0], vec![3e-310, 4e-310, 5e-310]] {
+            let target = Target(t.clone());
+            let s = reconstruct(&target, &setup).unwrap();
+            assert!(s.values.iter().all(|v| v.is_finite() && *v >= 0.0), "{t:?}");
+            assert!(s.residual.is_finite(), "{t:?} {solver}: {}", s.residual);
+            if s.status == Status::Converged {
+                assert!(
+                    s.residual <= 1e-6 * target.norm() + f64::MIN_POSITIVE,
+                    "{t:?}"
+                );
+            }
+        }
+    }
+}

@@ -29,7 +29,9 @@ pub fn scale_of(target: &Target) -> Option<f64> {
         return None;
     }
     let e = m.log2().floor() as i32;
-    (e.abs() > NORMAL_EXPONENT).then(|| 2f64.powi(e))
+    // A subnormal target (below 2⁻¹⁰²²) is divided by the smallest normal power of two instead
+    // of its own: 2^e would underflow `powi` to 0 there, and the quotient is in range anyway.
+    (e.abs() > NORMAL_EXPONENT).then(|| 2f64.powi(e.max(f64::MIN_EXP - 1)))
 }
 
 /// max |vᵢ|.

@@ -42,14 +42,21 @@ impl Choice for ColourInput {
 }
 
 impl ColourInput {
-    /// The target that `values` name in `space`: checked to be finite and one per channel (three
-    /// for an sRGB pixel), an encoded sRGB value also to lie in [0, 1] (128 is an 8-bit value,
-    /// which would silently become a target of 1e5). `at` starts every error ("line 3: ").
-    pub fn target(self, values: Vec<f64>, space: &ResponseSpace, at: &str) -> Result<Target> {
-        let channels = match self {
+    /// How many numbers one colour has: one per channel of `space` for a target, three for a pixel.
+    pub fn values_per_colour(self, space: &ResponseSpace) -> usize {
+        match self {
             Self::Target => space.channels(),
             Self::LinearSrgb | Self::Srgb => 3,
-        };
+        }
+    }
+
+    /// The target that `values` name in `space`: checked to be finite and one per channel (three
+    /// for an sRGB pixel), an encoded sRGB value also to lie in [0, 1] (128 is an 8-bit value,
+    /// which would silently become a target of 1e5). A pixel whose mapped target is not finite
+    /// (linear values near f64's limit) is refused too: the solver would be handed an infinite
+    /// colour. `at` starts every error ("line 3: ").
+    pub fn target(self, values: Vec<f64>, space: &ResponseSpace, at: &str) -> Result<Target> {
+        let channels = self.values_per_colour(space);
         if values.len() != channels {
             return Err(Error::Mismatch {
                 what: format!("{at}target components (one per response channel)"),
@@ -70,10 +77,17 @@ impl ColourInput {
             }
         }
         let rgb = |v: &[f64]| [v[0], v[1], v[2]];
-        Ok(match self {
+        let target = match self {
             Self::Target => given,
             Self::LinearSrgb => space.target_from_linear_srgb(LinearSrgb(rgb(&given.0))),
             Self::Srgb => space.target_from_linear_srgb(EncodedSrgb(rgb(&given.0)).to_linear()),
-        })
+        };
+        if let Some(v) = target.0.iter().find(|v| !v.is_finite()) {
+            return Err(Error::BadArgument(format!(
+                "{at}this pixel maps to the target component {v} in the response space: it is \
+                 too large to solve"
+            )));
+        }
+        Ok(target)
     }
 }
