@@ -196,4 +196,8 @@ fn colour_inputs_name_the_targets_the_cli_reads() {
     let short = ColourInput::Target.target(vec![0.1, 0.2], space, "");
     assert!(message(short.unwrap_err()).contains("expected 3"));
     assert!(ColourInput::parse("xyz").is_err());
+    // A finite pixel whose target overflows is refused, not handed to the solver as ∞.
+    let huge = linear.target(vec![1e308; 3], space, "row 4: ");
+    assert!(message(huge.unwrap_err())
+        .starts_with("row 4: this pixel maps to the target component inf"));
 }
