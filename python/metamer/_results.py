@@ -24,6 +24,12 @@ def _shaped(array: np.ndarray, lead: Tuple[int, ...]) -> np.ndarray:
     return np.asarray(array).reshape(lead + np.asarray(array).shape[1:])
 
 
+def _decoded(coded) -> np.ndarray:
+    """An array of str from (uint8 codes, the names they index)."""
+    codes, names = coded
+    return np.asarray(names if names else [""], dtype=str)[codes]
+
+
 def _settings(text: str, problem: dict) -> dict:
     """The settings as the CLI prints them, and which curves were given as data (then the names
     in the settings only label them, and replaying the settings by name would solve another
@@ -133,8 +139,8 @@ class Reconstruction:
         }
         return cls(
             wavelengths=np.asarray(raw["wavelengths"]),
-            status=_shaped(np.array(raw["status"], dtype=str), lead),
-            spectrum_from=_shaped(np.array(raw["spectrum_from"], dtype=str), lead),
+            status=_shaped(_decoded(raw["status"]), lead),
+            spectrum_from=_shaped(_decoded(raw["spectrum_from"]), lead),
             notes=dict(raw["notes"]),
             setup_notes=list(raw["setup_notes"]),
             errors=dict(raw["errors"]),

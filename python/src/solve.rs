@@ -218,8 +218,10 @@ pub(crate) fn reconstruct<'py>(
     )?;
     out.set_item("distance_to_reachable", distance.into_pyarray(py))?;
     out.set_item("distance_lower_bound", bound.into_pyarray(py))?;
-    out.set_item("status", status)?;
-    out.set_item("spectrum_from", from)?;
+    for (key, names) in [("status", status), ("spectrum_from", from)] {
+        let (codes, table) = coded(&names);
+        out.set_item(key, (codes.into_pyarray(py), table))?;
+    }
     out.set_item("notes", notes)?;
     out.set_item("setup_notes", setup_notes(&setup))?;
     out.set_item("errors", errors)?;
@@ -279,4 +281,21 @@ pub(crate) fn delta_e<'py>(
             .collect()
     });
     Ok(de.into_pyarray(py))
+}
+
+/// `names` as indices into the list of the distinct names, in order of first appearance (a batch
+/// has at most the six statuses).
+fn coded(names: &[&'static str]) -> (Vec<u8>, Vec<&'static str>) {
+    let mut table: Vec<&'static str> = Vec::new();
+    let codes = names
+        .iter()
+        .map(|name| match table.iter().position(|t| t == name) {
+            Some(i) => i as u8,
+            None => {
+                table.push(name);
+                (table.len() - 1) as u8
+            }
+        })
+        .collect();
+    (codes, table)
 }
