@@ -16,7 +16,7 @@ Example — the ColorChecker's colours under D65, back to reflectances in [0, 1]
     >>> sds = r.to_sds()            # colour.SpectralDistribution objects (with colour-science)
 
 Errors in the input are ``ValueError`` with the core's one-line message; a row of NaN gets the
-status ``invalid_input`` instead of failing the batch (``invalid="raise"`` to fail it).
+status ``invalid`` instead of failing the batch (``invalid="raise"`` to fail it).
 """
 
 from __future__ import annotations
@@ -169,7 +169,7 @@ def reconstruct(
     dual_basis, fallback
         Use the basis's biorthogonal dual; finish a stalled cycle by bounded least squares.
     invalid
-        ``"status"``: a row that is no target gets the status ``invalid_input``; ``"raise"``:
+        ``"status"``: a row that is no target gets the status ``invalid``; ``"raise"``:
         the first such row raises ``ValueError``.
 
     Returns
@@ -237,7 +237,7 @@ def slices(
     ``image`` is a file (PNG, JPEG, TIFF: sRGB-encoded; EXR, HDR: linear — the file says which,
     ``rgb_space`` is for arrays) or pixels of shape (H, W, 3): uint8 or uint16 sRGB codes, or
     floats, sRGB-encoded 0–1 (``rgb_space="srgb"``, the default) or linear (``"linear-srgb"``);
-    a NaN pixel is no colour and reads ``invalid_input``. The defaults read a photo's pixels as
+    a NaN pixel is no colour and reads ``invalid``. The defaults read a photo's pixels as
     surfaces under daylight: reflectance under D65 in [0, 1], as ``metamer slices`` does.
     ``stride`` reads every n-th pixel in each direction (a preview). The solve's own grid is
     ``grid=`` (``wavelengths=`` of :func:`reconstruct`).

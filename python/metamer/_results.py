@@ -63,7 +63,7 @@ class Reconstruction:
     """Spectra reconstructed by :func:`metamer.reconstruct`, one per colour.
 
     ``status`` is one of ``converged``, ``step_cap``, ``stalled``, ``diverged``,
-    ``infeasible`` (as ``metamer reconstruct`` prints it), or ``invalid_input`` for a row whose
+    ``infeasible`` (as ``metamer reconstruct`` prints it), or ``invalid`` for a row whose
     numbers are no target (NaN, infinite): that row's spectrum and numbers are NaN and
     ``errors`` says why. ``converged`` only when the residual recomputed from the returned
     spectrum is within the tolerance.
@@ -103,7 +103,7 @@ class Reconstruction:
     setup_notes: List[str] = field(repr=False)
     """What to know about how the settings were read (e.g. curves resampled onto the grid)."""
     errors: Dict[int, str] = field(repr=False)
-    """Flat row index → why that row is ``invalid_input``."""
+    """Flat row index → why that row is ``invalid``."""
     settings: Dict[str, object] = field(repr=False)
     """The settings, as ``metamer reconstruct`` prints them, and ``curves_given_as_data``: which
     of response, basis and illuminant were given as data (their names then only label them)."""

@@ -58,7 +58,7 @@ fn image_of(
             let hw = shape(a.dim())?;
             let values: Vec<f32> = a.iter().map(|&v| v as f32).collect();
             let data = if encoded {
-                // (A NaN is no colour, not a range error: it stays NaN and reads invalid_input.)
+                // (A NaN is no colour, not a range error: it stays NaN and reads invalid.)
                 if let Some(v) = values
                     .iter()
                     .find(|v| v.is_finite() && !(0.0..=1.0).contains(*v))
@@ -168,7 +168,7 @@ fn counts_dict<'py>(py: Python<'py>, c: &StatusCounts) -> PyResult<Bound<'py, Py
         ("stalled", c.stalled),
         ("diverged", c.diverged),
         ("infeasible", c.infeasible),
-        ("invalid_input", c.invalid),
+        ("invalid", c.invalid),
         ("exact_fallback", c.exact_fallback),
         ("nearest_reachable", c.nearest_reachable),
     ] {

@@ -3,7 +3,7 @@
 //!
 //! A row whose numbers are no target (NaN, infinite, an encoded sRGB value outside 0–1, a colour
 //! that maps to a non-finite target) or that the solver refuses (a spectrum beyond f64) gets the
-//! status `invalid_input`, NaN values and the core's message in `errors`, so one bad row does not
+//! status `invalid`, NaN values and the core's message in `errors`, so one bad row does not
 //! lose a batch; `raise_invalid` turns the first such row into a `ValueError` instead (checked
 //! before solving where reading the rows tells). A wrong number of values per colour is refused
 //! whole. Every other
@@ -25,8 +25,9 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 use std::sync::atomic::Ordering;
 
-/// The status of a row whose numbers are no target.
-const INVALID: &str = "invalid_input";
+/// The status of a row whose numbers are no target: the name the image engine gives such a pixel
+/// (`StatusCounts::summary`, the exports), so the same colour reads the same everywhere.
+const INVALID: &str = "invalid";
 
 /// How one row came out: solved, or no target (with the core's message).
 enum Row {

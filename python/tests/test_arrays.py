@@ -68,7 +68,7 @@ def test_the_achieved_colour_is_the_returned_spectrum_s_and_converged_holds(seed
 def test_a_nan_row_gets_its_own_status_and_the_batch_survives():
     rgb = np.array([[0.2, 0.4, 0.1], [np.nan, 0.1, 0.1], [0.3, 0.3, np.inf]])
     r = metamer.reconstruct(rgb)
-    assert r.status.tolist() == ["converged", "invalid_input", "invalid_input"]
+    assert r.status.tolist() == ["converged", "invalid", "invalid"]
     assert np.isnan(r.values[1]).all() and np.isnan(r.residual[1]) and r.steps[1] == 0
     assert r.errors[1].startswith("row 1: target channel 0 is NaN")
     assert r.errors[2].startswith("row 2: target channel 2 is inf")
@@ -149,9 +149,9 @@ def test_a_row_the_solver_refuses_is_that_row_s_status_not_the_batch_s():
     # 1e308 linear sRGB maps past f64's range; a subnormal target is solved scaled.
     rgb = np.array([[1e308, 1e308, 1e308], [0.2, 0.3, 0.1], [1e-320, 0.0, 0.0]])
     r = metamer.reconstruct(rgb, rgb_space="linear-srgb")
-    assert r.status[0] == "invalid_input" and "too large" in r.errors[0]
+    assert r.status[0] == "invalid" and "too large" in r.errors[0]
     assert r.status[1] == "converged"
-    assert r.status[2] != "invalid_input" and np.isfinite(r.values[2]).all()
+    assert r.status[2] != "invalid" and np.isfinite(r.values[2]).all()
     with pytest.raises(ValueError, match="row 0: this pixel maps"):
         metamer.reconstruct(rgb, rgb_space="linear-srgb", invalid="raise")
 

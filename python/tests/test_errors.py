@@ -51,7 +51,7 @@ def test_wrong_channel_count_is_refused_whole():
 
 def test_encoded_srgb_outside_zero_to_one_is_refused_per_row():
     r = metamer.reconstruct([[0.5, 0.5, 0.5], [128, 64, 0]], rgb_space="srgb")
-    assert r.status.tolist() == ["converged", "invalid_input"]
+    assert r.status.tolist() == ["converged", "invalid"]
     assert "divide 8-bit values by 255" in r.errors[1]
 
 

@@ -74,7 +74,7 @@ def test_a_nan_pixel_is_no_colour_whatever_the_float_encoding():
     pixels[0, 1] = np.nan
     for rgb_space in ("srgb", "linear-srgb"):
         s = metamer.slices(pixels, (550,), rgb_space=rgb_space)
-        assert s.counts["invalid_input"] == 1 and s.counts["converged"] == 3, (rgb_space, s.counts)
+        assert s.counts["invalid"] == 1 and s.counts["converged"] == 3, (rgb_space, s.counts)
         assert np.isnan(s.planes[0, 0, 1]) and np.isfinite(s.planes[0, 1, 1])
 
 
