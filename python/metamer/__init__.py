@@ -2,9 +2,10 @@
 
 The functions call Metamer's Rust core, the same code as the ``metamer`` command line and the
 explorer: the paper's per-channel cycle with any basis and constraint chain, the exact ``newton``
-solver, the reference methods, the envelope of a metamer set and the mismatch table.
+solver, the reference methods, the envelope of a metamer set, the mismatch table and whole-image
+slices.
 
-Example — the ColorChecker's colours under D65, back to reflectances in [0, 1]::
+Example — two surface colours (linear sRGB under D65) back to reflectances in [0, 1]::
 
     >>> import numpy as np, metamer
     >>> rgb = np.array([[0.18, 0.18, 0.18], [0.6, 0.2, 0.1]])      # linear sRGB

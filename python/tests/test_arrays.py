@@ -167,3 +167,12 @@ def test_a_short_call_is_not_held_up_by_the_cancel_poll():
         times.append(time.perf_counter() - started)
     # One colour is a fraction of a millisecond of work; the Ctrl-C poll interval is 50 ms.
     assert sorted(times)[10] < 0.02, sorted(times)
+
+
+def test_colour_science_is_not_a_dependency_of_the_import():
+    import subprocess
+    import sys
+
+    code = "import sys, metamer; metamer.reconstruct([0.2, 0.4, 0.1]); print('colour' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
