@@ -72,10 +72,12 @@ impl Numbers {
 /// Reconstructs a spectrum for every row of `rgb` (n × channels, C-contiguous float64).
 ///
 /// Returns a dict of flat arrays: `values` (n × L), `target`, `achieved` (n × N), `residual`,
-/// `relative_residual`, `elapsed_s` (n),
-/// `steps` (n, int64), `reachability_decided` (n, bool) with `nearest_reachable` (n × N),
-/// `distance_to_reachable` and `distance_lower_bound` (n; NaN where not decided), `status`, `spectrum_from` (lists of n str), `notes` (row → that row's
-/// notes, where it has any), `setup_notes` (the settings' own), `errors` (row → message), `wavelengths` (L) and `settings` (the JSON the CLI prints).
+/// `relative_residual`, `elapsed_s` (n), `steps` (n, int64), `reachability_decided` (n, bool)
+/// with `nearest_reachable` (n × N), `distance_to_reachable` and `distance_lower_bound` (n; NaN
+/// where not decided); `status` and `spectrum_from`, each as (n uint8 codes, the names they
+/// index), which numpy turns into an array of str at once where n Python strings would not;
+/// `notes` (row → that row's notes, where it has any), `setup_notes` (the settings' own),
+/// `errors` (row → message), `wavelengths` (L) and `settings` (the JSON the CLI prints).
 #[pyfunction]
 #[pyo3(signature = (rgb, *, problem, rgb_space, raise_invalid))]
 pub(crate) fn reconstruct<'py>(
