@@ -147,12 +147,15 @@ impl<S: Borrow<System>> Run<S> {
         // that even a run that is converged at the start returns an allowed spectrum.
         let sys: &System = run.system.borrow();
         if !sys.constraint.is_empty() {
-            sys.constraint.apply(&mut run.values, sys.grid());
-            // (Most constraints leave S₀ = 0, whose colour is 0: the residual stays t.)
-            if run.values.iter().any(|&v| v != 0.0) {
-                let achieved = sys.response.response(&run.values);
-                for (r, (t, a)) in run.residual.iter_mut().zip(target.0.iter().zip(&achieved)) {
-                    *r = t - a;
+            // (S ≥ 0 and boxes around 0 leave S₀ = 0, whose colour is 0: the residual stays t,
+            // and the constraint need not even be applied.)
+            if !kernel.keeps_zero() {
+                sys.constraint.apply(&mut run.values, sys.grid());
+                if run.values.iter().any(|&v| v != 0.0) {
+                    let achieved = sys.response.response(&run.values);
+                    for (r, (t, a)) in run.residual.iter_mut().zip(target.0.iter().zip(&achieved)) {
+                        *r = t - a;
+                    }
                 }
             }
             run.norm = norm(&run.residual);
@@ -249,11 +252,10 @@ impl<S: Borrow<System>> Run<S> {
             // A sweep that ends exactly where the last one ended will repeat forever: the
             // constraint undoes the corrections (e.g. one step's k·Base_c is negative wherever S
             // lives, the clamp wipes S to 0, and every sweep restarts from there). Stop now.
-            if !self.previous_sweep.is_empty() {
-                if self.previous_sweep == self.values {
-                    return Some(Status::Stalled);
-                }
-                self.previous_sweep.copy_from_slice(&self.values);
+            if !self.previous_sweep.is_empty()
+                && !replace_if_changed(&mut self.previous_sweep, &self.values)
+            {
+                return Some(Status::Stalled);
             }
             // The stall test at the end of each sweep ([`crate::core::solve::stall`]).
             let rule = StallRule {
@@ -425,4 +427,16 @@ impl<S: Borrow<System>> Iterator for Run<S> {
     fn next(&mut self) -> Option<StepReport> {
         self.advance().then(|| self.report())
     }
+}
+
+/// Copies `now` into `previous` and says whether anything changed: one pass for the repeat
+/// test's compare and its copy (`previous == now`, then `previous.copy_from_slice(now)`).
+fn replace_if_changed(previous: &mut [f64], now: &[f64]) -> bool {
+    let mut changed = false;
+    for (p, &v) in previous.iter_mut().zip(now) {
+        // (`!=` as the slices' `==` compares: a NaN differs from itself, so it counts as a change.)
+        changed |= *p != v;
+        *p = v;
+    }
+    changed
 }

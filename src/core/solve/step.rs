@@ -43,6 +43,16 @@ pub(crate) enum Kernel {
 }
 
 impl Kernel {
+    /// True when the constraint leaves S = 0 as it is (no constraint, S ≥ 0, a box with
+    /// LO ≤ 0 ≤ HI): a run's start need not apply it to S₀. A chain is applied, whatever it is.
+    pub(crate) fn keeps_zero(self) -> bool {
+        match self {
+            Kernel::Free | Kernel::NonNegative => true,
+            Kernel::Box(lo, hi) => lo <= 0.0 && 0.0 <= hi,
+            Kernel::Chain => false,
+        }
+    }
+
     /// The kernel for `system`'s constraint chain.
     pub(crate) fn of(system: &System) -> Self {
         match system.constraint.links() {
