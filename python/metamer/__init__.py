@@ -28,7 +28,7 @@ from typing import Any, Iterable, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _metamer
-from ._curves import CurveSet, curve_tuple, grid_arguments, label_of
+from ._curves import CurveSet, curve_tuple, grid_arguments
 from ._results import Envelope, MethodResult, MismatchRow, Reconstruction, Slices
 
 __all__ = [
@@ -63,10 +63,10 @@ def _colours(rgb: Any, what: str = "rgb") -> Tuple[np.ndarray, Tuple[int, ...]]:
     return np.ascontiguousarray(array.reshape(-1, array.shape[-1])), lead
 
 
-def _mode(mode: str, illuminant: Curves) -> str:
-    """The mode spelling. ``illuminant`` (a name or data) goes with ``mode="reflectance"`` and
-    names the light there: it is refused beside ``"emission"`` (nothing lights a light) and beside
-    ``"reflectance:NAME"`` (two illuminants)."""
+def _mode(mode: str, illuminant: Optional[str]) -> str:
+    """The mode spelling. An illuminant (its name, or the label of its data) goes with
+    ``mode="reflectance"`` and names the light there: it is refused beside ``"emission"``
+    (nothing lights a light) and beside ``"reflectance:NAME"`` (two illuminants)."""
     if illuminant is None:
         return mode
     if mode != "reflectance":
@@ -74,7 +74,7 @@ def _mode(mode: str, illuminant: Curves) -> str:
             f"illuminant= goes with mode='reflectance' (got mode={mode!r}): in emission mode the "
             "spectra are lights, and 'reflectance:NAME' names an illuminant already"
         )
-    return f"reflectance:{label_of(illuminant, 'illuminant')}"
+    return f"reflectance:{illuminant}"
 
 
 def _constraints(constraints: Union[str, Iterable[str]]) -> List[str]:
@@ -102,11 +102,17 @@ def _problem(
     """The problem's keywords as the dict every binding takes (the CLI's flags, by name)."""
     if int(max_steps) < 1:
         raise ValueError(f"max_steps must be at least 1, got {max_steps}")
+    # Each curve argument converted once: the data (None for a name) and the name it goes by.
+    given = {
+        what: (curve_tuple(obj, what), obj)
+        for what, obj in (("response", response), ("basis", basis), ("illuminant", illuminant))
+    }
+    name = {what: tup[0] if tup else obj for what, (tup, obj) in given.items()}
     return dict(
-        response=label_of(response, "response"),
-        basis=label_of(basis, "basis"),
+        response=name["response"],
+        basis=name["basis"],
         constraints=_constraints(constraints),
-        mode=_mode(mode, illuminant),
+        mode=_mode(mode, name["illuminant"]),
         eps=eps,
         rel_eps=rel_eps,
         max_steps=int(max_steps),
@@ -114,9 +120,9 @@ def _problem(
         solver=solver,
         dual_basis=bool(dual_basis),
         fallback=bool(fallback),
-        response_curves=curve_tuple(response, "response"),
-        basis_curves=curve_tuple(basis, "basis"),
-        illuminant_curves=curve_tuple(illuminant, "illuminant"),
+        response_curves=given["response"][0],
+        basis_curves=given["basis"][0],
+        illuminant_curves=given["illuminant"][0],
         **grid_arguments(wavelengths),
     )
 

@@ -81,16 +81,6 @@ def curve_tuple(obj: Any, what: str) -> Optional[Tuple[str, list, list, list]]:
     return (str(name), wavelengths.tolist(), labels, values.T.tolist())
 
 
-def label_of(obj: Any, default: str) -> str:
-    """The name a curve argument is recorded under in the settings."""
-    if obj is None:
-        return default
-    if isinstance(obj, str):
-        return obj
-    tup = curve_tuple(obj, default)
-    return tup[0] if tup else default
-
-
 def grid_arguments(wavelengths: Any) -> dict:
     """The grid keyword for the extension: None (the default 380–780 nm at 5 nm), a tuple
     ``(start, end, step)`` of nm (end included; the core checks that the steps fit), or uniformly

@@ -1,6 +1,7 @@
 //! Python values → the core's types: the wavelength grid, curve sets given as arrays, and the
-//! [`Settings`] a call names. Every check is the core's own ([`WavelengthGrid::new`],
-//! [`CurveSet::from_samples`], [`Settings::prepare_with`]); this file only moves the values.
+//! [`Settings`] a call names. The checks are the core's ([`WavelengthGrid::new`],
+//! [`CurveSet::from_samples`], [`Settings::prepare_with`]) but one: that explicit wavelengths
+//! are uniformly spaced, which only an array of samples can get wrong.
 
 use crate::py_error;
 use metamer::core::solve::{GivenCurves, Settings, Setup};

@@ -194,17 +194,16 @@ impl ResponseSpace {
         Self::with_illuminant(raw, grid, mode, None)
     }
 
-    /// As [`ResponseSpace::new`], with reflectance mode's illuminant given as data (`illuminant`,
-    /// its first curve) instead of loaded by the name in `mode`, which then only labels it (the
+    /// As [`ResponseSpace::new`], with reflectance mode's illuminant given as data
+    /// (`illuminant_given`, its first curve) instead of loaded by the name in `mode`, which then only labels it (the
     /// Python package's arrays). An illuminant given in emission mode is an error: nothing lights
     /// a light.
     pub fn with_illuminant(
         raw: &CurveSet,
         grid: &WavelengthGrid,
         mode: Mode,
-        illuminant: Option<&CurveSet>,
+        illuminant_given: Option<&CurveSet>,
     ) -> Result<Self> {
-        let illuminant_given = illuminant;
         if let (Mode::Emission, Some(given)) = (&mode, illuminant_given) {
             return Err(Error::BadArgument(format!(
                 "an illuminant (`{}`) was given in emission mode: the spectra are lights, not \
