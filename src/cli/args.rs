@@ -77,6 +77,9 @@ pub enum Command {
     /// The metamer envelope of one colour: the lowest and highest value at each wavelength over
     /// every spectrum with that colour under the constraints (linear programmes, exact).
     Envelope(Box<EnvelopeArgs>),
+    /// The metamer mismatch body of one colour: every colour that the spectra matching it take
+    /// under a second viewing (another illuminant and/or response set), exact to a tolerance.
+    MismatchBody(Box<MismatchBodyArgs>),
     /// Render the built-in scene from its spectra: writes spectra.csv, layout.csv and chart.exr to DIR.
     Scene {
         /// The folder to write into (assets/scene in a checkout).
@@ -104,6 +107,50 @@ pub struct EnvelopeArgs {
     /// The output format: json, or csv (wavelength_nm,lower,upper; empty where unbounded; the header alone when infeasible).
     #[arg(long, value_enum, default_value_t = Format::Json)]
     pub format: Format,
+}
+
+/// The flags of `mismatch-body`.
+#[derive(Debug, Args)]
+pub struct MismatchBodyArgs {
+    /// The colour under the first viewing (the settings' response and mode), one value per channel.
+    #[arg(long, value_name = "R,G,B", allow_hyphen_values = true)]
+    pub rgb: String,
+    /// The problem (only the response, constraints, mode and grid matter here).
+    #[command(flatten)]
+    pub solve: SolverFlags,
+    /// What the --rgb numbers are: a target in the response space, or an sRGB pixel to map into it.
+    #[arg(long, value_enum, default_value_t = RgbSpace::Target)]
+    pub rgb_space: RgbSpace,
+    /// The second viewing's illuminant (reflectance mode): a built-in name or a CSV file.
+    #[arg(long, value_name = "NAME|FILE.csv")]
+    pub second_illuminant: Option<String>,
+    /// The second viewing's response set (default: the first's): a built-in name or a CSV file.
+    #[arg(long, value_name = "NAME|FILE.csv")]
+    pub second_response: Option<String>,
+    /// The most support programmes (directions) to solve before stopping the refinement.
+    #[arg(long, value_name = "N", default_value_t = metamer::core::metamers::body::DEFAULT_DIRECTIONS)]
+    pub directions: usize,
+    /// A facet is final when no metamer lies beyond it by more than this fraction of the body's size.
+    #[arg(long, value_name = "T", allow_hyphen_values = true, default_value_t = metamer::core::metamers::body::DEFAULT_TOLERANCE)]
+    pub tolerance: f64,
+    /// The object-colour solid of the second viewing instead (every colour any allowed spectrum has
+    /// there, no colour fixed); --rgb is then only checked.
+    #[arg(long)]
+    pub solid: bool,
+    /// The output: json (the contract's object), ply or obj (the mesh alone).
+    #[arg(long, value_enum, default_value_t = MeshFormat::Json)]
+    pub format: MeshFormat,
+}
+
+/// The output formats of `mismatch-body`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MeshFormat {
+    /// The contract's JSON object (vertices, faces, spectra, volume, …).
+    Json,
+    /// An ASCII PLY mesh.
+    Ply,
+    /// A Wavefront OBJ mesh.
+    Obj,
 }
 
 /// The flags of `slices`.

@@ -16,6 +16,7 @@
 
 mod args;
 mod envelope;
+mod mismatch_body;
 mod explorer;
 mod images;
 mod output;
@@ -80,6 +81,7 @@ pub fn main(args: Vec<String>) -> ExitCode {
         Some(Command::Slices(args)) => run_slices(&args),
         Some(Command::Cube(args)) => run_cube(&args),
         Some(Command::Envelope(args)) => run_envelope(&args),
+        Some(Command::MismatchBody(args)) => mismatch_body::run_mismatch_body(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

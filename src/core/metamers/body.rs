@@ -1,0 +1,585 @@
+//! The metamer mismatch body: every colour that the spectra matching a target under one viewing
+//! (or several) take under another, computed exactly, facet by facet.
+//!
+//! With E·S = t the fixed colours (viewing 1's response A₁ and target t₁, stacked with any further
+//! viewing's A and target), the constraint's bounds l ≤ S ≤ u and A₂ the 3×L response of the
+//! viewing the body is seen in, the body is the image
+//!
+//! ```text
+//!     B = { A₂·S :  E·S = t,  l ≤ S ≤ u }  ⊂ ℝ³,
+//! ```
+//!
+//! a convex polytope (a linear image of one). Its support in a direction d is a linear programme,
+//! h(d) = max { dᵀA₂·S : … } ([`super::support`]), whose optimum is a vertex with at most m samples
+//! strictly between their bounds. The body is found from the outside in:
+//!
+//! 1. the supports in 26 directions (the cube's faces, edges and corners) give points of B;
+//! 2. their hull P ⊆ B (every point is the colour of an allowed spectrum, so P is inside);
+//! 3. for each facet of P with outward normal n and plane n·x = b, h(n) ≥ b; if h(n) − b ≤ τ the
+//!    facet is final, else the optimum is a new point outside that facet: add it, go to 2.
+//!
+//! When every facet is final, B lies within ∩ₙ { n·x ≤ h(n) } ⊆ { n·x ≤ b + τ }: P is B to within
+//! τ along every facet normal, and P's vertices are colours of the spectra reported with them.
+//! τ is the tolerance times the body's size (its largest width along the axes). Each facet's
+//! programme starts from the optimal basis of one of the facet's own vertices, a neighbouring
+//! direction's answer, so it needs a few pivots.
+//!
+//! A body can be flat: the same viewing twice gives a single point, a viewing 2 whose curves are
+//! combinations of viewing 1's gives a point, a line or a plane. Its affine dimension k is read
+//! from the points' spread and then proved: for each direction n orthogonal to the points' span,
+//! h(n) and h(−n) must both equal n·p; where not, the optimum is a new point off the span and the
+//! dimension grows. The refinement then runs in the span's k coordinates (k = 2: a polygon of
+//! edges; k = 1: the segment between the two supports; k = 0: the point).
+
+use crate::core::error::{Error, Result};
+use crate::core::metamers::hull::{polygon, volume, Polytope};
+use crate::core::metamers::support::{Feasibility, Support, SupportLp};
+use crate::core::solve::constraint::LinearRegion;
+use crate::core::solve::control::Control;
+use nalgebra::{DMatrix, SymmetricEigen};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::collections::{HashMap, HashSet};
+use std::time::{Duration, Instant};
+
+/// The default relative tolerance τ / size on each facet.
+pub const DEFAULT_TOLERANCE: f64 = 1e-7;
+/// The default cap on support programmes.
+pub const DEFAULT_DIRECTIONS: usize = 4000;
+
+/// The body's problem as matrices (the CLI and the app build it from settings: [`super::body_setup`]).
+#[derive(Debug, Clone)]
+pub struct BodyProblem {
+    /// E: the rows of the fixed colours' responses (A·Δλ), m of them.
+    pub fixed_rows: Vec<Vec<f64>>,
+    /// t: the fixed colours, stacked like the rows.
+    pub fixed_target: Vec<f64>,
+    /// A₂: the 3 rows of the viewing the body is seen in.
+    pub seen_rows: Vec<Vec<f64>>,
+    /// The constraint's bounds (a slope limit is not supported here).
+    pub region: LinearRegion,
+}
+
+/// How finely and how long to refine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyOptions {
+    /// τ / size: the gap at which a facet is final.
+    pub tolerance: f64,
+    /// The most support programmes to solve.
+    pub max_directions: usize,
+}
+
+impl Default for BodyOptions {
+    fn default() -> Self {
+        Self {
+            tolerance: DEFAULT_TOLERANCE,
+            max_directions: DEFAULT_DIRECTIONS,
+        }
+    }
+}
+
+/// What the body turned out to be.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyStatus {
+    /// A bounded body (possibly flat).
+    Ok,
+    /// No spectrum within the constraints has the fixed colours: the body is empty.
+    Infeasible,
+    /// Some direction has no bound (e.g. emission with samples viewing 1 does not see).
+    Unbounded,
+}
+
+/// The metamer mismatch body (module doc).
+#[derive(Debug, Clone)]
+pub struct MismatchBody {
+    /// Ok, infeasible or unbounded.
+    pub status: BodyStatus,
+    /// The vertices, colours in the seen viewing's space.
+    pub vertices: Vec<[f64; 3]>,
+    /// Triangles of vertex indices, counter-clockwise from outside (a flat polygon: a fan, once).
+    pub faces: Vec<[usize; 3]>,
+    /// Per vertex, the spectrum that has that colour (an optimum of its support programme).
+    pub spectra: Vec<Vec<f64>>,
+    /// Per vertex, how often its spectrum changes between "at the lower bound", "at the upper
+    /// bound" and "in between" along the grid.
+    pub transitions: Vec<usize>,
+    /// The volume (0 for a flat body).
+    pub volume: f64,
+    /// The affine dimension k (0 to 3).
+    pub dimension: usize,
+    /// The largest width along the seen viewing's axes.
+    pub size: f64,
+    /// Support programmes solved.
+    pub directions: usize,
+    /// Facets whose gap was not yet checked against τ when the cap on programmes stopped the
+    /// refinement (0: every facet is final).
+    pub unverified_facets: usize,
+    /// The largest facet gap h(n) − b found among the final facets, relative to the size.
+    pub largest_gap: f64,
+    /// For an infeasible body: the ‖t − E·S‖₁ the first phase could not remove.
+    pub infeasible_residual: Option<f64>,
+    /// Wall-clock time.
+    pub elapsed: Duration,
+}
+
+impl MismatchBody {
+    fn empty(status: BodyStatus, residual: Option<f64>, started: Instant) -> Self {
+        Self {
+            status,
+            vertices: Vec::new(),
+            faces: Vec::new(),
+            spectra: Vec::new(),
+            transitions: Vec::new(),
+            volume: 0.0,
+            dimension: 0,
+            size: 0.0,
+            directions: 0,
+            unverified_facets: 0,
+            largest_gap: 0.0,
+            infeasible_residual: residual,
+            elapsed: started.elapsed(),
+        }
+    }
+
+    /// Every facet was checked and found final: the body is exact to the tolerance.
+    pub fn refined(&self) -> bool {
+        self.unverified_facets == 0
+    }
+}
+
+/// A point of the body with the spectrum and the programme state that found it.
+#[derive(Clone)]
+struct Found {
+    colour: [f64; 3],
+    spectrum: Vec<f64>,
+    lp: SupportLp,
+}
+
+/// The 26 directions of the first round: the cube's 6 faces, 12 edges and 8 corners.
+fn first_directions() -> Vec<[f64; 3]> {
+    let mut out = Vec::new();
+    for x in -1..=1 {
+        for y in -1..=1 {
+            for z in -1..=1 {
+                if (x, y, z) != (0, 0, 0) {
+                    let v = [f64::from(x), f64::from(y), f64::from(z)];
+                    let n = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+                    out.push(v.map(|a| a / n));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The body of `problem` (module doc), with progress and cancel between rounds.
+pub fn mismatch_body(
+    problem: &BodyProblem,
+    options: BodyOptions,
+    control: &Control,
+) -> Result<MismatchBody> {
+    let started = Instant::now();
+    check(problem, options)?;
+    let region = &problem.region;
+    let lp = match SupportLp::new(
+        &problem.fixed_rows,
+        &problem.fixed_target,
+        &region.lower,
+        &region.upper,
+    )? {
+        Feasibility::Feasible(lp) => lp,
+        Feasibility::Infeasible { residual } => {
+            return Ok(MismatchBody::empty(
+                BodyStatus::Infeasible,
+                Some(residual),
+                started,
+            ))
+        }
+    };
+    let mut body = Refinement {
+        problem,
+        points: Vec::new(),
+        directions: 0,
+    };
+    // Round 1: the 26 directions from the first vertex.
+    let first: Vec<(Vec<f64>, SupportLp)> = first_directions()
+        .into_iter()
+        .map(|d| (d.to_vec(), lp.clone()))
+        .collect();
+    let answers = body.query(first, control)?;
+    if !body.add(answers) {
+        return Ok(MismatchBody::empty(BodyStatus::Unbounded, None, started));
+    }
+    let size = (0..3)
+        .map(|k| {
+            let (lo, hi) = body.points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.colour[k]), hi.max(p.colour[k]))
+            });
+            hi - lo
+        })
+        .fold(0.0_f64, f64::max);
+    let tau = options.tolerance * size.max(f64::MIN_POSITIVE);
+    // The span, proved (module doc).
+    let (centre, basis) = loop {
+        let (centre, span, complement) = spread(&body.points, tau);
+        let mut queries = Vec::new();
+        for n in &complement {
+            for sign in [1.0, -1.0] {
+                queries.push((n.iter().map(|v| v * sign).collect(), body.points[0].lp.clone()));
+            }
+        }
+        let answers = body.query(queries, control)?;
+        let off = |a: &(Vec<f64>, Option<Found>)| {
+            a.1.as_ref().is_none_or(|f| {
+                let along: f64 = (0..3).map(|k| a.0[k] * (f.colour[k] - centre[k])).sum();
+                along > tau
+            })
+        };
+        let new: Vec<_> = answers.into_iter().filter(off).collect();
+        if new.is_empty() {
+            break (centre, span);
+        }
+        if !body.add(new) {
+            return Ok(MismatchBody::empty(BodyStatus::Unbounded, None, started));
+        }
+    };
+    let k = basis.len();
+    let refined = match k {
+        3 => body.refine_solid(size, tau, options, control)?,
+        2 => body.refine_flat(&centre, &basis, tau, options, control)?,
+        _ => Some(Refined::default()),
+    };
+    let Some(refined) = refined else {
+        return Ok(MismatchBody::empty(BodyStatus::Unbounded, None, started));
+    };
+    let (vertices, faces) = (refined.vertices, refined.faces);
+    let colours: Vec<[f64; 3]> = vertices.iter().map(|&i| body.points[i].colour).collect();
+    let (vertices, faces) = if k <= 1 {
+        body.shape_line(&centre, &basis)
+    } else {
+        (vertices, faces)
+    };
+    let colours = if k <= 1 {
+        vertices.iter().map(|&i| body.points[i].colour).collect()
+    } else {
+        colours
+    };
+    let volume = if k == 3 { volume(&colours, &faces) } else { 0.0 };
+    Ok(MismatchBody {
+        status: BodyStatus::Ok,
+        vertices: colours,
+        faces,
+        spectra: vertices.iter().map(|&i| body.points[i].spectrum.clone()).collect(),
+        transitions: vertices
+            .iter()
+            .map(|&i| transitions(&body.points[i].spectrum, region))
+            .collect(),
+        volume,
+        dimension: k,
+        size,
+        directions: body.directions,
+        unverified_facets: refined.unverified,
+        largest_gap: refined.largest_gap / size.max(f64::MIN_POSITIVE),
+        infeasible_residual: None,
+        elapsed: started.elapsed(),
+    })
+}
+
+/// A refined shape: vertex indices into the points, triangles over those vertices (by position),
+/// facets left unchecked, and the largest gap of the final facets.
+#[derive(Default)]
+struct Refined {
+    vertices: Vec<usize>,
+    faces: Vec<[usize; 3]>,
+    unverified: usize,
+    largest_gap: f64,
+}
+
+/// The arguments' own checks: sizes, finite numbers, a tolerance > 0, bounds without a slope.
+fn check(problem: &BodyProblem, options: BodyOptions) -> Result<()> {
+    let l = problem.region.lower.len();
+    if problem.seen_rows.len() != 3 {
+        return Err(Error::BadArgument(format!(
+            "the mismatch body is drawn in 3 channels; the second viewing has {}",
+            problem.seen_rows.len()
+        )));
+    }
+    if problem.fixed_rows.iter().chain(&problem.seen_rows).any(|r| r.len() != l)
+        || problem.fixed_rows.len() != problem.fixed_target.len()
+    {
+        return Err(Error::BadArgument(
+            "the mismatch body's curves and colours disagree in size".into(),
+        ));
+    }
+    if problem.fixed_rows.iter().chain(&problem.seen_rows).flatten().chain(&problem.fixed_target).any(|v| !v.is_finite()) {
+        return Err(Error::BadArgument(
+            "the mismatch body's curves and colours must be finite".into(),
+        ));
+    }
+    if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
+        return Err(Error::BadArgument(format!(
+            "--tolerance {}: the tolerance must be a finite number > 0",
+            options.tolerance
+        )));
+    }
+    if options.max_directions < 32 {
+        return Err(Error::BadArgument(format!(
+            "--directions {}: at least 32 support programmes are needed (26 start the body)",
+            options.max_directions
+        )));
+    }
+    if problem.region.max_step.is_finite() {
+        return Err(Error::BadArgument(
+            "the mismatch body handles bounds on each sample (nonneg, box, band); a slope limit is not supported".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// The state of a refinement: the points found so far and the count of programmes.
+struct Refinement<'a> {
+    problem: &'a BodyProblem,
+    points: Vec<Found>,
+    directions: usize,
+}
+
+impl Refinement<'_> {
+    /// Solves the support programme of each (direction, warm start), in parallel. `None`: unbounded.
+    fn query(
+        &mut self,
+        queries: Vec<(Vec<f64>, SupportLp)>,
+        control: &Control,
+    ) -> Result<Vec<(Vec<f64>, Option<Found>)>> {
+        if control.cancelled() {
+            return Err(Error::Cancelled);
+        }
+        self.directions += queries.len();
+        let rows = &self.problem.seen_rows;
+        queries
+            .into_par_iter()
+            .map(|(d, mut lp)| {
+                // c = A₂ᵀ·d: the reading of direction d.
+                let c: Vec<f64> = (0..lp.samples())
+                    .map(|i| (0..3).map(|k| d[k] * rows[k][i]).sum())
+                    .collect();
+                Ok(match lp.maximise(&c)? {
+                    Support::Unbounded => (d, None),
+                    Support::At { spectrum, .. } => {
+                        let colour = [0, 1, 2].map(|k| {
+                            rows[k].iter().zip(&spectrum).map(|(a, s)| a * s).sum::<f64>()
+                        });
+                        (d, Some(Found { colour, spectrum, lp }))
+                    }
+                })
+            })
+            .collect()
+    }
+
+    /// Adds the found points; `false` if any direction was unbounded.
+    fn add(&mut self, answers: Vec<(Vec<f64>, Option<Found>)>) -> bool {
+        let mut bounded = true;
+        for (_, found) in answers {
+            match found {
+                Some(f) => self.points.push(f),
+                None => bounded = false,
+            }
+        }
+        bounded
+    }
+
+    /// Refines a 3-D body facet by facet (module doc). `None`: some direction is unbounded.
+    fn refine_solid(
+        &mut self,
+        size: f64,
+        tau: f64,
+        options: BodyOptions,
+        control: &Control,
+    ) -> Result<Option<Refined>> {
+        let mut colours: Vec<[f64; 3]> = self.points.iter().map(|p| p.colour).collect();
+        let mut poly = Polytope::new(&colours, size).ok_or_else(|| {
+            Error::BadArgument("mismatch body: the support points span 3-D but no tetrahedron".into())
+        })?;
+        let mut out = Refined::default();
+        loop {
+            let pending: Vec<usize> = poly.alive().filter(|&f| !poly.facets[f].verified).collect();
+            let total = poly.alive().count().max(1);
+            (control.progress)(1.0 - pending.len() as f32 / total as f32);
+            if pending.is_empty() {
+                break;
+            }
+            if self.directions + pending.len() > options.max_directions {
+                out.unverified = pending.len();
+                break;
+            }
+            let queries = pending
+                .iter()
+                .map(|&f| {
+                    let facet = &poly.facets[f];
+                    (facet.normal.to_vec(), self.points[facet.corners[0]].lp.clone())
+                })
+                .collect();
+            let answers = self.query(queries, control)?;
+            let mut new = Vec::new();
+            for (&f, (_, found)) in pending.iter().zip(answers) {
+                let Some(found) = found else {
+                    return Ok(None);
+                };
+                let facet = &mut poly.facets[f];
+                let gap = facet.normal.iter().zip(&found.colour).map(|(n, c)| n * c).sum::<f64>() - facet.offset;
+                if gap <= tau {
+                    facet.verified = true;
+                    out.largest_gap = out.largest_gap.max(gap.max(0.0));
+                } else {
+                    new.push((f, found));
+                }
+            }
+            for (f, found) in new {
+                colours.push(found.colour);
+                self.points.push(found);
+                poly.insert(&colours, colours.len() - 1, Some(f));
+            }
+        }
+        let mut used: Vec<usize> = poly.alive().flat_map(|f| poly.facets[f].corners).collect();
+        used.sort_unstable();
+        used.dedup();
+        let position: HashMap<usize, usize> = used.iter().enumerate().map(|(k, &i)| (i, k)).collect();
+        out.faces = poly.alive().map(|f| poly.facets[f].corners.map(|i| position[&i])).collect();
+        out.vertices = used;
+        Ok(Some(out))
+    }
+
+    /// Refines a flat (2-D) body edge by edge in its plane's coordinates. `None`: unbounded.
+    fn refine_flat(
+        &mut self,
+        centre: &[f64; 3],
+        basis: &[[f64; 3]],
+        tau: f64,
+        options: BodyOptions,
+        control: &Control,
+    ) -> Result<Option<Refined>> {
+        let mut verified: HashSet<(usize, usize)> = HashSet::new();
+        let mut out = Refined::default();
+        loop {
+            if control.cancelled() {
+                return Err(Error::Cancelled);
+            }
+            let local: Vec<[f64; 2]> = self
+                .points
+                .iter()
+                .map(|p| {
+                    let c = coordinates(&p.colour, centre, basis);
+                    [c[0], c[1]]
+                })
+                .collect();
+            let ring = polygon(&local, tau * 1e-3);
+            let edges: Vec<(usize, usize)> = (0..ring.len()).map(|i| (ring[i], ring[(i + 1) % ring.len()])).collect();
+            let pending: Vec<(usize, usize)> = edges.iter().copied().filter(|e| !verified.contains(e)).collect();
+            out.vertices = ring.clone();
+            out.faces = (1..ring.len().saturating_sub(1)).map(|i| [0, i, i + 1]).collect();
+            if pending.is_empty() {
+                break;
+            }
+            if self.directions + pending.len() > options.max_directions {
+                out.unverified = pending.len();
+                break;
+            }
+            // The outward normal of a counter-clockwise edge a→b is (Δy, −Δx).
+            let normal = |(a, b): (usize, usize)| {
+                let (dx, dy) = (local[b][0] - local[a][0], local[b][1] - local[a][1]);
+                let n = (dx * dx + dy * dy).sqrt();
+                [dy / n, -dx / n]
+            };
+            let queries = pending
+                .iter()
+                .map(|&e| (lift(&normal(e), basis), self.points[e.0].lp.clone()))
+                .collect();
+            let answers = self.query(queries, control)?;
+            for (&e, (d, found)) in pending.iter().zip(answers) {
+                let Some(found) = found else {
+                    return Ok(None);
+                };
+                let a = &self.points[e.0].colour;
+                let gap: f64 = (0..3).map(|k| d[k] * (found.colour[k] - a[k])).sum();
+                if gap <= tau {
+                    verified.insert(e);
+                    out.largest_gap = out.largest_gap.max(gap.max(0.0));
+                } else {
+                    self.points.push(found);
+                }
+            }
+        }
+        Ok(Some(out))
+    }
+
+    /// A 0- or 1-D body: its point, or the two ends of its segment (no faces).
+    fn shape_line(&self, centre: &[f64; 3], basis: &[[f64; 3]]) -> (Vec<usize>, Vec<[usize; 3]>) {
+        if basis.is_empty() {
+            return (vec![0], Vec::new());
+        }
+        let along: Vec<f64> = self.points.iter().map(|p| coordinates(&p.colour, centre, basis)[0]).collect();
+        let by = |a: &usize, b: &usize| along[*a].total_cmp(&along[*b]);
+        let lo = (0..along.len()).min_by(by).unwrap_or(0);
+        let hi = (0..along.len()).max_by(by).unwrap_or(0);
+        (if lo == hi { vec![lo] } else { vec![lo, hi] }, Vec::new())
+    }
+}
+
+/// The points' mean, an orthonormal basis of their span (directions with spread above τ) and one
+/// of its orthogonal complement, from the eigenvectors of their scatter matrix.
+fn spread(points: &[Found], tau: f64) -> ([f64; 3], Vec<[f64; 3]>, Vec<[f64; 3]>) {
+    let n = points.len() as f64;
+    let centre = [0, 1, 2].map(|k| points.iter().map(|p| p.colour[k]).sum::<f64>() / n);
+    let scatter = DMatrix::from_fn(3, 3, |a, b| {
+        points.iter().map(|p| (p.colour[a] - centre[a]) * (p.colour[b] - centre[b])).sum::<f64>()
+    });
+    let eigen = SymmetricEigen::new(scatter);
+    let (mut span, mut complement) = (Vec::new(), Vec::new());
+    let mut order: Vec<usize> = (0..3).collect();
+    order.sort_by(|&a, &b| eigen.eigenvalues[b].total_cmp(&eigen.eigenvalues[a]));
+    for i in order {
+        let v = eigen.eigenvectors.column(i);
+        let axis = [v[0], v[1], v[2]];
+        // The largest distance of a point from the centre along this axis.
+        let reach = points
+            .iter()
+            .map(|p| (0..3).map(|k| axis[k] * (p.colour[k] - centre[k])).sum::<f64>().abs())
+            .fold(0.0_f64, f64::max);
+        if reach > tau {
+            span.push(axis);
+        } else {
+            complement.push(axis);
+        }
+    }
+    (centre, span, complement)
+}
+
+/// A colour's coordinates in the span's basis, about the centre.
+fn coordinates(colour: &[f64; 3], centre: &[f64; 3], basis: &[[f64; 3]]) -> Vec<f64> {
+    basis.iter().map(|b| (0..3).map(|k| b[k] * (colour[k] - centre[k])).sum()).collect()
+}
+
+/// A direction in the span's coordinates as a unit direction of the colour space.
+fn lift(local: &[f64], basis: &[[f64; 3]]) -> Vec<f64> {
+    let d: Vec<f64> = (0..3).map(|k| local.iter().zip(basis).map(|(v, b)| v * b[k]).sum()).collect();
+    let n = d.iter().map(|v| v * v).sum::<f64>().sqrt();
+    d.iter().map(|v| v / n).collect()
+}
+
+/// How often a spectrum changes state along the grid: at its lower bound, at its upper bound, or
+/// strictly between (to 1e-9 of the range, or absolutely where the range is infinite).
+pub fn transitions(spectrum: &[f64], region: &LinearRegion) -> usize {
+    let state = |i: usize| {
+        let (lo, hi) = (region.lower[i], region.upper[i]);
+        let span = if (hi - lo).is_finite() { hi - lo } else { 1.0 };
+        let tol = 1e-9 * span.max(f64::MIN_POSITIVE);
+        if lo.is_finite() && spectrum[i] - lo <= tol {
+            0
+        } else if hi.is_finite() && hi - spectrum[i] <= tol {
+            2
+        } else {
+            1
+        }
+    };
+    (1..spectrum.len()).filter(|&i| state(i) != state(i - 1)).count()
+}

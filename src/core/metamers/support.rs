@@ -1,0 +1,384 @@
+//! The support of a metamer set's image: the most of a linear reading that any allowed spectrum
+//! with the given colour reaches, by a bounded-variable primal simplex that is warm-started from
+//! the last answer.
+//!
+//! The programme, for an objective c ∈ ℝᴸ (for a body, c = A₂ᵀ·d: the reading of direction d of
+//! the second viewing's colour space):
+//!
+//! ```text
+//!     h(c) = max { cᵀS :  E·S = t,  lᵢ ≤ Sᵢ ≤ uᵢ }
+//! ```
+//!
+//! with E the m×L matrix of the fixed colours (m = 3 for one viewing, 6 for two, 0 for the
+//! object-colour solid) and the bounds of the constraint chain (S ≥ 0: lᵢ = 0, uᵢ = ∞; a box; a
+//! band). The feasible set is the same for every c, so a first phase finds a vertex of it once
+//! (or proves it empty) and every later objective starts from the previous optimum, which for a
+//! neighbouring direction is a few pivots away.
+//!
+//! A basis is m columns B (of E, or of the artificial columns σᵣ·eᵣ the first phase adds); every
+//! other variable sits at one of its bounds (or at 0 when it has none). The basic values follow:
+//! S_B = B⁻¹·(t − N·S_N). A step brings in the nonbasic j whose reduced cost
+//! dⱼ = cⱼ − yᵀ·aⱼ (y = B⁻ᵀ·c_B) says the objective grows as Sⱼ leaves its bound, moves it by the
+//! largest θ that keeps every basic variable within its bounds (the ratio test; θ = uⱼ − lⱼ flips
+//! Sⱼ to its other bound), and swaps it with the basic variable that stopped the move. No
+//! improving j left: optimal. No bound stops the move: the objective is unbounded.
+//!
+//! The optimum is a vertex: at most m samples lie strictly between their bounds, the rest sit on
+//! one. That is the bang-bang shape of an optimal metamer (a reflectance of 0s and 1s with few
+//! transitions). Dantzig's rule (largest |dⱼ|) picks the entering variable; after a run of
+//! degenerate steps (θ = 0) Bland's rule (smallest index) takes over, which cannot cycle. The
+//! basis matrix is m×m (m ≤ 6 or so), inverted afresh each step: exact to rounding, never drifting.
+//!
+//! Why not a general LP crate: the project has clarabel (interior point, no warm start from a
+//! vertex, a factorisation of the full L-variable system per solve) and microlp as the tests'
+//! independent check; neither restarts from the previous vertex when only the objective changes,
+//! which is what makes a body of hundreds of directions take milliseconds here.
+
+use crate::core::error::{Error, Result};
+use nalgebra::{DMatrix, DVector};
+
+/// Where a variable stands outside or inside the basis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum State {
+    Basic,
+    AtLower,
+    AtUpper,
+    /// No finite bound: nonbasic at 0.
+    Free,
+}
+
+/// Degenerate steps in a row after which Bland's rule replaces Dantzig's.
+const DEGENERATE_RUN: usize = 30;
+/// A pivot element below this (relative to the column's largest) is treated as zero.
+const PIVOT_TOLERANCE: f64 = 1e-11;
+/// A reduced cost below this (relative to the objective's largest coefficient) is zero.
+const OPTIMALITY_TOLERANCE: f64 = 1e-12;
+/// The first phase's remaining infeasibility, relative to max(1, ‖t‖∞·…), that counts as none.
+pub const FEASIBILITY_TOLERANCE: f64 = 1e-9;
+
+/// The answer of one programme.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Support {
+    /// The optimum, attained by `spectrum` (within its bounds, E·S = t to rounding).
+    At {
+        /// An optimal spectrum (a vertex of the feasible set).
+        spectrum: Vec<f64>,
+        /// cᵀS.
+        value: f64,
+    },
+    /// Some allowed spectrum with the colour has cᵀS as large as one likes.
+    Unbounded,
+}
+
+/// How the first phase ended.
+#[derive(Debug, Clone)]
+pub enum Feasibility {
+    /// A vertex of the feasible set, ready for objectives.
+    Feasible(SupportLp),
+    /// No spectrum within the bounds has the colour: `residual` is the ‖t − E·S‖₁ the first phase
+    /// could not remove.
+    Infeasible {
+        /// The smallest ‖t − E·S‖₁ over the bounds the first phase found.
+        residual: f64,
+    },
+}
+
+/// The programme's fixed part and its current basis (module doc).
+#[derive(Debug, Clone)]
+pub struct SupportLp {
+    m: usize,
+    l: usize,
+    /// E column by column: `columns[j·m + r]` = E[r][j].
+    columns: Vec<f64>,
+    t: Vec<f64>,
+    /// Bounds of the L samples, then of the m artificials ([0, 0] after the first phase).
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    /// σᵣ: the sign of artificial r's column σᵣ·eᵣ.
+    sign: Vec<f64>,
+    /// The basic variable of each row.
+    basis: Vec<usize>,
+    state: Vec<State>,
+    /// Every variable's value.
+    x: Vec<f64>,
+    /// Simplex steps taken, over all programmes.
+    pub pivots: usize,
+}
+
+impl SupportLp {
+    /// Sets up the programme E·S = t (`rows`: m rows of L), l ≤ S ≤ u, and finds a first vertex,
+    /// or proves that there is none.
+    pub fn new(rows: &[Vec<f64>], t: &[f64], lower: &[f64], upper: &[f64]) -> Result<Feasibility> {
+        let m = rows.len();
+        let l = lower.len();
+        if t.len() != m || upper.len() != l || rows.iter().any(|r| r.len() != l) {
+            return Err(Error::BadArgument(
+                "support programme: the rows, the colour and the bounds disagree in size".into(),
+            ));
+        }
+        if let Some(i) = (0..l).find(|&i| lower[i] > upper[i]) {
+            return Err(Error::BadArgument(format!(
+                "support programme: sample {i} has the empty range [{}, {}]",
+                lower[i], upper[i]
+            )));
+        }
+        let mut columns = vec![0.0; l * m];
+        for (r, row) in rows.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                columns[j * m + r] = *v;
+            }
+        }
+        // Every sample starts at a bound (the lower one where finite), or at 0 if it has none.
+        let mut state = Vec::with_capacity(l + m);
+        let mut x = Vec::with_capacity(l + m);
+        for i in 0..l {
+            let (s, v) = if lower[i].is_finite() {
+                (State::AtLower, lower[i])
+            } else if upper[i].is_finite() {
+                (State::AtUpper, upper[i])
+            } else {
+                (State::Free, 0.0)
+            };
+            state.push(s);
+            x.push(v);
+        }
+        // The artificials absorb what is left: aᵣ = |t − E·S|ᵣ ≥ 0 with column σᵣ·eᵣ.
+        let mut residual = t.to_vec();
+        for j in 0..l {
+            for r in 0..m {
+                residual[r] -= columns[j * m + r] * x[j];
+            }
+        }
+        let sign: Vec<f64> = residual
+            .iter()
+            .map(|r| if *r < 0.0 { -1.0 } else { 1.0 })
+            .collect();
+        for r in 0..m {
+            state.push(State::Basic);
+            x.push(residual[r].abs());
+        }
+        let mut lp = SupportLp {
+            m,
+            l,
+            columns,
+            t: t.to_vec(),
+            lower: lower.iter().copied().chain(vec![0.0; m]).collect(),
+            upper: upper.iter().copied().chain(vec![f64::INFINITY; m]).collect(),
+            sign,
+            basis: (l..l + m).collect(),
+            state,
+            x,
+            pivots: 0,
+        };
+        // Phase one: maximise −Σ aᵣ.
+        let phase_one: Vec<f64> = (0..l + m).map(|j| if j < l { 0.0 } else { -1.0 }).collect();
+        lp.iterate(&phase_one)?;
+        let left: f64 = lp.x[l..].iter().sum();
+        let scale = t.iter().fold(0.0_f64, |a, v| a.max(v.abs())).max(f64::MIN_POSITIVE);
+        if left > FEASIBILITY_TOLERANCE * scale {
+            return Ok(Feasibility::Infeasible { residual: left });
+        }
+        // The artificials are done: fixed at 0 from now on (a basic one stays, degenerate, until
+        // a pivot removes it; it never moves again).
+        for r in 0..m {
+            lp.upper[l + r] = 0.0;
+            lp.x[l + r] = 0.0;
+        }
+        lp.refresh_basic(&lp.inverse()?);
+        Ok(Feasibility::Feasible(lp))
+    }
+
+    /// The number of samples L.
+    pub fn samples(&self) -> usize {
+        self.l
+    }
+
+    /// max cᵀS over the feasible set, starting from the current vertex (module doc).
+    pub fn maximise(&mut self, c: &[f64]) -> Result<Support> {
+        if c.len() != self.l {
+            return Err(Error::BadArgument(format!(
+                "support programme: an objective of {} values for {} samples",
+                c.len(),
+                self.l
+            )));
+        }
+        let full: Vec<f64> = c.iter().copied().chain(vec![0.0; self.m]).collect();
+        if !self.iterate(&full)? {
+            return Ok(Support::Unbounded);
+        }
+        let spectrum: Vec<f64> = (0..self.l)
+            .map(|i| self.x[i].clamp(self.lower[i], self.upper[i]))
+            .collect();
+        let value = c.iter().zip(&spectrum).map(|(c, s)| c * s).sum();
+        Ok(Support::At { spectrum, value })
+    }
+
+    /// Column j: E's column for a sample, σᵣ·eᵣ for an artificial.
+    fn column(&self, j: usize, out: &mut [f64]) {
+        if j < self.l {
+            out.copy_from_slice(&self.columns[j * self.m..(j + 1) * self.m]);
+        } else {
+            out.fill(0.0);
+            out[j - self.l] = self.sign[j - self.l];
+        }
+    }
+
+    /// B⁻¹ for the current basis.
+    fn inverse(&self) -> Result<DMatrix<f64>> {
+        let m = self.m;
+        let mut b = DMatrix::zeros(m, m);
+        let mut col = vec![0.0; m];
+        for (i, &j) in self.basis.iter().enumerate() {
+            self.column(j, &mut col);
+            for r in 0..m {
+                b[(r, i)] = col[r];
+            }
+        }
+        b.try_inverse().ok_or_else(|| {
+            Error::BadArgument("support programme: the simplex basis became singular".into())
+        })
+    }
+
+    /// S_B = B⁻¹·(t − N·S_N): the basic values from the nonbasic ones, recomputed from scratch.
+    fn refresh_basic(&mut self, inverse: &DMatrix<f64>) {
+        let m = self.m;
+        let mut rhs = DVector::from_column_slice(&self.t);
+        let mut col = vec![0.0; m];
+        for j in 0..self.l + m {
+            if self.state[j] != State::Basic && self.x[j] != 0.0 {
+                self.column(j, &mut col);
+                for r in 0..m {
+                    rhs[r] -= col[r] * self.x[j];
+                }
+            }
+        }
+        let xb = inverse * rhs;
+        for (i, &j) in self.basis.iter().enumerate() {
+            self.x[j] = xb[i];
+        }
+    }
+
+    /// Simplex steps on objective `c` (over all L + m variables) until optimal (`true`) or
+    /// unbounded (`false`).
+    fn iterate(&mut self, c: &[f64]) -> Result<bool> {
+        let (m, n) = (self.m, self.l + self.m);
+        let c_scale = c.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        if c_scale == 0.0 {
+            return Ok(true);
+        }
+        let tolerance = OPTIMALITY_TOLERANCE * c_scale;
+        let mut degenerate = 0;
+        let mut col = vec![0.0; m];
+        let cap = 50 * n + 1000;
+        for _ in 0..cap {
+            let inverse = self.inverse()?;
+            self.refresh_basic(&inverse);
+            // y = B⁻ᵀ·c_B.
+            let cb = DVector::from_iterator(m, self.basis.iter().map(|&j| c[j]));
+            let y = inverse.transpose() * cb;
+            let bland = degenerate >= DEGENERATE_RUN;
+            // The entering variable and its direction (+1: up from the lower bound).
+            let mut entering: Option<(usize, f64, f64)> = None;
+            for j in 0..n {
+                let s = self.state[j];
+                if s == State::Basic || self.lower[j] == self.upper[j] {
+                    continue;
+                }
+                self.column(j, &mut col);
+                let d = c[j] - (0..m).map(|r| y[r] * col[r]).sum::<f64>();
+                let direction = match s {
+                    State::AtLower if d > tolerance => 1.0,
+                    State::AtUpper if d < -tolerance => -1.0,
+                    State::Free if d.abs() > tolerance => d.signum(),
+                    _ => continue,
+                };
+                if bland {
+                    entering = Some((j, direction, d.abs()));
+                    break;
+                }
+                if entering.is_none_or(|(_, _, best)| d.abs() > best) {
+                    entering = Some((j, direction, d.abs()));
+                }
+            }
+            let Some((j, direction, _)) = entering else {
+                return Ok(true);
+            };
+            // Moving Sⱼ by θ·direction moves S_B by −θ·w, w = direction·B⁻¹·aⱼ.
+            self.column(j, &mut col);
+            let w = (&inverse * DVector::from_column_slice(&col)) * direction;
+            let w_scale = w.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            let mut theta = self.upper[j] - self.lower[j];
+            let mut leaving: Option<(usize, f64)> = None;
+            for i in 0..m {
+                let (b, wi) = (self.basis[i], w[i]);
+                if wi.abs() <= PIVOT_TOLERANCE * w_scale.max(1e-300) {
+                    continue;
+                }
+                let room = if wi > 0.0 {
+                    self.x[b] - self.lower[b]
+                } else {
+                    self.upper[b] - self.x[b]
+                };
+                if !room.is_finite() {
+                    continue;
+                }
+                let limit = room.max(0.0) / wi.abs();
+                let better = match leaving {
+                    _ if limit < theta => true,
+                    Some((k, _)) if limit == theta => {
+                        if bland {
+                            b < self.basis[k]
+                        } else {
+                            wi.abs() > w[k].abs()
+                        }
+                    }
+                    None if limit == theta => true,
+                    _ => false,
+                };
+                if better {
+                    theta = limit;
+                    leaving = Some((i, wi));
+                }
+            }
+            if !theta.is_finite() {
+                return Ok(false);
+            }
+            degenerate = if theta <= 0.0 { degenerate + 1 } else { 0 };
+            self.pivots += 1;
+            self.x[j] += direction * theta;
+            for i in 0..m {
+                let b = self.basis[i];
+                self.x[b] -= theta * w[i];
+            }
+            match leaving {
+                Some((i, wi)) => {
+                    let b = self.basis[i];
+                    // The leaving variable stops exactly on the bound it reached.
+                    let (state, value) = if wi > 0.0 {
+                        (State::AtLower, self.lower[b])
+                    } else {
+                        (State::AtUpper, self.upper[b])
+                    };
+                    self.state[b] = state;
+                    self.x[b] = value;
+                    self.basis[i] = j;
+                    self.state[j] = State::Basic;
+                }
+                None => {
+                    // A bound flip: Sⱼ went all the way to its other bound.
+                    let (state, value) = if direction > 0.0 {
+                        (State::AtUpper, self.upper[j])
+                    } else {
+                        (State::AtLower, self.lower[j])
+                    };
+                    self.state[j] = state;
+                    self.x[j] = value;
+                }
+            }
+        }
+        Err(Error::BadArgument(format!(
+            "support programme: the simplex did not finish in {cap} steps"
+        )))
+    }
+}
+
