@@ -44,7 +44,14 @@ pub(super) fn run_mismatch_body(args: &MismatchBodyArgs) -> Result<(), Error> {
     let why = reason(&body, &setup);
     let text = match args.format {
         MeshFormat::Json => {
-            let record = BodyRecord::of(&body, &target, &setup, args.tolerance, second.label(&setup), Vec::new());
+            let record = BodyRecord::of(
+                &body,
+                &target,
+                &setup,
+                args.tolerance,
+                second.label(&setup),
+                Vec::new(),
+            );
             serde_json::to_string(&record).expect("a record serialises") + "\n"
         }
         MeshFormat::Ply | MeshFormat::Obj if body.status != BodyStatus::Ok => {

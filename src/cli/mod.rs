@@ -16,9 +16,9 @@
 
 mod args;
 mod envelope;
-mod mismatch_body;
 mod explorer;
 mod images;
+mod mismatch_body;
 mod output;
 mod reconstruct;
 mod report;

@@ -17,6 +17,7 @@ mod image_export;
 mod image_work;
 mod loader_mutations;
 mod min_norm;
+mod mismatch_body;
 mod out_of_gamut;
 mod pixel_contracts;
 mod reference_clarabel;

@@ -43,9 +43,11 @@ use std::collections::{HashMap, HashSet};
 use std::time::{Duration, Instant};
 
 /// The default relative tolerance τ / size on each facet.
-pub const DEFAULT_TOLERANCE: f64 = 1e-7;
+pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+/// Spreads below this fraction of the colours' magnitude are rounding, not width.
+const ROUNDING: f64 = 1e-9;
 /// The default cap on support programmes.
-pub const DEFAULT_DIRECTIONS: usize = 4000;
+pub const DEFAULT_DIRECTIONS: usize = 50_000;
 
 /// The body's problem as matrices (the CLI and the app build it from settings: [`super::body_setup`]).
 #[derive(Debug, Clone)]
@@ -213,12 +215,23 @@ pub fn mismatch_body(
     }
     let size = (0..3)
         .map(|k| {
-            let (lo, hi) = body.points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p.colour[k]), hi.max(p.colour[k]))
-            });
+            let (lo, hi) = body
+                .points
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(p.colour[k]), hi.max(p.colour[k]))
+                });
             hi - lo
         })
         .fold(0.0_f64, f64::max);
+    // A spread below rounding of the colours' own magnitude is no spread: the body is a point
+    // (the same viewing twice gives supports that differ by 1e-16 only).
+    let magnitude = body
+        .points
+        .iter()
+        .flat_map(|p| p.colour)
+        .fold(0.0_f64, |a, v| a.max(v.abs()));
+    let size = size.max(ROUNDING * magnitude);
     let tau = options.tolerance * size.max(f64::MIN_POSITIVE);
     // The span, proved (module doc).
     let (centre, basis) = loop {
@@ -226,7 +239,10 @@ pub fn mismatch_body(
         let mut queries = Vec::new();
         for n in &complement {
             for sign in [1.0, -1.0] {
-                queries.push((n.iter().map(|v| v * sign).collect(), body.points[0].lp.clone()));
+                queries.push((
+                    n.iter().map(|v| v * sign).collect(),
+                    body.points[0].lp.clone(),
+                ));
             }
         }
         let answers = body.query(queries, control)?;
@@ -265,12 +281,19 @@ pub fn mismatch_body(
     } else {
         colours
     };
-    let volume = if k == 3 { volume(&colours, &faces) } else { 0.0 };
+    let volume = if k == 3 {
+        volume(&colours, &faces)
+    } else {
+        0.0
+    };
     Ok(MismatchBody {
         status: BodyStatus::Ok,
         vertices: colours,
         faces,
-        spectra: vertices.iter().map(|&i| body.points[i].spectrum.clone()).collect(),
+        spectra: vertices
+            .iter()
+            .map(|&i| body.points[i].spectrum.clone())
+            .collect(),
         transitions: vertices
             .iter()
             .map(|&i| transitions(&body.points[i].spectrum, region))
@@ -305,14 +328,25 @@ fn check(problem: &BodyProblem, options: BodyOptions) -> Result<()> {
             problem.seen_rows.len()
         )));
     }
-    if problem.fixed_rows.iter().chain(&problem.seen_rows).any(|r| r.len() != l)
+    if problem
+        .fixed_rows
+        .iter()
+        .chain(&problem.seen_rows)
+        .any(|r| r.len() != l)
         || problem.fixed_rows.len() != problem.fixed_target.len()
     {
         return Err(Error::BadArgument(
             "the mismatch body's curves and colours disagree in size".into(),
         ));
     }
-    if problem.fixed_rows.iter().chain(&problem.seen_rows).flatten().chain(&problem.fixed_target).any(|v| !v.is_finite()) {
+    if problem
+        .fixed_rows
+        .iter()
+        .chain(&problem.seen_rows)
+        .flatten()
+        .chain(&problem.fixed_target)
+        .any(|v| !v.is_finite())
+    {
         return Err(Error::BadArgument(
             "the mismatch body's curves and colours must be finite".into(),
         ));
@@ -367,9 +401,20 @@ impl Refinement<'_> {
                     Support::Unbounded => (d, None),
                     Support::At { spectrum, .. } => {
                         let colour = [0, 1, 2].map(|k| {
-                            rows[k].iter().zip(&spectrum).map(|(a, s)| a * s).sum::<f64>()
+                            rows[k]
+                                .iter()
+                                .zip(&spectrum)
+                                .map(|(a, s)| a * s)
+                                .sum::<f64>()
                         });
-                        (d, Some(Found { colour, spectrum, lp }))
+                        (
+                            d,
+                            Some(Found {
+                                colour,
+                                spectrum,
+                                lp,
+                            }),
+                        )
                     }
                 })
             })
@@ -398,7 +443,9 @@ impl Refinement<'_> {
     ) -> Result<Option<Refined>> {
         let mut colours: Vec<[f64; 3]> = self.points.iter().map(|p| p.colour).collect();
         let mut poly = Polytope::new(&colours, size).ok_or_else(|| {
-            Error::BadArgument("mismatch body: the support points span 3-D but no tetrahedron".into())
+            Error::BadArgument(
+                "mismatch body: the support points span 3-D but no tetrahedron".into(),
+            )
         })?;
         let mut out = Refined::default();
         loop {
@@ -416,7 +463,10 @@ impl Refinement<'_> {
                 .iter()
                 .map(|&f| {
                     let facet = &poly.facets[f];
-                    (facet.normal.to_vec(), self.points[facet.corners[0]].lp.clone())
+                    (
+                        facet.normal.to_vec(),
+                        self.points[facet.corners[0]].lp.clone(),
+                    )
                 })
                 .collect();
             let answers = self.query(queries, control)?;
@@ -426,7 +476,13 @@ impl Refinement<'_> {
                     return Ok(None);
                 };
                 let facet = &mut poly.facets[f];
-                let gap = facet.normal.iter().zip(&found.colour).map(|(n, c)| n * c).sum::<f64>() - facet.offset;
+                let gap = facet
+                    .normal
+                    .iter()
+                    .zip(&found.colour)
+                    .map(|(n, c)| n * c)
+                    .sum::<f64>()
+                    - facet.offset;
                 if gap <= tau {
                     facet.verified = true;
                     out.largest_gap = out.largest_gap.max(gap.max(0.0));
@@ -443,8 +499,12 @@ impl Refinement<'_> {
         let mut used: Vec<usize> = poly.alive().flat_map(|f| poly.facets[f].corners).collect();
         used.sort_unstable();
         used.dedup();
-        let position: HashMap<usize, usize> = used.iter().enumerate().map(|(k, &i)| (i, k)).collect();
-        out.faces = poly.alive().map(|f| poly.facets[f].corners.map(|i| position[&i])).collect();
+        let position: HashMap<usize, usize> =
+            used.iter().enumerate().map(|(k, &i)| (i, k)).collect();
+        out.faces = poly
+            .alive()
+            .map(|f| poly.facets[f].corners.map(|i| position[&i]))
+            .collect();
         out.vertices = used;
         Ok(Some(out))
     }
@@ -473,10 +533,18 @@ impl Refinement<'_> {
                 })
                 .collect();
             let ring = polygon(&local, tau * 1e-3);
-            let edges: Vec<(usize, usize)> = (0..ring.len()).map(|i| (ring[i], ring[(i + 1) % ring.len()])).collect();
-            let pending: Vec<(usize, usize)> = edges.iter().copied().filter(|e| !verified.contains(e)).collect();
+            let edges: Vec<(usize, usize)> = (0..ring.len())
+                .map(|i| (ring[i], ring[(i + 1) % ring.len()]))
+                .collect();
+            let pending: Vec<(usize, usize)> = edges
+                .iter()
+                .copied()
+                .filter(|e| !verified.contains(e))
+                .collect();
             out.vertices = ring.clone();
-            out.faces = (1..ring.len().saturating_sub(1)).map(|i| [0, i, i + 1]).collect();
+            out.faces = (1..ring.len().saturating_sub(1))
+                .map(|i| [0, i, i + 1])
+                .collect();
             if pending.is_empty() {
                 break;
             }
@@ -517,7 +585,11 @@ impl Refinement<'_> {
         if basis.is_empty() {
             return (vec![0], Vec::new());
         }
-        let along: Vec<f64> = self.points.iter().map(|p| coordinates(&p.colour, centre, basis)[0]).collect();
+        let along: Vec<f64> = self
+            .points
+            .iter()
+            .map(|p| coordinates(&p.colour, centre, basis)[0])
+            .collect();
         let by = |a: &usize, b: &usize| along[*a].total_cmp(&along[*b]);
         let lo = (0..along.len()).min_by(by).unwrap_or(0);
         let hi = (0..along.len()).max_by(by).unwrap_or(0);
@@ -531,7 +603,10 @@ fn spread(points: &[Found], tau: f64) -> ([f64; 3], Vec<[f64; 3]>, Vec<[f64; 3]>
     let n = points.len() as f64;
     let centre = [0, 1, 2].map(|k| points.iter().map(|p| p.colour[k]).sum::<f64>() / n);
     let scatter = DMatrix::from_fn(3, 3, |a, b| {
-        points.iter().map(|p| (p.colour[a] - centre[a]) * (p.colour[b] - centre[b])).sum::<f64>()
+        points
+            .iter()
+            .map(|p| (p.colour[a] - centre[a]) * (p.colour[b] - centre[b]))
+            .sum::<f64>()
     });
     let eigen = SymmetricEigen::new(scatter);
     let (mut span, mut complement) = (Vec::new(), Vec::new());
@@ -543,7 +618,12 @@ fn spread(points: &[Found], tau: f64) -> ([f64; 3], Vec<[f64; 3]>, Vec<[f64; 3]>
         // The largest distance of a point from the centre along this axis.
         let reach = points
             .iter()
-            .map(|p| (0..3).map(|k| axis[k] * (p.colour[k] - centre[k])).sum::<f64>().abs())
+            .map(|p| {
+                (0..3)
+                    .map(|k| axis[k] * (p.colour[k] - centre[k]))
+                    .sum::<f64>()
+                    .abs()
+            })
             .fold(0.0_f64, f64::max);
         if reach > tau {
             span.push(axis);
@@ -556,12 +636,17 @@ fn spread(points: &[Found], tau: f64) -> ([f64; 3], Vec<[f64; 3]>, Vec<[f64; 3]>
 
 /// A colour's coordinates in the span's basis, about the centre.
 fn coordinates(colour: &[f64; 3], centre: &[f64; 3], basis: &[[f64; 3]]) -> Vec<f64> {
-    basis.iter().map(|b| (0..3).map(|k| b[k] * (colour[k] - centre[k])).sum()).collect()
+    basis
+        .iter()
+        .map(|b| (0..3).map(|k| b[k] * (colour[k] - centre[k])).sum())
+        .collect()
 }
 
 /// A direction in the span's coordinates as a unit direction of the colour space.
 fn lift(local: &[f64], basis: &[[f64; 3]]) -> Vec<f64> {
-    let d: Vec<f64> = (0..3).map(|k| local.iter().zip(basis).map(|(v, b)| v * b[k]).sum()).collect();
+    let d: Vec<f64> = (0..3)
+        .map(|k| local.iter().zip(basis).map(|(v, b)| v * b[k]).sum())
+        .collect();
     let n = d.iter().map(|v| v * v).sum::<f64>().sqrt();
     d.iter().map(|v| v / n).collect()
 }
@@ -581,5 +666,7 @@ pub fn transitions(spectrum: &[f64], region: &LinearRegion) -> usize {
             1
         }
     };
-    (1..spectrum.len()).filter(|&i| state(i) != state(i - 1)).count()
+    (1..spectrum.len())
+        .filter(|&i| state(i) != state(i - 1))
+        .count()
 }

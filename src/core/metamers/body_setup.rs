@@ -111,7 +111,12 @@ pub fn body_problem(
 /// The object-colour solid of `seen` under the settings' constraints: every colour any allowed
 /// spectrum has there, with no colour fixed (the body of no condition).
 pub fn solid_problem(setup: &Setup, seen: &ResponseSpace) -> Result<BodyProblem> {
-    let mut p = body_problem(setup, &Target(vec![0.0; setup.system.channels()]), seen, &[])?;
+    let mut p = body_problem(
+        setup,
+        &Target(vec![0.0; setup.system.channels()]),
+        seen,
+        &[],
+    )?;
     p.fixed_rows.clear();
     p.fixed_target.clear();
     Ok(p)

@@ -237,7 +237,9 @@ pub fn polygon(points: &[[f64; 2]], margin: f64) -> Vec<usize> {
     for pass in [order.clone(), order.iter().rev().copied().collect()] {
         let base = chain.len();
         for &i in &pass {
-            while chain.len() >= base + 2 && turn(chain[chain.len() - 2], chain[chain.len() - 1], i) <= margin {
+            while chain.len() >= base + 2
+                && turn(chain[chain.len() - 2], chain[chain.len() - 1], i) <= margin
+            {
                 chain.pop();
             }
             chain.push(i);

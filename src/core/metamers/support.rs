@@ -163,7 +163,11 @@ impl SupportLp {
             columns,
             t: t.to_vec(),
             lower: lower.iter().copied().chain(vec![0.0; m]).collect(),
-            upper: upper.iter().copied().chain(vec![f64::INFINITY; m]).collect(),
+            upper: upper
+                .iter()
+                .copied()
+                .chain(vec![f64::INFINITY; m])
+                .collect(),
             sign,
             basis: (l..l + m).collect(),
             state,
@@ -174,7 +178,10 @@ impl SupportLp {
         let phase_one: Vec<f64> = (0..l + m).map(|j| if j < l { 0.0 } else { -1.0 }).collect();
         lp.iterate(&phase_one)?;
         let left: f64 = lp.x[l..].iter().sum();
-        let scale = t.iter().fold(0.0_f64, |a, v| a.max(v.abs())).max(f64::MIN_POSITIVE);
+        let scale = t
+            .iter()
+            .fold(0.0_f64, |a, v| a.max(v.abs()))
+            .max(f64::MIN_POSITIVE);
         if left > FEASIBILITY_TOLERANCE * scale {
             return Ok(Feasibility::Infeasible { residual: left });
         }
@@ -381,4 +388,3 @@ impl SupportLp {
         )))
     }
 }
-
