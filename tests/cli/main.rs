@@ -3,6 +3,7 @@
 mod common;
 mod envelope;
 mod images;
+mod mismatch_body;
 mod npy_batches;
 mod reconstruct;
 mod report;

@@ -1,0 +1,132 @@
+//! `metamer mismatch-body`: the contract's JSON, the meshes, empty bodies and refusals.
+
+use super::common::*;
+use serde_json::Value;
+
+const BODY: [&str; 9] = [
+    "mismatch-body",
+    "--rgb",
+    "0.3,0.2,0.1",
+    "--mode",
+    "reflectance:d65",
+    "--constraint",
+    "box:0,1",
+    "--second-illuminant",
+    "f11",
+];
+
+/// The body of [`BODY`] with `extra` flags.
+fn with(extra: &[&str]) -> std::process::Output {
+    let args: Vec<&str> = BODY.iter().chain(extra).copied().collect();
+    metamer(&args)
+}
+
+#[test]
+fn the_json_record_is_a_closed_body_of_real_metamers() {
+    let o = (with(&["--tolerance", "1e-4"]));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["status"], "ok");
+    assert_eq!(v["dimension"], 3);
+    assert_eq!(v["refined"], true);
+    assert_eq!(v["tolerance"], 1e-4);
+    let vertices = v["vertices"].as_array().unwrap();
+    let faces = v["faces"].as_array().unwrap();
+    let spectra = v["spectra"].as_array().unwrap();
+    assert_eq!(spectra.len(), vertices.len());
+    // A closed triangulated sphere: F = 2V − 4.
+    assert_eq!(faces.len(), 2 * vertices.len() - 4);
+    assert!(v["volume"].as_f64().unwrap() > 0.0);
+    assert!(v["directions"].as_u64().unwrap() >= 26);
+    assert!(v["elapsed_s"].as_f64().unwrap() >= 0.0);
+    assert_eq!(v["settings"]["second_viewing"], "srgb under f11");
+    // Each spectrum is a reflectance; bang-bang ones change state a few times.
+    for s in spectra {
+        let values = s["values"].as_array().unwrap();
+        assert_eq!(values.len(), 81);
+        assert!(values
+            .iter()
+            .all(|x| (0.0..=1.0).contains(&x.as_f64().unwrap())));
+        assert!(s["transitions"].as_u64().unwrap() >= 1);
+    }
+}
+
+#[test]
+fn ply_and_obj_carry_the_same_mesh() {
+    let json: Value = serde_json::from_str(&stdout(&(with(&["--tolerance", "1e-3"])))).unwrap();
+    let n = json["vertices"].as_array().unwrap().len();
+    let f = json["faces"].as_array().unwrap().len();
+    let ply = stdout(&(with(&["--tolerance", "1e-3", "--format", "ply"])));
+    assert!(ply.starts_with("ply\nformat ascii 1.0\n"));
+    assert!(ply.contains(&format!("element vertex {n}\n")));
+    assert!(ply.contains(&format!("element face {f}\n")));
+    let obj = stdout(&(with(&["--tolerance", "1e-3", "--format", "obj"])));
+    assert_eq!(obj.lines().filter(|l| l.starts_with("v ")).count(), n);
+    assert_eq!(obj.lines().filter(|l| l.starts_with("f ")).count(), f);
+    // OBJ counts from 1.
+    assert!(obj
+        .lines()
+        .filter(|l| l.starts_with("f "))
+        .all(|l| !l.split(' ').any(|t| t == "0")));
+}
+
+#[test]
+fn an_unreachable_colour_has_an_empty_body_and_says_why() {
+    let o = metamer(&[
+        "mismatch-body",
+        "--rgb",
+        "1.5,1.5,1.5",
+        "--mode",
+        "reflectance:d65",
+        "--constraint",
+        "box:0,1",
+        "--second-illuminant",
+        "a",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["status"], "infeasible");
+    assert!(v["vertices"].as_array().unwrap().is_empty());
+    assert!(v["reason"]
+        .as_str()
+        .unwrap()
+        .starts_with("infeasible: no spectrum under box:0,1"));
+    assert!(stderr(&o).contains("infeasible"));
+    // As a mesh there is nothing to write: an error.
+    let m = metamer(&[
+        "mismatch-body",
+        "--rgb",
+        "1.5,1.5,1.5",
+        "--mode",
+        "reflectance:d65",
+        "--constraint",
+        "box:0,1",
+        "--second-illuminant",
+        "a",
+        "--format",
+        "ply",
+    ]);
+    assert_one_line_error(&m, "no mesh to write: infeasible");
+}
+
+#[test]
+fn bad_requests_are_one_line_errors() {
+    let no_second = metamer(&BODY[..7]);
+    assert_one_line_error(&no_second, "needs a second viewing");
+    let emission = metamer(&[
+        "mismatch-body",
+        "--rgb",
+        "0.3,0.2,0.1",
+        "--second-illuminant",
+        "a",
+    ]);
+    assert_one_line_error(&emission, "emission mode");
+    let tolerance = (with(&["--tolerance", "0"]));
+    assert_one_line_error(&tolerance, "--tolerance 0");
+    let slope = (with(&["--constraint", "slope:0.05"]));
+    assert_one_line_error(&slope, "slope limit is not supported");
+    let smooth = (with(&["--constraint", "smooth:10"]));
+    assert_one_line_error(&smooth, "is an operator");
+    let unknown = (with(&["--second-response", "nosuch"]));
+    assert_one_line_error(&unknown, "nosuch");
+}
