@@ -44,6 +44,9 @@ pub struct Polytope {
     edges: HashMap<(usize, usize), usize>,
     /// The visibility margin, absolute.
     margin: f64,
+    /// For a dead facet, the range of facets made by the insertion that removed it: they cover
+    /// its place, so a point that saw it sees one of them or is inside.
+    replaced_by: Vec<Option<(usize, usize)>>,
 }
 
 fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
@@ -72,6 +75,7 @@ impl Polytope {
             facets: Vec::new(),
             edges: HashMap::new(),
             margin,
+            replaced_by: Vec::new(),
         };
         // Orient (a, b, c) so that d is below it, then the other three faces follow.
         let n = cross(&sub(&points[b], &points[a]), &sub(&points[c], &points[a]));
@@ -101,6 +105,7 @@ impl Polytope {
             [0.0; 3]
         };
         let index = self.facets.len();
+        self.replaced_by.push(None);
         self.facets.push(Facet {
             corners,
             normal,
@@ -119,14 +124,26 @@ impl Polytope {
         dot(&self.facets[f].normal, p) - self.facets[f].offset
     }
 
-    /// Inserts point `i`, starting the walk from `seed` if it is alive and visible, else from the
-    /// facet it is highest above. Returns the new facets (none: `i` is inside, within the margin).
+    /// Inserts point `i`, starting the walk from `seed` (or what replaced it) if visible; with no
+    /// seed, from the facet it is highest above. Returns the new facets (none: `i` is inside,
+    /// within the margin, or not above the seed's replacements).
     pub fn insert(&mut self, points: &[[f64; 3]], i: usize, seed: Option<usize>) -> Vec<usize> {
         let p = points[i];
         let seen = |f: usize, this: &Self| this.facets[f].alive && this.height(f, &p) > this.margin;
+        // A dead seed: follow what replaced it, always to the facet p is highest above.
+        let mut seed = seed;
+        while let Some(f) = seed.filter(|&f| !self.facets[f].alive) {
+            seed = self.replaced_by[f].and_then(|(a, b)| {
+                (a..b).max_by(|&x, &y| self.height(x, &p).total_cmp(&self.height(y, &p)))
+            });
+        }
         let start = match seed {
             Some(f) if seen(f, self) => f,
-            _ => {
+            // Not above the facets that now cover the one it answered: inside, or beyond some
+            // facet elsewhere whose own query will find it again (the refinement checks every
+            // final facet, so a skipped point costs a query, never a wrong body).
+            Some(_) => return Vec::new(),
+            None => {
                 let best = (0..self.facets.len())
                     .filter(|&f| self.facets[f].alive)
                     .max_by(|&x, &y| self.height(x, &p).total_cmp(&self.height(y, &p)));
@@ -176,10 +193,15 @@ impl Polytope {
                 self.edges.remove(&(c[e], c[(e + 1) % 3]));
             }
         }
-        horizon
+        let first = self.facets.len();
+        let made: Vec<usize> = horizon
             .into_iter()
             .map(|(a, b)| self.add_facet(points, [a, b, i]))
-            .collect()
+            .collect();
+        for &f in &visible {
+            self.replaced_by[f] = Some((first, self.facets.len()));
+        }
+        made
     }
 
     /// The live facets' indices.

@@ -36,6 +36,7 @@
 
 use crate::core::error::{Error, Result};
 use nalgebra::{DMatrix, DVector};
+use std::sync::Arc;
 
 /// Where a variable stands outside or inside the basis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -88,9 +89,10 @@ pub enum Feasibility {
 pub struct SupportLp {
     m: usize,
     l: usize,
-    /// E column by column: `columns[j·m + r]` = E[r][j].
-    columns: Vec<f64>,
-    t: Vec<f64>,
+    /// E column by column: `columns[j·m + r]` = E[r][j] (shared by the clones that warm-start
+    /// other directions).
+    columns: Arc<[f64]>,
+    t: Arc<[f64]>,
     /// Bounds of the L samples, then of the m artificials ([0, 0] after the first phase).
     lower: Vec<f64>,
     upper: Vec<f64>,
@@ -160,8 +162,8 @@ impl SupportLp {
         let mut lp = SupportLp {
             m,
             l,
-            columns,
-            t: t.to_vec(),
+            columns: columns.into(),
+            t: t.into(),
             lower: lower.iter().copied().chain(vec![0.0; m]).collect(),
             upper: upper
                 .iter()
@@ -277,9 +279,11 @@ impl SupportLp {
         let mut degenerate = 0;
         let mut col = vec![0.0; m];
         let cap = 50 * n + 1000;
+        // The basic values are recomputed from scratch before the first step and at the end, and
+        // updated by the step in between (the drift over a few dozen pivots is at rounding level).
+        self.refresh_basic(&self.inverse()?);
         for _ in 0..cap {
             let inverse = self.inverse()?;
-            self.refresh_basic(&inverse);
             // y = B⁻ᵀ·c_B.
             let cb = DVector::from_iterator(m, self.basis.iter().map(|&j| c[j]));
             let y = inverse.transpose() * cb;
@@ -291,8 +295,13 @@ impl SupportLp {
                 if s == State::Basic || self.lower[j] == self.upper[j] {
                     continue;
                 }
-                self.column(j, &mut col);
-                let d = c[j] - (0..m).map(|r| y[r] * col[r]).sum::<f64>();
+                let d = c[j]
+                    - if j < self.l {
+                        let a = &self.columns[j * m..(j + 1) * m];
+                        a.iter().zip(y.iter()).map(|(a, y)| a * y).sum::<f64>()
+                    } else {
+                        y[j - self.l] * self.sign[j - self.l]
+                    };
                 let direction = match s {
                     State::AtLower if d > tolerance => 1.0,
                     State::AtUpper if d < -tolerance => -1.0,
@@ -308,6 +317,7 @@ impl SupportLp {
                 }
             }
             let Some((j, direction, _)) = entering else {
+                self.refresh_basic(&inverse);
                 return Ok(true);
             };
             // Moving Sⱼ by θ·direction moves S_B by −θ·w, w = direction·B⁻¹·aⱼ.

@@ -1,0 +1,58 @@
+//! `cargo bench --bench mismatch_body`: the metamer mismatch body of ColorChecker patches as
+//! reflectances (box:0,1) under D65 with linear-sRGB curves, seen under F11 and under A, at the
+//! default tolerance (1e-6 of the body's size) on the default 81-sample grid; and the first,
+//! coarse round alone (26 directions, what a pick shows first).
+
+// criterion_group! defines an undocumented public function.
+#![allow(missing_docs)]
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use metamer::core::metamers::body::{mismatch_body, BodyOptions};
+use metamer::core::metamers::body_setup::{body_problem, OtherViewing};
+use metamer::core::solve::control::Control;
+use metamer::core::solve::Settings;
+use metamer::core::spectra::builtin::reflectances;
+use std::hint::black_box;
+use std::sync::atomic::AtomicBool;
+
+fn bodies(c: &mut Criterion) {
+    let setup = Settings {
+        mode: "reflectance:d65".into(),
+        constraints: vec!["box:0,1".into()],
+        ..Settings::default()
+    }
+    .prepare()
+    .unwrap();
+    let patches = reflectances("colorchecker")
+        .unwrap()
+        .on_grid(&setup.settings.grid);
+    let never = AtomicBool::new(false);
+    let control = Control {
+        cancel: &never,
+        progress: &|_| {},
+    };
+    for light in ["f11", "a"] {
+        let seen = OtherViewing {
+            illuminant: Some(light.into()),
+            response: None,
+        }
+        .space(&setup)
+        .unwrap();
+        let mut group = c.benchmark_group(format!("body_d65_to_{light}"));
+        group.sample_size(10);
+        // Patch 2 (light skin) and patch 13 (blue).
+        for k in [1, 12] {
+            let target = setup.space.target_of(&patches.values[k]);
+            let problem = body_problem(&setup, &target, &seen, &[]).unwrap();
+            group.bench_function(format!("patch_{}", k + 1), |b| {
+                b.iter(|| {
+                    black_box(mismatch_body(&problem, BodyOptions::default(), &control).unwrap())
+                })
+            });
+        }
+        group.finish();
+    }
+}
+
+criterion_group!(benches, bodies);
+criterion_main!(benches);
