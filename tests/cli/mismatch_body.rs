@@ -23,7 +23,7 @@ fn with(extra: &[&str]) -> std::process::Output {
 
 #[test]
 fn the_json_record_is_a_closed_body_of_real_metamers() {
-    let o = (with(&["--tolerance", "1e-4"]));
+    let o = with(&["--tolerance", "1e-4"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["status"], "ok");
@@ -53,14 +53,14 @@ fn the_json_record_is_a_closed_body_of_real_metamers() {
 
 #[test]
 fn ply_and_obj_carry_the_same_mesh() {
-    let json: Value = serde_json::from_str(&stdout(&(with(&["--tolerance", "1e-3"])))).unwrap();
+    let json: Value = serde_json::from_str(&stdout(&with(&["--tolerance", "1e-3"]))).unwrap();
     let n = json["vertices"].as_array().unwrap().len();
     let f = json["faces"].as_array().unwrap().len();
-    let ply = stdout(&(with(&["--tolerance", "1e-3", "--format", "ply"])));
+    let ply = stdout(&with(&["--tolerance", "1e-3", "--format", "ply"]));
     assert!(ply.starts_with("ply\nformat ascii 1.0\n"));
     assert!(ply.contains(&format!("element vertex {n}\n")));
     assert!(ply.contains(&format!("element face {f}\n")));
-    let obj = stdout(&(with(&["--tolerance", "1e-3", "--format", "obj"])));
+    let obj = stdout(&with(&["--tolerance", "1e-3", "--format", "obj"]));
     assert_eq!(obj.lines().filter(|l| l.starts_with("v ")).count(), n);
     assert_eq!(obj.lines().filter(|l| l.starts_with("f ")).count(), f);
     // OBJ counts from 1.
@@ -121,12 +121,12 @@ fn bad_requests_are_one_line_errors() {
         "a",
     ]);
     assert_one_line_error(&emission, "emission mode");
-    let tolerance = (with(&["--tolerance", "0"]));
+    let tolerance = with(&["--tolerance", "0"]);
     assert_one_line_error(&tolerance, "--tolerance 0");
-    let slope = (with(&["--constraint", "slope:0.05"]));
+    let slope = with(&["--constraint", "slope:0.05"]);
     assert_one_line_error(&slope, "slope limit is not supported");
-    let smooth = (with(&["--constraint", "smooth:10"]));
+    let smooth = with(&["--constraint", "smooth:10"]);
     assert_one_line_error(&smooth, "is an operator");
-    let unknown = (with(&["--second-response", "nosuch"]));
+    let unknown = with(&["--second-response", "nosuch"]);
     assert_one_line_error(&unknown, "nosuch");
 }

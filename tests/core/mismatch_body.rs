@@ -146,7 +146,7 @@ fn check_body(s: &Setup, target: &Target, seen: &ResponseSpace, lo: f64, hi: f64
     // The volume is at least that of the hull of 20 000 optima in random directions.
     let region = s.system.constraint.linear_region(s.system.grid()).unwrap();
     let Feasibility::Feasible(mut lp) =
-        SupportLp::new(&a1, &target.0, &region.lower, &region.upper).unwrap()
+        SupportLp::start(&a1, &target.0, &region.lower, &region.upper).unwrap()
     else {
         panic!("feasible");
     };
@@ -218,7 +218,7 @@ fn the_support_programme_agrees_with_microlp_in_any_direction() {
     let mut rng = StdRng::seed_from_u64(1503);
     let target = s.space.target_of(&random_reflectance(&mut rng, 81));
     let Feasibility::Feasible(mut lp) =
-        SupportLp::new(&a1, &target.0, &vec![0.0; 81], &vec![1.0; 81]).unwrap()
+        SupportLp::start(&a1, &target.0, &vec![0.0; 81], &vec![1.0; 81]).unwrap()
     else {
         panic!("feasible")
     };

@@ -32,11 +32,13 @@
 //! edges; k = 1: the segment between the two supports; k = 0: the point).
 
 use crate::core::error::{Error, Result};
+use crate::core::metamers::body_geometry::{
+    coordinates, first_directions, lift, spread, transitions,
+};
 use crate::core::metamers::hull::{polygon, volume, Polytope};
 use crate::core::metamers::support::{Feasibility, Support, SupportLp};
 use crate::core::solve::constraint::LinearRegion;
 use crate::core::solve::control::Control;
-use nalgebra::{DMatrix, SymmetricEigen};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::{HashMap, HashSet};
@@ -158,23 +160,6 @@ struct Found {
     lp: SupportLp,
 }
 
-/// The 26 directions of the first round: the cube's 6 faces, 12 edges and 8 corners.
-fn first_directions() -> Vec<[f64; 3]> {
-    let mut out = Vec::new();
-    for x in -1..=1 {
-        for y in -1..=1 {
-            for z in -1..=1 {
-                if (x, y, z) != (0, 0, 0) {
-                    let v = [f64::from(x), f64::from(y), f64::from(z)];
-                    let n = v.iter().map(|a| a * a).sum::<f64>().sqrt();
-                    out.push(v.map(|a| a / n));
-                }
-            }
-        }
-    }
-    out
-}
-
 /// The body of `problem` (module doc), with progress and cancel between rounds.
 pub fn mismatch_body(
     problem: &BodyProblem,
@@ -184,7 +169,7 @@ pub fn mismatch_body(
     let started = Instant::now();
     check(problem, options)?;
     let region = &problem.region;
-    let lp = match SupportLp::new(
+    let lp = match SupportLp::start(
         &problem.fixed_rows,
         &problem.fixed_target,
         &region.lower,
@@ -235,7 +220,10 @@ pub fn mismatch_body(
     let tau = options.tolerance * size.max(f64::MIN_POSITIVE);
     // The span, proved (module doc).
     let (centre, basis) = loop {
-        let (centre, span, complement) = spread(&body.points, tau);
+        let (centre, span, complement) = spread(
+            &body.points.iter().map(|p| p.colour).collect::<Vec<_>>(),
+            tau,
+        );
         let mut queries = Vec::new();
         for n in &complement {
             for sign in [1.0, -1.0] {
@@ -595,78 +583,4 @@ impl Refinement<'_> {
         let hi = (0..along.len()).max_by(by).unwrap_or(0);
         (if lo == hi { vec![lo] } else { vec![lo, hi] }, Vec::new())
     }
-}
-
-/// The points' mean, an orthonormal basis of their span (directions with spread above τ) and one
-/// of its orthogonal complement, from the eigenvectors of their scatter matrix.
-fn spread(points: &[Found], tau: f64) -> ([f64; 3], Vec<[f64; 3]>, Vec<[f64; 3]>) {
-    let n = points.len() as f64;
-    let centre = [0, 1, 2].map(|k| points.iter().map(|p| p.colour[k]).sum::<f64>() / n);
-    let scatter = DMatrix::from_fn(3, 3, |a, b| {
-        points
-            .iter()
-            .map(|p| (p.colour[a] - centre[a]) * (p.colour[b] - centre[b]))
-            .sum::<f64>()
-    });
-    let eigen = SymmetricEigen::new(scatter);
-    let (mut span, mut complement) = (Vec::new(), Vec::new());
-    let mut order: Vec<usize> = (0..3).collect();
-    order.sort_by(|&a, &b| eigen.eigenvalues[b].total_cmp(&eigen.eigenvalues[a]));
-    for i in order {
-        let v = eigen.eigenvectors.column(i);
-        let axis = [v[0], v[1], v[2]];
-        // The largest distance of a point from the centre along this axis.
-        let reach = points
-            .iter()
-            .map(|p| {
-                (0..3)
-                    .map(|k| axis[k] * (p.colour[k] - centre[k]))
-                    .sum::<f64>()
-                    .abs()
-            })
-            .fold(0.0_f64, f64::max);
-        if reach > tau {
-            span.push(axis);
-        } else {
-            complement.push(axis);
-        }
-    }
-    (centre, span, complement)
-}
-
-/// A colour's coordinates in the span's basis, about the centre.
-fn coordinates(colour: &[f64; 3], centre: &[f64; 3], basis: &[[f64; 3]]) -> Vec<f64> {
-    basis
-        .iter()
-        .map(|b| (0..3).map(|k| b[k] * (colour[k] - centre[k])).sum())
-        .collect()
-}
-
-/// A direction in the span's coordinates as a unit direction of the colour space.
-fn lift(local: &[f64], basis: &[[f64; 3]]) -> Vec<f64> {
-    let d: Vec<f64> = (0..3)
-        .map(|k| local.iter().zip(basis).map(|(v, b)| v * b[k]).sum())
-        .collect();
-    let n = d.iter().map(|v| v * v).sum::<f64>().sqrt();
-    d.iter().map(|v| v / n).collect()
-}
-
-/// How often a spectrum changes state along the grid: at its lower bound, at its upper bound, or
-/// strictly between (to 1e-9 of the range, or absolutely where the range is infinite).
-pub fn transitions(spectrum: &[f64], region: &LinearRegion) -> usize {
-    let state = |i: usize| {
-        let (lo, hi) = (region.lower[i], region.upper[i]);
-        let span = if (hi - lo).is_finite() { hi - lo } else { 1.0 };
-        let tol = 1e-9 * span.max(f64::MIN_POSITIVE);
-        if lo.is_finite() && spectrum[i] - lo <= tol {
-            0
-        } else if hi.is_finite() && hi - spectrum[i] <= tol {
-            2
-        } else {
-            1
-        }
-    };
-    (1..spectrum.len())
-        .filter(|&i| state(i) != state(i - 1))
-        .count()
 }

@@ -8,10 +8,12 @@
 //! | [`support`] | the most of a linear reading over the metamer set: a warm-started simplex |
 //! | [`hull`] | exact convex hulls of support points (2-D and 3-D) and volumes |
 //! | [`body`] | the metamer mismatch body: every colour the metamers take under another viewing |
+//! | [`body_geometry`] | the refinement's directions, spans and coordinates; a spectrum's transitions |
 //! | [`body_setup`] | a body's problem from the settings and a second viewing |
 //! | [`body_record`] | what `metamer mismatch-body` prints (JSON, PLY, OBJ) |
 
 pub mod body;
+pub mod body_geometry;
 pub mod body_record;
 pub mod body_setup;
 pub mod envelope;

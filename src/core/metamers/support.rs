@@ -110,7 +110,12 @@ pub struct SupportLp {
 impl SupportLp {
     /// Sets up the programme E·S = t (`rows`: m rows of L), l ≤ S ≤ u, and finds a first vertex,
     /// or proves that there is none.
-    pub fn new(rows: &[Vec<f64>], t: &[f64], lower: &[f64], upper: &[f64]) -> Result<Feasibility> {
+    pub fn start(
+        rows: &[Vec<f64>],
+        t: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+    ) -> Result<Feasibility> {
         let m = rows.len();
         let l = lower.len();
         if t.len() != m || upper.len() != l || rows.iter().any(|r| r.len() != l) {
@@ -155,9 +160,9 @@ impl SupportLp {
             .iter()
             .map(|r| if *r < 0.0 { -1.0 } else { 1.0 })
             .collect();
-        for r in 0..m {
+        for r in &residual {
             state.push(State::Basic);
-            x.push(residual[r].abs());
+            x.push(r.abs());
         }
         let mut lp = SupportLp {
             m,
