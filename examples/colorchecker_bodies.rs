@@ -38,7 +38,11 @@ fn main() {
         ("F11", Some("f11"), None),
         ("A", Some("a"), None),
         ("F2", Some("f2"), None),
-        ("Sigma SD Merrill camera, D65", None, Some("sigma-sd-merrill")),
+        (
+            "Sigma SD Merrill camera, D65",
+            None,
+            Some("sigma-sd-merrill"),
+        ),
     ] {
         let seen = OtherViewing {
             illuminant: illuminant.map(str::to_string),
