@@ -321,6 +321,24 @@ pub struct ReconstructArgs {
         conflicts_with_all = ["response", "basis", "constraints", "mode", "solver", "order", "grid", "eps", "max_steps"]
     )]
     pub method: Option<String>,
+    /// Also this colour under a second viewing: one spectrum with --rgb under the settings'
+    /// viewing and this under the second (a 6-channel target solved by the cycle; a pair no
+    /// allowed spectrum has reads `infeasible` with its distance). The --rgb-space reading applies
+    /// to --rgb only: this is a colour in the second viewing's response space.
+    #[arg(
+        long,
+        value_name = "R,G,B",
+        allow_hyphen_values = true,
+        requires = "rgb",
+        conflicts_with_all = ["rgb_file", "method", "out"]
+    )]
+    pub second_rgb: Option<String>,
+    /// The second viewing's illuminant (reflectance mode): a built-in name or a CSV file.
+    #[arg(long, value_name = "NAME|FILE.csv", requires = "second_rgb")]
+    pub second_illuminant: Option<String>,
+    /// The second viewing's response set (default: the first's).
+    #[arg(long, value_name = "NAME|FILE.csv", requires = "second_rgb")]
+    pub second_response: Option<String>,
 }
 
 /// The parts of `metamer report`.

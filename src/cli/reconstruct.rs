@@ -22,6 +22,9 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
     if let Some(name) = &args.method {
         return run_method(args, name);
     }
+    if let Some(second) = &args.second_rgb {
+        return run_two_viewings(args, second);
+    }
     let sink = Sink::of(args)?;
     let settings = settings_from(&args.solve, FOR_TARGETS)?;
     let setup = settings.prepare()?;
@@ -276,4 +279,54 @@ fn read_targets(path: &PathBuf, setup: &Setup, space: RgbSpace) -> Result<Vec<Ta
                 .map_err(in_file)
         })
         .collect()
+}
+
+/// `reconstruct --rgb … --second-rgb …`: one spectrum with a colour under each of two viewings,
+/// printed as one JSON object (the contract's fields over the stacked 6-vector, then each
+/// viewing's own target and achieved colour).
+fn run_two_viewings(args: &ReconstructArgs, second_rgb: &str) -> Result<(), Error> {
+    use metamer::core::metamers::body_setup::OtherViewing;
+    use metamer::core::metamers::two_viewings::solve_two_viewings;
+    if args.second_illuminant.is_none() && args.second_response.is_none() {
+        return Err(Error::BadArgument(
+            "--second-rgb needs a second viewing: --second-illuminant NAME|FILE.csv and/or --second-response NAME|FILE.csv".into(),
+        ));
+    }
+    let setup = settings_from(&args.solve, FOR_TARGETS)?.prepare()?;
+    let rgb = args.rgb.as_deref().unwrap_or_default();
+    let first = parse_target(rgb, &setup, args.rgb_space, None)?;
+    let viewing = OtherViewing {
+        illuminant: args.second_illuminant.clone(),
+        response: args.second_response.clone(),
+    };
+    let seen = viewing.space(&setup)?;
+    let values = numbers(second_rgb.split(','), "--second-rgb: ")?;
+    let second = Target(values);
+    let s = solve_two_viewings(&setup, &first, &seen, &second)?;
+    let n = first.0.len();
+    let mut settings_json = serde_json::to_value(&setup.settings).expect("settings serialise");
+    settings_json["rgb_space"] = rgb_space_name(args.rgb_space).into();
+    let mut v = serde_json::json!({
+        "wavelengths_nm": setup.settings.grid.wavelengths_nm(),
+        "values": s.values,
+        "target": s.target.0,
+        "achieved": s.achieved.0,
+        "residual": s.residual,
+        "threshold": s.threshold,
+        "steps": s.steps,
+        "status": s.status.name(),
+        "elapsed_s": s.elapsed.as_secs_f64(),
+        "first": {"target": &s.target.0[..n], "achieved": &s.achieved.0[..n]},
+        "second": {
+            "viewing": viewing.label(&setup),
+            "target": &s.target.0[n..],
+            "achieved": &s.achieved.0[n..],
+        },
+        "settings": settings_json,
+    });
+    if let Some(r) = &s.reachability {
+        v["distance_to_reachable"] = r.distance.into();
+        v["distance_lower_bound"] = r.distance_lower_bound.into();
+    }
+    emit(&(v.to_string() + "\n"), None)
 }

@@ -130,3 +130,53 @@ fn bad_requests_are_one_line_errors() {
     let unknown = with(&["--second-response", "nosuch"]);
     assert_one_line_error(&unknown, "nosuch");
 }
+
+#[test]
+fn reconstruct_hits_a_colour_under_each_of_two_viewings() {
+    let o = metamer(&[
+        "reconstruct",
+        "--rgb",
+        "0.3,0.2,0.1",
+        "--mode",
+        "reflectance:d65",
+        "--constraint",
+        "box:0,1",
+        "--second-illuminant",
+        "f11",
+        "--second-rgb",
+        "0.3,0.2,0.1",
+        "--max-steps",
+        "2000000",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["status"], "converged");
+    assert_eq!(v["target"].as_array().unwrap().len(), 6);
+    assert_eq!(v["second"]["viewing"], "srgb under f11");
+    assert!(v["residual"].as_f64().unwrap() <= v["threshold"].as_f64().unwrap());
+    assert!(v.get("distance_to_reachable").is_none());
+    let outside = metamer(&[
+        "reconstruct",
+        "--rgb",
+        "0.3,0.2,0.1",
+        "--mode",
+        "reflectance:d65",
+        "--constraint",
+        "box:0,1",
+        "--second-illuminant",
+        "f11",
+        "--second-rgb",
+        "0.9,0.6,0.3",
+    ]);
+    let v: Value = serde_json::from_str(&stdout(&outside)).unwrap();
+    assert_eq!(v["status"], "infeasible");
+    assert!(v["distance_to_reachable"].as_f64().unwrap() > 0.1);
+    let lonely = metamer(&[
+        "reconstruct",
+        "--rgb",
+        "0.3,0.2,0.1",
+        "--second-rgb",
+        "0.3,0.2,0.1",
+    ]);
+    assert_one_line_error(&lonely, "needs a second viewing");
+}

@@ -27,3 +27,4 @@ mod slice_contracts;
 mod solver_contracts;
 mod stress;
 mod targets;
+mod two_viewings;

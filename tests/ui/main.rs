@@ -3,6 +3,7 @@
 
 #![cfg(feature = "gui")]
 
+mod body;
 mod common;
 mod explore;
 mod exports;

@@ -73,6 +73,7 @@ impl Explorer {
                 }
             }
             Command::CancelCompare => s.compare.cancel(),
+            Command::BodyPoint(p) => crate::app::jobs::body::pick_point(s, p, self.exec, &self.ctx),
             Command::Export(kind) => self.ask_path(PathPurpose::Export(kind)),
             Command::ExportTo(kind, path) => {
                 crate::app::jobs::export::start(s, kind, path, self.exec, &self.ctx);

@@ -15,7 +15,8 @@ use crate::app::state::command::Command;
 use crate::app::state::session::{Saved, Selection, Session, Tab};
 use crate::app::views::image::ImageView;
 use crate::app::views::{
-    ab, chromaticity, compare, convergence, mismatch, settings_panel, slices, spectrum, status_bar,
+    ab, body, chromaticity, compare, convergence, mismatch, settings_panel, slices, spectrum,
+    status_bar,
 };
 use crate::core::image::linear::LinearImage;
 use crate::core::image::region::solve_region;
@@ -314,6 +315,7 @@ impl Explorer {
         crate::app::jobs::export::poll(s);
         crate::app::jobs::envelope::poll(s);
         crate::app::jobs::mismatch::poll(s);
+        crate::app::jobs::body::poll(s);
         if let Some(result) = s.pin_job.as_mut().and_then(|j| j.poll()) {
             s.pin_job = None;
             match result {
@@ -354,7 +356,7 @@ impl eframe::App for Explorer {
             Tab::Compare | Tab::Mismatch => {
                 crate::app::jobs::compare::ensure(&mut self.session, self.exec, &self.ctx)
             }
-            Tab::Explore | Tab::Chromaticity | Tab::AB => {}
+            Tab::Explore | Tab::Chromaticity | Tab::AB | Tab::Body => {}
         }
         self.poll_jobs();
         // The envelope is drawn in Explore and used by Mismatch; the swatches only in Mismatch.
@@ -364,6 +366,8 @@ impl eframe::App for Explorer {
         if self.session.saved.view.tab == Tab::Mismatch {
             crate::app::jobs::mismatch::ensure(&mut self.session, self.exec, &self.ctx);
         }
+        // The body is computed only while its view is open (and forgotten when it is left).
+        crate::app::jobs::body::ensure(&mut self.session, self.exec, &self.ctx);
         if let Some(shot) = &mut self.screenshot {
             let before = shot.done();
             shot.logic(ctx, self.session.busy());
@@ -420,7 +424,7 @@ impl eframe::App for Explorer {
                     }
                 });
             }
-            Tab::Mismatch | Tab::Chromaticity | Tab::AB => {
+            Tab::Mismatch | Tab::Chromaticity | Tab::AB | Tab::Body => {
                 let tab = self.session.saved.view.tab;
                 ui.columns(2, |cols| {
                     self.image_view.ui(&mut cols[0], &self.session, &mut out);
@@ -429,6 +433,7 @@ impl eframe::App for Explorer {
                         .show(&mut cols[1], |ui| match tab {
                             Tab::Mismatch => mismatch::ui(ui, &mut self.session, &mut out),
                             Tab::Chromaticity => chromaticity::ui(ui, &mut self.session, &mut out),
+                            Tab::Body => body::ui(ui, &mut self.session, &mut out),
                             _ => ab::ui(ui, &mut self.session, &mut out),
                         });
                 });

@@ -10,9 +10,11 @@
 //! | [`compare`] | the reference methods on the pick |
 //! | [`envelope`] | the pick's metamer envelope |
 //! | [`mismatch`] | the mismatch view's spectra and swatches |
+//! | [`body`] | the pick's mismatch body (coarse, then exact) and the metamer of a point in it |
 //! | [`export`] | slice PNGs, cubes and the selection's spectra as files |
 //! | [`pin`] | A of the A/B view, from the current pick or solved again from a session |
 
+pub mod body;
 pub mod compare;
 pub mod envelope;
 pub mod export;

@@ -40,6 +40,8 @@ pub enum Command {
     CancelSlices,
     /// Stop the method comparison.
     CancelCompare,
+    /// Solve for the metamer whose colour under the second viewing is this point of the mismatch body.
+    BodyPoint([f64; 3]),
     /// Ask for a path (native dialog), then export there.
     Export(crate::app::state::features::ExportKind),
     /// Export to this path.

@@ -291,3 +291,81 @@ impl Pinned {
         )
     }
 }
+
+// The mismatch body ([`crate::app::jobs::body`]).
+
+/// What a body is of: settings generation, target (bit patterns) and the second viewing's name.
+pub type BodyKey = (u64, Vec<u64>, String);
+
+/// The body shown or under way, its rotation, and the metamer of the point picked inside it.
+pub struct BodyState {
+    /// What the latest body (shown or under way) is of.
+    pub key: Option<BodyKey>,
+    /// The coarse body under way (tolerance [`crate::app::jobs::body::COARSE`]), shown first.
+    pub coarse_job: Option<Job<Result<crate::core::metamers::body::MismatchBody, String>>>,
+    /// The exact body under way (the default tolerance).
+    pub job: Option<Job<Result<crate::core::metamers::body::MismatchBody, String>>>,
+    /// The latest finished body, and whether it is the coarse one.
+    pub shown: Option<(Arc<crate::core::metamers::body::MismatchBody>, bool)>,
+    /// Why there is none, when the last computation failed.
+    pub error: Option<String>,
+    /// Rotation about the vertical axis and the horizontal axis, radians.
+    pub yaw: f32,
+    /// See `yaw`.
+    pub pitch: f32,
+    /// The colour picked inside the body, under the second viewing.
+    pub point: Option<[f64; 3]>,
+    /// The two-viewing solve of the point under way.
+    pub metamer_job: Option<Job<Result<crate::core::solve::Solution, String>>>,
+    /// Its result: the spectrum that has the pick's colour and the point's.
+    pub metamer: Option<Result<Arc<crate::core::solve::Solution>, String>>,
+    /// The pick's own spectrum's colour under the second viewing (a point of the body).
+    pub pick_colour: Option<[f64; 3]>,
+    /// Where the body was last drawn on screen (for tests that click inside it).
+    pub drawn_at: Option<egui::Rect>,
+}
+
+impl Default for BodyState {
+    fn default() -> Self {
+        Self {
+            key: None,
+            coarse_job: None,
+            job: None,
+            shown: None,
+            error: None,
+            yaw: 0.6,
+            pitch: 0.4,
+            point: None,
+            metamer_job: None,
+            metamer: None,
+            pick_colour: None,
+            drawn_at: None,
+        }
+    }
+}
+
+impl BodyState {
+    /// Work under way.
+    pub fn busy(&self) -> bool {
+        self.coarse_job.is_some() || self.job.is_some() || self.metamer_job.is_some()
+    }
+
+    /// Stops everything under way and forgets the body.
+    pub fn clear(&mut self) {
+        for job in [self.coarse_job.take(), self.job.take()]
+            .into_iter()
+            .flatten()
+        {
+            job.cancel();
+        }
+        if let Some(job) = self.metamer_job.take() {
+            job.cancel();
+        }
+        self.key = None;
+        self.shown = None;
+        self.error = None;
+        self.point = None;
+        self.metamer = None;
+        self.pick_colour = None;
+    }
+}

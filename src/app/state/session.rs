@@ -31,6 +31,8 @@ pub enum Tab {
     Chromaticity,
     /// Two picks, or two settings for one pick, side by side.
     AB,
+    /// The pick's metamer mismatch body under the second viewing, in 3-D.
+    Body,
 }
 
 /// How the region's spread is drawn.
@@ -194,6 +196,8 @@ pub struct Session {
     pub envelope: crate::app::state::features::EnvelopeState,
     /// The mismatch view's swatches.
     pub mismatch: crate::app::state::features::MismatchState,
+    /// The mismatch body view's body and its picked metamer.
+    pub body: crate::app::state::features::BodyState,
     /// Spectrum A of the A/B view.
     pub pinned: Option<Arc<crate::app::state::features::Pinned>>,
     /// A being solved again from a session file.
@@ -249,6 +253,7 @@ impl Session {
             export: Default::default(),
             envelope: Default::default(),
             mismatch: Default::default(),
+            body: Default::default(),
             pinned: None,
             pin_job: None,
             plot_export: None,
@@ -286,6 +291,7 @@ impl Session {
             || self.export.busy()
             || self.envelope.job.is_some()
             || self.mismatch.job.is_some()
+            || self.body.busy()
             || self.plot_export.is_some()
             || self.pin_job.is_some()
             || self.live.as_ref().is_some_and(|l| l.state.playing)

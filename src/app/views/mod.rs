@@ -11,6 +11,7 @@
 //! | [`slices`] | the paper's Fig. 2: monochromatic slices beside the image |
 //! | [`compare`] | every reference method on the pick |
 //! | [`mismatch`] | the pick's metamers under another illuminant and observer |
+//! | [`body`] | the metamer mismatch body in 3-D, a metamer picked inside it, the spectroscope |
 //! | [`chromaticity`] | the xy diagram |
 //! | [`ab`] | A and B side by side |
 //! | [`figure_plot`] | a core figure drawn with egui_plot, with its save menu |
@@ -18,6 +19,7 @@
 //! | [`plot_png`] | a plot's SVG rasterised to PNG |
 
 pub mod ab;
+pub mod body;
 pub mod chromaticity;
 pub mod compare;
 pub mod convergence;

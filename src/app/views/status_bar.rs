@@ -37,6 +37,9 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             .on_hover_text("The picked pixel's spectrum from every reference method, with ΔE00, RMSE against the truth and time");
         ui.selectable_value(&mut session.saved.view.tab, Tab::Mismatch, "Mismatch")
             .on_hover_text("The pick's metamers (methods, A, the envelope's extremes) under a second illuminant and a second observer, with ΔE00");
+        ui.selectable_value(&mut session.saved.view.tab, Tab::Body, "Body")
+            .on_hover_text("The pick's metamer mismatch body: every colour its metamers take under the second viewing, in 3-D; click inside it for the metamer that lands there")
+        ;
         ui.selectable_value(&mut session.saved.view.tab, Tab::Chromaticity, "xy")
             .on_hover_text("The CIE 1931 chromaticity diagram: spectral locus, the response set's gamut, the picks and the region's cloud, unreachable targets marked");
         ui.selectable_value(&mut session.saved.view.tab, Tab::AB, "A/B")

@@ -10,6 +10,7 @@
 //! | [`body`] | the metamer mismatch body: every colour the metamers take under another viewing |
 //! | [`body_geometry`] | the refinement's directions, spans and coordinates; a spectrum's transitions |
 //! | [`body_setup`] | a body's problem from the settings and a second viewing |
+//! | [`two_viewings`] | one spectrum with a colour under each of two viewings (a 6-channel target) |
 //! | [`body_record`] | what `metamer mismatch-body` prints (JSON, PLY, OBJ) |
 
 pub mod body;
@@ -21,6 +22,7 @@ pub mod envelope_record;
 pub mod hull;
 pub mod mismatch;
 pub mod support;
+pub mod two_viewings;
 
 // The group's entry points, so callers (the CLI, the tests) need not know which file holds them.
 pub use envelope::{envelope, envelope_with, Envelope, EnvelopeStatus};

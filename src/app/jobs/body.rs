@@ -1,0 +1,156 @@
+//! The pick's metamer mismatch body as background jobs: a coarse body first (shown within a few
+//! milliseconds of a pick), then the exact one; and the two-viewing solve of a point picked inside
+//! it. Started when the pick, its settings or the second viewing change and the Body view is open;
+//! cancelled and forgotten when it is not.
+
+use crate::app::jobs::job::{Exec, Job};
+use crate::app::state::features::BodyKey;
+use crate::app::state::session::{Selection, Session, Tab};
+use crate::core::error::Error;
+use crate::core::metamers::body::{mismatch_body, BodyOptions};
+use crate::core::metamers::body_setup::{body_problem, OtherViewing};
+use crate::core::metamers::two_viewings::solve_two_viewings;
+use crate::core::solve::Setup;
+use crate::core::spectra::space::{Mode, Target};
+use std::sync::Arc;
+
+/// The coarse body's tolerance (relative to its size): tens of directions, a few milliseconds.
+pub const COARSE: f64 = 1e-2;
+
+/// The second viewing the views share with the Mismatch view: its illuminant in reflectance mode,
+/// its observer or camera in emission mode (where nothing lights a light).
+pub fn second_viewing(session: &Session, setup: &Setup) -> OtherViewing {
+    let view = &session.saved.view;
+    match setup.space.mode {
+        Mode::Reflectance { .. } => OtherViewing {
+            illuminant: Some(view.mismatch_illuminant.clone()),
+            response: None,
+        },
+        Mode::Emission => OtherViewing {
+            illuminant: None,
+            response: Some(view.mismatch_observer.clone()),
+        },
+    }
+}
+
+fn message(e: Error) -> String {
+    match e {
+        Error::Cancelled => "cancelled".to_string(),
+        e => e.to_string(),
+    }
+}
+
+/// Starts the body of the pick if the Body view is open and it is missing or stale.
+pub fn ensure(session: &mut Session, exec: Exec, ctx: &egui::Context) {
+    let wanted = session.saved.view.tab == Tab::Body;
+    let (Selection::Pixel { .. }, true, Ok(setup), Some(live)) =
+        (session.selection, wanted, &session.setup, &session.live)
+    else {
+        session.body.clear();
+        return;
+    };
+    let target = live.state.target.clone();
+    let viewing = second_viewing(session, setup);
+    let key: BodyKey = (
+        session.settings_generation,
+        target.0.iter().map(|v| v.to_bits()).collect(),
+        viewing.label(setup),
+    );
+    if session.body.key.as_ref() == Some(&key) {
+        return;
+    }
+    let (yaw, pitch) = (session.body.yaw, session.body.pitch);
+    session.body.clear();
+    session.body.yaw = yaw;
+    session.body.pitch = pitch;
+    session.body.key = Some(key);
+    let setup = Arc::new(setup.clone());
+    let problem = viewing
+        .space(&setup)
+        .and_then(|seen| body_problem(&setup, &target, &seen, &[]).map(|p| (p, seen)));
+    let (problem, seen) = match problem {
+        Ok(p) => p,
+        Err(e) => {
+            session.body.error = Some(e.to_string());
+            return;
+        }
+    };
+    session.body.pick_colour = {
+        let c = seen.achieved(&live.state.values).0;
+        (c.len() == 3).then(|| [c[0], c[1], c[2]])
+    };
+    let problem = Arc::new(problem);
+    for coarse in [true, false] {
+        let problem = Arc::clone(&problem);
+        let options = BodyOptions {
+            tolerance: if coarse {
+                COARSE
+            } else {
+                BodyOptions::default().tolerance
+            },
+            ..BodyOptions::default()
+        };
+        let job = Job::start("mismatch body", exec, ctx, move |p| {
+            p.with_control(|c| mismatch_body(&problem, options, c).map_err(message))
+        });
+        if coarse {
+            session.body.coarse_job = Some(job);
+        } else {
+            session.body.job = Some(job);
+        }
+    }
+    poll(session);
+}
+
+/// Takes finished bodies (the exact one replaces the coarse) and a finished point solve.
+pub fn poll(session: &mut Session) {
+    let b = &mut session.body;
+    if let Some(result) = b.coarse_job.as_mut().and_then(|j| j.poll()) {
+        b.coarse_job = None;
+        // A coarse body never replaces the exact one.
+        if b.shown.as_ref().is_none_or(|(_, coarse)| *coarse) {
+            match result {
+                Ok(body) => b.shown = Some((Arc::new(body), true)),
+                Err(e) => b.error = Some(e),
+            }
+        }
+    }
+    if let Some(result) = b.job.as_mut().and_then(|j| j.poll()) {
+        b.job = None;
+        if let Some(job) = b.coarse_job.take() {
+            job.cancel();
+        }
+        match result {
+            Ok(body) => {
+                b.shown = Some((Arc::new(body), false));
+                b.error = None;
+            }
+            Err(e) => b.error = Some(e),
+        }
+    }
+    if let Some(result) = b.metamer_job.as_mut().and_then(|j| j.poll()) {
+        b.metamer_job = None;
+        b.metamer = Some(result.map(Arc::new));
+    }
+}
+
+/// Solves for the spectrum with the pick's colour under the settings' viewing and `point` under
+/// the second, by the paper's cycle with the 6-channel target.
+pub fn pick_point(session: &mut Session, point: [f64; 3], exec: Exec, ctx: &egui::Context) {
+    let (Ok(setup), Some(live)) = (&session.setup, &session.live) else {
+        return;
+    };
+    let viewing = second_viewing(session, setup);
+    let first = live.state.target.clone();
+    let setup = setup.clone();
+    if let Some(job) = session.body.metamer_job.take() {
+        job.cancel();
+    }
+    session.body.point = Some(point);
+    session.body.metamer = None;
+    session.body.metamer_job = Some(Job::start("body metamer", exec, ctx, move |_| {
+        let seen = viewing.space(&setup).map_err(message)?;
+        solve_two_viewings(&setup, &first, &seen, &Target(point.to_vec())).map_err(message)
+    }));
+    poll(session);
+}

@@ -1,0 +1,91 @@
+//! Multi-viewing targets: a colour under the settings' viewing *and* a chosen colour under a second
+//! viewing, solved as one 2N-channel problem by the paper's own cycle.
+//!
+//! The paper notes that three channels are no principal limit: the cycle runs over any number of
+//! response curves. Stacking viewing 1's effective curves C₁ (N of them) over viewing 2's C₂ gives
+//! the 2N-channel system
+//!
+//! ```text
+//!     [C₁; C₂]·S = [t₁; t₂],     Base = [C₁; C₂]  (the response basis),  then Constrain(S),
+//! ```
+//!
+//! whose solution is a metamer of t₁ under viewing 1 that shows t₂ under viewing 2: a point
+//! dragged inside the mismatch body ([`super::body`]) gives the spectrum that lands there. Outside
+//! the body no allowed spectrum has both colours; under bounds the solver's reachability test then
+//! ends the run `infeasible` with the distance to the nearest pair it can reach, never a silent
+//! nearest point. (The unconstrained cycle needs the six curves linearly independent: the same
+//! viewing twice is refused as a singular basis.)
+
+use crate::core::error::{Error, Result};
+use crate::core::solve::outcome::Solution;
+use crate::core::solve::reconstruct::{Setup, SolverKind};
+use crate::core::solve::system::System;
+use crate::core::spectra::curve_set::Curves;
+use crate::core::spectra::space::{ResponseSpace, Target};
+
+/// The stacked system [C₁; C₂] with Base = the same curves and the settings' constraints.
+pub fn two_viewing_system(setup: &Setup, second: &ResponseSpace) -> Result<System> {
+    if setup.settings.basis != "response" {
+        return Err(Error::BadArgument(format!(
+            "a target under two viewings is solved with Base = the response curves of both; got --basis {}",
+            setup.settings.basis
+        )));
+    }
+    if setup.kind == SolverKind::Newton {
+        return Err(Error::BadArgument(
+            "a target under two viewings is solved by the cycle (cycle or cycle-sor), not newton"
+                .into(),
+        ));
+    }
+    let first = &setup.space.effective;
+    let other = &second.effective;
+    if other.grid != first.grid {
+        return Err(Error::BadArgument(
+            "the second viewing is on another wavelength grid".into(),
+        ));
+    }
+    let stacked = Curves {
+        name: format!("{} + {}", first.name, other.name),
+        grid: first.grid,
+        labels: first
+            .labels
+            .iter()
+            .map(|l| format!("{l} (1)"))
+            .chain(other.labels.iter().map(|l| format!("{l} (2)")))
+            .collect(),
+        values: first.values.iter().chain(&other.values).cloned().collect(),
+        resampled: first.resampled || other.resampled,
+    };
+    System::new(&stacked, &stacked, setup.system.constraint.clone())
+}
+
+/// Solves for a spectrum with colour `first` under the settings' viewing and `second_colour`
+/// under `second`, by the settings' cycle and tolerance (the tolerance applies to the stacked
+/// 2N-vector).
+pub fn solve_two_viewings(
+    setup: &Setup,
+    first: &Target,
+    second: &ResponseSpace,
+    second_colour: &Target,
+) -> Result<Solution> {
+    for (t, n, what) in [
+        (first, setup.system.channels(), "the first viewing's colour"),
+        (
+            second_colour,
+            second.channels(),
+            "the second viewing's colour",
+        ),
+    ] {
+        t.validate()?;
+        if t.0.len() != n {
+            return Err(Error::Mismatch {
+                what: format!("components of {what}"),
+                expected: n,
+                found: t.0.len(),
+            });
+        }
+    }
+    let system = two_viewing_system(setup, second)?;
+    let target = Target(first.0.iter().chain(&second_colour.0).copied().collect());
+    system.solve(&target, &setup.solver)
+}
