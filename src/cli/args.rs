@@ -393,6 +393,8 @@ pub enum View {
     Xy,
     /// A and B side by side.
     Ab,
+    /// The pick's metamer mismatch body in 3-D.
+    Body,
 }
 
 /// Whole numbers separated by commas, exactly `n` of them (clap names the flag in its message).

@@ -13,6 +13,7 @@ pub(super) fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
         View::Slices => Tab::Slices,
         View::Compare => Tab::Compare,
         View::Mismatch => Tab::Mismatch,
+        View::Body => Tab::Body,
         View::Xy => Tab::Chromaticity,
         View::Ab => Tab::AB,
     });

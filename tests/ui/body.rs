@@ -31,20 +31,26 @@ fn a_pick_shows_its_body_and_a_click_inside_gives_the_metamer_there() {
     assert_eq!(body.status, BodyStatus::Ok);
     assert!(body.volume > 0.0 && body.refined());
     h.get_by_label_contains("mismatch body:");
-    let pick = h
-        .state()
-        .session
-        .body
-        .pick_colour
-        .expect("the pick's colour");
-    // The pick's own spectrum is a metamer, so its colour under F11 is inside the body: no
-    // vertex-free direction beyond it.
-    let centre = [0, 1, 2]
-        .map(|k| body.vertices.iter().map(|v| v[k]).sum::<f64>() / body.vertices.len() as f64);
-    assert!(pick
-        .iter()
-        .zip(&centre)
-        .all(|(p, c)| (p - c).abs() < body.size));
+    let pick = metamer::app::jobs::body::pick_colour(&h.state().session).expect("converged");
+    // The pick's own spectrum is a metamer, so its colour under F11 is inside the body: below the
+    // body's support in every direction (its vertices' largest reading).
+    for d in [
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, -1.0],
+        [0.6, -0.8, 0.0],
+    ] {
+        let h = |p: &[f64; 3]| d[0] * p[0] + d[1] * p[1] + d[2] * p[2];
+        let support = body
+            .vertices
+            .iter()
+            .map(h)
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(h(&pick) <= support + 1e-6 * body.size, "{d:?}");
+    }
     // A click in the middle of the drawing: the body's centre, inside it.
     let rect = h.state().session.body.drawn_at.expect("drawn");
     h.event(egui::Event::PointerMoved(rect.center()));

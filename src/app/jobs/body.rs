@@ -75,10 +75,7 @@ pub fn ensure(session: &mut Session, exec: Exec, ctx: &egui::Context) {
             return;
         }
     };
-    session.body.pick_colour = {
-        let c = seen.achieved(&live.state.values).0;
-        (c.len() == 3).then(|| [c[0], c[1], c[2]])
-    };
+    session.body.seen = Some(Arc::new(seen));
     let problem = Arc::new(problem);
     for coarse in [true, false] {
         let problem = Arc::clone(&problem);
@@ -132,6 +129,17 @@ pub fn poll(session: &mut Session) {
         b.metamer_job = None;
         b.metamer = Some(result.map(Arc::new));
     }
+}
+
+/// The colour of the pick's own reconstruction under the second viewing, once it has converged
+/// (a metamer of the pick, so a point of the body; an unfinished iterate is not).
+pub fn pick_colour(session: &Session) -> Option<[f64; 3]> {
+    let live = session.live.as_ref()?;
+    if live.state.status != Some(crate::core::solve::Status::Converged) {
+        return None;
+    }
+    let c = session.body.seen.as_ref()?.achieved(&live.state.values).0;
+    (c.len() == 3).then(|| [c[0], c[1], c[2]])
 }
 
 /// Solves for the spectrum with the pick's colour under the settings' viewing and `point` under

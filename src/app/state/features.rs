@@ -319,8 +319,8 @@ pub struct BodyState {
     pub metamer_job: Option<Job<Result<crate::core::solve::Solution, String>>>,
     /// Its result: the spectrum that has the pick's colour and the point's.
     pub metamer: Option<Result<Arc<crate::core::solve::Solution>, String>>,
-    /// The pick's own spectrum's colour under the second viewing (a point of the body).
-    pub pick_colour: Option<[f64; 3]>,
+    /// The second viewing the body is seen in.
+    pub seen: Option<Arc<crate::core::spectra::space::ResponseSpace>>,
     /// Where the body was last drawn on screen (for tests that click inside it).
     pub drawn_at: Option<egui::Rect>,
 }
@@ -338,7 +338,7 @@ impl Default for BodyState {
             point: None,
             metamer_job: None,
             metamer: None,
-            pick_colour: None,
+            seen: None,
             drawn_at: None,
         }
     }
@@ -366,6 +366,6 @@ impl BodyState {
         self.error = None;
         self.point = None;
         self.metamer = None;
-        self.pick_colour = None;
+        self.seen = None;
     }
 }

@@ -203,6 +203,9 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 4.0, Color32::from_gray(30));
     let projected: Vec<(Pos2, f64)> = body.vertices.iter().map(|v| frame.project(v)).collect();
+    // One mesh of the front faces (no per-polygon anti-aliasing: its mitred edges spike on the
+    // many thin triangles of a smooth body).
+    let mut mesh = egui::Mesh::default();
     for f in &body.faces {
         let [a, b, c] = f.map(|i| projected[i].0);
         // The rotated normal's z from the screen-space winding (y points down on screen).
@@ -211,14 +214,16 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             continue;
         }
         let centroid = [0, 1, 2].map(|k| f.iter().map(|&i| body.vertices[i][k]).sum::<f64>() / 3.0);
-        let area = ((b - a).length() * (c - a).length()).max(1e-6);
-        let shade = 0.55 + 0.45 * (facing.abs() / f64::from(area)).min(1.0);
-        painter.add(Shape::convex_polygon(
-            vec![a, b, c],
-            display(centroid, shade),
-            Stroke::NONE,
-        ));
+        let area = f64::from((b - a).length() * (c - a).length()).max(1e-9);
+        let shade = 0.55 + 0.45 * (facing.abs() / area).min(1.0);
+        let colour = display(centroid, shade);
+        let base = mesh.vertices.len() as u32;
+        for p in [a, b, c] {
+            mesh.colored_vertex(p, colour);
+        }
+        mesh.add_triangle(base, base + 1, base + 2);
     }
+    painter.add(Shape::mesh(mesh));
     if body.dimension < 3 {
         for p in &projected {
             painter.circle_filled(p.0, 3.0, Color32::WHITE);
@@ -228,13 +233,15 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
         let (p, _) = frame.project(c);
         painter.circle_stroke(p, 6.0, Stroke::new(2.0, colour));
     };
-    if let Some(c) = session.body.pick_colour {
+    if let Some(c) = crate::app::jobs::body::pick_colour(session) {
         marker(&c, Color32::WHITE);
     }
     if let Some(c) = session.body.point {
         marker(&c, Color32::from_rgb(255, 200, 0));
     }
-    ui.label("white ring: the pick's own reconstruction; yellow: the point clicked");
+    ui.label(
+        "white ring: the pick's own reconstruction (once converged); yellow: the point clicked",
+    );
     metamer_panel(ui, session);
 }
 
