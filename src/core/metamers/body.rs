@@ -218,8 +218,16 @@ pub fn mismatch_body(
         .fold(0.0_f64, |a, v| a.max(v.abs()));
     let size = size.max(ROUNDING * magnitude);
     let tau = options.tolerance * size.max(f64::MIN_POSITIVE);
-    // The span, proved (module doc).
+    // The span, proved (module doc). Each round that finds a point off the span raises its
+    // dimension, so three rounds settle it; more means the spread test and the proof disagree.
+    let mut rounds = 0;
     let (centre, basis) = loop {
+        rounds += 1;
+        if rounds > 4 {
+            return Err(Error::BadArgument(
+                "mismatch body: its dimension did not settle (points keep appearing off the span found)".into(),
+            ));
+        }
         let (centre, span, complement) = spread(
             &body.points.iter().map(|p| p.colour).collect::<Vec<_>>(),
             tau,
