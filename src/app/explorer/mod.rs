@@ -315,7 +315,7 @@ impl Explorer {
         crate::app::jobs::export::poll(s);
         crate::app::jobs::envelope::poll(s);
         crate::app::jobs::mismatch::poll(s);
-        crate::app::jobs::body::poll(s);
+        crate::app::jobs::body::poll(s, self.exec, &self.ctx);
         if let Some(result) = s.pin_job.as_mut().and_then(|j| j.poll()) {
             s.pin_job = None;
             match result {

@@ -64,59 +64,42 @@ pub fn ensure(session: &mut Session, exec: Exec, ctx: &egui::Context) {
     session.body.yaw = yaw;
     session.body.pitch = pitch;
     session.body.key = Some(key);
-    let setup = Arc::new(setup.clone());
-    let problem = viewing
-        .space(&setup)
-        .and_then(|seen| body_problem(&setup, &target, &seen, &[]).map(|p| (p, seen)));
-    let (problem, seen) = match problem {
-        Ok(p) => p,
-        Err(e) => {
-            session.body.error = Some(e.to_string());
-            return;
-        }
-    };
-    session.body.seen = Some(Arc::new(seen));
-    let problem = Arc::new(problem);
-    for coarse in [true, false] {
-        let problem = Arc::clone(&problem);
+    // Loading the second viewing's curves (maybe a CSV file) and the problem happen on the worker.
+    let setup = setup.clone();
+    session.body.coarse_job = Some(Job::start("mismatch body", exec, ctx, move |p| {
+        let seen = viewing.space(&setup).map_err(message)?;
+        let problem = body_problem(&setup, &target, &seen, &[]).map_err(message)?;
         let options = BodyOptions {
-            tolerance: if coarse {
-                COARSE
-            } else {
-                BodyOptions::default().tolerance
-            },
+            tolerance: COARSE,
             ..BodyOptions::default()
         };
-        let job = Job::start("mismatch body", exec, ctx, move |p| {
-            p.with_control(|c| mismatch_body(&problem, options, c).map_err(message))
-        });
-        if coarse {
-            session.body.coarse_job = Some(job);
-        } else {
-            session.body.job = Some(job);
-        }
-    }
-    poll(session);
+        let body = p.with_control(|c| mismatch_body(&problem, options, c).map_err(message))?;
+        Ok((body, Arc::new(problem), Arc::new(seen)))
+    }));
+    poll(session, exec, ctx);
 }
 
-/// Takes finished bodies (the exact one replaces the coarse) and a finished point solve.
-pub fn poll(session: &mut Session) {
+/// Takes a finished coarse body (and starts the exact one on its problem), a finished exact body
+/// (which replaces it) and a finished point solve.
+pub fn poll(session: &mut Session, exec: Exec, ctx: &egui::Context) {
     let b = &mut session.body;
     if let Some(result) = b.coarse_job.as_mut().and_then(|j| j.poll()) {
         b.coarse_job = None;
-        // A coarse body never replaces the exact one.
-        if b.shown.as_ref().is_none_or(|(_, coarse)| *coarse) {
-            match result {
-                Ok(body) => b.shown = Some((Arc::new(body), true)),
-                Err(e) => b.error = Some(e),
+        match result {
+            Ok((body, problem, seen)) => {
+                b.shown = Some((Arc::new(body), true));
+                b.seen = Some(seen);
+                b.job = Some(Job::start("mismatch body", exec, ctx, move |p| {
+                    p.with_control(|c| {
+                        mismatch_body(&problem, BodyOptions::default(), c).map_err(message)
+                    })
+                }));
             }
+            Err(e) => b.error = Some(e),
         }
     }
     if let Some(result) = b.job.as_mut().and_then(|j| j.poll()) {
         b.job = None;
-        if let Some(job) = b.coarse_job.take() {
-            job.cancel();
-        }
         match result {
             Ok(body) => {
                 b.shown = Some((Arc::new(body), false));
@@ -148,7 +131,10 @@ pub fn pick_point(session: &mut Session, point: [f64; 3], exec: Exec, ctx: &egui
     let (Ok(setup), Some(live)) = (&session.setup, &session.live) else {
         return;
     };
-    let viewing = second_viewing(session, setup);
+    // The body's own second viewing: the point is a colour in that space.
+    let Some(seen) = session.body.seen.clone() else {
+        return;
+    };
     let first = live.state.target.clone();
     let setup = setup.clone();
     if let Some(job) = session.body.metamer_job.take() {
@@ -157,8 +143,7 @@ pub fn pick_point(session: &mut Session, point: [f64; 3], exec: Exec, ctx: &egui
     session.body.point = Some(point);
     session.body.metamer = None;
     session.body.metamer_job = Some(Job::start("body metamer", exec, ctx, move |_| {
-        let seen = viewing.space(&setup).map_err(message)?;
         solve_two_viewings(&setup, &first, &seen, &Target(point.to_vec())).map_err(message)
     }));
-    poll(session);
+    poll(session, exec, ctx);
 }

@@ -297,12 +297,20 @@ impl Pinned {
 /// What a body is of: settings generation, target (bit patterns) and the second viewing's name.
 pub type BodyKey = (u64, Vec<u64>, String);
 
+/// What the coarse job hands on: its body, the problem, and the second viewing's space.
+pub type CoarseBody = (
+    crate::core::metamers::body::MismatchBody,
+    Arc<crate::core::metamers::body::BodyProblem>,
+    Arc<crate::core::spectra::space::ResponseSpace>,
+);
+
 /// The body shown or under way, its rotation, and the metamer of the point picked inside it.
 pub struct BodyState {
     /// What the latest body (shown or under way) is of.
     pub key: Option<BodyKey>,
-    /// The coarse body under way (tolerance [`crate::app::jobs::body::COARSE`]), shown first.
-    pub coarse_job: Option<Job<Result<crate::core::metamers::body::MismatchBody, String>>>,
+    /// The coarse body under way (tolerance [`crate::app::jobs::body::COARSE`]), shown first; it
+    /// loads the second viewing and builds the problem, which the exact body then reuses.
+    pub coarse_job: Option<Job<Result<CoarseBody, String>>>,
     /// The exact body under way (the default tolerance).
     pub job: Option<Job<Result<crate::core::metamers::body::MismatchBody, String>>>,
     /// The latest finished body, and whether it is the coarse one.
@@ -352,10 +360,10 @@ impl BodyState {
 
     /// Stops everything under way and forgets the body.
     pub fn clear(&mut self) {
-        for job in [self.coarse_job.take(), self.job.take()]
-            .into_iter()
-            .flatten()
-        {
+        if let Some(job) = self.coarse_job.take() {
+            job.cancel();
+        }
+        if let Some(job) = self.job.take() {
             job.cancel();
         }
         if let Some(job) = self.metamer_job.take() {

@@ -157,11 +157,11 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
         return;
     };
     if body.status != BodyStatus::Ok {
-        let why = match body.status {
-            BodyStatus::Infeasible => "infeasible: no spectrum under the constraints has the pick's colour, so the body is empty",
-            _ => "unbounded: some metamer's colour under the second viewing grows without limit; add an upper bound (box)",
-        };
-        ui.label(format!("mismatch body: {why}"));
+        // The CLI's own sentence for the same body.
+        if let Ok(setup) = &session.setup {
+            let why = crate::core::metamers::body_record::reason(&body, setup).unwrap_or_default();
+            ui.label(format!("mismatch body: {why}"));
+        }
         return;
     }
     ui.label(format!(

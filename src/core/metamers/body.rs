@@ -260,23 +260,13 @@ pub fn mismatch_body(
     let refined = match k {
         3 => body.refine_solid(size, tau, options, control)?,
         2 => body.refine_flat(&centre, &basis, tau, options, control)?,
-        _ => Some(Refined::default()),
+        _ => Some(body.shape_line(&centre, &basis)),
     };
     let Some(refined) = refined else {
         return Ok(MismatchBody::empty(BodyStatus::Unbounded, None, started));
     };
     let (vertices, faces) = (refined.vertices, refined.faces);
     let colours: Vec<[f64; 3]> = vertices.iter().map(|&i| body.points[i].colour).collect();
-    let (vertices, faces) = if k <= 1 {
-        body.shape_line(&centre, &basis)
-    } else {
-        (vertices, faces)
-    };
-    let colours = if k <= 1 {
-        vertices.iter().map(|&i| body.points[i].colour).collect()
-    } else {
-        colours
-    };
     let volume = if k == 3 {
         volume(&colours, &faces)
     } else {
@@ -576,19 +566,29 @@ impl Refinement<'_> {
         Ok(Some(out))
     }
 
-    /// A 0- or 1-D body: its point, or the two ends of its segment (no faces).
-    fn shape_line(&self, centre: &[f64; 3], basis: &[[f64; 3]]) -> (Vec<usize>, Vec<[usize; 3]>) {
-        if basis.is_empty() {
-            return (vec![0], Vec::new());
+    /// A 0- or 1-D body: its point, or the two ends of its segment (no faces, nothing to refine:
+    /// the supports along ±the line are its ends).
+    fn shape_line(&self, centre: &[f64; 3], basis: &[[f64; 3]]) -> Refined {
+        let vertices = if basis.is_empty() {
+            vec![0]
+        } else {
+            let along: Vec<f64> = self
+                .points
+                .iter()
+                .map(|p| coordinates(&p.colour, centre, basis)[0])
+                .collect();
+            let by = |a: &usize, b: &usize| along[*a].total_cmp(&along[*b]);
+            let lo = (0..along.len()).min_by(by).unwrap_or(0);
+            let hi = (0..along.len()).max_by(by).unwrap_or(0);
+            if lo == hi {
+                vec![lo]
+            } else {
+                vec![lo, hi]
+            }
+        };
+        Refined {
+            vertices,
+            ..Refined::default()
         }
-        let along: Vec<f64> = self
-            .points
-            .iter()
-            .map(|p| coordinates(&p.colour, centre, basis)[0])
-            .collect();
-        let by = |a: &usize, b: &usize| along[*a].total_cmp(&along[*b]);
-        let lo = (0..along.len()).min_by(by).unwrap_or(0);
-        let hi = (0..along.len()).max_by(by).unwrap_or(0);
-        (if lo == hi { vec![lo] } else { vec![lo, hi] }, Vec::new())
     }
 }

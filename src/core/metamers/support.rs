@@ -103,8 +103,6 @@ pub struct SupportLp {
     state: Vec<State>,
     /// Every variable's value.
     x: Vec<f64>,
-    /// Simplex steps taken, over all programmes.
-    pub pivots: usize,
 }
 
 impl SupportLp {
@@ -179,7 +177,6 @@ impl SupportLp {
             basis: (l..l + m).collect(),
             state,
             x,
-            pivots: 0,
         };
         // Phase one: maximise −Σ aᵣ.
         let phase_one: Vec<f64> = (0..l + m).map(|j| if j < l { 0.0 } else { -1.0 }).collect();
@@ -366,7 +363,6 @@ impl SupportLp {
                 return Ok(false);
             }
             degenerate = if theta <= 0.0 { degenerate + 1 } else { 0 };
-            self.pivots += 1;
             self.x[j] += direction * theta;
             for i in 0..m {
                 let b = self.basis[i];
