@@ -9,7 +9,7 @@
 #![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use metamer::core::solve::{reconstruct, Settings};
+use metamer::core::solve::{reconstruct, reconstruct_many, Settings};
 use metamer::core::spectra::builtin::reflectances;
 use std::hint::black_box;
 
@@ -34,6 +34,11 @@ fn colorchecker(c: &mut Criterion) {
                 black_box(reconstruct(black_box(t), &setup).unwrap());
             }
         })
+    });
+    // The same 24 colours as one batch, solved in lockstep (`reconstruct_many`, one thread):
+    // what an image or a batch file goes through.
+    c.bench_function("cycle_nonneg_colorchecker_24_batch", |b| {
+        b.iter(|| black_box(reconstruct_many(black_box(&targets), &setup)))
     });
     let unconstrained = Settings {
         constraints: vec!["none".into()],

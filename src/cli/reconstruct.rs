@@ -11,12 +11,15 @@ use metamer::core::methods::record::MethodRecord;
 use metamer::core::methods::{Frame, Method, Preparation};
 use metamer::core::names::Choice;
 use metamer::core::solve::SolutionRecord;
-use metamer::core::solve::{reconstruct, Settings, Setup};
+use metamer::core::solve::{reconstruct, reconstruct_many, Settings, Setup};
 use metamer::core::spectra::colour_npy::colour_array;
 use metamer::core::spectra::colour_rows::{colour_rows, numbers};
 use metamer::core::spectra::Target;
 use rayon::prelude::*;
 use std::path::PathBuf;
+
+/// Colours per parallel chunk of a batch file.
+const BATCH_CHUNK: usize = 256;
 
 pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
     if let Some(name) = &args.method {
@@ -34,9 +37,10 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
         (None, None) => return Err(Error::BadArgument("give --rgb or --rgb-file".into())),
     };
     // All rows are solved before anything is printed, so a failure leaves no partial output.
+    // (In chunks, each solved several colours at a time: `reconstruct_many`.)
     let solutions = targets
-        .par_iter()
-        .map(|t| reconstruct(t, &setup))
+        .par_chunks(BATCH_CHUNK)
+        .flat_map_iter(|chunk| reconstruct_many(chunk, &setup))
         .collect::<Result<Vec<_>, _>>()?;
     let spectra: Vec<&[f64]> = solutions.iter().map(|s| s.values.as_slice()).collect();
     // How the --rgb numbers were read, beside the settings they were solved with.

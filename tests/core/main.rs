@@ -16,6 +16,7 @@ mod given_curves;
 mod image_export;
 mod image_work;
 mod loader_mutations;
+mod lockstep;
 mod min_norm;
 mod mismatch_body;
 mod out_of_gamut;

@@ -15,7 +15,7 @@ use crate::core::image::linear::LinearImage;
 use crate::core::image::pixel::{pixel_target, PixelOutcome};
 use crate::core::solve::control::{Cancelled, Control};
 use crate::core::solve::cycle::{Finish, Status};
-use crate::core::solve::reconstruct::{reconstruct, Setup};
+use crate::core::solve::reconstruct::{reconstruct, reconstruct_many, Setup};
 use crate::core::spectra::grid::WavelengthGrid;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -158,8 +158,14 @@ pub fn solve_palette(
             let mut full = Vec::with_capacity(if full_outcomes { count } else { 0 });
             let mut status = Vec::with_capacity(if full_outcomes { 0 } else { count });
             let mut achieved = Vec::with_capacity(if by_direction { count * channels } else { 0 });
-            for (i, &colour) in colours.iter().enumerate() {
-                let outcome = match reconstruct(&pixel_target(&setup.space, colour), setup) {
+            // (The chunk's colours go to the solver together: the cycle takes them several
+            // at a time, [`crate::core::solve::lockstep`].)
+            let targets: Vec<_> = colours
+                .iter()
+                .map(|&colour| pixel_target(&setup.space, colour))
+                .collect();
+            for (i, solved) in reconstruct_many(&targets, setup).into_iter().enumerate() {
+                let outcome = match solved {
                     Ok(s) => {
                         if !reading.is_empty() {
                             reading.read(&s.values, &mut vals[i * k..(i + 1) * k]);

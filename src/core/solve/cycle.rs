@@ -179,8 +179,30 @@ impl<S: Borrow<System>> Run<S> {
 
     /// Performs one correction step; false (and nothing done) once the run has ended.
     pub fn advance(&mut self) -> bool {
-        if self.status.is_some() {
+        let Some((c, k)) = self.next_correction() else {
             return false;
+        };
+        // S := Constrain(S + k·Base_c), and the residual after it ([`crate::core::solve::step`]).
+        let sys: &System = self.system.borrow();
+        let carried = step(
+            sys,
+            self.kernel,
+            self.recompute,
+            c,
+            k,
+            &mut self.values,
+            &self.target.0,
+            &mut self.residual,
+        );
+        self.after_step(c, k, carried);
+        true
+    }
+
+    /// The next step's channel c and k = ω·diff_c / ∫Base_c·c dλ (ω = 1 in the paper), or
+    /// `None` once the run has ended.
+    pub(crate) fn next_correction(&self) -> Option<(usize, f64)> {
+        if self.status.is_some() {
+            return None;
         }
         let sys: &System = self.system.borrow();
         let n = sys.channels();
@@ -195,20 +217,23 @@ impl<S: Borrow<System>> Run<S> {
                 })
                 .unwrap_or(0),
         };
-        // k = diff / ∫Base_c·c dλ (times ω, 1 in the paper); S := Constrain(S + k·Base_c), and
-        // the residual after it ([`crate::core::solve::step`]).
-        let k = self.settings.relaxation * self.residual[c] / sys.denominators[c];
-        let target = &self.target.0;
-        let carried = step(
-            sys,
-            self.kernel,
-            self.recompute,
+        Some((
             c,
-            k,
-            &mut self.values,
-            target,
-            &mut self.residual,
-        );
+            self.settings.relaxation * self.residual[c] / sys.denominators[c],
+        ))
+    }
+
+    /// What a step works on: S, the target t and the residual r (which the step updates).
+    pub(crate) fn step_state(&mut self) -> (&mut [f64], &[f64], &mut [f64]) {
+        (&mut self.values, &self.target.0, &mut self.residual)
+    }
+
+    /// The bookkeeping after the step (c, k) has updated S and r: the norm, the residual
+    /// recomputed where a decision rests on it (`carried`: the step carried it), the counts
+    /// and the stop rules.
+    pub(crate) fn after_step(&mut self, c: usize, k: f64, carried: bool) {
+        let sys: &System = self.system.borrow();
+        let n = sys.channels();
         self.norm = norm(&self.residual);
         // A residual carried from step to step is recomputed from S wherever a decision rests
         // on it: the end of a sweep (the stall rule), a claim of convergence or divergence, a
@@ -222,13 +247,12 @@ impl<S: Borrow<System>> Run<S> {
         let decides =
             !(self.norm > self.threshold && self.norm <= DIVERGENCE_LIMIT * self.initial_norm);
         if carried && (sweep_ends || decides) {
-            recompute_residual(sys, &self.values, target, &mut self.residual);
+            recompute_residual(sys, &self.values, &self.target.0, &mut self.residual);
             self.norm = norm(&self.residual);
         }
         self.steps += 1;
         self.last = Some((c, k));
         self.status = self.stop_reason();
-        true
     }
 
     /// Why the run should stop after the current step, if it should.
@@ -363,7 +387,7 @@ impl<S: Borrow<System>> Run<S> {
     /// [`Run::conclusion`] for `values`, the run's current spectrum.
     fn end(&self, values: Vec<f64>) -> Conclusion {
         let sys: &System = self.system.borrow();
-        let colour_of = |v: &[f64]| Achieved(sys.response.response(v));
+        let colour_of = |v: &[f64]| Achieved(sys.colour(v));
         let achieved = colour_of(&values);
         let residual = self.target.distance(&achieved);
         let mut status = self

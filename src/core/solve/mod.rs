@@ -6,6 +6,7 @@
 //! | [`settings`] | what a run is held to: tolerance, channel order, stopping rules, the fallback |
 //! | [`outcome`] | how a solve ended: status, where the spectrum came from, the solution |
 //! | [`cycle`] | the paper's iterative method as a step-by-step iterator |
+//! | [`lockstep`] | many colours under one system, their steps taken together |
 //! | `step` | one step's arithmetic: the update, the clamp and the residual that follows them |
 //! | [`stall`] | the cycle's stall rule, a pure function of the residuals at the sweeps' ends |
 //! | [`bvls`] | bounded-variable least squares: the nearest colour a constraint can reach |
@@ -21,6 +22,7 @@ pub mod constraint;
 pub mod control;
 pub mod cycle;
 pub mod dual_newton;
+pub mod lockstep;
 pub mod outcome;
 pub mod reconstruct;
 pub mod record;
@@ -34,6 +36,6 @@ pub mod system;
 pub use constraint::Chain;
 pub use control::{Cancelled, Control};
 pub use cycle::{ChannelOrder, Conclusion, Finish, Solution, SolverSettings, Status, Tolerance};
-pub use reconstruct::{reconstruct, GivenCurves, Settings, Setup, SolverKind};
+pub use reconstruct::{reconstruct, reconstruct_many, GivenCurves, Settings, Setup, SolverKind};
 pub use record::SolutionRecord;
 pub use system::{Reachability, System};

@@ -223,6 +223,15 @@ pub fn reconstruct(target: &Target, setup: &Setup) -> Result<Solution> {
     }
 }
 
+/// [`reconstruct`] for each of `targets`, in order, with the same results; the paper's cycle
+/// solves them several at a time ([`crate::core::solve::lockstep`]).
+pub fn reconstruct_many(targets: &[Target], setup: &Setup) -> Vec<Result<Solution>> {
+    match setup.kind {
+        SolverKind::Cycle | SolverKind::CycleSor => setup.system.solve_many(targets, &setup.solver),
+        SolverKind::Newton => targets.iter().map(|t| reconstruct(t, setup)).collect(),
+    }
+}
+
 /// The exact path: dual Newton for the minimum-norm spectrum; where it does not finish, bounded
 /// least squares, which either reaches the target exactly (a sparser spectrum) or shows it is
 /// unreachable and gives the nearest reachable colour.

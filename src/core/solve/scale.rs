@@ -20,12 +20,21 @@ use crate::core::spectra::space::{Achieved, Target};
 /// Targets whose largest |component| is within 2^±this are solved as they are.
 pub const NORMAL_EXPONENT: i32 = 100;
 
+/// 2^−NORMAL_EXPONENT and 2^(NORMAL_EXPONENT + 1): the range of max |tᵢ| solved as it is.
+const NORMAL_LOW: f64 = 1.0 / (1u128 << NORMAL_EXPONENT) as f64;
+const NORMAL_HIGH: f64 = (1u128 << (NORMAL_EXPONENT + 1)) as f64;
+
 /// The power of two s that brings `target` into the normal range, or `None` when it is in range
 /// already (or black, or not finite: those are the callers' errors to report).
 pub fn scale_of(target: &Target) -> Option<f64> {
     let m = max_abs(&target.0);
     // (`max` skips a NaN, so the components are checked one by one.)
     if m == 0.0 || target.0.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    // The common case without a logarithm: ⌊log₂ m⌋ ∈ [−100, 100] ⇔ 2⁻¹⁰⁰ ≤ m < 2¹⁰¹ (both
+    // bounds powers of two, so exact).
+    if (NORMAL_LOW..NORMAL_HIGH).contains(&m) {
         return None;
     }
     let e = m.log2().floor() as i32;

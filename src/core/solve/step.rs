@@ -103,14 +103,14 @@ pub(crate) fn step(
         };
         // (A system has at least one channel; more than four take the general path below.)
         if let Some((lo, hi)) = bounds.filter(|_| n <= MAX_FUSED_CHANNELS) {
-            let (rows, step) = (&system.response_flat, system.grid().step_nm());
-            let (s, r) = (&mut *values, &mut *residual);
-            match n {
-                1 => fused_clamp::<1>(s, basis, rows, k, lo, hi, step, target, r),
-                2 => fused_clamp::<2>(s, basis, rows, k, lo, hi, step, target, r),
-                3 => fused_clamp::<3>(s, basis, rows, k, lo, hi, step, target, r),
-                _ => fused_clamp::<4>(s, basis, rows, k, lo, hi, step, target, r),
-            }
+            let lane = Lane {
+                values,
+                basis,
+                k,
+                target,
+                residual,
+            };
+            fused([lane], system, lo, hi);
             return false;
         }
     }
@@ -149,71 +149,191 @@ fn add_scaled(values: &mut [f64], basis: &[f64], k: f64) {
     }
 }
 
-/// S := clamp(S + k·B, lo, hi) and r := t − A·S′ in one pass over S, for N channels.
+/// The lanes of [`fused_clamp`]'s sums, and the samples of one block of
+/// [`System::packed`](System): one AVX2 register.
+const LANES: usize = 4;
+
+/// [`System::packed`](System): the response rows interleaved in blocks of [`LANES`] samples, so
+/// that a step reads them as one stream, front to back, with no index to check:
 ///
-/// Per block of [`LANES`] samples: the updated samples, then each channel's lane sums
-/// `acc[j][lane] += c_j(λ)·S′(λ)`; the tail of the grid goes into lane 0. Then
-/// r_j = t_j − Δλ·(the lanes summed pairwise). Eight lanes, not four: with four, each channel's
-/// sum waits on its previous multiply-add every block, and three channels do not fill the time.
-/// The clamp is written as two selections, `v > lo ? v : lo` then `v < hi ? v : hi`, which are
-/// one instruction per four lanes each; a NaN goes to `lo`, as `max(0, ·)` sends it under S ≥ 0,
-/// and for every other value it is `v.clamp(lo, hi)`.
-#[multiversion(targets("x86_64+avx2+fma"))]
-#[allow(clippy::too_many_arguments)]
-fn fused_clamp<const N: usize>(
-    values: &mut [f64],
-    basis: &[f64],
-    rows: &[f64],
-    k: f64,
-    lo: f64,
-    hi: f64,
-    step_nm: f64,
-    target: &[f64],
-    residual: &mut [f64],
-) {
-    let l = values.len();
-    assert!(basis.len() == l && rows.len() == N * l && residual.len() == N);
-    let rows: [&[f64]; N] = std::array::from_fn(|j| &rows[j * l..(j + 1) * l]);
-    let clamp = |v: f64| {
-        let v = if v > lo { v } else { lo };
-        if v < hi {
-            v
-        } else {
-            hi
+/// ```text
+///     [ r₀[0..4] r₁[0..4] … r_{N−1}[0..4] | r₀[4..8] r₁[4..8] … | … ]
+/// ```
+///
+/// The samples past the last whole block (L mod 4 of them) are read from the flat rows instead.
+/// Empty when there are more channels than the fused step takes.
+pub(crate) fn pack(rows: &[Vec<f64>]) -> Vec<f64> {
+    let n = rows.len();
+    if n > MAX_FUSED_CHANNELS {
+        return Vec::new();
+    }
+    let l = rows.first().map_or(0, Vec::len);
+    let mut packed = Vec::with_capacity(n * l);
+    for at in (0..l - l % LANES).step_by(LANES) {
+        for row in rows {
+            packed.extend_from_slice(&row[at..at + LANES]);
         }
+    }
+    packed
+}
+
+/// One colour's part of a fused step: S, its channel's Base_c, k, t and r (which the step sets).
+pub(crate) struct Lane<'a> {
+    /// S, updated in place.
+    pub(crate) values: &'a mut [f64],
+    /// Base_c of the channel this colour's step corrects.
+    pub(crate) basis: &'a [f64],
+    /// The step's k.
+    pub(crate) k: f64,
+    /// The target t.
+    pub(crate) target: &'a [f64],
+    /// r = t − A·S′, written by the step.
+    pub(crate) residual: &'a mut [f64],
+}
+
+/// S := clamp(S + k·Base_c, lo, hi) and r := t − A·S′ for one colour or two ([`fused_clamp`]),
+/// under one system of at most [`MAX_FUSED_CHANNELS`] channels.
+pub(crate) fn fused<const M: usize>(lanes: [Lane; M], system: &System, lo: f64, hi: f64) {
+    let rows = Rows {
+        blocked: &system.packed,
+        flat: &system.response_flat,
+        step_nm: system.grid().step_nm(),
     };
-    let mut acc = [[0.0f64; LANES]; N];
-    let body = l - l % LANES;
-    let blocks = values[..body]
-        .chunks_exact_mut(LANES)
-        .zip(basis[..body].chunks_exact(LANES));
-    for (block, (s, b)) in blocks.enumerate() {
-        for lane in 0..LANES {
-            s[lane] = clamp(mul_add!(k, b[lane], s[lane]));
-        }
-        let at = block * LANES;
-        for (acc, row) in acc.iter_mut().zip(&rows) {
-            let row = &row[at..at + LANES];
-            for lane in 0..LANES {
-                acc[lane] = mul_add!(s[lane], row[lane], acc[lane]);
-            }
-        }
-    }
-    for i in body..l {
-        let s = clamp(mul_add!(k, basis[i], values[i]));
-        values[i] = s;
-        for (acc, row) in acc.iter_mut().zip(&rows) {
-            acc[0] = mul_add!(s, row[i], acc[0]);
-        }
-    }
-    for ((r, t), a) in residual.iter_mut().zip(target).zip(&acc) {
-        let sum = ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
-        *r = t - sum * step_nm;
+    match system.channels() {
+        1 => fused_clamp::<1, M>(lanes, &rows, lo, hi),
+        2 => fused_clamp::<2, M>(lanes, &rows, lo, hi),
+        3 => fused_clamp::<3, M>(lanes, &rows, lo, hi),
+        _ => fused_clamp::<4, M>(lanes, &rows, lo, hi),
     }
 }
 
-/// The lanes of [`fused_clamp`]'s sums: two AVX2 registers per channel.
-const LANES: usize = 8;
+/// The response as [`fused_clamp`] reads it.
+struct Rows<'a> {
+    /// [`pack`]'s blocks.
+    blocked: &'a [f64],
+    /// Row-major N×L (for the tail).
+    flat: &'a [f64],
+    /// Δλ.
+    step_nm: f64,
+}
+
+/// One block of [`LANES`] samples of one colour: s := clamp(s + k·b, lo, hi), then
+/// acc[j] += s·r[j] for each channel j, lane by lane.
+///
+/// The clamp is written as two selections, `v > lo ? v : lo` then `v < hi ? v : hi`, which are
+/// one instruction per four lanes each; a NaN goes to `lo`, as `max(0, ·)` sends it under S ≥ 0,
+/// and for every other value it is `v.clamp(lo, hi)`.
+///
+/// `FMA`: the caller's clone has fused multiply-add (each a·b + c rounded once).
+#[inline(always)]
+fn block<const N: usize, const FMA: bool>(
+    k: f64,
+    (lo, hi): (f64, f64),
+    s: &mut [f64],
+    b: &[f64],
+    r: &[[f64; LANES]; N],
+    acc: &mut [[f64; LANES]; N],
+) {
+    let fma = |a: f64, b: f64, c: f64| if FMA { a.mul_add(b, c) } else { a * b + c };
+    let mut v = [0.0f64; LANES];
+    for i in 0..LANES {
+        let x = fma(k, b[i], s[i]);
+        let x = if x > lo { x } else { lo };
+        v[i] = if x < hi { x } else { hi };
+    }
+    s.copy_from_slice(&v);
+    for (acc, row) in acc.iter_mut().zip(r) {
+        for i in 0..LANES {
+            acc[i] = fma(v[i], row[i], acc[i]);
+        }
+    }
+}
+
+/// S := clamp(S + k·B, lo, hi) and r := t − A·S′ in one pass over S, for M = 1 or 2 colours at
+/// once (each with its own channel, k and S) under one system of N channels.
+///
+/// Per block of [`LANES`] samples the response rows are loaded once and serve both colours;
+/// each colour's samples are updated and its channels' lane sums `acc[j][lane] += c_j(λ)·S′(λ)`
+/// formed ([`block`]); the tail of the grid goes into lane 0. Then
+/// r_j = t_j − Δλ·(the lanes' [`halving_sum`]). A colour does exactly the same arithmetic, in
+/// the same order, alone or beside another: its spectrum does not depend on its neighbour, to
+/// the last bit.
+///
+/// Why two: one colour's step waits on its channels' running sums (one multiply-add per block
+/// each, each waiting on the last), and reads five registers' worth of data per block for four
+/// multiply-adds. A second colour's sums are independent of the first's, so they fill the wait,
+/// and it shares the rows' reads.
+#[multiversion(targets("x86_64+avx2+fma"))]
+fn fused_clamp<const N: usize, const M: usize>(lanes: [Lane; M], rows: &Rows, lo: f64, hi: f64) {
+    let l = rows.flat.len() / N;
+    let body = l - l % LANES;
+    assert!(rows.blocked.len() == N * body && rows.flat.len() == N * l);
+    for lane in &lanes {
+        assert!(lane.values.len() == l && lane.basis.len() == l && lane.residual.len() == N);
+    }
+    const FMA: bool = multiversion::target::selected_target!().supports_feature_str("fma");
+    let bounds = (lo, hi);
+    let blocks = rows
+        .blocked
+        .chunks_exact(N * LANES)
+        .map(|r| -> [[f64; LANES]; N] {
+            std::array::from_fn(|j| std::array::from_fn(|i| r[j * LANES + i]))
+        });
+    let mut lanes = lanes;
+    let mut accs = [[[0.0f64; LANES]; N]; M];
+    match lanes.as_mut_slice() {
+        [one] => {
+            let mut acc = [[0.0f64; LANES]; N];
+            let s = one.values[..body].chunks_exact_mut(LANES);
+            let b = one.basis[..body].chunks_exact(LANES);
+            for ((s, b), r) in s.zip(b).zip(blocks) {
+                block::<N, FMA>(one.k, bounds, s, b, &r, &mut acc);
+            }
+            accs[0] = acc;
+        }
+        [one, two] => {
+            let (mut acc1, mut acc2) = ([[0.0f64; LANES]; N], [[0.0f64; LANES]; N]);
+            let s1 = one.values[..body].chunks_exact_mut(LANES);
+            let b1 = one.basis[..body].chunks_exact(LANES);
+            let s2 = two.values[..body].chunks_exact_mut(LANES);
+            let b2 = two.basis[..body].chunks_exact(LANES);
+            for ((((s1, b1), s2), b2), r) in s1.zip(b1).zip(s2).zip(b2).zip(blocks) {
+                block::<N, FMA>(one.k, bounds, s1, b1, &r, &mut acc1);
+                block::<N, FMA>(two.k, bounds, s2, b2, &r, &mut acc2);
+            }
+            accs[0] = acc1;
+            accs[1] = acc2;
+        }
+        _ => unreachable!("one colour or two"),
+    }
+    for (lane, acc) in lanes.iter_mut().zip(accs.iter_mut()) {
+        for i in body..l {
+            let x = mul_add!(lane.k, lane.basis[i], lane.values[i]);
+            let x = if x > lo { x } else { lo };
+            let s = if x < hi { x } else { hi };
+            lane.values[i] = s;
+            for (j, acc) in acc.iter_mut().enumerate() {
+                acc[0] = mul_add!(s, rows.flat[j * l + i], acc[0]);
+            }
+        }
+        for ((r, t), a) in lane.residual.iter_mut().zip(lane.target).zip(acc.iter()) {
+            *r = t - halving_sum(*a) * rows.step_nm;
+        }
+    }
+}
+
+/// The sum of the lanes by halving: lane i + lane i + W/2 for W = LANES, LANES/2, …, 2.
+#[inline(always)]
+fn halving_sum(mut a: [f64; LANES]) -> f64 {
+    let mut width = LANES;
+    while width > 1 {
+        width /= 2;
+        for i in 0..width {
+            a[i] += a[i + width];
+        }
+    }
+    a[0]
+}
 
 /// r := t − A·S, from S (all channels in one pass over S when there are few: the same sums as
 /// one `integrate` per channel).

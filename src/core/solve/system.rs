@@ -8,7 +8,7 @@ use crate::core::error::{Error, Result};
 use crate::core::solve::bvls::{bvls, distance_lower_bound};
 use crate::core::solve::constraint::Chain;
 use crate::core::spectra::curve_set::Curves;
-use crate::core::spectra::grid::WavelengthGrid;
+use crate::core::spectra::grid::{integrate_rows, WavelengthGrid, MAX_FUSED_CHANNELS};
 use crate::core::spectra::space::Target;
 use nalgebra::DMatrix;
 
@@ -37,6 +37,9 @@ pub struct System {
     /// A·Base_c, channel by channel: `coupling[c·N + j]` = ∫ c_j(λ)·Base_c(λ) dλ, the change of
     /// the achieved colour per unit k of an unconstrained step ([`crate::core::solve::step`]).
     pub(crate) coupling: Vec<f64>,
+    /// The response rows interleaved block by block, for the fused step under a clamp
+    /// ([`crate::core::solve::step::pack`]); empty for more channels than it takes.
+    pub(crate) packed: Vec<f64>,
 }
 
 impl System {
@@ -112,7 +115,20 @@ impl System {
             basis_flat: basis.values.concat(),
             denominators,
             coupling: coupling_by_basis,
+            packed: crate::core::solve::step::pack(&response.values),
         })
+    }
+
+    /// The colour of a spectrum, ∫ S·c_j dλ for each channel: [`Curves::response`], bit for bit,
+    /// in one pass over S when there are few channels ([`integrate_rows`]).
+    pub fn colour(&self, values: &[f64]) -> Vec<f64> {
+        let n = self.channels();
+        if n > MAX_FUSED_CHANNELS {
+            return self.response.response(values);
+        }
+        let mut out = vec![0.0; n];
+        integrate_rows(values, &self.response_flat, self.grid().step_nm(), &mut out);
+        out
     }
 
     /// The response as the matrix A of A·S = colour: `A[c][i]` = c(λᵢ)·Δλ.

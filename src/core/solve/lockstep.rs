@@ -1,0 +1,116 @@
+//! Many colours under one system, solved in lockstep: the same runs as one colour at a time,
+//! with their steps taken together.
+//!
+//! A step of the cycle under S ≥ 0 or a box ([`crate::core::solve::step::fused`]) reads the
+//! response rows once per block of samples; M colours stepping together share those reads and
+//! interleave M independent running sums, where one colour alone waits on its own. So a batch
+//! keeps up to [`SLOTS`] runs going, each with its own target, channel, k, spectrum and stop rules
+//! (the very [`Run`] that [`System::solve`] uses), takes one step of all of them per pass, and
+//! puts the next colour into a slot as soon as its run ends.
+//!
+//! A colour's arithmetic does not depend on its neighbours: its spectrum, steps, status and
+//! residual are those that [`System::solve`] gives it alone, to the last bit (only `elapsed`
+//! differs, and is the colour's own time from start to end, overlapping its neighbours').
+//! Systems the fused step does not take (another constraint, more than four channels), targets
+//! of extreme magnitude (which are scaled first) and invalid targets are solved one by one.
+
+use crate::core::error::Result;
+use crate::core::solve::cycle::{Run, Solution, SolverSettings};
+use crate::core::solve::scale::scale_of;
+use crate::core::solve::step::{fused, Kernel, Lane};
+use crate::core::solve::system::System;
+use crate::core::spectra::grid::MAX_FUSED_CHANNELS;
+use crate::core::spectra::space::Target;
+
+/// How many colours step together. Four: with three channels, four colours' sums are twelve
+/// AVX2 registers, and the rows and constants fit beside them in the sixteen.
+pub const SLOTS: usize = 2;
+
+impl System {
+    /// [`System::solve`] for each target, in order; the colours the fused step takes are solved
+    /// [`SLOTS`] at a time (module doc), with the same results.
+    pub fn solve_many(
+        &self,
+        targets: &[Target],
+        settings: &SolverSettings,
+    ) -> Vec<Result<Solution>> {
+        let bounds = match Kernel::of(self) {
+            Kernel::NonNegative => Some((0.0, f64::INFINITY)),
+            Kernel::Box(lo, hi) => Some((lo, hi)),
+            Kernel::Free | Kernel::Chain => None,
+        };
+        let Some((lo, hi)) = bounds.filter(|_| self.channels() <= MAX_FUSED_CHANNELS) else {
+            return targets.iter().map(|t| self.solve(t, settings)).collect();
+        };
+        let mut out: Vec<Option<Result<Solution>>> = (0..targets.len()).map(|_| None).collect();
+        let mut slots: Vec<(usize, Run<&System>)> = Vec::with_capacity(SLOTS);
+        let mut next = 0;
+        loop {
+            // Fill the free slots; a colour that needs no step, or is solved another way, is
+            // answered at once.
+            while slots.len() < SLOTS && next < targets.len() {
+                let (i, target) = (next, &targets[next]);
+                next += 1;
+                if target.validate().is_err() || scale_of(target).is_some() {
+                    out[i] = Some(self.solve(target, settings));
+                    continue;
+                }
+                match self.run(target, settings) {
+                    Ok(run) if run.status().is_none() => slots.push((i, run)),
+                    Ok(run) => out[i] = Some(Ok(run.finish())),
+                    Err(e) => out[i] = Some(Err(e)),
+                }
+            }
+            match slots.len() {
+                0 => break,
+                1 => lockstep::<1>(&mut slots, self, lo, hi),
+                _ => lockstep::<SLOTS>(&mut slots, self, lo, hi),
+            }
+            // Runs that ended leave their slots.
+            let mut s = 0;
+            while s < slots.len() {
+                if slots[s].1.status().is_some() {
+                    let (i, run) = slots.swap_remove(s);
+                    out[i] = Some(Ok(run.finish()));
+                } else {
+                    s += 1;
+                }
+            }
+        }
+        out.into_iter()
+            .map(|o| o.expect("every target is answered"))
+            .collect()
+    }
+}
+
+/// One step of each of the M runs in `slots` (all going on), together.
+fn lockstep<const M: usize>(
+    slots: &mut [(usize, Run<&System>)],
+    system: &System,
+    lo: f64,
+    hi: f64,
+) {
+    let l = system.samples();
+    let corrections: [(usize, f64); M] = std::array::from_fn(|m| {
+        slots[m]
+            .1
+            .next_correction()
+            .expect("a run in a slot is going on")
+    });
+    let mut runs = slots.iter_mut().zip(corrections);
+    let lanes: [Lane; M] = std::array::from_fn(|_| {
+        let ((_, run), (c, k)) = runs.next().expect("M slots");
+        let (values, target, residual) = run.step_state();
+        Lane {
+            values,
+            basis: &system.basis_flat[c * l..(c + 1) * l],
+            k,
+            target,
+            residual,
+        }
+    });
+    fused(lanes, system, lo, hi);
+    for ((_, run), (c, k)) in slots.iter_mut().zip(corrections) {
+        run.after_step(c, k, false);
+    }
+}
