@@ -11,7 +11,7 @@ use metamer::core::methods::record::MethodRecord;
 use metamer::core::methods::{Frame, Method, Preparation};
 use metamer::core::names::Choice;
 use metamer::core::solve::SolutionRecord;
-use metamer::core::solve::{reconstruct, reconstruct_many, Settings, Setup};
+use metamer::core::solve::{reconstruct_many, Settings, Setup};
 use metamer::core::spectra::colour_npy::colour_array;
 use metamer::core::spectra::colour_rows::{colour_rows, numbers};
 use metamer::core::spectra::Target;

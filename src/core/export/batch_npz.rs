@@ -15,6 +15,7 @@ use crate::core::solve::record::SolutionRecord;
 use crate::core::solve::record::{de2000, relative_residual, setup_notes, solution_notes};
 use crate::core::solve::{Reachability, Setup, Solution};
 use npyz::{DType, WriteOptions, WriterBuilder};
+use rayon::prelude::*;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
@@ -281,7 +282,8 @@ pub fn solution_arrays(
             ArrayData::F64(column(&relative_residual)),
         ),
     ]);
-    let de: Option<Vec<f64>> = solutions.iter().map(|s| de2000(s, setup)).collect();
+    // (ΔE2000 and the notes are the per-row work of this table: in parallel.)
+    let de: Option<Vec<f64>> = solutions.par_iter().map(|s| de2000(s, setup)).collect();
     if let Some(de) = de {
         arrays.push(NamedArray::new("de2000", &[n], ArrayData::F64(de)));
     }
@@ -298,7 +300,7 @@ pub fn solution_arrays(
     // The settings' notes are the same for every row; each row adds its own.
     let setup_notes = setup_notes(setup);
     let notes = solutions
-        .iter()
+        .par_iter()
         .map(|s| {
             let mut all = setup_notes.clone();
             all.extend(solution_notes(s));

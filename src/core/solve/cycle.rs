@@ -103,8 +103,36 @@ impl Run<Arc<System>> {
 
 impl<S: Borrow<System>> Run<S> {
     fn start(system: S, target: &Target, settings: &SolverSettings) -> Result<Self> {
-        target.validate()?;
         settings.validate()?;
+        let kernel = Kernel::of(system.borrow());
+        let mut run = Run {
+            system,
+            target: Target(Vec::new()),
+            settings: *settings,
+            threshold: 0.0,
+            values: Vec::new(),
+            residual: Vec::new(),
+            norm: 0.0,
+            steps: 0,
+            in_sweep: 0,
+            last: None,
+            sweeps: SweepHistory::new(0.0),
+            initial_norm: 0.0,
+            previous_sweep: Vec::new(),
+            status: None,
+            started: Instant::now(),
+            kernel,
+            recompute: false,
+        };
+        run.restart(target, run.started)?;
+        Ok(run)
+    }
+
+    /// Starts this run afresh toward `target`, its clock started at `started`, keeping the room
+    /// its buffers have (a batch moves from colour to colour this way, [`super::lockstep`]).
+    /// Errors as [`System::run`]; the run is then unchanged.
+    pub(crate) fn restart(&mut self, target: &Target, started: Instant) -> Result<()> {
+        target.validate()?;
         if scale_of(target).is_some() {
             // (Its squares would overflow or underflow; `System::solve` scales it first.)
             return Err(Error::BadArgument(format!(
@@ -113,8 +141,8 @@ impl<S: Borrow<System>> Run<S> {
                 max_abs(&target.0)
             )));
         }
-        let channels = system.borrow().channels();
-        let samples = system.borrow().samples();
+        let sys: &System = self.system.borrow();
+        let channels = sys.channels();
         if target.0.len() != channels {
             return Err(Error::Mismatch {
                 what: "target components (one per response channel)".into(),
@@ -122,51 +150,43 @@ impl<S: Borrow<System>> Run<S> {
                 found: target.0.len(),
             });
         }
-        let threshold = settings.tolerance.threshold(target.norm());
-        let kernel = Kernel::of(system.borrow());
-        let mut run = Run {
-            system,
-            target: target.clone(),
-            settings: *settings,
-            threshold,
-            values: vec![0.0; samples],
-            residual: target.0.clone(),
-            norm: target.norm(),
-            steps: 0,
-            in_sweep: 0,
-            last: None,
-            sweeps: SweepHistory::new(target.norm()),
-            initial_norm: target.norm(),
-            previous_sweep: Vec::new(),
-            status: None,
-            started: Instant::now(),
-            kernel,
-            recompute: false,
-        };
+        let norm_t = target.norm();
+        self.threshold = self.settings.tolerance.threshold(norm_t);
+        self.target.0.clone_from(&target.0);
+        self.values.clear();
+        self.values.resize(sys.samples(), 0.0);
+        self.residual.clone_from(&target.0);
+        self.norm = norm_t;
+        self.steps = 0;
+        self.in_sweep = 0;
+        self.last = None;
+        self.previous_sweep.clear();
+        self.status = None;
+        self.started = started;
         // S₀ = 0 passes through the constraint too (a box with LO > 0 does not contain 0), so
         // that even a run that is converged at the start returns an allowed spectrum.
-        let sys: &System = run.system.borrow();
         if !sys.constraint.is_empty() {
             // (S ≥ 0 and boxes around 0 leave S₀ = 0, whose colour is 0: the residual stays t,
             // and the constraint need not even be applied.)
-            if !kernel.keeps_zero() {
-                sys.constraint.apply(&mut run.values, sys.grid());
-                if run.values.iter().any(|&v| v != 0.0) {
-                    let achieved = sys.response.response(&run.values);
-                    for (r, (t, a)) in run.residual.iter_mut().zip(target.0.iter().zip(&achieved)) {
+            if !self.kernel.keeps_zero() {
+                sys.constraint.apply(&mut self.values, sys.grid());
+                if self.values.iter().any(|&v| v != 0.0) {
+                    let achieved = sys.response.response(&self.values);
+                    for (r, (t, a)) in self.residual.iter_mut().zip(target.0.iter().zip(&achieved))
+                    {
                         *r = t - a;
                     }
                 }
+                self.norm = norm(&self.residual);
             }
-            run.norm = norm(&run.residual);
-            run.sweeps = SweepHistory::new(run.norm);
-            run.initial_norm = run.norm;
-            run.previous_sweep = run.values.clone();
+            self.previous_sweep.extend_from_slice(&self.values);
         }
-        if run.norm <= threshold {
-            run.status = Some(Status::Converged);
+        self.sweeps.reset(self.norm);
+        self.initial_norm = self.norm;
+        if self.norm <= self.threshold {
+            self.status = Some(Status::Converged);
         }
-        Ok(run)
+        Ok(())
     }
 
     /// The same run with the residual recomputed from S after every step, as the paper writes
@@ -350,22 +370,30 @@ impl<S: Borrow<System>> Run<S> {
 
     /// Runs to the end and returns the solution, its colour and residual recomputed from the spectrum.
     pub fn finish(mut self) -> Solution {
+        self.take_solution().0
+    }
+
+    /// Runs to the end and returns the solution (as [`Run::finish`]) and the moment it was done
+    /// (its `elapsed` ends there; a batch starts the next colour's clock there too), leaving the
+    /// run to be [restarted](Run::restart): its spectrum and target move into the solution.
+    pub(crate) fn take_solution(&mut self) -> (Solution, Instant) {
         while self.advance() {}
-        // (The run's spectrum moves into the solution instead of being copied.)
         let values = std::mem::take(&mut self.values);
         let end = self.end(values);
-        Solution {
+        let done = Instant::now();
+        let solution = Solution {
             values: end.values,
-            target: self.target,
+            target: std::mem::replace(&mut self.target, Target(Vec::new())),
             achieved: end.achieved,
             residual: end.residual,
             threshold: self.threshold,
             steps: self.steps,
             status: end.status,
-            elapsed: self.started.elapsed(),
+            elapsed: done.duration_since(self.started),
             reachability: end.reachability,
             finish: end.finish,
-        }
+        };
+        (solution, done)
     }
 
     /// How the run ends, from where it is now (the explorer's live view asks this once its run

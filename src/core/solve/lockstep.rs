@@ -21,9 +21,10 @@ use crate::core::solve::step::{fused, Kernel, Lane};
 use crate::core::solve::system::System;
 use crate::core::spectra::grid::MAX_FUSED_CHANNELS;
 use crate::core::spectra::space::Target;
+use std::time::Instant;
 
-/// How many colours step together. Four: with three channels, four colours' sums are twelve
-/// AVX2 registers, and the rows and constants fit beside them in the sixteen.
+/// How many colours step together. Two: their sums, rows and constants fit the sixteen AVX2
+/// registers with three channels (four colours were measured slower: their sums spill).
 pub const SLOTS: usize = 2;
 
 impl System {
@@ -43,37 +44,50 @@ impl System {
             return targets.iter().map(|t| self.solve(t, settings)).collect();
         };
         let mut out: Vec<Option<Result<Solution>>> = (0..targets.len()).map(|_| None).collect();
-        let mut slots: Vec<(usize, Run<&System>)> = Vec::with_capacity(SLOTS);
+        // The slots' runs are made once and restarted in place for each colour (no run is
+        // moved or rebuilt); `owner[s]` is the colour slot s is solving, if any.
+        let mut runs: Vec<Run<&System>> = Vec::with_capacity(SLOTS);
+        let mut owner: [Option<usize>; SLOTS] = [None; SLOTS];
+        // When the last colour ended: the next one's clock starts there (one clock read serves both).
+        let mut clock = Instant::now();
         let mut next = 0;
         loop {
             // Fill the free slots; a colour that needs no step, or is solved another way, is
             // answered at once.
-            while slots.len() < SLOTS && next < targets.len() {
-                let (i, target) = (next, &targets[next]);
-                next += 1;
-                if target.validate().is_err() || scale_of(target).is_some() {
-                    out[i] = Some(self.solve(target, settings));
-                    continue;
-                }
-                match self.run(target, settings) {
-                    Ok(run) if run.status().is_none() => slots.push((i, run)),
-                    Ok(run) => out[i] = Some(Ok(run.finish())),
-                    Err(e) => out[i] = Some(Err(e)),
+            for (s, slot) in owner.iter_mut().enumerate() {
+                while slot.is_none() && next < targets.len() {
+                    let (i, target) = (next, &targets[next]);
+                    next += 1;
+                    if target.validate().is_err() || scale_of(target).is_some() {
+                        out[i] = Some(self.solve(target, settings));
+                        continue;
+                    }
+                    let started = if s < runs.len() {
+                        runs[s].restart(target, clock)
+                    } else {
+                        self.run(target, settings).map(|run| runs.push(run))
+                    };
+                    match started {
+                        Err(e) => out[i] = Some(Err(e)),
+                        Ok(()) if runs[s].status().is_some() => {
+                            let (solution, done) = runs[s].take_solution();
+                            (out[i], clock) = (Some(Ok(solution)), done);
+                        }
+                        Ok(()) => *slot = Some(i),
+                    }
                 }
             }
-            match slots.len() {
-                0 => break,
-                1 => lockstep::<1>(&mut slots, self, lo, hi),
-                _ => lockstep::<SLOTS>(&mut slots, self, lo, hi),
+            match owner {
+                [Some(_), Some(_)] => lockstep::<SLOTS>(&mut runs[..SLOTS], self, lo, hi),
+                [Some(_), None] => lockstep::<1>(&mut runs[..1], self, lo, hi),
+                [None, Some(_)] => lockstep::<1>(&mut runs[1..2], self, lo, hi),
+                [None, None] => break,
             }
-            // Runs that ended leave their slots.
-            let mut s = 0;
-            while s < slots.len() {
-                if slots[s].1.status().is_some() {
-                    let (i, run) = slots.swap_remove(s);
-                    out[i] = Some(Ok(run.finish()));
-                } else {
-                    s += 1;
+            // Runs that ended give their solutions, and their slots are free.
+            for (run, slot) in runs.iter_mut().zip(owner.iter_mut()) {
+                if let Some(i) = slot.filter(|_| run.status().is_some()) {
+                    let (solution, done) = run.take_solution();
+                    (out[i], clock, *slot) = (Some(Ok(solution)), done, None);
                 }
             }
         }
@@ -83,23 +97,17 @@ impl System {
     }
 }
 
-/// One step of each of the M runs in `slots` (all going on), together.
-fn lockstep<const M: usize>(
-    slots: &mut [(usize, Run<&System>)],
-    system: &System,
-    lo: f64,
-    hi: f64,
-) {
+/// One step of each of the M runs in `runs` (all going on), together.
+fn lockstep<const M: usize>(runs: &mut [Run<&System>], system: &System, lo: f64, hi: f64) {
     let l = system.samples();
     let corrections: [(usize, f64); M] = std::array::from_fn(|m| {
-        slots[m]
-            .1
+        runs[m]
             .next_correction()
             .expect("a run in a slot is going on")
     });
-    let mut runs = slots.iter_mut().zip(corrections);
+    let mut pairs = runs.iter_mut().zip(corrections);
     let lanes: [Lane; M] = std::array::from_fn(|_| {
-        let ((_, run), (c, k)) = runs.next().expect("M slots");
+        let (run, (c, k)) = pairs.next().expect("M runs");
         let (values, target, residual) = run.step_state();
         Lane {
             values,
@@ -110,7 +118,7 @@ fn lockstep<const M: usize>(
         }
     });
     fused(lanes, system, lo, hi);
-    for ((_, run), (c, k)) in slots.iter_mut().zip(corrections) {
+    for (run, (c, k)) in runs.iter_mut().zip(corrections) {
         run.after_step(c, k, false);
     }
 }

@@ -60,6 +60,13 @@ impl SweepHistory {
         }
     }
 
+    /// Empties the history for a new run from `initial_norm` (keeping its room).
+    pub fn reset(&mut self, initial_norm: f64) {
+        self.norms.clear();
+        self.norms.push(initial_norm);
+        self.best_before_window = f64::INFINITY;
+    }
+
     /// Records `norm`, the residual norm at the end of a sweep, and judges progress (module doc);
     /// `sweeps_left` is how many sweeps the step cap still allows.
     pub fn end_sweep(&mut self, norm: f64, rule: &StallRule, sweeps_left: f64) -> SweepVerdict {

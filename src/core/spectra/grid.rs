@@ -155,7 +155,11 @@ pub const MAX_FUSED_CHANNELS: usize = 4;
 /// interleaved sums over the chunks of four, the tail summed on its own, then
 /// ((s₀ + s₁) + (s₂ + s₃) + tail)·Δλ), so the results are identical to it, bit for bit; only `a`
 /// is read once instead of once per row. At most [`MAX_FUSED_CHANNELS`] rows.
-#[inline]
+///
+/// Compiled twice ([`multiversion`]): for the baseline processor and for AVX2, chosen at run
+/// time. Both multiply and add separately (Rust never fuses them on its own), so the AVX2 clone's
+/// sums are the same, bit for bit, only four lanes to an instruction instead of two.
+#[multiversion::multiversion(targets("x86_64+avx2"))]
 pub fn integrate_rows(a: &[f64], rows: &[f64], step_nm: f64, out: &mut [f64]) {
     let l = a.len();
     let n = out.len();
