@@ -4,6 +4,8 @@
 //! solver on the 379 colours of the monochromatic stress sweep, and a batch of 20 000 colours in
 //! one process and one thread (the seeded colours of `examples/batch_colours.rs`, as linear sRGB,
 //! the defaults: emission, S ≥ 0), for the time per colour of a large batch without its files.
+//! The `_batch` and `_lockstep` benches give the same colours to `reconstruct_many` at once, which
+//! solves them two at a time in lockstep (`src/core/solve/lockstep.rs`), with the same results.
 
 // criterion_group! defines an undocumented public function.
 #![allow(missing_docs)]
@@ -100,6 +102,15 @@ fn batch(c: &mut Criterion) {
         b.iter(|| {
             for t in &targets {
                 black_box(reconstruct(black_box(t), &setup).unwrap());
+            }
+        })
+    });
+    // The same colours in batches of 256, each solved two at a time in lockstep
+    // (`reconstruct_many`), one thread: what `--rgb-file` and the image engine do per chunk.
+    group.bench_function("cycle_nonneg_20000_lockstep", |b| {
+        b.iter(|| {
+            for chunk in targets.chunks(256) {
+                black_box(reconstruct_many(black_box(chunk), &setup));
             }
         })
     });

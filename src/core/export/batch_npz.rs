@@ -21,9 +21,12 @@ use std::path::Path;
 
 /// The numbers or words of one array, flattened in C order.
 #[derive(Debug, Clone, PartialEq)]
-pub enum ArrayData {
+pub enum ArrayData<'a> {
     /// float64 (`<f8`).
     F64(Vec<f64>),
+    /// float64 (`<f8`), the rows of a matrix where they already are (a batch's spectra are
+    /// written from the solutions, not first copied into one block).
+    F64Rows(Vec<&'a [f64]>),
     /// int64 (`<i8`).
     I64(Vec<i64>),
     /// bool (`|b1`).
@@ -34,17 +37,17 @@ pub enum ArrayData {
 
 /// One named array of an `.npz`.
 #[derive(Debug, Clone, PartialEq)]
-pub struct NamedArray {
+pub struct NamedArray<'a> {
     /// The key `numpy.load` gives it.
     pub name: String,
     /// Its shape (`[]` for a scalar).
     pub shape: Vec<u64>,
     /// Its values, flattened in C order (as many as the shape's product).
-    pub data: ArrayData,
+    pub data: ArrayData<'a>,
 }
 
-impl NamedArray {
-    fn new(name: &str, shape: &[usize], data: ArrayData) -> Self {
+impl<'a> NamedArray<'a> {
+    fn new(name: &str, shape: &[usize], data: ArrayData<'a>) -> Self {
         Self {
             name: name.to_string(),
             shape: shape.iter().map(|&n| n as u64).collect(),
@@ -56,6 +59,9 @@ impl NamedArray {
     fn write_npy<W: Write>(&self, w: W) -> std::io::Result<()> {
         match &self.data {
             ArrayData::F64(v) => write_values(w, "<f8", &self.shape, v),
+            ArrayData::F64Rows(rows) => {
+                write_rows(w, &self.shape, rows.iter().flat_map(|r| r.iter().copied()))
+            }
             ArrayData::I64(v) => write_values(w, "<i8", &self.shape, v),
             ArrayData::Bool(v) => write_values(w, "|b1", &self.shape, v),
             ArrayData::Text(v) => {
@@ -77,6 +83,7 @@ impl NamedArray {
     fn size_bound(&self) -> u64 {
         let items = match &self.data {
             ArrayData::F64(v) => v.len() as u64 * 8,
+            ArrayData::F64Rows(rows) => rows.iter().map(|r| r.len() as u64 * 8).sum(),
             ArrayData::I64(v) => v.len() as u64 * 8,
             ArrayData::Bool(v) => v.len() as u64,
             ArrayData::Text(v) => v.len() as u64 * text_width(v) as u64 * 4,
@@ -111,6 +118,28 @@ fn write_values<W: Write, T: LittleEndian>(
         w.write_all(&block)?;
     }
     Ok(())
+}
+
+/// [`write_values`] for float64 values given by an iterator (a matrix's rows in turn).
+fn write_rows<W: Write>(
+    mut w: W,
+    shape: &[u64],
+    values: impl Iterator<Item = f64>,
+) -> std::io::Result<()> {
+    WriteOptions::new_header_only()
+        .dtype(dtype("<f8"))
+        .shape(shape)
+        .writer(&mut w)
+        .write_header_only()?;
+    let mut block = Vec::with_capacity(BLOCK_VALUES * 8);
+    for v in values {
+        v.put(&mut block);
+        if block.len() == BLOCK_VALUES * 8 {
+            w.write_all(&block)?;
+            block.clear();
+        }
+    }
+    w.write_all(&block)
 }
 
 /// Values per block of [`write_values`].
@@ -150,7 +179,7 @@ fn text_width(v: &[String]) -> usize {
 }
 
 /// Writes `arrays` as an `.npz` at `path`, whole or not at all.
-pub fn write_npz(path: &Path, arrays: &[NamedArray]) -> Result<()> {
+pub fn write_npz(path: &Path, arrays: &[NamedArray<'_>]) -> Result<()> {
     let (partial, file) = PartialFile::create(path)?;
     let failed = |e: std::io::Error| write_error(path, e);
     let mut zip = zip::ZipWriter::new(BufWriter::new(file));
@@ -177,7 +206,7 @@ pub fn write_npz(path: &Path, arrays: &[NamedArray]) -> Result<()> {
 }
 
 /// Writes one array as a `.npy` at `path`, whole or not at all (its name is not stored).
-pub fn write_npy(path: &Path, array: &NamedArray) -> Result<()> {
+pub fn write_npy(path: &Path, array: &NamedArray<'_>) -> Result<()> {
     let (partial, file) = PartialFile::create(path)?;
     let mut out = BufWriter::new(file);
     array
@@ -188,12 +217,12 @@ pub fn write_npy(path: &Path, array: &NamedArray) -> Result<()> {
 }
 
 /// The spectra of a batch as one (N, L) float64 array named `values`.
-pub fn spectra_array(spectra: &[&[f64]]) -> Result<NamedArray> {
+pub fn spectra_array<'a>(spectra: &[&'a [f64]]) -> Result<NamedArray<'a>> {
     matrix("values", spectra)
 }
 
 /// The rows of a field of every record, as one (N, K) array (K the common length).
-fn matrix(name: &str, rows: &[&[f64]]) -> Result<NamedArray> {
+fn matrix<'a>(name: &str, rows: &[&'a [f64]]) -> Result<NamedArray<'a>> {
     let k = rows.first().map_or(0, |r| r.len());
     if let Some(i) = rows.iter().position(|r| r.len() != k) {
         return Err(Error::Mismatch {
@@ -205,7 +234,7 @@ fn matrix(name: &str, rows: &[&[f64]]) -> Result<NamedArray> {
     Ok(NamedArray::new(
         name,
         &[rows.len(), k],
-        ArrayData::F64(rows.concat()),
+        ArrayData::F64Rows(rows.to_vec()),
     ))
 }
 
@@ -214,7 +243,7 @@ fn matrix(name: &str, rows: &[&[f64]]) -> Result<NamedArray> {
 fn grid_and_spectra<'a>(
     wavelengths_nm: &[f64],
     rows: impl Iterator<Item = (&'a [f64], &'a [f64], &'a [f64])>,
-) -> Result<Vec<NamedArray>> {
+) -> Result<Vec<NamedArray<'a>>> {
     let (mut values, mut target, mut achieved) = (Vec::new(), Vec::new(), Vec::new());
     for (v, t, a) in rows {
         values.push(v);
@@ -255,11 +284,11 @@ fn grid_and_spectra<'a>(
 /// | `settings` | () U | the settings as JSON (`settings_json`) |
 ///
 /// (NaN marks "not decided" only beside `reachability_decided`, which says so.)
-pub fn solution_arrays(
-    solutions: &[Solution],
+pub fn solution_arrays<'a>(
+    solutions: &'a [Solution],
     setup: &Setup,
     settings_json: &str,
-) -> Result<Vec<NamedArray>> {
+) -> Result<Vec<NamedArray<'a>>> {
     let n = solutions.len();
     let column = |f: &dyn Fn(&Solution) -> f64| solutions.iter().map(f).collect::<Vec<_>>();
     let text = |f: fn(&Solution) -> &'static str| {
@@ -355,7 +384,7 @@ pub fn solution_arrays(
 /// A reference method's records as arrays: `wavelengths_nm`, `values`, `target`, `achieved`,
 /// `residual`, `de2000`, `elapsed_s` as for the solver ([`solution_arrays`]), `iterations` (N,) i8,
 /// `converged` (N,) b1, and the scalars `method`, `settings` and `frame` (U).
-pub fn method_arrays(records: &[MethodRecord]) -> Result<Vec<NamedArray>> {
+pub fn method_arrays(records: &[MethodRecord]) -> Result<Vec<NamedArray<'_>>> {
     let n = records.len();
     let column = |f: fn(&MethodRecord) -> f64| records.iter().map(f).collect::<Vec<_>>();
     let first = records.first();
