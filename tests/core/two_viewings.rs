@@ -1,5 +1,6 @@
 //! A target under two viewings (the paper's "more than three channels"): the stacked 6-channel
-//! cycle hits both colours to ε inside the mismatch body and reads `infeasible` outside it.
+//! cycle, and `newton` on the same system, hit both colours to ε inside the mismatch body and
+//! read `infeasible` outside it.
 
 use metamer::core::metamers::body::{mismatch_body, BodyOptions};
 use metamer::core::metamers::body_setup::{body_problem, OtherViewing};
@@ -41,7 +42,13 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
 
 #[test]
 fn a_point_inside_the_body_is_hit_under_both_viewings() {
-    let s = setup("cycle");
+    for solver in ["cycle", "newton"] {
+        inside_is_hit(solver);
+    }
+}
+
+fn inside_is_hit(solver: &str) {
+    let s = setup(solver);
     let f11 = under(&s, "f11");
     let t1 = Target(vec![0.3, 0.2, 0.1]);
     let never = AtomicBool::new(false);
@@ -63,7 +70,12 @@ fn a_point_inside_the_body_is_hit_under_both_viewings() {
     }
     for t2 in inside {
         let sol = solve_two_viewings(&s, &t1, &f11, &Target(t2.clone())).unwrap();
-        assert_eq!(sol.status, Status::Converged, "{t2:?}: {:?}", sol.status);
+        assert_eq!(
+            sol.status,
+            Status::Converged,
+            "{solver} {t2:?}: {:?}",
+            sol.status
+        );
         // Recomputed under each viewing, not taken from the solver's own numbers.
         let got1 = s.space.achieved(&sol.values).0;
         let got2 = f11.achieved(&sol.values).0;
@@ -84,33 +96,30 @@ fn a_point_inside_the_body_is_hit_under_both_viewings() {
 
 #[test]
 fn a_point_outside_the_body_is_infeasible_with_its_distance() {
-    let s = setup("cycle");
-    let f11 = under(&s, "f11");
-    let t1 = Target(vec![0.3, 0.2, 0.1]);
-    // Under F11 no reflectance with this D65 colour is three times as bright.
-    let sol = solve_two_viewings(&s, &t1, &f11, &Target(vec![0.9, 0.6, 0.3])).unwrap();
-    assert_eq!(sol.status, Status::Infeasible);
-    let reach = sol.reachability.expect("a distance");
-    assert!(
-        reach.distance_lower_bound > 0.1,
-        "{:?}",
-        reach.distance_lower_bound
-    );
+    for solver in ["cycle", "newton"] {
+        let s = setup(solver);
+        let f11 = under(&s, "f11");
+        let t1 = Target(vec![0.3, 0.2, 0.1]);
+        // Under F11 no reflectance with this D65 colour is three times as bright.
+        let sol = solve_two_viewings(&s, &t1, &f11, &Target(vec![0.9, 0.6, 0.3])).unwrap();
+        assert_eq!(sol.status, Status::Infeasible, "{solver}");
+        let reach = sol.reachability.expect("a distance");
+        assert!(
+            reach.distance_lower_bound > 0.1,
+            "{solver}: {:?}",
+            reach.distance_lower_bound
+        );
+        assert!(
+            sol.values.iter().all(|v| (0.0..=1.0).contains(v)),
+            "{solver}"
+        );
+    }
 }
 
 #[test]
 fn two_viewings_refuse_what_they_cannot_solve() {
-    let s = setup("newton");
-    let f11 = under(&s, "f11");
-    let e = solve_two_viewings(
-        &s,
-        &Target(vec![0.3, 0.2, 0.1]),
-        &f11,
-        &Target(vec![0.3, 0.2, 0.1]),
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("cycle"), "{e}");
     let s = setup("cycle");
+    let f11 = under(&s, "f11");
     let d65 = under(&s, "d65");
     // The same viewing twice: the stacked curves are collinear in pairs.
     assert!(solve_two_viewings(

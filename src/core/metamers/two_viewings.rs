@@ -13,7 +13,8 @@
 //! dragged inside the mismatch body ([`super::body`]) gives the spectrum that lands there. Outside
 //! the body no allowed spectrum has both colours; under bounds the solver's reachability test then
 //! ends the run `infeasible` with the distance to the nearest pair it can reach, never a silent
-//! nearest point. (The unconstrained cycle needs the six curves linearly independent: the same
+//! nearest point. `newton` solves the same stacked system exactly (dual Newton on its 2N
+//! multipliers, then bounded least squares), as it solves N channels. (The unconstrained cycle needs the six curves linearly independent: the same
 //! viewing twice is refused as a singular basis.)
 
 use crate::core::error::{Error, Result};
@@ -30,12 +31,6 @@ pub fn two_viewing_system(setup: &Setup, second: &ResponseSpace) -> Result<Syste
             "a target under two viewings is solved with Base = the response curves of both; got --basis {}",
             setup.settings.basis
         )));
-    }
-    if setup.kind == SolverKind::Newton {
-        return Err(Error::BadArgument(
-            "a target under two viewings is solved by the cycle (cycle or cycle-sor), not newton"
-                .into(),
-        ));
     }
     let first = &setup.space.effective;
     let other = &second.effective;
@@ -60,8 +55,8 @@ pub fn two_viewing_system(setup: &Setup, second: &ResponseSpace) -> Result<Syste
 }
 
 /// Solves for a spectrum with colour `first` under the settings' viewing and `second_colour`
-/// under `second`, by the settings' cycle and tolerance (the tolerance applies to the stacked
-/// 2N-vector).
+/// under `second`, by the settings' solver and tolerance (the tolerance applies to the stacked
+/// 2N-vector): the cycle, or `newton`'s minimum-norm spectrum under bounds on the 2N channels.
 pub fn solve_two_viewings(
     setup: &Setup,
     first: &Target,
@@ -87,5 +82,8 @@ pub fn solve_two_viewings(
     }
     let system = two_viewing_system(setup, second)?;
     let target = Target(first.0.iter().chain(&second_colour.0).copied().collect());
-    system.solve(&target, &setup.solver)
+    match setup.kind {
+        SolverKind::Cycle | SolverKind::CycleSor => system.solve(&target, &setup.solver),
+        SolverKind::Newton => system.solve_exact(&target, &setup.solver),
+    }
 }

@@ -15,7 +15,7 @@ use crate::core::solve::system::{Reachability, System};
 use crate::core::spectra::basis::{dual_basis, BasisSpec};
 use crate::core::spectra::curve_set::CurveSet;
 use crate::core::spectra::grid::WavelengthGrid;
-use crate::core::spectra::space::{load_response, Mode, ResponseSpace, Target};
+use crate::core::spectra::space::{load_response, Achieved, Mode, ResponseSpace, Target};
 use serde::{Deserialize, Serialize};
 
 /// The solvers, by name.
@@ -206,20 +206,32 @@ impl Settings {
 /// A target of extreme magnitude is solved scaled into the normal range, by either solver
 /// ([`crate::core::solve::scale`]).
 pub fn reconstruct(target: &Target, setup: &Setup) -> Result<Solution> {
-    target.validate()?;
-    if let (SolverKind::Newton, Some(s)) = (setup.kind, scale_of(target)) {
-        let threshold = setup.solver.tolerance.threshold(target.norm());
-        let scaled = Setup {
-            system: setup.system.scaled(s),
-            solver: scaled_settings(&setup.solver, s),
-            ..setup.clone()
-        };
-        let solution = solve_newton(&scaled_target(target, s), &scaled)?;
-        return unscale(solution, s, target, &setup.system, threshold);
-    }
     match setup.kind {
         SolverKind::Cycle | SolverKind::CycleSor => setup.system.solve(target, &setup.solver),
-        SolverKind::Newton => solve_newton(target, setup),
+        SolverKind::Newton => setup.system.solve_exact(target, &setup.solver),
+    }
+}
+
+impl System {
+    /// The exact path (`newton`) on this system, whatever its number of channels: dual Newton
+    /// for the minimum-norm spectrum; where it does not finish, bounded least squares, which
+    /// either reaches the target exactly (a sparser spectrum) or shows it is unreachable and
+    /// gives the nearest reachable colour. A target of extreme magnitude is solved scaled into
+    /// the normal range ([`crate::core::solve::scale`]).
+    pub fn solve_exact(&self, target: &Target, settings: &SolverSettings) -> Result<Solution> {
+        target.validate()?;
+        match scale_of(target) {
+            None => solve_newton(self, target, settings),
+            Some(s) => {
+                let threshold = settings.tolerance.threshold(target.norm());
+                let solution = solve_newton(
+                    &self.scaled(s),
+                    &scaled_target(target, s),
+                    &scaled_settings(settings, s),
+                )?;
+                unscale(solution, s, target, self, threshold)
+            }
+        }
     }
 }
 
@@ -232,12 +244,9 @@ pub fn reconstruct_many(targets: &[Target], setup: &Setup) -> Vec<Result<Solutio
     }
 }
 
-/// The exact path: dual Newton for the minimum-norm spectrum; where it does not finish, bounded
-/// least squares, which either reaches the target exactly (a sparser spectrum) or shows it is
-/// unreachable and gives the nearest reachable colour.
-fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
+/// [`System::solve_exact`] for a target in the normal range.
+fn solve_newton(system: &System, target: &Target, solver: &SolverSettings) -> Result<Solution> {
     target.validate()?;
-    let system = &setup.system;
     if target.0.len() != system.channels() {
         return Err(Error::Mismatch {
             what: "target components (one per response channel)".into(),
@@ -253,11 +262,11 @@ fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
             system.constraint.specs().join(" ")
         ))
     })?;
-    let threshold = setup.solver.tolerance.threshold(target.norm());
+    let threshold = solver.tolerance.threshold(target.norm());
     let a = system.response_matrix();
-    let residual_of = |v: &[f64]| target.distance(&setup.space.achieved(v));
+    let residual_of = |v: &[f64]| target.distance(&Achieved(system.colour(v)));
     // Aim a little below the threshold; accept whatever the recomputed residual says holds.
-    let iterations = setup.solver.max_steps.min(100);
+    let iterations = solver.max_steps.min(100);
     let newton = dual_newton(&a, &target.0, lo, hi, 0.5 * threshold, iterations);
     let (values, steps, reachability, from_bvls) = if residual_of(&newton.values) <= threshold {
         (newton.values, newton.iterations, None, false)
@@ -282,7 +291,7 @@ fn solve_newton(target: &Target, setup: &Setup) -> Result<Solution> {
             from_bvls,
         )
     };
-    let achieved = setup.space.achieved(&values);
+    let achieved = Achieved(system.colour(&values));
     let residual = target.distance(&achieved);
     let status = if residual <= threshold {
         Status::Converged
