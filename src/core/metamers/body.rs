@@ -33,15 +33,15 @@
 
 use crate::core::error::{Error, Result};
 use crate::core::metamers::body_geometry::{
-    coordinates, first_directions, lift, spread, transitions,
+    first_directions, gap_bound, reach, shared_normals, spread, transitions,
 };
-use crate::core::metamers::hull::{polygon, volume, Polytope};
+use crate::core::metamers::hull::{volume, Polytope};
 use crate::core::metamers::support::{Feasibility, Support, SupportLp};
 use crate::core::solve::constraint::LinearRegion;
 use crate::core::solve::control::Control;
 use rayon::prelude::*;
 use serde::Serialize;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
 /// The default relative tolerance τ / size on each facet.
@@ -154,10 +154,10 @@ impl MismatchBody {
 
 /// A point of the body with the spectrum and the programme state that found it.
 #[derive(Clone)]
-struct Found {
-    colour: [f64; 3],
-    spectrum: Vec<f64>,
-    lp: SupportLp,
+pub(crate) struct Found {
+    pub(crate) colour: [f64; 3],
+    pub(crate) spectrum: Vec<f64>,
+    pub(crate) lp: SupportLp,
 }
 
 /// The body of `problem` (module doc), with progress and cancel between rounds.
@@ -298,11 +298,11 @@ pub fn mismatch_body(
 /// A refined shape: vertex indices into the points, triangles over those vertices (by position),
 /// facets left unchecked, and the largest gap of the final facets.
 #[derive(Default)]
-struct Refined {
-    vertices: Vec<usize>,
-    faces: Vec<[usize; 3]>,
-    unverified: usize,
-    largest_gap: f64,
+pub(crate) struct Refined {
+    pub(crate) vertices: Vec<usize>,
+    pub(crate) faces: Vec<[usize; 3]>,
+    pub(crate) unverified: usize,
+    pub(crate) largest_gap: f64,
 }
 
 /// The arguments' own checks: sizes, finite numbers, a tolerance > 0, bounds without a slope.
@@ -358,15 +358,15 @@ fn check(problem: &BodyProblem, options: BodyOptions) -> Result<()> {
 }
 
 /// The state of a refinement: the points found so far and the count of programmes.
-struct Refinement<'a> {
-    problem: &'a BodyProblem,
-    points: Vec<Found>,
-    directions: usize,
+pub(crate) struct Refinement<'a> {
+    pub(crate) problem: &'a BodyProblem,
+    pub(crate) points: Vec<Found>,
+    pub(crate) directions: usize,
 }
 
 impl Refinement<'_> {
     /// Solves the support programme of each (direction, warm start), in parallel. `None`: unbounded.
-    fn query(
+    pub(crate) fn query(
         &mut self,
         queries: Vec<(Vec<f64>, SupportLp)>,
         control: &Control,
@@ -434,6 +434,8 @@ impl Refinement<'_> {
             )
         })?;
         let mut out = Refined::default();
+        // (Colours' bound for `gap_bound`: the points so far include the axes' supports.)
+        let reach = reach(&colours);
         loop {
             let pending: Vec<usize> = poly.alive().filter(|&f| !poly.facets[f].verified).collect();
             let total = poly.alive().count().max(1);
@@ -445,37 +447,50 @@ impl Refinement<'_> {
                 out.unverified = pending.len();
                 break;
             }
-            let queries = pending
+            // Coplanar facets ask one question between them (`shared_normals`).
+            let normals: Vec<[f64; 3]> = pending.iter().map(|&f| poly.facets[f].normal).collect();
+            let first = shared_normals(&normals);
+            let asked: Vec<usize> = (0..pending.len()).filter(|&i| first[i] == i).collect();
+            let queries = asked
                 .iter()
-                .map(|&f| {
-                    let facet = &poly.facets[f];
+                .map(|&i| {
                     (
-                        facet.normal.to_vec(),
-                        self.points[facet.corners[0]].lp.clone(),
+                        normals[i].to_vec(),
+                        self.points[poly.facets[pending[i]].corners[0]].lp.clone(),
                     )
                 })
                 .collect();
-            let answers = self.query(queries, control)?;
+            let mut answers: HashMap<usize, Option<Found>> = asked
+                .iter()
+                .copied()
+                .zip(self.query(queries, control)?.into_iter().map(|a| a.1))
+                .collect();
+            // The group's first facet's answer bounds each member's gap; a gap above τ puts that
+            // answer into the hull, once per group.
             let mut new = Vec::new();
-            for (&f, (_, found)) in pending.iter().zip(answers) {
-                let Some(found) = found else {
+            for (i, &f) in pending.iter().enumerate() {
+                let Some(found) = &answers[&first[i]] else {
                     return Ok(None);
                 };
                 let facet = &mut poly.facets[f];
-                let gap = facet
-                    .normal
-                    .iter()
-                    .zip(&found.colour)
-                    .map(|(n, c)| n * c)
-                    .sum::<f64>()
-                    - facet.offset;
+                let gap = gap_bound(
+                    &facet.normal,
+                    facet.offset,
+                    &normals[first[i]],
+                    &found.colour,
+                    reach,
+                );
                 if gap <= tau {
                     facet.verified = true;
                     out.largest_gap = out.largest_gap.max(gap.max(0.0));
-                } else {
-                    new.push((f, found));
+                } else if first[i] == i {
+                    new.push((f, i));
                 }
             }
+            let new: Vec<(usize, Found)> = new
+                .into_iter()
+                .map(|(f, i)| (f, answers.remove(&i).flatten().expect("answered")))
+                .collect();
             for (f, found) in new {
                 colours.push(found.colour);
                 self.points.push(found);
@@ -493,102 +508,5 @@ impl Refinement<'_> {
             .collect();
         out.vertices = used;
         Ok(Some(out))
-    }
-
-    /// Refines a flat (2-D) body edge by edge in its plane's coordinates. `None`: unbounded.
-    fn refine_flat(
-        &mut self,
-        centre: &[f64; 3],
-        basis: &[[f64; 3]],
-        tau: f64,
-        options: BodyOptions,
-        control: &Control,
-    ) -> Result<Option<Refined>> {
-        let mut verified: HashSet<(usize, usize)> = HashSet::new();
-        let mut out = Refined::default();
-        loop {
-            if control.cancelled() {
-                return Err(Error::Cancelled);
-            }
-            let local: Vec<[f64; 2]> = self
-                .points
-                .iter()
-                .map(|p| {
-                    let c = coordinates(&p.colour, centre, basis);
-                    [c[0], c[1]]
-                })
-                .collect();
-            let ring = polygon(&local, tau * 1e-3);
-            let edges: Vec<(usize, usize)> = (0..ring.len())
-                .map(|i| (ring[i], ring[(i + 1) % ring.len()]))
-                .collect();
-            let pending: Vec<(usize, usize)> = edges
-                .iter()
-                .copied()
-                .filter(|e| !verified.contains(e))
-                .collect();
-            out.vertices = ring.clone();
-            out.faces = (1..ring.len().saturating_sub(1))
-                .map(|i| [0, i, i + 1])
-                .collect();
-            if pending.is_empty() {
-                break;
-            }
-            if self.directions + pending.len() > options.max_directions {
-                out.unverified = pending.len();
-                break;
-            }
-            // The outward normal of a counter-clockwise edge a→b is (Δy, −Δx).
-            let normal = |(a, b): (usize, usize)| {
-                let (dx, dy) = (local[b][0] - local[a][0], local[b][1] - local[a][1]);
-                let n = (dx * dx + dy * dy).sqrt();
-                [dy / n, -dx / n]
-            };
-            let queries = pending
-                .iter()
-                .map(|&e| (lift(&normal(e), basis), self.points[e.0].lp.clone()))
-                .collect();
-            let answers = self.query(queries, control)?;
-            for (&e, (d, found)) in pending.iter().zip(answers) {
-                let Some(found) = found else {
-                    return Ok(None);
-                };
-                let a = &self.points[e.0].colour;
-                let gap: f64 = (0..3).map(|k| d[k] * (found.colour[k] - a[k])).sum();
-                if gap <= tau {
-                    verified.insert(e);
-                    out.largest_gap = out.largest_gap.max(gap.max(0.0));
-                } else {
-                    self.points.push(found);
-                }
-            }
-        }
-        Ok(Some(out))
-    }
-
-    /// A 0- or 1-D body: its point, or the two ends of its segment (no faces, nothing to refine:
-    /// the supports along ±the line are its ends).
-    fn shape_line(&self, centre: &[f64; 3], basis: &[[f64; 3]]) -> Refined {
-        let vertices = if basis.is_empty() {
-            vec![0]
-        } else {
-            let along: Vec<f64> = self
-                .points
-                .iter()
-                .map(|p| coordinates(&p.colour, centre, basis)[0])
-                .collect();
-            let by = |a: &usize, b: &usize| along[*a].total_cmp(&along[*b]);
-            let lo = (0..along.len()).min_by(by).unwrap_or(0);
-            let hi = (0..along.len()).max_by(by).unwrap_or(0);
-            if lo == hi {
-                vec![lo]
-            } else {
-                vec![lo, hi]
-            }
-        };
-        Refined {
-            vertices,
-            ..Refined::default()
-        }
     }
 }

@@ -1,8 +1,59 @@
 //! The geometry a mismatch body's refinement needs: its first directions, the span of a set of
-//! colours, coordinates in that span, and the transitions of a boundary spectrum.
+//! colours, coordinates in that span, the transitions of a boundary spectrum, and the facets that
+//! can share one question.
 
 use crate::core::solve::constraint::LinearRegion;
 use nalgebra::{DMatrix, SymmetricEigen};
+use std::collections::HashMap;
+
+/// For each unit normal, the index of the first one that agrees with it to about 1e-9 in each
+/// component (itself if none does): the coplanar triangles of one face of the hull, whose support
+/// programmes would all give the same answer, ask one between them. (Normals that agree but fall
+/// on two sides of a rounding step are simply asked twice.)
+pub fn shared_normals(normals: &[[f64; 3]]) -> Vec<usize> {
+    let mut first: HashMap<[i64; 3], usize> = HashMap::new();
+    normals
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            *first
+                .entry(n.map(|v| (v * 1e9).round() as i64))
+                .or_insert(i)
+        })
+        .collect()
+}
+
+/// A bound on h(n) − b for a facet (unit normal n, offset b) from the support point p in a
+/// nearby direction m (h(m) = m·p): h(n) = max n·x ≤ max m·x + max (n − m)·x ≤ m·p + ‖n − m‖·R,
+/// with R ≥ ‖x‖ over the body (`reach`). For n = m it is n·p − b, exactly the facet's gap.
+pub fn gap_bound(n: &[f64; 3], b: f64, m: &[f64; 3], p: &[f64; 3], reach: f64) -> f64 {
+    let dot = m.iter().zip(p).map(|(m, p)| m * p).sum::<f64>();
+    let apart = n
+        .iter()
+        .zip(m)
+        .map(|(n, m)| (n - m) * (n - m))
+        .sum::<f64>()
+        .sqrt();
+    if apart == 0.0 {
+        dot - b
+    } else {
+        dot + apart * reach - b
+    }
+}
+
+/// R ≥ ‖x‖ for every colour x of the body, from points that include its supports along ± each
+/// axis (the first round's): the farthest corner of their bounding box.
+pub fn reach(points: &[[f64; 3]]) -> f64 {
+    (0..3)
+        .map(|k| {
+            points
+                .iter()
+                .fold(0.0_f64, |a, p| a.max(p[k].abs()))
+                .powi(2)
+        })
+        .sum::<f64>()
+        .sqrt()
+}
 
 /// The 26 directions of the first round: the cube's 6 faces, 12 edges and 8 corners.
 pub fn first_directions() -> Vec<[f64; 3]> {

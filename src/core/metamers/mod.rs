@@ -8,12 +8,14 @@
 //! | [`support`] | the most of a linear reading over the metamer set: a warm-started simplex |
 //! | [`hull`] | exact convex hulls of support points (2-D and 3-D) and volumes |
 //! | [`body`] | the metamer mismatch body: every colour the metamers take under another viewing |
+//! | [`body_flat`] | the body's flat cases: a polygon refined edge by edge, a point or a segment |
 //! | [`body_geometry`] | the refinement's directions, spans and coordinates; a spectrum's transitions |
 //! | [`body_setup`] | a body's problem from the settings and a second viewing |
 //! | [`two_viewings`] | one spectrum with a colour under each of two viewings (a 6-channel target) |
 //! | [`body_record`] | what `metamer mismatch-body` prints (JSON, PLY, OBJ) |
 
 pub mod body;
+pub mod body_flat;
 pub mod body_geometry;
 pub mod body_record;
 pub mod body_setup;

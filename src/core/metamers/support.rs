@@ -35,7 +35,7 @@
 //! which is what makes a body of hundreds of directions take milliseconds here.
 
 use crate::core::error::{Error, Result};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use std::sync::Arc;
 
 /// Where a variable stands outside or inside the basis.
@@ -234,38 +234,50 @@ impl SupportLp {
         }
     }
 
-    /// B⁻¹ for the current basis.
-    fn inverse(&self) -> Result<DMatrix<f64>> {
+    /// B⁻¹ for the current basis, into `out` (m×m; nalgebra inverts up to 4×4 in closed form
+    /// and in place, larger ones by LU).
+    fn invert_into(&self, out: &mut DMatrix<f64>, col: &mut [f64]) -> Result<()> {
         let m = self.m;
-        let mut b = DMatrix::zeros(m, m);
-        let mut col = vec![0.0; m];
         for (i, &j) in self.basis.iter().enumerate() {
-            self.column(j, &mut col);
+            self.column(j, col);
             for r in 0..m {
-                b[(r, i)] = col[r];
+                out[(r, i)] = col[r];
             }
         }
-        b.try_inverse().ok_or_else(|| {
-            Error::BadArgument("support programme: the simplex basis became singular".into())
-        })
+        if out.try_inverse_mut() {
+            Ok(())
+        } else {
+            Err(Error::BadArgument(
+                "support programme: the simplex basis became singular".into(),
+            ))
+        }
+    }
+
+    /// B⁻¹ for the current basis.
+    fn inverse(&self) -> Result<DMatrix<f64>> {
+        let mut out = DMatrix::zeros(self.m, self.m);
+        self.invert_into(&mut out, &mut vec![0.0; self.m])?;
+        Ok(out)
     }
 
     /// S_B = B⁻¹·(t − N·S_N): the basic values from the nonbasic ones, recomputed from scratch.
     fn refresh_basic(&mut self, inverse: &DMatrix<f64>) {
         let m = self.m;
-        let mut rhs = DVector::from_column_slice(&self.t);
-        let mut col = vec![0.0; m];
+        let mut rhs = self.t.to_vec();
         for j in 0..self.l + m {
             if self.state[j] != State::Basic && self.x[j] != 0.0 {
-                self.column(j, &mut col);
-                for r in 0..m {
-                    rhs[r] -= col[r] * self.x[j];
+                let xj = self.x[j];
+                if j < self.l {
+                    for (r, a) in rhs.iter_mut().zip(&self.columns[j * m..(j + 1) * m]) {
+                        *r -= a * xj;
+                    }
+                } else {
+                    rhs[j - self.l] -= self.sign[j - self.l] * xj;
                 }
             }
         }
-        let xb = inverse * rhs;
         for (i, &j) in self.basis.iter().enumerate() {
-            self.x[j] = xb[i];
+            self.x[j] = (0..m).map(|r| inverse[(i, r)] * rhs[r]).sum();
         }
     }
 
@@ -279,16 +291,25 @@ impl SupportLp {
         }
         let tolerance = OPTIMALITY_TOLERANCE * c_scale;
         let mut degenerate = 0;
-        let mut col = vec![0.0; m];
+        // (The step's vectors and B⁻¹ live in these for the whole call: no allocation per pivot.)
+        let (mut col, mut y, mut w) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+        let mut inverse = DMatrix::zeros(m, m);
         let cap = 50 * n + 1000;
         // The basic values are recomputed from scratch before the first step and at the end, and
         // updated by the step in between (the drift over a few dozen pivots is at rounding level).
-        self.refresh_basic(&self.inverse()?);
+        self.invert_into(&mut inverse, &mut col)?;
+        self.refresh_basic(&inverse);
         for _ in 0..cap {
-            let inverse = self.inverse()?;
+            self.invert_into(&mut inverse, &mut col)?;
             // y = B⁻ᵀ·c_B.
-            let cb = DVector::from_iterator(m, self.basis.iter().map(|&j| c[j]));
-            let y = inverse.transpose() * cb;
+            for (k, y) in y.iter_mut().enumerate() {
+                *y = self
+                    .basis
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &b)| inverse[(i, k)] * c[b])
+                    .sum();
+            }
             let bland = degenerate >= DEGENERATE_RUN;
             // The entering variable and its direction (+1: up from the lower bound).
             let mut entering: Option<(usize, f64, f64)> = None;
@@ -324,7 +345,9 @@ impl SupportLp {
             };
             // Moving Sⱼ by θ·direction moves S_B by −θ·w, w = direction·B⁻¹·aⱼ.
             self.column(j, &mut col);
-            let w = (&inverse * DVector::from_column_slice(&col)) * direction;
+            for (i, w) in w.iter_mut().enumerate() {
+                *w = direction * (0..m).map(|r| inverse[(i, r)] * col[r]).sum::<f64>();
+            }
             let w_scale = w.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
             let mut theta = self.upper[j] - self.lower[j];
             let mut leaving: Option<(usize, f64)> = None;

@@ -25,7 +25,7 @@
 //! product is added without rounding it first, so the last bits differ from the reference path's
 //! (the tests hold them to 1e-12 relative).
 
-use crate::core::solve::system::System;
+use crate::core::solve::system::{System, BLOCK};
 use crate::core::spectra::grid::{integrate, integrate_rows, MAX_FUSED_CHANNELS};
 use multiversion::multiversion;
 
@@ -150,32 +150,8 @@ fn add_scaled(values: &mut [f64], basis: &[f64], k: f64) {
 }
 
 /// The lanes of [`fused_clamp`]'s sums, and the samples of one block of
-/// [`System::packed`](System): one AVX2 register.
-const LANES: usize = 4;
-
-/// [`System::packed`](System): the response rows interleaved in blocks of [`LANES`] samples, so
-/// that a step reads them as one stream, front to back, with no index to check:
-///
-/// ```text
-///     [ r₀[0..4] r₁[0..4] … r_{N−1}[0..4] | r₀[4..8] r₁[4..8] … | … ]
-/// ```
-///
-/// The samples past the last whole block (L mod 4 of them) are read from the flat rows instead.
-/// Empty when there are more channels than the fused step takes.
-pub(crate) fn pack(rows: &[Vec<f64>]) -> Vec<f64> {
-    let n = rows.len();
-    if n > MAX_FUSED_CHANNELS {
-        return Vec::new();
-    }
-    let l = rows.first().map_or(0, Vec::len);
-    let mut packed = Vec::with_capacity(n * l);
-    for at in (0..l - l % LANES).step_by(LANES) {
-        for row in rows {
-            packed.extend_from_slice(&row[at..at + LANES]);
-        }
-    }
-    packed
-}
+/// [`System::packed`](System)'s rows: one AVX2 register.
+const LANES: usize = BLOCK;
 
 /// One colour's part of a fused step: S, its channel's Base_c, k, t and r (which the step sets).
 pub(crate) struct Lane<'a> {
@@ -209,7 +185,7 @@ pub(crate) fn fused<const M: usize>(lanes: [Lane; M], system: &System, lo: f64, 
 
 /// The response as [`fused_clamp`] reads it.
 struct Rows<'a> {
-    /// [`pack`]'s blocks.
+    /// [`System::packed`](System)'s blocks.
     blocked: &'a [f64],
     /// Row-major N×L (for the tail).
     flat: &'a [f64],

@@ -38,7 +38,7 @@ pub struct System {
     /// the achieved colour per unit k of an unconstrained step ([`crate::core::solve::step`]).
     pub(crate) coupling: Vec<f64>,
     /// The response rows interleaved block by block, for the fused step under a clamp
-    /// ([`crate::core::solve::step::pack`]); empty for more channels than it takes.
+    /// ([`pack`]); empty for more channels than it takes.
     pub(crate) packed: Vec<f64>,
 }
 
@@ -115,7 +115,7 @@ impl System {
             basis_flat: basis.values.concat(),
             denominators,
             coupling: coupling_by_basis,
-            packed: crate::core::solve::step::pack(&response.values),
+            packed: pack(&response.values),
         })
     }
 
@@ -174,6 +174,33 @@ impl System {
     pub fn samples(&self) -> usize {
         self.response.grid.len()
     }
+}
+
+/// The samples of one block of [`System::packed`]: one AVX2 register of the fused step's lanes.
+pub(crate) const BLOCK: usize = 4;
+
+/// [`System::packed`]: the response rows interleaved in blocks of [`BLOCK`] samples, so that a
+/// step reads them as one stream, front to back, with no index to check:
+///
+/// ```text
+///     [ r₀[0..4] r₁[0..4] … r_{N−1}[0..4] | r₀[4..8] r₁[4..8] … | … ]
+/// ```
+///
+/// The samples past the last whole block (L mod 4 of them) are read from the flat rows instead.
+/// Empty when there are more channels than the fused step takes.
+fn pack(rows: &[Vec<f64>]) -> Vec<f64> {
+    let n = rows.len();
+    if n > MAX_FUSED_CHANNELS {
+        return Vec::new();
+    }
+    let l = rows.first().map_or(0, Vec::len);
+    let mut packed = Vec::with_capacity(n * l);
+    for at in (0..l - l % BLOCK).step_by(BLOCK) {
+        for row in rows {
+            packed.extend_from_slice(&row[at..at + BLOCK]);
+        }
+    }
+    packed
 }
 
 /// The reachable colour nearest to a target, for bound constraints (by [`crate::core::solve::bvls`]).
