@@ -387,9 +387,8 @@ impl SupportLp {
             }
             degenerate = if theta <= 0.0 { degenerate + 1 } else { 0 };
             self.x[j] += direction * theta;
-            for i in 0..m {
-                let b = self.basis[i];
-                self.x[b] -= theta * w[i];
+            for (&b, wi) in self.basis.iter().zip(&w) {
+                self.x[b] -= theta * wi;
             }
             match leaving {
                 Some((i, wi)) => {
