@@ -460,16 +460,17 @@ impl Refinement<'_> {
                     )
                 })
                 .collect();
-            let mut answers: HashMap<usize, Option<Found>> = asked
-                .iter()
-                .copied()
-                .zip(self.query(queries, control)?.into_iter().map(|a| a.1))
-                .collect();
+            // (`answers[i]`: the answer of pending facet i, for the groups' first facets.)
+            let mut answers: Vec<Option<Option<Found>>> =
+                (0..pending.len()).map(|_| None).collect();
+            for (&i, (_, found)) in asked.iter().zip(self.query(queries, control)?) {
+                answers[i] = Some(found);
+            }
             // The group's first facet's answer bounds each member's gap; a gap above τ puts that
             // answer into the hull, once per group.
             let mut new = Vec::new();
             for (i, &f) in pending.iter().enumerate() {
-                let Some(found) = &answers[&first[i]] else {
+                let Some(Some(found)) = &answers[first[i]] else {
                     return Ok(None);
                 };
                 let facet = &mut poly.facets[f];
@@ -489,7 +490,7 @@ impl Refinement<'_> {
             }
             let new: Vec<(usize, Found)> = new
                 .into_iter()
-                .map(|(f, i)| (f, answers.remove(&i).flatten().expect("answered")))
+                .map(|(f, i)| (f, answers[i].take().flatten().expect("answered")))
                 .collect();
             for (f, found) in new {
                 colours.push(found.colour);
