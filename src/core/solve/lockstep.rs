@@ -17,7 +17,7 @@
 use crate::core::error::Result;
 use crate::core::solve::cycle::{Run, Solution, SolverSettings};
 use crate::core::solve::scale::scale_of;
-use crate::core::solve::step::{fused, Kernel, Lane};
+use crate::core::solve::step::{fused, ColourStep, Kernel};
 use crate::core::solve::system::System;
 use crate::core::spectra::grid::MAX_FUSED_CHANNELS;
 use crate::core::spectra::space::Target;
@@ -106,10 +106,10 @@ fn lockstep<const M: usize>(runs: &mut [Run<&System>], system: &System, lo: f64,
             .expect("a run in a slot is going on")
     });
     let mut pairs = runs.iter_mut().zip(corrections);
-    let lanes: [Lane; M] = std::array::from_fn(|_| {
+    let colours: [ColourStep; M] = std::array::from_fn(|_| {
         let (run, (c, k)) = pairs.next().expect("M runs");
         let (values, target, residual) = run.step_state();
-        Lane {
+        ColourStep {
             values,
             basis: &system.basis_flat[c * l..(c + 1) * l],
             k,
@@ -117,7 +117,7 @@ fn lockstep<const M: usize>(runs: &mut [Run<&System>], system: &System, lo: f64,
             residual,
         }
     });
-    fused(lanes, system, lo, hi);
+    fused(colours, system, lo, hi);
     for (run, (c, k)) in runs.iter_mut().zip(corrections) {
         run.after_step(c, k, false);
     }

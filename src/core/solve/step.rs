@@ -21,7 +21,8 @@
 //!
 //! The fast paths are compiled twice ([`multiversion`]): for the baseline processor and for AVX2
 //! with fused multiply-add, chosen at run time. Their sums run in four interleaved lanes (a single
-//! running sum must be added strictly in order, which no compiler may vectorise); with FMA each
+//! running sum must be added strictly in order, which no compiler may vectorise), and a clamped
+//! step can take two colours at once ([`fused`], for [`super::lockstep`]); with FMA each
 //! product is added without rounding it first, so the last bits differ from the reference path's
 //! (the tests hold them to 1e-12 relative).
 
@@ -103,14 +104,14 @@ pub(crate) fn step(
         };
         // (A system has at least one channel; more than four take the general path below.)
         if let Some((lo, hi)) = bounds.filter(|_| n <= MAX_FUSED_CHANNELS) {
-            let lane = Lane {
+            let colour = ColourStep {
                 values,
                 basis,
                 k,
                 target,
                 residual,
             };
-            fused([lane], system, lo, hi);
+            fused([colour], system, lo, hi);
             return false;
         }
     }
@@ -154,7 +155,7 @@ fn add_scaled(values: &mut [f64], basis: &[f64], k: f64) {
 const LANES: usize = BLOCK;
 
 /// One colour's part of a fused step: S, its channel's Base_c, k, t and r (which the step sets).
-pub(crate) struct Lane<'a> {
+pub(crate) struct ColourStep<'a> {
     /// S, updated in place.
     pub(crate) values: &'a mut [f64],
     /// Base_c of the channel this colour's step corrects.
@@ -169,17 +170,17 @@ pub(crate) struct Lane<'a> {
 
 /// S := clamp(S + k·Base_c, lo, hi) and r := t − A·S′ for one colour or two ([`fused_clamp`]),
 /// under one system of at most [`MAX_FUSED_CHANNELS`] channels.
-pub(crate) fn fused<const M: usize>(lanes: [Lane; M], system: &System, lo: f64, hi: f64) {
+pub(crate) fn fused<const M: usize>(colours: [ColourStep; M], system: &System, lo: f64, hi: f64) {
     let rows = Rows {
         blocked: &system.packed,
         flat: &system.response_flat,
         step_nm: system.grid().step_nm(),
     };
     match system.channels() {
-        1 => fused_clamp::<1, M>(lanes, &rows, lo, hi),
-        2 => fused_clamp::<2, M>(lanes, &rows, lo, hi),
-        3 => fused_clamp::<3, M>(lanes, &rows, lo, hi),
-        _ => fused_clamp::<4, M>(lanes, &rows, lo, hi),
+        1 => fused_clamp::<1, M>(colours, &rows, lo, hi),
+        2 => fused_clamp::<2, M>(colours, &rows, lo, hi),
+        3 => fused_clamp::<3, M>(colours, &rows, lo, hi),
+        _ => fused_clamp::<4, M>(colours, &rows, lo, hi),
     }
 }
 
@@ -240,12 +241,17 @@ fn block<const N: usize, const FMA: bool>(
 /// multiply-adds. A second colour's sums are independent of the first's, so they fill the wait,
 /// and it shares the rows' reads.
 #[multiversion(targets("x86_64+avx2+fma"))]
-fn fused_clamp<const N: usize, const M: usize>(lanes: [Lane; M], rows: &Rows, lo: f64, hi: f64) {
+fn fused_clamp<const N: usize, const M: usize>(
+    colours: [ColourStep; M],
+    rows: &Rows,
+    lo: f64,
+    hi: f64,
+) {
     let l = rows.flat.len() / N;
     let body = l - l % LANES;
     assert!(rows.blocked.len() == N * body && rows.flat.len() == N * l);
-    for lane in &lanes {
-        assert!(lane.values.len() == l && lane.basis.len() == l && lane.residual.len() == N);
+    for colour in &colours {
+        assert!(colour.values.len() == l && colour.basis.len() == l && colour.residual.len() == N);
     }
     const FMA: bool = multiversion::target::selected_target!().supports_feature_str("fma");
     let bounds = (lo, hi);
@@ -255,9 +261,9 @@ fn fused_clamp<const N: usize, const M: usize>(lanes: [Lane; M], rows: &Rows, lo
         .map(|r| -> [[f64; LANES]; N] {
             std::array::from_fn(|j| std::array::from_fn(|i| r[j * LANES + i]))
         });
-    let mut lanes = lanes;
+    let mut colours = colours;
     let mut accs = [[[0.0f64; LANES]; N]; M];
-    match lanes.as_mut_slice() {
+    match colours.as_mut_slice() {
         [one] => {
             let mut acc = [[0.0f64; LANES]; N];
             let s = one.values[..body].chunks_exact_mut(LANES);
@@ -282,17 +288,22 @@ fn fused_clamp<const N: usize, const M: usize>(lanes: [Lane; M], rows: &Rows, lo
         }
         _ => unreachable!("one colour or two"),
     }
-    for (lane, acc) in lanes.iter_mut().zip(accs.iter_mut()) {
+    for (colour, acc) in colours.iter_mut().zip(accs.iter_mut()) {
         for i in body..l {
-            let x = mul_add!(lane.k, lane.basis[i], lane.values[i]);
+            let x = mul_add!(colour.k, colour.basis[i], colour.values[i]);
             let x = if x > lo { x } else { lo };
             let s = if x < hi { x } else { hi };
-            lane.values[i] = s;
+            colour.values[i] = s;
             for (j, acc) in acc.iter_mut().enumerate() {
                 acc[0] = mul_add!(s, rows.flat[j * l + i], acc[0]);
             }
         }
-        for ((r, t), a) in lane.residual.iter_mut().zip(lane.target).zip(acc.iter()) {
+        for ((r, t), a) in colour
+            .residual
+            .iter_mut()
+            .zip(colour.target)
+            .zip(acc.iter())
+        {
             *r = t - halving_sum(*a) * rows.step_nm;
         }
     }
