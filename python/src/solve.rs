@@ -7,7 +7,8 @@
 //! lose a batch; `raise_invalid` turns the first such row into a `ValueError` instead (checked
 //! before solving where reading the rows tells). A wrong number of values per colour is refused
 //! whole. Every other
-//! row is [`reconstruct`]ed exactly as `metamer reconstruct` does it, with the same status rules.
+//! row is solved exactly as `metamer reconstruct` does it (`reconstruct_many` on chunks of rows),
+//! with the same status rules.
 
 use crate::inputs::ProblemArgs;
 use crate::interrupt::cancellable;
@@ -15,7 +16,7 @@ use crate::py_error;
 use metamer::core::error::Error;
 use metamer::core::names::Choice;
 use metamer::core::solve::record::{relative_residual, setup_notes, solution_notes};
-use metamer::core::solve::{reconstruct as solve_one, Solution};
+use metamer::core::solve::{reconstruct_many, Solution};
 use metamer::core::spectra::colour_input::ColourInput;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray2};
@@ -24,6 +25,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 use std::sync::atomic::Ordering;
+
+/// Rows per parallel chunk (between two cancel checks).
+const CHUNK: usize = 256;
 
 /// The status of a row whose numbers are no target: the name the image engine gives such a pixel
 /// (`StatusCounts::summary`, the exports), so the same colour reads the same everywhere.
@@ -122,34 +126,60 @@ pub(crate) fn reconstruct<'py>(
     // The solve holds no Python object: other Python threads run meanwhile, and Ctrl-C stops
     // it between rows.
     let outcome: Result<Vec<Row>, Error> = cancellable(py, |cancel| {
-        values
-            .par_chunks_mut(samples.max(1))
-            .zip(target.par_chunks_mut(channels.max(1)))
-            .zip(achieved.par_chunks_mut(channels.max(1)))
+        // In chunks of rows, each solved several colours at a time (`reconstruct_many`, the same
+        // results as one by one); Ctrl-C stops the batch between chunks.
+        let chunks: Result<Vec<Vec<Row>>, Error> = values
+            .par_chunks_mut((samples * CHUNK).max(1))
+            .zip(target.par_chunks_mut((channels * CHUNK).max(1)))
+            .zip(achieved.par_chunks_mut((channels * CHUNK).max(1)))
             .enumerate()
-            .map(|(i, ((v, t), a))| {
+            .map(|(c, ((v, t), a))| {
                 if cancel.load(Ordering::Relaxed) {
                     return Err(Error::Cancelled);
                 }
+                let first = c * CHUNK;
+                let count = (n - first).min(CHUNK);
                 // (The row is named only in an error: "row i: " + the core's message is what
                 // the core writes with `at` = "row i: ", without formatting it for every row.)
-                let goal = match input.target(row(i), &setup.space, "") {
-                    Ok(goal) => goal,
-                    Err(e) => return Ok(Row::Invalid(format!("row {i}: {e}"))),
-                };
-                // A colour the core cannot solve at all (e.g. a spectrum that overflows f64 once
-                // scaled back) is that row's invalid input too; only a cancel stops the batch.
-                let s = match solve_one(&goal, &setup) {
-                    Ok(s) => s,
-                    Err(Error::Cancelled) => return Err(Error::Cancelled),
-                    Err(e) => return Ok(Row::Invalid(format!("row {i}: {e}"))),
-                };
-                v.copy_from_slice(&s.values);
-                t.copy_from_slice(&s.target.0);
-                a.copy_from_slice(&s.achieved.0);
-                Ok(Row::Solved(Numbers::of(&s)))
+                let goals: Vec<_> = (first..first + count)
+                    .map(|i| input.target(row(i), &setup.space, ""))
+                    .collect();
+                let valid: Vec<_> = goals
+                    .iter()
+                    .filter_map(|g| g.as_ref().ok())
+                    .cloned()
+                    .collect();
+                let mut solved = reconstruct_many(&valid, &setup).into_iter();
+                let mut rows = Vec::with_capacity(count);
+                for (k, goal) in goals.into_iter().enumerate() {
+                    let i = first + k;
+                    let s = match goal {
+                        Err(e) => {
+                            rows.push(Row::Invalid(format!("row {i}: {e}")));
+                            continue;
+                        }
+                        Ok(_) => solved.next().expect("one solution per valid row"),
+                    };
+                    // A colour the core cannot solve at all (e.g. a spectrum that overflows f64
+                    // once scaled back) is that row's invalid input too; only a cancel stops the
+                    // batch.
+                    let s = match s {
+                        Ok(s) => s,
+                        Err(Error::Cancelled) => return Err(Error::Cancelled),
+                        Err(e) => {
+                            rows.push(Row::Invalid(format!("row {i}: {e}")));
+                            continue;
+                        }
+                    };
+                    v[k * samples..(k + 1) * samples].copy_from_slice(&s.values);
+                    t[k * channels..(k + 1) * channels].copy_from_slice(&s.target.0);
+                    a[k * channels..(k + 1) * channels].copy_from_slice(&s.achieved.0);
+                    rows.push(Row::Solved(Numbers::of(&s)));
+                }
+                Ok(rows)
             })
-            .collect()
+            .collect();
+        chunks.map(|c| c.into_iter().flatten().collect())
     })?;
     let solved = outcome.map_err(py_error)?;
     if raise_invalid {
