@@ -3,10 +3,10 @@
 //! targets and the ColorChecker, under every constraint kernel, the same steps, the same status
 //! and the same spectrum to 1e-12 relative.
 
+use crate::shared::colorchecker;
 use metamer::core::report::stress::cases;
 use metamer::core::solve::scale::{scale_of, scaled_settings, scaled_target};
 use metamer::core::solve::{Settings, Setup, Status};
-use metamer::core::spectra::builtin::reflectances;
 use metamer::core::spectra::Target;
 
 /// Both runs of `target` under `setup` (scaled into the normal range, as `System::solve` does, when
@@ -25,18 +25,6 @@ fn both(setup: &Setup, target: &Target) -> [(usize, Option<Status>, Vec<f64>); 2
     while carried.advance() {}
     while recomputed.advance() {}
     [carried, recomputed].map(|r| (r.steps(), r.status(), r.values().to_vec()))
-}
-
-/// The 24 ColorChecker patches' colours under `setup`.
-fn colorchecker(setup: &Setup) -> Vec<Target> {
-    let patches = reflectances("colorchecker")
-        .unwrap()
-        .on_grid(&setup.settings.grid);
-    patches
-        .values
-        .iter()
-        .map(|r| setup.space.target_of(r))
-        .collect()
 }
 
 /// Asserts the two runs agree (module doc); returns the steps, so a caller can check the runs did work.

@@ -4,9 +4,9 @@
 //! colour's spectrum, colour, residual, steps, status, finish and reachability are the same to
 //! the last bit, and in the order given.
 
+use crate::shared::colorchecker;
 use metamer::core::report::stress::cases;
 use metamer::core::solve::{reconstruct, reconstruct_many, Settings, Setup, Solution};
-use metamer::core::spectra::builtin::reflectances;
 use metamer::core::spectra::Target;
 
 /// Everything of a solution but its time, with the floats as bits (so that a NaN equals itself).
@@ -46,18 +46,6 @@ fn same_as_alone(setup: &Setup, targets: &[Target], what: &str) -> usize {
         }
     }
     steps
-}
-
-/// The 24 ColorChecker patches' colours under `setup`.
-fn colorchecker(setup: &Setup) -> Vec<Target> {
-    let patches = reflectances("colorchecker")
-        .unwrap()
-        .on_grid(&setup.settings.grid);
-    patches
-        .values
-        .iter()
-        .map(|r| setup.space.target_of(r))
-        .collect()
 }
 
 #[test]

@@ -24,6 +24,7 @@ mod pixel_contracts;
 mod reference_clarabel;
 mod reflectance_white;
 mod scene;
+mod shared;
 mod slice_contracts;
 mod solver_contracts;
 mod stress;

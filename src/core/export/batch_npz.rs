@@ -59,9 +59,12 @@ impl<'a> NamedArray<'a> {
     fn write_npy<W: Write>(&self, w: W) -> std::io::Result<()> {
         match &self.data {
             ArrayData::F64(v) => write_values(w, "<f8", &self.shape, v),
-            ArrayData::F64Rows(rows) => {
-                write_rows(w, &self.shape, rows.iter().flat_map(|r| r.iter().copied()))
-            }
+            ArrayData::F64Rows(rows) => write_iter(
+                w,
+                "<f8",
+                &self.shape,
+                rows.iter().flat_map(|r| r.iter().copied()),
+            ),
             ArrayData::I64(v) => write_values(w, "<i8", &self.shape, v),
             ArrayData::Bool(v) => write_values(w, "|b1", &self.shape, v),
             ArrayData::Text(v) => {
@@ -101,10 +104,20 @@ fn dtype(text: &str) -> DType {
 /// then the little-endian bytes go out in blocks (npyz would write them one value at a time, which
 /// was most of the time of a large batch's file).
 fn write_values<W: Write, T: LittleEndian>(
-    mut w: W,
+    w: W,
     type_string: &str,
     shape: &[u64],
     values: &[T],
+) -> std::io::Result<()> {
+    write_iter(w, type_string, shape, values.iter().copied())
+}
+
+/// [`write_values`] for values given by an iterator (a matrix's rows in turn, where they are).
+fn write_iter<W: Write, T: LittleEndian>(
+    mut w: W,
+    type_string: &str,
+    shape: &[u64],
+    values: impl Iterator<Item = T>,
 ) -> std::io::Result<()> {
     WriteOptions::new_header_only()
         .dtype(dtype(type_string))
@@ -112,29 +125,9 @@ fn write_values<W: Write, T: LittleEndian>(
         .writer(&mut w)
         .write_header_only()?;
     let mut block = Vec::with_capacity(BLOCK_VALUES * 8);
-    for chunk in values.chunks(BLOCK_VALUES) {
-        block.clear();
-        chunk.iter().for_each(|v| v.put(&mut block));
-        w.write_all(&block)?;
-    }
-    Ok(())
-}
-
-/// [`write_values`] for float64 values given by an iterator (a matrix's rows in turn).
-fn write_rows<W: Write>(
-    mut w: W,
-    shape: &[u64],
-    values: impl Iterator<Item = f64>,
-) -> std::io::Result<()> {
-    WriteOptions::new_header_only()
-        .dtype(dtype("<f8"))
-        .shape(shape)
-        .writer(&mut w)
-        .write_header_only()?;
-    let mut block = Vec::with_capacity(BLOCK_VALUES * 8);
     for v in values {
         v.put(&mut block);
-        if block.len() == BLOCK_VALUES * 8 {
+        if block.len() >= BLOCK_VALUES * 8 {
             w.write_all(&block)?;
             block.clear();
         }
