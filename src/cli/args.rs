@@ -133,6 +133,19 @@ pub struct MismatchBodyArgs {
     /// A facet is final when no metamer lies beyond it by more than this fraction of the body's size.
     #[arg(long, value_name = "T", allow_hyphen_values = true, default_value_t = metamer::core::metamers::body::DEFAULT_TOLERANCE)]
     pub tolerance: f64,
+    /// A further viewing whose colour is fixed as well, e.g. the target under D65 *and* under A,
+    /// seen under F11: its illuminant (reflectance mode), a built-in name or a CSV file. Repeat it
+    /// once per --also-rgb, or leave it out to keep the settings' illuminant.
+    #[arg(long, value_name = "NAME|FILE.csv")]
+    pub also_illuminant: Vec<String>,
+    /// A further viewing's response set (default: the first's). Repeat it once per --also-rgb, or
+    /// leave it out.
+    #[arg(long, value_name = "NAME|FILE.csv")]
+    pub also_response: Vec<String>,
+    /// The colour fixed under each further viewing, in that viewing's response space (repeatable;
+    /// the k-th goes with the k-th --also-illuminant / --also-response).
+    #[arg(long, value_name = "R,G,B", allow_hyphen_values = true)]
+    pub also_rgb: Vec<String>,
     /// The object-colour solid of the second viewing instead (every colour any allowed spectrum has
     /// there, no colour fixed); --rgb is then only checked.
     #[arg(long)]

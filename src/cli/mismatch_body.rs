@@ -9,6 +9,9 @@ use metamer::core::metamers::body::{mismatch_body, BodyOptions, BodyStatus};
 use metamer::core::metamers::body_record::{obj, ply, reason, BodyRecord};
 use metamer::core::metamers::body_setup::{body_problem, solid_problem, OtherViewing};
 use metamer::core::solve::control::Control;
+use metamer::core::solve::Setup;
+use metamer::core::spectra::colour_rows::numbers;
+use metamer::core::spectra::space::{ResponseSpace, Target};
 use std::sync::atomic::AtomicBool;
 
 /// `mismatch-body`: computed whole, then printed. An empty or unbounded body is a JSON record with
@@ -26,10 +29,16 @@ pub(super) fn run_mismatch_body(args: &MismatchBodyArgs) -> Result<(), Error> {
         response: args.second_response.clone(),
     };
     let seen = second.space(&setup)?;
+    let (also, also_labels) = further_viewings(args, &setup)?;
+    if args.solid && !also.is_empty() {
+        return Err(Error::BadArgument(
+            "--solid fixes no colour: it takes no --also-rgb".into(),
+        ));
+    }
     let problem = if args.solid {
         solid_problem(&setup, &seen)?
     } else {
-        body_problem(&setup, &target, &seen, &[])?
+        body_problem(&setup, &target, &seen, &also)?
     };
     let options = BodyOptions {
         tolerance: args.tolerance,
@@ -50,7 +59,7 @@ pub(super) fn run_mismatch_body(args: &MismatchBodyArgs) -> Result<(), Error> {
                 &setup,
                 args.tolerance,
                 second.label(&setup),
-                Vec::new(),
+                also_labels,
             );
             serde_json::to_string(&record).expect("a record serialises") + "\n"
         }
@@ -67,4 +76,42 @@ pub(super) fn run_mismatch_body(args: &MismatchBodyArgs) -> Result<(), Error> {
         eprintln!("{why}");
     }
     write_stdout(&text)
+}
+
+/// The further fixed viewings: the k-th `--also-rgb` under the k-th `--also-illuminant` and/or
+/// `--also-response` (each list as long as `--also-rgb`, or empty), with their labels.
+fn further_viewings(
+    args: &MismatchBodyArgs,
+    setup: &Setup,
+) -> Result<(Vec<(ResponseSpace, Target)>, Vec<String>), Error> {
+    let n = args.also_rgb.len();
+    for (flag, list) in [
+        ("--also-illuminant", &args.also_illuminant),
+        ("--also-response", &args.also_response),
+    ] {
+        if !list.is_empty() && list.len() != n {
+            return Err(Error::BadArgument(format!(
+                "{flag} was given {} times for {n} --also-rgb: give one per further colour (or none)",
+                list.len()
+            )));
+        }
+    }
+    if n > 0 && args.also_illuminant.is_empty() && args.also_response.is_empty() {
+        return Err(Error::BadArgument(
+            "--also-rgb needs its viewing: --also-illuminant NAME|FILE.csv and/or --also-response NAME|FILE.csv".into(),
+        ));
+    }
+    let mut viewings = Vec::with_capacity(n);
+    let mut labels = Vec::with_capacity(n);
+    for (k, rgb) in args.also_rgb.iter().enumerate() {
+        let viewing = OtherViewing {
+            illuminant: args.also_illuminant.get(k).cloned(),
+            response: args.also_response.get(k).cloned(),
+        };
+        let space = viewing.space(setup)?;
+        let colour = Target(numbers(rgb.split(','), &format!("--also-rgb {rgb}: "))?);
+        labels.push(viewing.label(setup));
+        viewings.push((space, colour));
+    }
+    Ok((viewings, labels))
 }

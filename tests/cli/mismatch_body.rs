@@ -110,6 +110,57 @@ fn an_unreachable_colour_has_an_empty_body_and_says_why() {
 }
 
 #[test]
+fn a_further_fixed_viewing_narrows_the_body() {
+    // A colour under A that the D65 colour's metamers can take (the centre of that body), fixed
+    // as well: the body seen under F11 is smaller, and the record names the further viewing.
+    let under_a = metamer(&[
+        "mismatch-body",
+        "--rgb",
+        "0.3,0.2,0.1",
+        "--mode",
+        "reflectance:d65",
+        "--constraint",
+        "box:0,1",
+        "--second-illuminant",
+        "a",
+        "--tolerance",
+        "1e-3",
+    ]);
+    let a: Value = serde_json::from_str(&stdout(&under_a)).unwrap();
+    let vertices = a["vertices"].as_array().unwrap();
+    let centre: Vec<String> = (0..3)
+        .map(|k| {
+            let sum: f64 = vertices.iter().map(|v| v[k].as_f64().unwrap()).sum();
+            format!("{}", sum / vertices.len() as f64)
+        })
+        .collect();
+    let centre = centre.join(",");
+    let tolerance = ["--tolerance", "1e-4"];
+    let alone: Value = serde_json::from_str(&stdout(&with(&tolerance))).unwrap();
+    let both = with(&[
+        "--tolerance",
+        "1e-4",
+        "--also-illuminant",
+        "a",
+        "--also-rgb",
+        &centre,
+    ]);
+    assert!(both.status.success(), "{}", stderr(&both));
+    let both: Value = serde_json::from_str(&stdout(&both)).unwrap();
+    assert_eq!(both["status"], "ok");
+    assert_eq!(both["settings"]["also"][0], "srgb under a");
+    let (v1, v2) = (
+        alone["volume"].as_f64().unwrap(),
+        both["volume"].as_f64().unwrap(),
+    );
+    assert!(v2 > 0.0 && v2 < v1, "{v2} vs {v1}");
+    // A colour under A far outside that body: no spectrum has both, the body is empty.
+    let far = with(&["--also-illuminant", "a", "--also-rgb", "0.9,0.05,0.9"]);
+    let far: Value = serde_json::from_str(&stdout(&far)).unwrap();
+    assert_eq!(far["status"], "infeasible");
+}
+
+#[test]
 fn bad_requests_are_one_line_errors() {
     let no_second = metamer(&BODY[..7]);
     assert_one_line_error(&no_second, "needs a second viewing");
@@ -123,10 +174,24 @@ fn bad_requests_are_one_line_errors() {
     assert_one_line_error(&emission, "emission mode");
     let tolerance = with(&["--tolerance", "0"]);
     assert_one_line_error(&tolerance, "--tolerance 0");
-    let slope = with(&["--constraint", "slope:0.05"]);
-    assert_one_line_error(&slope, "slope limit is not supported");
     let smooth = with(&["--constraint", "smooth:10"]);
     assert_one_line_error(&smooth, "is an operator");
+    let no_viewing = with(&["--also-rgb", "0.3,0.2,0.1"]);
+    assert_one_line_error(&no_viewing, "--also-rgb needs its viewing");
+    let counts = with(&[
+        "--also-illuminant",
+        "a",
+        "--also-illuminant",
+        "f2",
+        "--also-rgb",
+        "0.3,0.2,0.1",
+    ]);
+    assert_one_line_error(
+        &counts,
+        "--also-illuminant was given 2 times for 1 --also-rgb",
+    );
+    let bad = with(&["--also-illuminant", "a", "--also-rgb", "0.3,x,0.1"]);
+    assert_one_line_error(&bad, "--also-rgb 0.3,x,0.1");
     let unknown = with(&["--second-response", "nosuch"]);
     assert_one_line_error(&unknown, "nosuch");
 }

@@ -47,8 +47,21 @@ fn body(setup: &Setup, target: &Target, seen: &ResponseSpace) -> MismatchBody {
     mismatch_body(&problem, BodyOptions::default(), &control).unwrap()
 }
 
-/// max (or min) of c·S over {A₁·S = t, lo ≤ S ≤ hi} by microlp; `None` when unbounded.
+/// max of c·S over {A₁·S = t, lo ≤ S ≤ hi} by microlp; `None` when unbounded.
 fn reference(a1: &[Vec<f64>], t: &[f64], lo: f64, hi: f64, c: &[f64]) -> Option<f64> {
+    reference_sloped(a1, t, lo, hi, f64::INFINITY, c)
+}
+
+/// max of c·S over {A₁·S = t, lo ≤ S ≤ hi, |Sᵢ₊₁ − Sᵢ| ≤ d} by microlp, the slope limit written
+/// as two inequalities per step; `None` when unbounded.
+fn reference_sloped(
+    a1: &[Vec<f64>],
+    t: &[f64],
+    lo: f64,
+    hi: f64,
+    d: f64,
+    c: &[f64],
+) -> Option<f64> {
     let mut p = Problem::new(OptimizationDirection::Maximize);
     let vars: Vec<_> = c.iter().map(|ci| p.add_var(*ci, (lo, hi))).collect();
     for (row, ti) in a1.iter().zip(t) {
@@ -57,6 +70,12 @@ fn reference(a1: &[Vec<f64>], t: &[f64], lo: f64, hi: f64, c: &[f64]) -> Option<
             e.add(*v, *a);
         }
         p.add_constraint(e, ComparisonOp::Eq, *ti);
+    }
+    if d.is_finite() {
+        for w in vars.windows(2) {
+            p.add_constraint(&[(w[1], 1.0), (w[0], -1.0)], ComparisonOp::Le, d);
+            p.add_constraint(&[(w[1], 1.0), (w[0], -1.0)], ComparisonOp::Ge, -d);
+        }
     }
     match p.solve() {
         Ok(outcome) => {
@@ -103,6 +122,28 @@ fn random_reflectance(rng: &mut StdRng, l: usize) -> Vec<f64> {
 
 /// The checks of the module doc for one body (`lo`, `hi`: the limits, spelled out again).
 fn check_body(s: &Setup, target: &Target, seen: &ResponseSpace, lo: f64, hi: f64, seed: u64) {
+    check_sloped_body(
+        s,
+        target,
+        seen,
+        (lo, hi, f64::INFINITY),
+        seed,
+        (300, 20_000),
+    );
+}
+
+/// [`check_body`] with a slope limit (`limits` = lo, hi, D), `checks` = (random directions
+/// compared with microlp, LP optima for the volume's lower bound).
+fn check_sloped_body(
+    s: &Setup,
+    target: &Target,
+    seen: &ResponseSpace,
+    limits: (f64, f64, f64),
+    seed: u64,
+    checks: (usize, usize),
+) {
+    let (lo, hi, slope) = limits;
+    let (directions, samples) = checks;
     let b = body(s, target, seen);
     assert_eq!(b.status, BodyStatus::Ok);
     assert_eq!(b.dimension, 3);
@@ -112,6 +153,9 @@ fn check_body(s: &Setup, target: &Target, seen: &ResponseSpace, lo: f64, hi: f64
     // Every vertex is the colour of its own spectrum, which is allowed and has the target.
     for (v, spectrum) in b.vertices.iter().zip(&b.spectra) {
         assert!(spectrum.iter().all(|x| *x >= lo && *x <= hi));
+        for w in spectrum.windows(2) {
+            assert!((w[1] - w[0]).abs() <= slope * (1.0 + 1e-9) + 1e-12, "{w:?}");
+        }
         for (got, want) in colour(&a1, spectrum).iter().zip(&target.0) {
             assert!(
                 (got - want).abs() <= 1e-9 * (1.0 + want.abs()),
@@ -124,9 +168,10 @@ fn check_body(s: &Setup, target: &Target, seen: &ResponseSpace, lo: f64, hi: f64
     }
     // The support in random directions: the body's (over its vertices) against microlp's.
     let mut rng = StdRng::seed_from_u64(seed);
-    for _ in 0..300 {
+    for _ in 0..directions {
         let d = unit(&mut rng);
-        let lp = reference(&a1, &target.0, lo, hi, &reading(&a2, &d)).expect("bounded");
+        let lp =
+            reference_sloped(&a1, &target.0, lo, hi, slope, &reading(&a2, &d)).expect("bounded");
         let mine = b
             .vertices
             .iter()
@@ -145,12 +190,17 @@ fn check_body(s: &Setup, target: &Target, seen: &ResponseSpace, lo: f64, hi: f64
     }
     // The volume is at least that of the hull of 20 000 optima in random directions.
     let region = s.system.constraint.linear_region(s.system.grid()).unwrap();
-    let Feasibility::Feasible(mut lp) =
-        SupportLp::start(&a1, &target.0, &region.lower, &region.upper).unwrap()
-    else {
+    let Feasibility::Feasible(mut lp) = SupportLp::start_with_slope(
+        &a1,
+        &target.0,
+        &region.lower,
+        &region.upper,
+        region.max_step,
+    )
+    .unwrap() else {
         panic!("feasible");
     };
-    let optima: Vec<[f64; 3]> = (0..20_000)
+    let optima: Vec<[f64; 3]> = (0..samples)
         .map(|_| {
             let d = unit(&mut rng);
             let Support::At { spectrum, .. } = lp.maximise(&reading(&a2, &d)).unwrap() else {
@@ -173,9 +223,11 @@ fn check_body(s: &Setup, target: &Target, seen: &ResponseSpace, lo: f64, hi: f64
         "{} < {sampled_volume}",
         b.volume
     );
-    // …and not much more: the sampled hull is inside the exact body.
+    // …and not much more: the sampled hull is inside the exact body (a hull of fewer samples
+    // falls further short of it).
+    let slack = if samples >= 20_000 { 1.01 } else { 1.25 };
     assert!(
-        b.volume <= sampled_volume * 1.01,
+        b.volume <= sampled_volume * slack,
         "{} vs {sampled_volume}",
         b.volume
     );
@@ -196,6 +248,89 @@ fn reflectance_bodies_match_an_independent_lp_solver() {
             40 + k as u64,
         );
     }
+}
+
+#[test]
+fn slope_limited_bodies_match_an_independent_lp_solver() {
+    // Box [0, 1] and |ΔS| ≤ 0.05 per 5 nm under D65, seen under F11; S ≥ 0 and |ΔS| ≤ 0.02
+    // lights seen by the camera. Every vertex's spectrum keeps the slope limit too.
+    let mut rng = StdRng::seed_from_u64(1504);
+    let mut s = setup("srgb", "reflectance:d65", "box:0,1");
+    s = Settings {
+        constraints: vec!["box:0,1".into(), "slope:0.05".into()],
+        ..s.settings.clone()
+    }
+    .prepare()
+    .unwrap();
+    let target = s.space.target_of(&random_reflectance(&mut rng, 81));
+    let f11 = second(&s, Some("f11"), None);
+    check_sloped_body(&s, &target, &f11, (0.0, 1.0, 0.05), 60, (60, 500));
+    let e = Settings {
+        constraints: vec!["nonneg".into(), "slope:0.02".into()],
+        ..setup("srgb", "emission", "nonneg").settings.clone()
+    }
+    .prepare()
+    .unwrap();
+    let camera = second(&e, None, Some("sigma-sd-merrill"));
+    let target = e.space.target_of(&random_reflectance(&mut rng, 81));
+    check_sloped_body(
+        &e,
+        &target,
+        &camera,
+        (0.0, f64::INFINITY, 0.02),
+        61,
+        (60, 500),
+    );
+}
+
+#[test]
+fn a_colour_fixed_under_two_lights_gives_the_body_of_both() {
+    // A reflectance's colour under D65 and under A, seen under F11: every vertex keeps both
+    // colours, the support is the 6-row programme's (microlp), and the body lies inside the
+    // body of the D65 colour alone.
+    let s = setup("srgb", "reflectance:d65", "box:0,1");
+    let mut rng = StdRng::seed_from_u64(1505);
+    let reflectance = random_reflectance(&mut rng, 81);
+    let target = s.space.target_of(&reflectance);
+    let under_a = second(&s, Some("a"), None);
+    let colour_a = under_a.target_of(&reflectance);
+    let f11 = second(&s, Some("f11"), None);
+    let never = AtomicBool::new(false);
+    let control = Control {
+        cancel: &never,
+        progress: &|_| {},
+    };
+    let problem = body_problem(&s, &target, &f11, &[(under_a.clone(), colour_a.clone())]).unwrap();
+    let b = mismatch_body(&problem, BodyOptions::default(), &control).unwrap();
+    assert_eq!(b.status, BodyStatus::Ok);
+    assert_eq!(b.dimension, 3);
+    assert!(b.refined());
+    let rows: Vec<Vec<f64>> = rows_of(&s.space)
+        .into_iter()
+        .chain(rows_of(&under_a))
+        .collect();
+    let fixed: Vec<f64> = target.0.iter().chain(&colour_a.0).copied().collect();
+    for spectrum in &b.spectra {
+        for (got, want) in colour(&rows, spectrum).iter().zip(&fixed) {
+            assert!(
+                (got - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                "{got} vs {want}"
+            );
+        }
+    }
+    let a2 = rows_of(&f11);
+    for _ in 0..200 {
+        let d = unit(&mut rng);
+        let lp = reference(&rows, &fixed, 0.0, 1.0, &reading(&a2, &d)).expect("bounded");
+        let mine = b
+            .vertices
+            .iter()
+            .map(|v| d[0] * v[0] + d[1] * v[1] + d[2] * v[2])
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!((lp - mine).abs() <= 1e-6 * b.size, "{mine} vs {lp}");
+    }
+    let alone = body(&s, &target, &f11);
+    assert!(b.volume < alone.volume, "{} vs {}", b.volume, alone.volume);
 }
 
 #[test]

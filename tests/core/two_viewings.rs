@@ -4,7 +4,9 @@
 
 use metamer::core::metamers::body::{mismatch_body, BodyOptions};
 use metamer::core::metamers::body_setup::{body_problem, OtherViewing};
-use metamer::core::metamers::two_viewings::solve_two_viewings;
+use metamer::core::metamers::two_viewings::{
+    solve_two_viewings, solve_two_viewings_traced, MAX_TRACE,
+};
 use metamer::core::solve::control::Control;
 use metamer::core::solve::{Settings, Setup, Status};
 use metamer::core::spectra::space::ResponseSpace;
@@ -113,6 +115,48 @@ fn a_point_outside_the_body_is_infeasible_with_its_distance() {
             sol.values.iter().all(|v| (0.0..=1.0).contains(v)),
             "{solver}"
         );
+    }
+}
+
+#[test]
+fn the_traced_solve_is_the_same_solve_with_its_convergence() {
+    // Inside (converges), outside (infeasible) and a run long enough to be thinned.
+    for (solver, t2, rel_eps) in [
+        ("cycle", vec![0.29, 0.21, 0.09], 1e-6),
+        ("cycle", vec![0.9, 0.6, 0.3], 1e-6),
+        ("cycle", vec![0.29, 0.21, 0.09], 1e-13),
+        ("newton", vec![0.29, 0.21, 0.09], 1e-6),
+    ] {
+        let s = Settings {
+            rel_eps: Some(rel_eps),
+            ..setup(solver).settings.clone()
+        }
+        .prepare()
+        .unwrap();
+        let f11 = under(&s, "f11");
+        let (t1, t2) = (Target(vec![0.3, 0.2, 0.1]), Target(t2));
+        let plain = solve_two_viewings(&s, &t1, &f11, &t2).unwrap();
+        let (traced, trace) = solve_two_viewings_traced(&s, &t1, &f11, &t2).unwrap();
+        assert_eq!(traced.values, plain.values, "{solver} {t2:?}");
+        assert_eq!(
+            (traced.steps, traced.status, traced.residual),
+            (plain.steps, plain.status, plain.residual)
+        );
+        // From step 0 at ‖t‖ to the final step at the recomputed residual, steps rising.
+        let norm = distance(&[t1.0.clone(), t2.0.clone()].concat(), &[0.0; 6]);
+        assert_eq!(trace[0], [0.0, norm]);
+        assert_eq!(*trace.last().unwrap(), [plain.steps as f64, plain.residual]);
+        assert!(trace
+            .windows(2)
+            .all(|w| w[0][0] < w[1][0] || w[1][0] == plain.steps as f64));
+        assert!(trace.len() <= MAX_TRACE + 2, "{}", trace.len());
+        if solver == "cycle" && plain.steps > 4 * MAX_TRACE {
+            assert!(
+                trace.len() > MAX_TRACE / 2,
+                "thinned too far: {}",
+                trace.len()
+            );
+        }
     }
 }
 

@@ -1,21 +1,24 @@
 //! The pick's metamer mismatch body as background jobs: a coarse body first (shown within a few
-//! milliseconds of a pick), then the exact one; and the two-viewing solve of a point picked inside
-//! it. Started when the pick, its settings or the second viewing change and the Body view is open;
-//! cancelled and forgotten when it is not.
+//! milliseconds of a pick), then the exact one; the second viewing's object-colour solid around
+//! it (once per settings and viewing, at [`SOLID`]); and the two-viewing solve of a point picked
+//! inside it, with its convergence. Started when the pick, its settings or the second viewing
+//! change and the Body view is open; cancelled and forgotten when it is not.
 
 use crate::app::jobs::job::{Exec, Job};
-use crate::app::state::features::BodyKey;
+use crate::app::state::body_state::{BodyKey, PointMetamer, SolidKey};
 use crate::app::state::session::{Selection, Session, Tab};
 use crate::core::error::Error;
 use crate::core::metamers::body::{mismatch_body, BodyOptions};
-use crate::core::metamers::body_setup::{body_problem, OtherViewing};
-use crate::core::metamers::two_viewings::solve_two_viewings;
+use crate::core::metamers::body_setup::{body_problem, solid_problem, OtherViewing};
+use crate::core::metamers::two_viewings::solve_two_viewings_traced;
 use crate::core::solve::Setup;
 use crate::core::spectra::space::{Mode, Target};
 use std::sync::Arc;
 
 /// The coarse body's tolerance (relative to its size): tens of directions, a few milliseconds.
 pub const COARSE: f64 = 1e-2;
+/// The solid's tolerance: it is drawn as an outline for context, not measured.
+pub const SOLID: f64 = 1e-3;
 
 /// The second viewing the views share with the Mismatch view: its illuminant in reflectance mode,
 /// its observer or camera in emission mode (where nothing lights a light).
@@ -51,6 +54,26 @@ pub fn ensure(session: &mut Session, exec: Exec, ctx: &egui::Context) {
     };
     let target = live.state.target.clone();
     let viewing = second_viewing(session, setup);
+    if session.body.show_solid {
+        let key: SolidKey = (session.settings_generation, viewing.label(setup));
+        if session.body.solid_key.as_ref() != Some(&key) {
+            if let Some(job) = session.body.solid_job.take() {
+                job.cancel();
+            }
+            session.body.solid = None;
+            session.body.solid_key = Some(key);
+            let (setup, viewing) = (setup.clone(), viewing.clone());
+            session.body.solid_job = Some(Job::start("object-colour solid", exec, ctx, move |p| {
+                let seen = viewing.space(&setup).map_err(message)?;
+                let problem = solid_problem(&setup, &seen).map_err(message)?;
+                let options = BodyOptions {
+                    tolerance: SOLID,
+                    ..BodyOptions::default()
+                };
+                p.with_control(|c| mismatch_body(&problem, options, c).map_err(message))
+            }));
+        }
+    }
     let key: BodyKey = (
         session.settings_generation,
         target.0.iter().map(|v| v.to_bits()).collect(),
@@ -59,10 +82,10 @@ pub fn ensure(session: &mut Session, exec: Exec, ctx: &egui::Context) {
     if session.body.key.as_ref() == Some(&key) {
         return;
     }
-    let (yaw, pitch) = (session.body.yaw, session.body.pitch);
+    // (The turn, zoom, space and solid stay: `clear` forgets only the pick's body.)
+    let solid_job = session.body.solid_job.take();
     session.body.clear();
-    session.body.yaw = yaw;
-    session.body.pitch = pitch;
+    session.body.solid_job = solid_job;
     session.body.key = Some(key);
     // Loading the second viewing's curves (maybe a CSV file) and the problem happen on the worker.
     let setup = setup.clone();
@@ -112,6 +135,11 @@ pub fn poll(session: &mut Session, exec: Exec, ctx: &egui::Context) {
         b.metamer_job = None;
         b.metamer = Some(result.map(Arc::new));
     }
+    if let Some(result) = b.solid_job.as_mut().and_then(|j| j.poll()) {
+        b.solid_job = None;
+        // A solid that could not be computed is left out: the body is what was asked for.
+        b.solid = result.ok().map(Arc::new);
+    }
 }
 
 /// The colour of the pick's own reconstruction under the second viewing, once it has converged
@@ -126,7 +154,8 @@ pub fn pick_colour(session: &Session) -> Option<[f64; 3]> {
 }
 
 /// Solves for the spectrum with the pick's colour under the settings' viewing and `point` under
-/// the second, by the paper's cycle with the 6-channel target.
+/// the second, by the paper's cycle with the 6-channel target, recording its convergence. A
+/// solve still under way for an earlier point (a drag moves it every frame) is cancelled.
 pub fn pick_point(session: &mut Session, point: [f64; 3], exec: Exec, ctx: &egui::Context) {
     let (Ok(setup), Some(live)) = (&session.setup, &session.live) else {
         return;
@@ -143,7 +172,9 @@ pub fn pick_point(session: &mut Session, point: [f64; 3], exec: Exec, ctx: &egui
     session.body.point = Some(point);
     session.body.metamer = None;
     session.body.metamer_job = Some(Job::start("body metamer", exec, ctx, move |_| {
-        solve_two_viewings(&setup, &first, &seen, &Target(point.to_vec())).map_err(message)
+        solve_two_viewings_traced(&setup, &first, &seen, &Target(point.to_vec()))
+            .map(|(solution, trace)| PointMetamer { solution, trace })
+            .map_err(message)
     }));
     poll(session, exec, ctx);
 }

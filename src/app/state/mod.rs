@@ -10,9 +10,11 @@
 //! | [`command`] | what a panel asks for, applied between frames |
 //! | [`session_file`] | sessions as JSON files |
 //! | [`features`] | each feature's job state: compare, envelope, mismatch, exports, the pinned A |
+//! | [`body_state`] | the Body view's: the body, its solid, how it is drawn, the point's metamer |
 //! | [`display`] | the display copy of an image (sRGB-encoded, at most a given size) |
 //! | [`dialogs`] | file dialogs, and the typed path that stands in when none can open |
 
+pub mod body_state;
 pub mod choices;
 pub mod command;
 pub mod dialogs;

@@ -197,7 +197,7 @@ pub struct Session {
     /// The mismatch view's swatches.
     pub mismatch: crate::app::state::features::MismatchState,
     /// The mismatch body view's body and its picked metamer.
-    pub body: crate::app::state::features::BodyState,
+    pub body: crate::app::state::body_state::BodyState,
     /// Spectrum A of the A/B view.
     pub pinned: Option<Arc<crate::app::state::features::Pinned>>,
     /// A being solved again from a session file.

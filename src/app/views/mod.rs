@@ -12,6 +12,8 @@
 //! | [`compare`] | every reference method on the pick |
 //! | [`mismatch`] | the pick's metamers under another illuminant and observer |
 //! | [`body`] | the metamer mismatch body in 3-D, a metamer picked inside it, the spectroscope |
+//! | [`body_draw`] | the body's drawing: spaces, turn, frame, faces, the solid's outline, axes |
+//! | [`body_metamer`] | the picked point's metamer: status, spectra, convergence, spectroscope |
 //! | [`chromaticity`] | the xy diagram |
 //! | [`ab`] | A and B side by side |
 //! | [`figure_plot`] | a core figure drawn with egui_plot, with its save menu |
@@ -20,6 +22,8 @@
 
 pub mod ab;
 pub mod body;
+pub mod body_draw;
+pub mod body_metamer;
 pub mod chromaticity;
 pub mod compare;
 pub mod convergence;

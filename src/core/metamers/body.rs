@@ -2,16 +2,16 @@
 //! (or several) take under another, computed exactly, facet by facet.
 //!
 //! With E·S = t the fixed colours (viewing 1's response A₁ and target t₁, stacked with any further
-//! viewing's A and target), the constraint's bounds l ≤ S ≤ u and A₂ the 3×L response of the
-//! viewing the body is seen in, the body is the image
+//! viewing's A and target), the constraint's bounds l ≤ S ≤ u and slope limit D (none: D = ∞)
+//! and A₂ the 3×L response of the viewing the body is seen in, the body is the image
 //!
 //! ```text
-//!     B = { A₂·S :  E·S = t,  l ≤ S ≤ u }  ⊂ ℝ³,
+//!     B = { A₂·S :  E·S = t,  l ≤ S ≤ u,  |Sᵢ₊₁ − Sᵢ| ≤ D }  ⊂ ℝ³,
 //! ```
 //!
 //! a convex polytope (a linear image of one). Its support in a direction d is a linear programme,
 //! h(d) = max { dᵀA₂·S : … } ([`super::support`]), whose optimum is a vertex with at most m samples
-//! strictly between their bounds. The body is found from the outside in:
+//! strictly between their bounds (under a slope limit: at most m steps strictly inside ±D). The body is found from the outside in:
 //!
 //! 1. the supports in 26 directions (the cube's faces, edges and corners) give points of B;
 //! 2. their hull P ⊆ B (every point is the colour of an allowed spectrum, so P is inside);
@@ -60,7 +60,7 @@ pub struct BodyProblem {
     pub fixed_target: Vec<f64>,
     /// A₂: the 3 rows of the viewing the body is seen in.
     pub seen_rows: Vec<Vec<f64>>,
-    /// The constraint's bounds (a slope limit is not supported here).
+    /// The constraint's bounds and slope limit.
     pub region: LinearRegion,
 }
 
@@ -169,11 +169,12 @@ pub fn mismatch_body(
     let started = Instant::now();
     check(problem, options)?;
     let region = &problem.region;
-    let lp = match SupportLp::start(
+    let lp = match SupportLp::start_with_slope(
         &problem.fixed_rows,
         &problem.fixed_target,
         &region.lower,
         &region.upper,
+        region.max_step,
     )? {
         Feasibility::Feasible(lp) => lp,
         Feasibility::Infeasible { residual } => {
@@ -305,7 +306,7 @@ pub(crate) struct Refined {
     pub(crate) largest_gap: f64,
 }
 
-/// The arguments' own checks: sizes, finite numbers, a tolerance > 0, bounds without a slope.
+/// The arguments' own checks: sizes, finite numbers, a tolerance > 0.
 fn check(problem: &BodyProblem, options: BodyOptions) -> Result<()> {
     let l = problem.region.lower.len();
     if problem.seen_rows.len() != 3 {
@@ -348,11 +349,6 @@ fn check(problem: &BodyProblem, options: BodyOptions) -> Result<()> {
             "--directions {}: at least 32 support programmes are needed (26 start the body)",
             options.max_directions
         )));
-    }
-    if problem.region.max_step.is_finite() {
-        return Err(Error::BadArgument(
-            "the mismatch body handles bounds on each sample (nonneg, box, band); a slope limit is not supported".into(),
-        ));
     }
     Ok(())
 }

@@ -6,7 +6,7 @@
 //! the second viewing's colour space):
 //!
 //! ```text
-//!     h(c) = max { cᵀS :  E·S = t,  lᵢ ≤ Sᵢ ≤ uᵢ }
+//!     h(c) = max { cᵀS :  E·S = t,  lᵢ ≤ Sᵢ ≤ uᵢ,  |Sᵢ₊₁ − Sᵢ| ≤ D }
 //! ```
 //!
 //! with E the m×L matrix of the fixed colours (m = 3 for one viewing, 6 for two, 0 for the
@@ -28,6 +28,14 @@
 //! transitions). Dantzig's rule (largest |dⱼ|) picks the entering variable; after a run of
 //! degenerate steps (θ = 0) Bland's rule (smallest index) takes over, which cannot cycle. The
 //! basis matrix is m×m (m ≤ 6 or so), inverted afresh each step: exact to rounding, never drifting.
+//!
+//! A slope limit D is written with bounded variables too ([`SupportLp::start_with_slope`]): one
+//! more variable per step, Δᵢ = Sᵢ₊₁ − Sᵢ with −D ≤ Δᵢ ≤ D, and one more row per step,
+//! Sᵢ₊₁ − Sᵢ − Δᵢ = 0 (its colour 0). The programme then has m + L − 1 rows (83 for RGB on 81
+//! samples) and 2L − 1 structural variables; the objective gives the Δs no weight and the answer is
+//! the first L of them. A basis that large is not inverted afresh each step: B⁻¹ is updated by the
+//! pivot's elementary row operations (the product form) and inverted afresh every
+//! [`REFRESH_EVERY`] pivots, which bounds the drift.
 //!
 //! Why not a general LP crate: the project has clarabel (interior point, no warm start from a
 //! vertex, a factorisation of the full L-variable system per solve) and microlp as the tests'
@@ -54,6 +62,11 @@ const DEGENERATE_RUN: usize = 30;
 const PIVOT_TOLERANCE: f64 = 1e-11;
 /// A reduced cost below this (relative to the objective's largest coefficient) is zero.
 const OPTIMALITY_TOLERANCE: f64 = 1e-12;
+/// Bases of up to this many rows are inverted afresh at every step (exact to rounding); larger
+/// ones (a slope limit's) are updated in product form.
+const FRESH_ROWS: usize = 8;
+/// Pivots between fresh inversions of a basis updated in product form.
+pub const REFRESH_EVERY: usize = 50;
 /// The first phase's remaining infeasibility, relative to max(1, ‖t‖∞·…), that counts as none.
 pub const FEASIBILITY_TOLERANCE: f64 = 1e-9;
 
@@ -88,7 +101,10 @@ pub enum Feasibility {
 #[derive(Debug, Clone)]
 pub struct SupportLp {
     m: usize,
+    /// Structural variables: the L samples, then (under a slope limit) the L − 1 steps Δ.
     l: usize,
+    /// L: the structural variables that are the spectrum.
+    samples: usize,
     /// E column by column: `columns[j·m + r]` = E[r][j] (shared by the clones that warm-start
     /// other directions).
     columns: Arc<[f64]>,
@@ -103,9 +119,60 @@ pub struct SupportLp {
     state: Vec<State>,
     /// Every variable's value.
     x: Vec<f64>,
+    /// B⁻¹ of the current basis where it is updated in product form (more than [`FRESH_ROWS`]
+    /// rows), kept from one objective to the next, and the pivots since it was inverted afresh.
+    kept: Option<(DMatrix<f64>, usize)>,
 }
 
 impl SupportLp {
+    /// [`SupportLp::start`] with the slope limit |Sᵢ₊₁ − Sᵢ| ≤ `max_step` as well (module doc); an
+    /// infinite `max_step` is no limit.
+    pub fn start_with_slope(
+        rows: &[Vec<f64>],
+        t: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        max_step: f64,
+    ) -> Result<Feasibility> {
+        if max_step.is_infinite() && max_step > 0.0 {
+            return Self::start(rows, t, lower, upper);
+        }
+        if max_step.is_nan() || max_step < 0.0 {
+            return Err(Error::BadArgument(format!(
+                "support programme: the slope limit {max_step} must be ≥ 0"
+            )));
+        }
+        let l = lower.len();
+        if l < 2 || rows.iter().any(|r| r.len() != l) {
+            return Self::start(rows, t, lower, upper);
+        }
+        // The lifted programme: [E 0; Δ-rows] over (S, Δ), colours (t, 0).
+        let steps = l - 1;
+        let mut lifted: Vec<Vec<f64>> = rows
+            .iter()
+            .map(|r| r.iter().copied().chain(vec![0.0; steps]).collect())
+            .collect();
+        for i in 0..steps {
+            let mut row = vec![0.0; l + steps];
+            row[i + 1] = 1.0;
+            row[i] = -1.0;
+            row[l + i] = -1.0;
+            lifted.push(row);
+        }
+        let t: Vec<f64> = t.iter().copied().chain(vec![0.0; steps]).collect();
+        let lower: Vec<f64> = lower
+            .iter()
+            .copied()
+            .chain(vec![-max_step; steps])
+            .collect();
+        let upper: Vec<f64> = upper.iter().copied().chain(vec![max_step; steps]).collect();
+        let mut feasibility = Self::start_lifted(&lifted, &t, &lower, &upper, l)?;
+        if let Feasibility::Feasible(lp) = &mut feasibility {
+            lp.samples = l;
+        }
+        Ok(feasibility)
+    }
+
     /// Sets up the programme E·S = t (`rows`: m rows of L), l ≤ S ≤ u, and finds a first vertex,
     /// or proves that there is none.
     pub fn start(
@@ -113,6 +180,18 @@ impl SupportLp {
         t: &[f64],
         lower: &[f64],
         upper: &[f64],
+    ) -> Result<Feasibility> {
+        Self::start_lifted(rows, t, lower, upper, lower.len())
+    }
+
+    /// The programme over `lower.len()` structural variables of which the first `samples` are
+    /// the spectrum.
+    fn start_lifted(
+        rows: &[Vec<f64>],
+        t: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        samples: usize,
     ) -> Result<Feasibility> {
         let m = rows.len();
         let l = lower.len();
@@ -165,6 +244,7 @@ impl SupportLp {
         let mut lp = SupportLp {
             m,
             l,
+            samples,
             columns: columns.into(),
             t: t.into(),
             lower: lower.iter().copied().chain(vec![0.0; m]).collect(),
@@ -177,6 +257,7 @@ impl SupportLp {
             basis: (l..l + m).collect(),
             state,
             x,
+            kept: None,
         };
         // Phase one: maximise −Σ aᵣ.
         let phase_one: Vec<f64> = (0..l + m).map(|j| if j < l { 0.0 } else { -1.0 }).collect();
@@ -201,23 +282,27 @@ impl SupportLp {
 
     /// The number of samples L.
     pub fn samples(&self) -> usize {
-        self.l
+        self.samples
     }
 
     /// max cᵀS over the feasible set, starting from the current vertex (module doc).
     pub fn maximise(&mut self, c: &[f64]) -> Result<Support> {
-        if c.len() != self.l {
+        if c.len() != self.samples {
             return Err(Error::BadArgument(format!(
                 "support programme: an objective of {} values for {} samples",
                 c.len(),
-                self.l
+                self.samples
             )));
         }
-        let full: Vec<f64> = c.iter().copied().chain(vec![0.0; self.m]).collect();
+        let full: Vec<f64> = c
+            .iter()
+            .copied()
+            .chain(vec![0.0; self.l - self.samples + self.m])
+            .collect();
         if !self.iterate(&full)? {
             return Ok(Support::Unbounded);
         }
-        let spectrum: Vec<f64> = (0..self.l)
+        let spectrum: Vec<f64> = (0..self.samples)
             .map(|i| self.x[i].clamp(self.lower[i], self.upper[i]))
             .collect();
         let value = c.iter().zip(&spectrum).map(|(c, s)| c * s).sum();
@@ -297,10 +382,21 @@ impl SupportLp {
         let cap = 50 * n + 1000;
         // The basic values are recomputed from scratch before the first step and at the end, and
         // updated by the step in between (the drift over a few dozen pivots is at rounding level).
-        self.invert_into(&mut inverse, &mut col)?;
+        let fresh = m <= FRESH_ROWS;
+        let mut updates = 0;
+        match self.kept.take() {
+            Some((kept, since)) if !fresh => {
+                inverse = kept;
+                updates = since;
+            }
+            _ => self.invert_into(&mut inverse, &mut col)?,
+        }
         self.refresh_basic(&inverse);
         for _ in 0..cap {
-            self.invert_into(&mut inverse, &mut col)?;
+            if fresh || updates >= REFRESH_EVERY {
+                self.invert_into(&mut inverse, &mut col)?;
+                updates = 0;
+            }
             // y = B⁻ᵀ·c_B.
             for (k, y) in y.iter_mut().enumerate() {
                 *y = self
@@ -341,6 +437,9 @@ impl SupportLp {
             }
             let Some((j, direction, _)) = entering else {
                 self.refresh_basic(&inverse);
+                if !fresh {
+                    self.kept = Some((inverse, updates));
+                }
                 return Ok(true);
             };
             // Moving Sⱼ by θ·direction moves S_B by −θ·w, w = direction·B⁻¹·aⱼ.
@@ -383,6 +482,9 @@ impl SupportLp {
                 }
             }
             if !theta.is_finite() {
+                if !fresh {
+                    self.kept = Some((inverse, updates));
+                }
                 return Ok(false);
             }
             degenerate = if theta <= 0.0 { degenerate + 1 } else { 0 };
@@ -403,6 +505,24 @@ impl SupportLp {
                     self.x[b] = value;
                     self.basis[i] = j;
                     self.state[j] = State::Basic;
+                    if !fresh {
+                        // B⁻¹ of the new basis from the old (product form): with u = B⁻¹·aⱼ
+                        // (= direction·w), row i is divided by uᵢ and u_k times it is taken
+                        // from every other row k.
+                        let pivot = direction * wi;
+                        for c in 0..m {
+                            inverse[(i, c)] /= pivot;
+                        }
+                        for k in (0..m).filter(|&k| k != i) {
+                            let f = direction * w[k];
+                            if f != 0.0 {
+                                for c in 0..m {
+                                    inverse[(k, c)] -= f * inverse[(i, c)];
+                                }
+                            }
+                        }
+                        updates += 1;
+                    }
                 }
                 None => {
                     // A bound flip: Sⱼ went all the way to its other bound.

@@ -63,6 +63,62 @@ pub fn solve_two_viewings(
     second: &ResponseSpace,
     second_colour: &Target,
 ) -> Result<Solution> {
+    let (system, target) = stacked(setup, first, second, second_colour)?;
+    match setup.kind {
+        SolverKind::Cycle | SolverKind::CycleSor => system.solve(&target, &setup.solver),
+        SolverKind::Newton => system.solve_exact(&target, &setup.solver),
+    }
+}
+
+/// The most points a [`solve_two_viewings_traced`] trace keeps.
+pub const MAX_TRACE: usize = 2048;
+
+/// [`solve_two_viewings`] with its convergence: (step, ‖t − achieved‖ of the stacked 2N-vector)
+/// before the first step and after every step of the cycle, then the solution's own recomputed
+/// residual at its final step. Past [`MAX_TRACE`] points every other one is dropped and from then
+/// on only every second step is kept (the stride doubles each time), so a run of 10⁵ steps keeps
+/// its shape in a few thousand points. `newton`, and a target of extreme magnitude (solved scaled
+/// by [`System::solve`]), give the start and the end only. The solution is the very one
+/// [`solve_two_viewings`] gives: the same run, stepped here one correction at a time.
+pub fn solve_two_viewings_traced(
+    setup: &Setup,
+    first: &Target,
+    second: &ResponseSpace,
+    second_colour: &Target,
+) -> Result<(Solution, Vec<[f64; 2]>)> {
+    let (system, target) = stacked(setup, first, second, second_colour)?;
+    let start = [0.0, target.norm()];
+    let stepped = matches!(setup.kind, SolverKind::Cycle | SolverKind::CycleSor)
+        && crate::core::solve::scale::scale_of(&target).is_none();
+    if !stepped {
+        let solution = solve_two_viewings(setup, first, second, second_colour)?;
+        let end = [solution.steps as f64, solution.residual];
+        return Ok((solution, vec![start, end]));
+    }
+    let mut run = system.run(&target, &setup.solver)?;
+    let mut trace = vec![[0.0, run.report().residual_norm]];
+    let mut stride = 1;
+    while run.advance() {
+        if run.steps() % stride == 0 {
+            trace.push([run.steps() as f64, run.report().residual_norm]);
+            if trace.len() > MAX_TRACE {
+                trace = trace.into_iter().step_by(2).collect();
+                stride *= 2;
+            }
+        }
+    }
+    let solution = run.finish();
+    trace.push([solution.steps as f64, solution.residual]);
+    Ok((solution, trace))
+}
+
+/// The stacked system and target of a two-viewing solve, after checking both colours.
+fn stacked(
+    setup: &Setup,
+    first: &Target,
+    second: &ResponseSpace,
+    second_colour: &Target,
+) -> Result<(System, Target)> {
     for (t, n, what) in [
         (first, setup.system.channels(), "the first viewing's colour"),
         (
@@ -82,8 +138,5 @@ pub fn solve_two_viewings(
     }
     let system = two_viewing_system(setup, second)?;
     let target = Target(first.0.iter().chain(&second_colour.0).copied().collect());
-    match setup.kind {
-        SolverKind::Cycle | SolverKind::CycleSor => system.solve(&target, &setup.solver),
-        SolverKind::Newton => system.solve_exact(&target, &setup.solver),
-    }
+    Ok((system, target))
 }

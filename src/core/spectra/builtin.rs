@@ -31,6 +31,8 @@ const ILLUMINANT_A: Asset = asset!("cie_a.csv");
 const FL2: Asset = asset!("cie_fl2.csv");
 const FL7: Asset = asset!("cie_fl7.csv");
 const FL11: Asset = asset!("cie_fl11.csv");
+const LED_B3: Asset = asset!("cie_led_b3.csv");
+const LED_RGB1: Asset = asset!("cie_led_rgb1.csv");
 const COLORCHECKER: Asset = asset!("colorchecker_babelcolor_avg.csv");
 const CES99: Asset = asset!("cie2017_ces99.csv");
 const PHOSPHORS: Asset = asset!("crt_phosphors_brainard1997.csv");
@@ -66,6 +68,14 @@ pub const ILLUMINANTS: &[(&str, &str)] = &[
     ("f2", "CIE illuminant F2 (cool-white fluorescent)"),
     ("f7", "CIE illuminant F7 (broadband daylight fluorescent)"),
     ("f11", "CIE illuminant F11 (narrow tri-band fluorescent)"),
+    (
+        "led-b3",
+        "CIE illuminant LED-B3 (phosphor-converted white LED, 4103 K)",
+    ),
+    (
+        "led-rgb1",
+        "CIE illuminant LED-RGB1 (a mix of red, green and blue LEDs)",
+    ),
 ];
 
 /// The built-in reflectance sets, with a one-line description each.
@@ -148,6 +158,8 @@ pub fn illuminant(name: &str) -> Result<CurveSet> {
         "f2" => parse(&FL2),
         "f7" => parse(&FL7),
         "f11" => parse(&FL11),
+        "led-b3" => parse(&LED_B3),
+        "led-rgb1" => parse(&LED_RGB1),
         // Flat: two samples spanning every grid in use, so linear interpolation gives 1 throughout.
         "e" => CurveSet {
             name: "e".into(),
@@ -215,13 +227,16 @@ mod tests {
     fn illuminant_whites_have_the_cie_chromaticities() {
         use crate::core::spectra::grid::WavelengthGrid;
         use crate::core::spectra::space::{Mode, ResponseSpace};
-        // CIE 15:2004 Table T.8 (2° observer), as colour-science 0.4.7 records them in
-        // `CCS_ILLUMINANTS`; the tolerance allows for their 4 printed decimals and the 5 nm sums.
+        // CIE 15:2004 Table T.8 and CIE 15:2018 (LED) (2° observer), as colour-science 0.4.7
+        // records them in `CCS_ILLUMINANTS`; the tolerance allows for their 4 printed decimals and
+        // the 5 nm sums.
         for (name, x, y) in [
             ("a", 0.44758, 0.40745),
             ("f2", 0.3721, 0.3751),
             ("f7", 0.3129, 0.3292),
             ("f11", 0.3805, 0.3769),
+            ("led-b3", 0.3756, 0.3723),
+            ("led-rgb1", 0.4557, 0.4211),
         ] {
             let mode = Mode::Reflectance {
                 illuminant: name.into(),
@@ -243,6 +258,8 @@ mod tests {
         let e = response("cie2006").unwrap_err().to_string();
         assert!(e.contains("cie2006") && e.contains("cie1931-xyz") && e.contains("srgb"));
         let e = illuminant("f12").unwrap_err().to_string();
-        assert!(e.contains("f12") && e.contains("d65") && e.contains(", a, e, f2, f7, f11"));
+        assert!(
+            e.contains("f12") && e.contains("d65") && e.contains(", a, e, f2, f7, f11, led-b3")
+        );
     }
 }

@@ -48,6 +48,27 @@ impl Xyz {
     }
 }
 
+impl Lab {
+    /// Back to XYZ relative to `white`: the inverse of [`Xyz::to_lab`], with
+    /// f⁻¹(u) = u³ for u > 6/29 else 3·(6/29)²·(u − 4/29), and fy = (L* + 16)/116,
+    /// fx = fy + a*/500, fz = fy − b*/200.
+    pub fn to_xyz(self, white: Xyz) -> Xyz {
+        const D: f64 = 6.0 / 29.0;
+        let inverse = |u: f64| {
+            if u > D {
+                u * u * u
+            } else {
+                3.0 * D * D * (u - 4.0 / 29.0)
+            }
+        };
+        let [l, a, b] = self.0;
+        let fy = (l + 16.0) / 116.0;
+        let (fx, fz) = (fy + a / 500.0, fy - b / 200.0);
+        let [xn, yn, zn] = white.0;
+        Xyz([xn * inverse(fx), yn * inverse(fy), zn * inverse(fz)])
+    }
+}
+
 impl XyY {
     /// Back to XYZ; a zero y gives black.
     pub fn to_xyz(self) -> Xyz {
@@ -148,6 +169,26 @@ pub fn delta_e_2000(lab1: Lab, lab2: Lab) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lab_round_trips_on_both_branches_of_f() {
+        let white = Xyz([0.95047, 1.0, 1.08883]);
+        // Bright, mid, and below (6/29)³ of the white in every component (the linear branch).
+        for c in [
+            [0.9, 0.8, 1.2],
+            [0.2, 0.3, 0.4],
+            [0.001, 0.002, 0.0005],
+            [0.5, 0.004, 0.3],
+        ] {
+            let back = Xyz(c).to_lab(white).to_xyz(white);
+            for i in 0..3 {
+                assert!((back.0[i] - c[i]).abs() < 1e-14, "{c:?} → {:?}", back.0);
+            }
+        }
+        // And a known value: the white itself is L* = 100, a* = b* = 0.
+        let w = Lab([100.0, 0.0, 0.0]).to_xyz(white);
+        assert!((0..3).all(|i| (w.0[i] - white.0[i]).abs() < 1e-14));
+    }
 
     #[test]
     fn xyy_round_trips() {

@@ -324,6 +324,15 @@ impl ResponseSpace {
         LinearSrgb([rgb[0], rgb[1], rgb[2]])
     }
 
+    /// The colour of this space with XYZ `xyz`, through M: the inverse of
+    /// [`ResponseSpace::xyz_of`] for a 3-channel set.
+    pub fn colour_of_xyz(&self, xyz: Xyz) -> Vec<f64> {
+        (&self.mapping.from_xyz * DVector::from_column_slice(&xyz.0))
+            .iter()
+            .copied()
+            .collect()
+    }
+
     /// XYZ of a colour in this space, through M⁺ (exact when the set is linear in XYZ and N = 3).
     pub fn xyz_of(&self, colour: &[f64]) -> Xyz {
         let v = &self.mapping.to_xyz * DVector::from_column_slice(colour);

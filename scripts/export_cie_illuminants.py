@@ -1,16 +1,18 @@
 #!/usr/bin/env python3
-"""Export the CIE fluorescent illuminants FL2, FL7 and FL11 for metamer's built-in data.
+"""Export the CIE fluorescent illuminants FL2, FL7 and FL11 and the CIE LED illuminants LED-B3
+(phosphor-converted white LED) and LED-RGB1 (a mix of red, green and blue LEDs) for metamer's
+built-in data.
 
-Usage: export_fl_illuminants.py [OUT_DIR]        (default: assets/curves next to this script)
+Usage: export_cie_illuminants.py [OUT_DIR]        (default: assets/curves next to this script)
 
-Writes `cie_fl2.csv`, `cie_fl7.csv` and `cie_fl11.csv` in the format of `cie_a.csv`: a header
+Writes `cie_fl2.csv`, `cie_fl7.csv`, `cie_fl11.csv`, `cie_led_b3.csv` and `cie_led_rgb1.csv` in the format of `cie_a.csv`: a header
 `wavelength_nm,relative_power`, then one row per wavelength from 380 to 780 nm in 5 nm steps
 (81 rows), newline-terminated. The numbers are those of `colour.SDS_ILLUMINANTS['FL2']` etc.
-(colour-science 0.4.7, which records them from CIE 15), printed with Python's shortest
+(colour-science 0.4.7, which records them from CIE 15; the LED illuminants from CIE 15:2018), printed with Python's shortest
 round-tripping `repr` of the float, a trailing `.0` dropped (so 100.0 is written `100`, as in
 `cie_a.csv`); nothing is rounded or retyped.
 
-The grid. In colour 0.4.7 the FL illuminants are tabulated natively at 380–780 nm, 5 nm, which
+The grid. In colour 0.4.7 the FL and LED illuminants are tabulated natively at 380–780 nm, 5 nm, which
 is exactly the target grid; their values are then written untouched. Should a version of colour
 hold them on another grid, the script falls back to colour's own
 `SpectralDistribution.align(SpectralShape(380, 780, 5))`: colour's default interpolation for
@@ -30,7 +32,13 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore")
     import colour
 
-ILLUMINANTS = [("FL2", "cie_fl2.csv"), ("FL7", "cie_fl7.csv"), ("FL11", "cie_fl11.csv")]
+ILLUMINANTS = [
+    ("FL2", "cie_fl2.csv"),
+    ("FL7", "cie_fl7.csv"),
+    ("FL11", "cie_fl11.csv"),
+    ("LED-B3", "cie_led_b3.csv"),
+    ("LED-RGB1", "cie_led_rgb1.csv"),
+]
 SHAPE = colour.SpectralShape(380, 780, 5)
 HEADER = "wavelength_nm,relative_power"
 
