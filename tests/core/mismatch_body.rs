@@ -9,7 +9,7 @@ use metamer::core::metamers::body::{mismatch_body, BodyOptions, BodyStatus, Mism
 use metamer::core::metamers::body_setup::{body_problem, rows_of, solid_problem, OtherViewing};
 use metamer::core::metamers::support::{Feasibility, Support, SupportLp};
 use metamer::core::solve::control::Control;
-use metamer::core::solve::{Settings, Setup};
+use metamer::core::solve::{reconstruct, Settings, Setup, Status};
 use metamer::core::spectra::space::ResponseSpace;
 use metamer::core::spectra::Target;
 use microlp::{ComparisonOp, LinearExpr, OptimizationDirection, Problem};
@@ -334,6 +334,57 @@ fn a_colour_fixed_under_two_lights_gives_the_body_of_both() {
 }
 
 #[test]
+fn a_colour_gets_the_same_status_from_the_body_as_from_reconstruct() {
+    // The perfect white ρ ≡ 1 is a vertex of the box's solid; scaled up by 1 + δ it leaves it.
+    // Wherever `reconstruct` converges (δ up to about the tolerance) the body exists, moved to the
+    // nearest reachable colour by no more than the tolerance; wherever `reconstruct` proves the
+    // colour out of reach the body is infeasible, with the same distance.
+    for solver in ["cycle", "newton"] {
+        let s = Settings {
+            solver: solver.into(),
+            ..setup("srgb", "reflectance:d65", "box:0,1").settings.clone()
+        }
+        .prepare()
+        .unwrap();
+        let f11 = second(&s, Some("f11"), None);
+        let white = s.space.target_of(&[1.0; 81]);
+        let mut seen = Vec::new();
+        for delta in [-1e-3, 1e-12, 1e-9, 3e-7, 9e-7, 1.5e-6, 1e-5, 1e-3] {
+            let t = Target(white.0.iter().map(|v| v * (1.0 + delta)).collect());
+            let sol = reconstruct(&t, &s).unwrap();
+            let b = body(&s, &t, &f11);
+            seen.push((delta, sol.status));
+            match sol.status {
+                Status::Converged => {
+                    assert_eq!(b.status, BodyStatus::Ok, "{solver} δ = {delta}");
+                    assert!(b.target_moved_by <= sol.threshold, "{solver} δ = {delta}");
+                }
+                Status::Infeasible => {
+                    assert_eq!(b.status, BodyStatus::Infeasible, "{solver} δ = {delta}");
+                    let reach = sol.reachability.unwrap();
+                    assert_eq!(
+                        b.infeasible_distance,
+                        Some((reach.distance_lower_bound, reach.distance))
+                    );
+                }
+                other => panic!("{solver} δ = {delta}: {other:?}"),
+            }
+        }
+        // Both sides of the line were crossed, and a colour a hair outside the solid was among
+        // the converged ones.
+        assert!(
+            seen.iter().any(|(_, st)| *st == Status::Infeasible),
+            "{seen:?}"
+        );
+        assert!(
+            seen.iter()
+                .any(|(d, st)| *d > 1e-9 && *st == Status::Converged),
+            "{seen:?}"
+        );
+    }
+}
+
+#[test]
 fn emission_bodies_seen_by_a_camera_match_an_independent_lp_solver() {
     // S ≥ 0 light, matched by the sRGB observer, seen by a camera that sees 400–680 nm only.
     let s = setup("srgb", "emission", "nonneg");
@@ -403,7 +454,23 @@ fn a_colour_no_reflectance_has_gives_an_empty_body() {
         &second(&s, Some("f11"), None),
     );
     assert_eq!(b.status, BodyStatus::Infeasible);
-    assert!(b.vertices.is_empty() && b.infeasible_residual.unwrap() > 0.1);
+    // Proved as `reconstruct` proves it: ‖(1.5, 1.5, 1.5) − (1, 1, 1)‖ = √3/2 at the least.
+    let (bound, distance) = b.infeasible_distance.expect("the verdict decided");
+    assert!(b.vertices.is_empty() && bound > 0.8 && distance >= bound);
+    // Under a slope limit there is no such proof, and the first phase decides.
+    let sloped = Settings {
+        constraints: vec!["box:0,1".into(), "slope:0.1".into()],
+        ..s.settings.clone()
+    }
+    .prepare()
+    .unwrap();
+    let b = body(
+        &sloped,
+        &Target(vec![1.5, 1.5, 1.5]),
+        &second(&sloped, Some("f11"), None),
+    );
+    assert_eq!(b.status, BodyStatus::Infeasible);
+    assert!(b.infeasible_residual.unwrap() > 0.1 && b.infeasible_distance.is_none());
 }
 
 #[test]

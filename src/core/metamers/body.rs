@@ -62,6 +62,27 @@ pub struct BodyProblem {
     pub seen_rows: Vec<Vec<f64>>,
     /// The constraint's bounds and slope limit.
     pub region: LinearRegion,
+    /// What the settings' solver concludes about reaching viewing 1's target, where it can prove
+    /// it (a body of one viewing under uniform bounds); `None`: the first phase alone decides.
+    pub verdict: Option<Verdict>,
+}
+
+/// The reachability verdict `reconstruct` gives the same target ([`crate::core::solve::system::Reachability`]),
+/// so that one colour gets one status in every command: the body is `infeasible` exactly when
+/// `reconstruct` proves the target out of reach (the separating-plane bound exceeds the
+/// tolerance), and a target within the tolerance of a reachable colour but not on one (which
+/// `reconstruct` reports converged) gets the body of that nearest reachable colour, with the
+/// distance it moved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verdict {
+    /// The nearest colour the constraint allows.
+    pub nearest: Vec<f64>,
+    /// ‖t − nearest‖.
+    pub distance: f64,
+    /// The proven lower bound on that distance.
+    pub lower_bound: f64,
+    /// The settings' tolerance for the target, ‖·‖ ≤ threshold being converged.
+    pub threshold: f64,
 }
 
 /// How finely and how long to refine.
@@ -121,8 +142,15 @@ pub struct MismatchBody {
     pub unverified_facets: usize,
     /// The largest facet gap h(n) − b found among the final facets, relative to the size.
     pub largest_gap: f64,
-    /// For an infeasible body: the ‖t − E·S‖₁ the first phase could not remove.
+    /// For an infeasible body: the ‖t − E·S‖₁ the first phase could not remove (`None` when the
+    /// verdict decided it before any phase).
     pub infeasible_residual: Option<f64>,
+    /// For an infeasible body with a verdict: the proven lower bound on the distance to the
+    /// nearest reachable colour, and that distance.
+    pub infeasible_distance: Option<(f64, f64)>,
+    /// How far the fixed colour was moved to the nearest reachable one (0: not moved; see
+    /// [`Verdict`]).
+    pub target_moved_by: f64,
     /// Wall-clock time.
     pub elapsed: Duration,
 }
@@ -142,6 +170,8 @@ impl MismatchBody {
             unverified_facets: 0,
             largest_gap: 0.0,
             infeasible_residual: residual,
+            infeasible_distance: None,
+            target_moved_by: 0.0,
             elapsed: started.elapsed(),
         }
     }
@@ -169,20 +199,46 @@ pub fn mismatch_body(
     let started = Instant::now();
     check(problem, options)?;
     let region = &problem.region;
-    let lp = match SupportLp::start_with_slope(
-        &problem.fixed_rows,
-        &problem.fixed_target,
-        &region.lower,
-        &region.upper,
-        region.max_step,
-    )? {
+    if let Some(v) = problem
+        .verdict
+        .as_ref()
+        .filter(|v| v.lower_bound > v.threshold)
+    {
+        // Proven out of reach, as `reconstruct` proves it: no phase needed.
+        let mut empty = MismatchBody::empty(BodyStatus::Infeasible, None, started);
+        empty.infeasible_distance = Some((v.lower_bound, v.distance));
+        return Ok(empty);
+    }
+    let start = |t: &[f64]| {
+        SupportLp::start_with_slope(
+            &problem.fixed_rows,
+            t,
+            &region.lower,
+            &region.upper,
+            region.max_step,
+        )
+    };
+    let mut moved = 0.0;
+    let lp = match start(&problem.fixed_target)? {
         Feasibility::Feasible(lp) => lp,
         Feasibility::Infeasible { residual } => {
-            return Ok(MismatchBody::empty(
-                BodyStatus::Infeasible,
-                Some(residual),
-                started,
-            ))
+            // Within the tolerance of a reachable colour: the body of that colour (Verdict).
+            let near = problem.verdict.as_ref().filter(|v| {
+                v.distance <= v.threshold && v.nearest.len() == problem.fixed_target.len()
+            });
+            match near.map(|v| (v, start(&v.nearest))) {
+                Some((v, Ok(Feasibility::Feasible(lp)))) => {
+                    moved = v.distance;
+                    lp
+                }
+                _ => {
+                    return Ok(MismatchBody::empty(
+                        BodyStatus::Infeasible,
+                        Some(residual),
+                        started,
+                    ))
+                }
+            }
         }
     };
     let mut body = Refinement {
@@ -292,6 +348,8 @@ pub fn mismatch_body(
         unverified_facets: refined.unverified,
         largest_gap: refined.largest_gap / size.max(f64::MIN_POSITIVE),
         infeasible_residual: None,
+        infeasible_distance: None,
+        target_moved_by: moved,
         elapsed: started.elapsed(),
     })
 }

@@ -67,6 +67,12 @@ pub struct BodyRecord {
     pub size: f64,
     /// The fixed colour under viewing 1.
     pub target: Vec<f64>,
+    /// How far the fixed colour was moved to the nearest reachable one: 0, or a distance within
+    /// the tolerance for a colour a hair outside what the constraint allows (which `reconstruct`
+    /// reports converged); the body is then that colour's.
+    pub target_moved_by: f64,
+    /// For an infeasible colour whose distance to the reachable ones was proved: that distance.
+    pub distance_to_reachable: Option<f64>,
     /// Wall-clock time, s.
     pub elapsed_s: f64,
     /// What defines the body.
@@ -107,6 +113,8 @@ impl BodyRecord {
             largest_gap: body.largest_gap,
             size: body.size,
             target: target.0.clone(),
+            target_moved_by: body.target_moved_by,
+            distance_to_reachable: body.infeasible_distance.map(|d| d.1),
             elapsed_s: body.elapsed.as_secs_f64(),
             settings: BodySettings {
                 response: setup.settings.response.clone(),
@@ -125,10 +133,16 @@ pub fn reason(body: &MismatchBody, setup: &Setup) -> Option<String> {
     let specs = setup.system.constraint.specs().join(" ");
     match body.status {
         BodyStatus::Ok => None,
-        BodyStatus::Infeasible => Some(format!(
-            "infeasible: no spectrum under {specs} has this colour (the nearest has ‖t − A·S‖₁ = {:.3e}), so the body is empty",
-            body.infeasible_residual.unwrap_or(f64::NAN)
-        )),
+        BodyStatus::Infeasible => Some(match (body.infeasible_distance, body.infeasible_residual) {
+            (Some((bound, distance)), _) => format!(
+                "infeasible: no spectrum under {specs} has this colour: it is {distance:.3e} from the nearest colour one has \
+                 (proved ≥ {bound:.3e}, beyond the tolerance, as `reconstruct` proves it), so the body is empty"
+            ),
+            (None, residual) => format!(
+                "infeasible: no spectrum under {specs} has this colour (the nearest has ‖t − A·S‖₁ = {:.3e}), so the body is empty",
+                residual.unwrap_or(f64::NAN)
+            ),
+        }),
         BodyStatus::Unbounded => Some(format!(
             "unbounded: under {specs} some metamer's colour under the second viewing grows without limit \
              (it sees wavelengths the first viewing does not, and nothing bounds them); add an upper bound, e.g. box:0,1"

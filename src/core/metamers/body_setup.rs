@@ -1,5 +1,7 @@
 //! A mismatch body's problem from the program's settings: viewing 1 is the settings' own response
 //! and mode, viewing 2 another illuminant and/or response set, further fixed viewings optional.
+//! With one fixed viewing the problem carries `reconstruct`'s reachability verdict for the target
+//! ([`Verdict`]), so that the body and the solver give the colour the same status.
 //!
 //! Each viewing's rows are its effective curves times Δλ (the A of A·S = colour,
 //! [`crate::core::solve::system::System::response_matrix`]), so a colour under viewing 2 is
@@ -7,7 +9,7 @@
 //! illuminant has that viewing's white (Y = 1 for the CIE observer).
 
 use crate::core::error::{Error, Result};
-use crate::core::metamers::body::BodyProblem;
+use crate::core::metamers::body::{BodyProblem, Verdict};
 use crate::core::solve::reconstruct::Setup;
 use crate::core::spectra::space::{load_response, Mode, ResponseSpace, Target};
 
@@ -100,11 +102,24 @@ pub fn body_problem(
         fixed_rows.extend(rows_of(space));
         fixed_target.extend(&t.0);
     }
+    // One viewing: the verdict `reconstruct` would give (with further viewings the stacked colour
+    // has no such proof here, and the first phase alone decides).
+    let verdict = if also.is_empty() {
+        setup.system.reachability(target).map(|r| Verdict {
+            nearest: r.nearest,
+            distance: r.distance,
+            lower_bound: r.distance_lower_bound,
+            threshold: setup.solver.tolerance.threshold(target.norm()),
+        })
+    } else {
+        None
+    };
     Ok(BodyProblem {
         fixed_rows,
         fixed_target,
         seen_rows: rows_of(seen),
         region,
+        verdict,
     })
 }
 
@@ -119,5 +134,6 @@ pub fn solid_problem(setup: &Setup, seen: &ResponseSpace) -> Result<BodyProblem>
     )?;
     p.fixed_rows.clear();
     p.fixed_target.clear();
+    p.verdict = None;
     Ok(p)
 }
