@@ -78,12 +78,15 @@ pub(super) fn run_mismatch_body(args: &MismatchBodyArgs) -> Result<(), Error> {
     write_stdout(&text)
 }
 
+/// A further viewing and the colour fixed under it.
+type FixedViewing = (ResponseSpace, Target);
+
 /// The further fixed viewings: the k-th `--also-rgb` under the k-th `--also-illuminant` and/or
 /// `--also-response` (each list as long as `--also-rgb`, or empty), with their labels.
 fn further_viewings(
     args: &MismatchBodyArgs,
     setup: &Setup,
-) -> Result<(Vec<(ResponseSpace, Target)>, Vec<String>), Error> {
+) -> Result<(Vec<FixedViewing>, Vec<String>), Error> {
     let n = args.also_rgb.len();
     for (flag, list) in [
         ("--also-illuminant", &args.also_illuminant),

@@ -73,8 +73,8 @@ fn reference_sloped(
     }
     if d.is_finite() {
         for w in vars.windows(2) {
-            p.add_constraint(&[(w[1], 1.0), (w[0], -1.0)], ComparisonOp::Le, d);
-            p.add_constraint(&[(w[1], 1.0), (w[0], -1.0)], ComparisonOp::Ge, -d);
+            p.add_constraint([(w[1], 1.0), (w[0], -1.0)], ComparisonOp::Le, d);
+            p.add_constraint([(w[1], 1.0), (w[0], -1.0)], ComparisonOp::Ge, -d);
         }
     }
     match p.solve() {

@@ -121,7 +121,7 @@ pub struct SupportLp {
     x: Vec<f64>,
     /// B⁻¹ of the current basis where it is updated in product form (more than [`FRESH_ROWS`]
     /// rows), kept from one objective to the next, and the pivots since it was inverted afresh.
-    kept: Option<(DMatrix<f64>, usize)>,
+    kept: Option<Box<(DMatrix<f64>, usize)>>,
 }
 
 impl SupportLp {
@@ -384,7 +384,7 @@ impl SupportLp {
         // updated by the step in between (the drift over a few dozen pivots is at rounding level).
         let fresh = m <= FRESH_ROWS;
         let mut updates = 0;
-        match self.kept.take() {
+        match self.kept.take().map(|k| *k) {
             Some((kept, since)) if !fresh => {
                 inverse = kept;
                 updates = since;
@@ -438,7 +438,7 @@ impl SupportLp {
             let Some((j, direction, _)) = entering else {
                 self.refresh_basic(&inverse);
                 if !fresh {
-                    self.kept = Some((inverse, updates));
+                    self.kept = Some(Box::new((inverse, updates)));
                 }
                 return Ok(true);
             };
@@ -483,7 +483,7 @@ impl SupportLp {
             }
             if !theta.is_finite() {
                 if !fresh {
-                    self.kept = Some((inverse, updates));
+                    self.kept = Some(Box::new((inverse, updates)));
                 }
                 return Ok(false);
             }
