@@ -1,8 +1,9 @@
 //! `cargo run --release --no-default-features --example colorchecker_bodies`: the metamer
 //! mismatch bodies of the 24 ColorChecker patches (reflectances, box:0,1, linear-sRGB curves
-//! under D65) seen under F11, A, F2 and by a camera (Sigma SD Merrill under D65), at the default
-//! tolerance. Prints a markdown table: per viewing the median volume, the median number of
-//! vertices and the median and largest time, and the patch with the largest body.
+//! under D65) seen under F11, A, F2, the CIE LEDs B3 and RGB1, and by a camera (Sigma SD Merrill
+//! under D65), at the default tolerance. Prints a markdown table: per viewing the median volume,
+//! the median number of vertices and the median and largest time, and the patch with the largest
+//! body.
 
 use metamer::core::metamers::body::{mismatch_body, BodyOptions, BodyStatus};
 use metamer::core::metamers::body_setup::{body_problem, OtherViewing};
@@ -38,6 +39,8 @@ fn main() {
         ("F11", Some("f11"), None),
         ("A", Some("a"), None),
         ("F2", Some("f2"), None),
+        ("LED-B3", Some("led-b3"), None),
+        ("LED-RGB1", Some("led-rgb1"), None),
         (
             "Sigma SD Merrill camera, D65",
             None,

@@ -1,5 +1,7 @@
 //! Tests of the core (the science), headless and without any UI crate: one module per subject.
 
+mod body_cases;
+mod body_checks;
 mod carried_residual;
 mod colorchecker;
 mod constraint_contracts;

@@ -16,7 +16,7 @@ use crate::core::spectra::space::{Mode, Target};
 use std::sync::Arc;
 
 /// The coarse body's tolerance (relative to its size): tens of directions, a few milliseconds.
-pub const COARSE: f64 = 1e-2;
+pub const COARSE: f64 = crate::core::metamers::body::COARSE_TOLERANCE;
 /// The solid's tolerance: it is drawn as an outline for context, not measured.
 pub const SOLID: f64 = 1e-3;
 

@@ -48,6 +48,9 @@ use std::time::{Duration, Instant};
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 /// Spreads below this fraction of the colours' magnitude are rounding, not width.
 const ROUNDING: f64 = 1e-9;
+/// A coarse body's tolerance: tens of directions, a few milliseconds (what the explorer shows
+/// first after a pick, before the exact body).
+pub const COARSE_TOLERANCE: f64 = 1e-2;
 /// The default cap on support programmes.
 pub const DEFAULT_DIRECTIONS: usize = 50_000;
 
