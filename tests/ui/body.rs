@@ -195,6 +195,23 @@ fn dragging_the_point_moves_it_and_solves_again() {
 }
 
 #[test]
+fn scrolling_over_the_body_zooms_it() {
+    let mut h = body_of_a_patch();
+    let rect = h.state().session.body.drawn_at.unwrap();
+    h.event(egui::Event::PointerMoved(rect.center()));
+    h.step();
+    h.event(egui::Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Line,
+        delta: egui::vec2(0.0, 3.0),
+        phase: egui::TouchPhase::Move,
+        modifiers: egui::Modifiers::NONE,
+    });
+    settle(&mut h);
+    let zoom = h.state().session.body.zoom;
+    assert!(zoom > 1.05, "zoom {zoom}");
+}
+
+#[test]
 fn in_cielab_a_click_still_gives_a_metamer_of_both_colours() {
     let mut h = body_of_a_patch();
     h.get_by_value("response space").click();

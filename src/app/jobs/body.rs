@@ -170,7 +170,8 @@ pub fn pick_point(session: &mut Session, point: [f64; 3], exec: Exec, ctx: &egui
         job.cancel();
     }
     session.body.point = Some(point);
-    session.body.metamer = None;
+    // (The last point's metamer stays on screen, marked as being replaced, until this one is
+    // solved: a drag does not make the panel flicker.)
     session.body.metamer_job = Some(Job::start("body metamer", exec, ctx, move |_| {
         solve_two_viewings_traced(&setup, &first, &seen, &Target(point.to_vec()))
             .map(|(solution, trace)| PointMetamer { solution, trace })

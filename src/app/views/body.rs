@@ -164,7 +164,8 @@ fn canvas(
     let side = ui.available_width().min(420.0);
     let (rect, response) = ui.allocate_exact_size(Vec2::splat(side), Sense::click_and_drag());
     if response.hovered() {
-        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        // Taken from the input, so that the panel's scroll area does not scroll as well.
+        let scroll = ui.input_mut(|i| std::mem::take(&mut i.smooth_scroll_delta.y));
         if scroll != 0.0 {
             let b = &mut session.body;
             b.zoom = (b.zoom * (scroll * 0.002).exp()).clamp(0.2, 200.0);

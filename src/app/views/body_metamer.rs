@@ -19,7 +19,11 @@ pub fn panel(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {
     if b.metamer_job.is_some() {
         ui.horizontal(|ui| {
             ui.spinner();
-            ui.label("solving for the metamer at the point…");
+            ui.label(if b.metamer.is_some() {
+                "solving for the metamer at the new point… (below: the last point's)"
+            } else {
+                "solving for the metamer at the point…"
+            });
         });
     }
     let Some(result) = &b.metamer else {
