@@ -11,7 +11,7 @@ run --screenshot screenshots/main.png
 run --region 10,400,600,110 --screenshot screenshots/region.png
 run --view slices --screenshot screenshots/slices.png
 run --view compare --screenshot screenshots/compare.png
-run --view body --screenshot screenshots/body.png
+run --view body --body-centre --screenshot screenshots/body.png
 for s in envelope mismatch xy ab; do
     run --session "screenshots/sessions/$s.json" --screenshot "screenshots/$s.png"
 done

@@ -44,6 +44,10 @@ pub struct ExplorerArgs {
     /// Print how long the UI thread spent per frame (median, p95, max) when the window closes.
     #[arg(long)]
     pub frame_stats: bool,
+    /// In the Body view, solve for the metamer at the centre of the first body shown (as a click
+    /// there would), e.g. for a screenshot.
+    #[arg(long)]
+    pub body_centre: bool,
 }
 
 /// The subcommands.

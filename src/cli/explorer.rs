@@ -39,6 +39,7 @@ pub(super) fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
         screenshot: args.screenshot.clone(),
         frame_stats: args.frame_stats,
         session: args.session.clone(),
+        body_centre: args.body_centre,
     };
     metamer::app::run(start)
         .map_err(|e| Error::BadArgument(format!("the explorer could not start: {e}")))

@@ -195,6 +195,40 @@ fn dragging_the_point_moves_it_and_solves_again() {
 }
 
 #[test]
+fn body_centre_solves_the_metamer_at_the_centre_once_the_body_is_shown() {
+    let mut h = harness_with(
+        Exec::Inline,
+        StartOptions {
+            tab: Some(Tab::Body),
+            body_centre: true,
+            ..Default::default()
+        },
+    );
+    settle(&mut h);
+    let b = &h.state().session.body;
+    let body = b.shown.clone().expect("a body").0;
+    let point = b.point.expect("the centre was picked");
+    let n = body.vertices.len() as f64;
+    // The centre of the body shown first (the coarse one), inside the exact one too.
+    assert!(point.iter().all(|v| v.is_finite()));
+    assert!(
+        (0..3).all(|k| {
+            let (lo, hi) = body
+                .vertices
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(v[k]), hi.max(v[k]))
+                });
+            point[k] > lo && point[k] < hi
+        }),
+        "{point:?} of {n} vertices"
+    );
+    assert!(!b.centre_on_show, "done once");
+    let m = b.metamer.clone().unwrap().unwrap();
+    assert_eq!(m.solution.status, Status::Converged);
+}
+
+#[test]
 fn scrolling_over_the_body_zooms_it() {
     let mut h = body_of_a_patch();
     let rect = h.state().session.body.drawn_at.unwrap();

@@ -41,6 +41,8 @@ pub struct StartOptions {
     pub frame_stats: bool,
     /// A session file to open at start (instead of the image, pick and region above).
     pub session: Option<PathBuf>,
+    /// In the Body view, solve for the metamer at the centre of the first body shown.
+    pub body_centre: bool,
 }
 
 /// Durations of the UI thread's work per frame (logic + ui), for `--frame-stats`.
@@ -115,6 +117,7 @@ impl Explorer {
         if let Some(tab) = start.tab {
             app.session.saved.view.tab = tab;
         }
+        app.session.body.centre_on_show = start.body_centre;
         if let Some(path) = &start.session {
             app.commands.push(Command::LoadSession(path.clone()));
             app.apply_commands();

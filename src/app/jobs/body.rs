@@ -140,6 +140,18 @@ pub fn poll(session: &mut Session, exec: Exec, ctx: &egui::Context) {
         // A solid that could not be computed is left out: the body is what was asked for.
         b.solid = result.ok().map(Arc::new);
     }
+    // `--body-centre`: the metamer at the centre of the first body shown.
+    let centre = match &b.shown {
+        Some((body, _)) if b.centre_on_show && !body.vertices.is_empty() => {
+            let n = body.vertices.len() as f64;
+            Some([0, 1, 2].map(|k| body.vertices.iter().map(|v| v[k]).sum::<f64>() / n))
+        }
+        _ => None,
+    };
+    if let Some(point) = centre {
+        b.centre_on_show = false;
+        pick_point(session, point, exec, ctx);
+    }
 }
 
 /// The colour of the pick's own reconstruction under the second viewing, once it has converged

@@ -79,6 +79,9 @@ pub struct BodyState {
     pub seen: Option<Arc<ResponseSpace>>,
     /// Where the body was last drawn on screen (for tests that click inside it).
     pub drawn_at: Option<egui::Rect>,
+    /// Solve for the metamer at the centre of the body's vertices as soon as a body is shown
+    /// (`--body-centre`, for screenshots and demonstrations); kept until then.
+    pub centre_on_show: bool,
 }
 
 impl Default for BodyState {
@@ -103,6 +106,7 @@ impl Default for BodyState {
             metamer: None,
             seen: None,
             drawn_at: None,
+            centre_on_show: false,
         }
     }
 }

@@ -254,7 +254,7 @@ pub fn outline(painter: &Painter, drawn: &[[f64; 3]], frame: &Frame) {
 
 /// Three short axes in the corner of `rect`, turned with the view and named.
 pub fn axes(painter: &Painter, rect: Rect, turn: Turn, names: &[String; 3]) {
-    let origin = rect.left_bottom() + Vec2::new(34.0, -34.0);
+    let origin = rect.left_bottom() + Vec2::new(44.0, -44.0);
     let colours = [
         Color32::from_rgb(230, 110, 110),
         Color32::from_rgb(110, 210, 110),
@@ -264,13 +264,13 @@ pub fn axes(painter: &Painter, rect: Rect, turn: Turn, names: &[String; 3]) {
         let mut e = [0.0; 3];
         e[k] = 1.0;
         let v = turn.apply(e);
-        let tip = origin + Vec2::new(v[0] as f32, -v[1] as f32) * 24.0;
+        let tip = origin + Vec2::new(v[0] as f32, -v[1] as f32) * 32.0;
         painter.line_segment([origin, tip], Stroke::new(1.5, colours[k]));
         painter.text(
-            tip,
+            origin + (tip - origin) * 1.3,
             egui::Align2::CENTER_CENTER,
             &names[k],
-            egui::FontId::proportional(11.0),
+            egui::FontId::proportional(13.0),
             colours[k],
         );
     }

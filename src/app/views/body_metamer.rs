@@ -62,7 +62,7 @@ pub fn panel(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {
     ui.columns(2, |cols| {
         Plot::new("body_metamer")
             .height(150.0)
-            .legend(Legend::default())
+            .legend(Legend::default().position(egui_plot::Corner::LeftTop))
             .x_axis_label("wavelength, nm")
             .show(&mut cols[0], |p| {
                 p.line(Line::new("the pick's spectrum", line(&live.state.values)));
@@ -77,6 +77,7 @@ pub fn panel(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {
             .height(130.0)
             .legend(Legend::default())
             .x_axis_label(fig.x_label.clone())
+            .y_axis_label("|t − achieved|")
             .y_grid_spacer(egui_plot::log_grid_spacer(10))
             .y_axis_formatter(|mark, _| format!("1e{:.0}", mark.value))
             .label_formatter(|pos| {
