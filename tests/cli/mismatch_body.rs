@@ -113,19 +113,13 @@ fn an_unreachable_colour_has_an_empty_body_and_says_why() {
 fn a_further_fixed_viewing_narrows_the_body() {
     // A colour under A that the D65 colour's metamers can take (the centre of that body), fixed
     // as well: the body seen under F11 is smaller, and the record names the further viewing.
-    let under_a = metamer(&[
-        "mismatch-body",
-        "--rgb",
-        "0.3,0.2,0.1",
-        "--mode",
-        "reflectance:d65",
-        "--constraint",
-        "box:0,1",
-        "--second-illuminant",
-        "a",
-        "--tolerance",
-        "1e-3",
-    ]);
+    // BODY up to its "--second-illuminant", then A instead of F11.
+    let args: Vec<&str> = BODY[..8]
+        .iter()
+        .copied()
+        .chain(["a", "--tolerance", "1e-3"])
+        .collect();
+    let under_a = metamer(&args);
     let a: Value = serde_json::from_str(&stdout(&under_a)).unwrap();
     let vertices = a["vertices"].as_array().unwrap();
     let centre: Vec<String> = (0..3)
