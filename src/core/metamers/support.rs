@@ -34,8 +34,8 @@
 //! Sᵢ₊₁ − Sᵢ − Δᵢ = 0 (its colour 0). The programme then has m + L − 1 rows (83 for RGB on 81
 //! samples) and 2L − 1 structural variables; the objective gives the Δs no weight and the answer is
 //! the first L of them. A basis that large is not inverted afresh each step: B⁻¹ is updated by the
-//! pivot's elementary row operations (the product form) and inverted afresh every
-//! [`REFRESH_EVERY`] pivots, which bounds the drift.
+//! pivot's elementary row operations (the product form), kept from one objective to the next, and
+//! inverted afresh every [`REFRESH_EVERY`] pivots, which bounds the drift.
 //!
 //! Why not a general LP crate: the project has clarabel (interior point, no warm start from a
 //! vertex, a factorisation of the full L-variable system per solve) and microlp as the tests'
@@ -166,11 +166,7 @@ impl SupportLp {
             .chain(vec![-max_step; steps])
             .collect();
         let upper: Vec<f64> = upper.iter().copied().chain(vec![max_step; steps]).collect();
-        let mut feasibility = Self::start_lifted(&lifted, &t, &lower, &upper, l)?;
-        if let Feasibility::Feasible(lp) = &mut feasibility {
-            lp.samples = l;
-        }
-        Ok(feasibility)
+        Self::start_lifted(&lifted, &t, &lower, &upper, l)
     }
 
     /// Sets up the programme E·S = t (`rows`: m rows of L), l ≤ S ≤ u, and finds a first vertex,
@@ -509,15 +505,17 @@ impl SupportLp {
                         // B⁻¹ of the new basis from the old (product form): with u = B⁻¹·aⱼ
                         // (= direction·w), row i is divided by uᵢ and u_k times it is taken
                         // from every other row k.
+                        // (Column by column: nalgebra stores columns contiguously.)
                         let pivot = direction * wi;
                         for c in 0..m {
-                            inverse[(i, c)] /= pivot;
-                        }
-                        for k in (0..m).filter(|&k| k != i) {
-                            let f = direction * w[k];
-                            if f != 0.0 {
-                                for c in 0..m {
-                                    inverse[(k, c)] -= f * inverse[(i, c)];
+                            let column = &mut inverse.column_mut(c);
+                            let head = column[i] / pivot;
+                            column[i] = head;
+                            if head != 0.0 {
+                                for (k, wk) in w.iter().enumerate() {
+                                    if k != i {
+                                        column[k] -= direction * wk * head;
+                                    }
                                 }
                             }
                         }
