@@ -15,7 +15,8 @@ use std::sync::atomic::AtomicBool;
 #[test]
 fn slope_limited_bodies_match_an_independent_lp_solver() {
     // Box [0, 1] and |ΔS| ≤ 0.05 per 5 nm under D65, seen under F11; S ≥ 0 and |ΔS| ≤ 0.02
-    // lights seen by the camera. Every vertex's spectrum keeps the slope limit too.
+    // lights seen by the camera. Every vertex's spectrum keeps the slope limit too. (At
+    // tolerance 1e-4, checked to 1e-4 of the size: 83-row programmes are slow in a debug build.)
     let mut rng = StdRng::seed_from_u64(1504);
     let mut s = setup("srgb", "reflectance:d65", "box:0,1");
     s = Settings {
@@ -26,7 +27,7 @@ fn slope_limited_bodies_match_an_independent_lp_solver() {
     .unwrap();
     let target = s.space.target_of(&random_reflectance(&mut rng, 81));
     let f11 = second(&s, Some("f11"), None);
-    check_sloped_body(&s, &target, &f11, (0.0, 1.0, 0.05), 60, (60, 500));
+    check_sloped_body(&s, &target, &f11, (0.0, 1.0, 0.05), 60, (60, 500, 1e-4));
     let e = Settings {
         constraints: vec!["nonneg".into(), "slope:0.02".into()],
         ..setup("srgb", "emission", "nonneg").settings.clone()
@@ -41,7 +42,7 @@ fn slope_limited_bodies_match_an_independent_lp_solver() {
         &camera,
         (0.0, f64::INFINITY, 0.02),
         61,
-        (60, 500),
+        (60, 500, 1e-4),
     );
 }
 

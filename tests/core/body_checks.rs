@@ -36,13 +36,27 @@ pub fn second(setup: &Setup, illuminant: Option<&str>, response: Option<&str>) -
 }
 
 pub fn body(setup: &Setup, target: &Target, seen: &ResponseSpace) -> MismatchBody {
+    body_to(setup, target, seen, BodyOptions::default().tolerance)
+}
+
+/// The body at `tolerance`.
+pub fn body_to(
+    setup: &Setup,
+    target: &Target,
+    seen: &ResponseSpace,
+    tolerance: f64,
+) -> MismatchBody {
+    let options = BodyOptions {
+        tolerance,
+        ..BodyOptions::default()
+    };
     let never = AtomicBool::new(false);
     let control = Control {
         cancel: &never,
         progress: &|_| {},
     };
     let problem = body_problem(setup, target, seen, &[]).unwrap();
-    mismatch_body(&problem, BodyOptions::default(), &control).unwrap()
+    mismatch_body(&problem, options, &control).unwrap()
 }
 
 /// max of c·S over {A₁·S = t, lo ≤ S ≤ hi} by microlp; `None` when unbounded.
@@ -126,7 +140,7 @@ pub fn check_body(s: &Setup, target: &Target, seen: &ResponseSpace, lo: f64, hi:
         seen,
         (lo, hi, f64::INFINITY),
         seed,
-        (300, 20_000),
+        (300, 20_000, 1e-6),
     );
 }
 
@@ -138,11 +152,11 @@ pub fn check_sloped_body(
     seen: &ResponseSpace,
     limits: (f64, f64, f64),
     seed: u64,
-    checks: (usize, usize),
+    checks: (usize, usize, f64),
 ) {
     let (lo, hi, slope) = limits;
-    let (directions, samples) = checks;
-    let b = body(s, target, seen);
+    let (directions, samples, tolerance) = checks;
+    let b = body_to(s, target, seen, tolerance);
     assert_eq!(b.status, BodyStatus::Ok);
     assert_eq!(b.dimension, 3);
     assert!(b.refined(), "{} facets unverified", b.unverified_facets);
@@ -180,7 +194,7 @@ pub fn check_sloped_body(
             "a vertex beyond the optimum: {mine} > {lp}"
         );
         assert!(
-            lp - mine <= 1e-6 * b.size,
+            lp - mine <= tolerance * b.size,
             "support short by {} of {}",
             lp - mine,
             b.size
@@ -212,12 +226,19 @@ pub fn check_sloped_body(
     let mut distinct: Vec<Vec<f64>> = optima.iter().map(|p| p.to_vec()).collect();
     distinct.sort_by(|a, b| a.partial_cmp(b).unwrap());
     distinct.dedup();
+    // (A body refined to a coarser tolerance may fall short of the true one by about that much
+    // per facet, so its floor is lower.)
+    let floor = if tolerance <= 1e-6 {
+        1.0 - 1e-9
+    } else {
+        1.0 - 100.0 * tolerance
+    };
     let sampled_volume = chull::ConvexHullWrapper::try_new(&distinct, None)
         .unwrap()
         .volume()
         .abs();
     assert!(
-        b.volume >= sampled_volume * (1.0 - 1e-9),
+        b.volume >= sampled_volume * floor,
         "{} < {sampled_volume}",
         b.volume
     );

@@ -94,8 +94,9 @@ fn controls(ui: &mut egui::Ui, session: &mut Session) {
             egui::ComboBox::from_id_salt("body_observer")
                 .selected_text(view.mismatch_observer.clone())
                 .show_ui(ui, |ui| {
-                    for name in ["sigma-sd-merrill", "lms", "cie1931-rgb", "srgb"] {
-                        ui.selectable_value(&mut view.mismatch_observer, name.to_string(), name);
+                    for (name, what) in crate::core::spectra::builtin::RESPONSES {
+                        ui.selectable_value(&mut view.mismatch_observer, name.to_string(), *name)
+                            .on_hover_text(*what);
                     }
                 });
         }

@@ -54,13 +54,7 @@ impl OtherViewing {
 
 /// The rows A·Δλ of a response space.
 pub fn rows_of(space: &ResponseSpace) -> Vec<Vec<f64>> {
-    let step = space.grid().step_nm();
-    space
-        .effective
-        .values
-        .iter()
-        .map(|row| row.iter().map(|v| v * step).collect())
-        .collect()
+    space.effective.matrix()
 }
 
 /// The body of `target` under the settings' viewing, seen in `seen`, with each of `also`

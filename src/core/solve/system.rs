@@ -133,12 +133,7 @@ impl System {
 
     /// The response as the matrix A of A·S = colour: `A[c][i]` = c(λᵢ)·Δλ.
     pub fn response_matrix(&self) -> Vec<Vec<f64>> {
-        let step = self.grid().step_nm();
-        self.response
-            .values
-            .iter()
-            .map(|row| row.iter().map(|v| v * step).collect())
-            .collect()
+        self.response.matrix()
     }
 
     /// For a chain of bounds only (none, S ≥ 0, boxes): the reachable colour nearest `target`

@@ -199,6 +199,16 @@ impl Curves {
         self.values.len()
     }
 
+    /// The curves as the matrix A of A·S = colour: `A[c][i]` = c(λᵢ)·Δλ (the sum that stands for
+    /// ∫ c(λ)·S(λ) dλ on the grid).
+    pub fn matrix(&self) -> Vec<Vec<f64>> {
+        let step = self.grid.step_nm();
+        self.values
+            .iter()
+            .map(|row| row.iter().map(|v| v * step).collect())
+            .collect()
+    }
+
     /// True when there are no curves.
     pub fn is_empty(&self) -> bool {
         self.values.is_empty()
