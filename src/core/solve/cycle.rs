@@ -481,14 +481,14 @@ impl<S: Borrow<System>> Iterator for Run<S> {
     }
 }
 
-/// Copies `now` into `previous` and says whether anything changed: one pass for the repeat
-/// test's compare and its copy (`previous == now`, then `previous.copy_from_slice(now)`).
+/// Copies `now` into `previous` and says whether anything changed (`previous == now`, then
+/// the copy). The compare stops at the first sample that differs, which in a run that moves is
+/// almost always one of the first, and the copy is a `memcpy`.
 fn replace_if_changed(previous: &mut [f64], now: &[f64]) -> bool {
-    let mut changed = false;
-    for (p, &v) in previous.iter_mut().zip(now) {
-        // (`!=` as the slices' `==` compares: a NaN differs from itself, so it counts as a change.)
-        changed |= *p != v;
-        *p = v;
+    // (`!=` on the slices compares as f64: a NaN differs from itself, so it counts as a change.)
+    let changed = previous != now;
+    if changed {
+        previous.copy_from_slice(now);
     }
     changed
 }

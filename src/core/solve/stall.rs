@@ -15,7 +15,8 @@
 //! τ is the tolerance's bound on ‖t − achieved‖. Nothing is judged before the window is full
 //! (m < w). "Too slow" is the geometric projection: at the window's rate ρ per sweep, reaching τ
 //! needs log(τ/recent)/log ρ more sweeps; more than the step cap leaves means the cap would end
-//! the run with the target still missed, so it stops now.
+//! the run with the target still missed, so it stops now. Most sweeps are far from that line; a
+//! bound without logarithms settles them (`surely_in_time`), and only the rest compute it.
 
 /// What the stall rule says at the end of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -84,6 +85,18 @@ impl SweepHistory {
         if recent > self.best_before_window * (1.0 - rule.min_progress) {
             return SweepVerdict::NoProgress;
         }
+        if rule.threshold > 0.0
+            && recent < self.best_before_window
+            && surely_in_time(
+                recent,
+                self.best_before_window,
+                rule.threshold,
+                w,
+                sweeps_left,
+            )
+        {
+            return SweepVerdict::GoOn;
+        }
         // log ρ = log(recent / best_before) / w: the rate's logarithm without the power (the
         // rule runs at the end of every sweep, and a power is two logarithms' work).
         let log_rate = (recent / self.best_before_window).ln() / w as f64;
@@ -97,6 +110,32 @@ impl SweepHistory {
     }
 }
 
+/// Whether the projection surely ends in time, judged without a logarithm (the rule runs at the end
+/// of every sweep, and its two logarithms are a good part of a short sweep's work).
+///
+/// With x = recent/τ > 1 and q = recent/best_before < 1 the projection needs
+/// n = w·ln x / ln(1/q) sweeps. Bounds that need no logarithm: x = m·2ᵉ with 1 ≤ m < 2 gives
+/// ln x < (e + 1)·ln 2, and ln(1/q) ≥ 1 − q. So (e + 1)·ln 2·w ≤ (1 − q)·sweeps_left proves
+/// n < sweeps_left. A margin of 1e-9 covers the rounding of the rule's own floating-point
+/// result (whose relative error is below 1e-12 while 1 − q ≥ 1e-6, the only case taken here);
+/// anything else is left to the exact computation, so the verdict is always the exact rule's.
+fn surely_in_time(
+    recent: f64,
+    best_before: f64,
+    threshold: f64,
+    w: usize,
+    sweeps_left: f64,
+) -> bool {
+    let x = recent / threshold;
+    let q = recent / best_before;
+    // Normal, finite and above 1 (recent > τ); an exponent from the bits (x > 1 is normal).
+    if !(x > 1.0 && x < 2f64.powi(1000) && q > 0.0 && q <= 1.0 - 1e-6) {
+        return false;
+    }
+    let e = ((x.to_bits() >> 52) & 0x7ff) as f64 - 1023.0;
+    (e + 1.0) * std::f64::consts::LN_2 * w as f64 <= (1.0 - q) * sweeps_left * (1.0 - 1e-9)
+}
+
 /// The sweeps a step cap still allows after `steps` steps of N = `channels` each:
 /// (max_steps − steps) / N, fractional (the projection compares it with a real number of sweeps).
 pub fn sweeps_left(max_steps: usize, steps: usize, channels: usize) -> f64 {
@@ -106,6 +145,42 @@ pub fn sweeps_left(max_steps: usize, steps: usize, channels: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The rule's exact "too slow" test, written out again with both logarithms.
+    fn exact_too_slow(recent: f64, best: f64, threshold: f64, w: usize, left: f64) -> bool {
+        let log_rate = (recent / best).ln() / w as f64;
+        threshold > 0.0 && log_rate < 0.0 && (threshold / recent).ln() / log_rate > left
+    }
+
+    #[test]
+    fn the_shortcut_never_overrules_the_exact_projection() {
+        // Wherever the shortcut says "in time", the exact projection says "not too slow": over
+        // residuals, rates and sweeps left from tight to generous, on a grid that crosses the
+        // boundary many times.
+        let mut taken = 0;
+        for i in 0..200 {
+            let x = 1.0 + 10f64.powf(i as f64 * 0.08 - 3.0); // recent / τ: 1.001 … 1e13
+            for j in 0..120 {
+                let q = 1.0 - 10f64.powf(-(j as f64) * 0.06); // 0 … 1 − 1e-7
+                for left in [1.0, 3.0, 10.0, 33.3, 100.0, 1e3, 3.3e4, 1e6] {
+                    for w in [1, 5, 20] {
+                        let threshold = 1e-7;
+                        let recent = x * threshold;
+                        let best = recent / q;
+                        if super::surely_in_time(recent, best, threshold, w, left) {
+                            taken += 1;
+                            assert!(
+                                !exact_too_slow(recent, best, threshold, w, left),
+                                "x {x} q {q} left {left} w {w}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        // …and it is taken often enough to matter.
+        assert!(taken > 50_000, "{taken} of 576 000");
+    }
 
     #[test]
     fn the_sweeps_left_are_the_steps_left_over_the_channels() {

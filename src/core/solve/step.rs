@@ -176,11 +176,15 @@ pub(crate) fn fused<const M: usize>(colours: [ColourStep; M], system: &System, l
         flat: &system.response_flat,
         step_nm: system.grid().step_nm(),
     };
-    match system.channels() {
-        1 => fused_clamp::<1, M>(colours, &rows, lo, hi),
-        2 => fused_clamp::<2, M>(colours, &rows, lo, hi),
-        3 => fused_clamp::<3, M>(colours, &rows, lo, hi),
-        _ => fused_clamp::<4, M>(colours, &rows, lo, hi),
+    match (system.channels(), hi < f64::INFINITY) {
+        (1, false) => fused_clamp::<1, M, false>(colours, &rows, lo, hi),
+        (2, false) => fused_clamp::<2, M, false>(colours, &rows, lo, hi),
+        (3, false) => fused_clamp::<3, M, false>(colours, &rows, lo, hi),
+        (_, false) => fused_clamp::<4, M, false>(colours, &rows, lo, hi),
+        (1, true) => fused_clamp::<1, M, true>(colours, &rows, lo, hi),
+        (2, true) => fused_clamp::<2, M, true>(colours, &rows, lo, hi),
+        (3, true) => fused_clamp::<3, M, true>(colours, &rows, lo, hi),
+        (_, true) => fused_clamp::<4, M, true>(colours, &rows, lo, hi),
     }
 }
 
@@ -201,9 +205,11 @@ struct Rows<'a> {
 /// one instruction per four lanes each; a NaN goes to `lo`, as `max(0, ·)` sends it under S ≥ 0,
 /// and for every other value it is `v.clamp(lo, hi)`.
 ///
-/// `FMA`: the caller's clone has fused multiply-add (each a·b + c rounded once).
+/// `FMA`: the caller's clone has fused multiply-add (each a·b + c rounded once). `CAPPED`: `hi`
+/// is finite. When it is +∞ (S ≥ 0) the second selection is left out: after the first, v is a
+/// number or +∞, and `v < ∞ ? v : ∞` is v for both, so the result is the same to the bit.
 #[inline(always)]
-fn block<const N: usize, const FMA: bool>(
+fn block<const N: usize, const FMA: bool, const CAPPED: bool>(
     k: f64,
     (lo, hi): (f64, f64),
     s: &mut [f64],
@@ -216,7 +222,7 @@ fn block<const N: usize, const FMA: bool>(
     for i in 0..LANES {
         let x = fma(k, b[i], s[i]);
         let x = if x > lo { x } else { lo };
-        v[i] = if x < hi { x } else { hi };
+        v[i] = if !CAPPED || x < hi { x } else { hi };
     }
     s.copy_from_slice(&v);
     for (acc, row) in acc.iter_mut().zip(r) {
@@ -241,7 +247,7 @@ fn block<const N: usize, const FMA: bool>(
 /// multiply-adds. A second colour's sums are independent of the first's, so they fill the wait,
 /// and it shares the rows' reads.
 #[multiversion(targets("x86_64+avx2+fma"))]
-fn fused_clamp<const N: usize, const M: usize>(
+fn fused_clamp<const N: usize, const M: usize, const CAPPED: bool>(
     colours: [ColourStep; M],
     rows: &Rows,
     lo: f64,
@@ -269,7 +275,7 @@ fn fused_clamp<const N: usize, const M: usize>(
             let s = one.values[..body].chunks_exact_mut(LANES);
             let b = one.basis[..body].chunks_exact(LANES);
             for ((s, b), r) in s.zip(b).zip(blocks) {
-                block::<N, FMA>(one.k, bounds, s, b, &r, &mut acc);
+                block::<N, FMA, CAPPED>(one.k, bounds, s, b, &r, &mut acc);
             }
             accs[0] = acc;
         }
@@ -280,8 +286,8 @@ fn fused_clamp<const N: usize, const M: usize>(
             let s2 = two.values[..body].chunks_exact_mut(LANES);
             let b2 = two.basis[..body].chunks_exact(LANES);
             for ((((s1, b1), s2), b2), r) in s1.zip(b1).zip(s2).zip(b2).zip(blocks) {
-                block::<N, FMA>(one.k, bounds, s1, b1, &r, &mut acc1);
-                block::<N, FMA>(two.k, bounds, s2, b2, &r, &mut acc2);
+                block::<N, FMA, CAPPED>(one.k, bounds, s1, b1, &r, &mut acc1);
+                block::<N, FMA, CAPPED>(two.k, bounds, s2, b2, &r, &mut acc2);
             }
             accs[0] = acc1;
             accs[1] = acc2;

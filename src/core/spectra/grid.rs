@@ -161,27 +161,35 @@ pub const MAX_FUSED_CHANNELS: usize = 4;
 /// sums are the same, bit for bit, only four lanes to an instruction instead of two.
 #[multiversion::multiversion(targets("x86_64+avx2"))]
 pub fn integrate_rows(a: &[f64], rows: &[f64], step_nm: f64, out: &mut [f64]) {
+    // (The count of rows as a constant, so that the partial sums stay in registers and the
+    // chunks need no index checks.)
+    match out.len() {
+        0 => {}
+        1 => rows_of::<1>(a, rows, step_nm, out),
+        2 => rows_of::<2>(a, rows, step_nm, out),
+        3 => rows_of::<3>(a, rows, step_nm, out),
+        _ => rows_of::<4>(a, rows, step_nm, out),
+    }
+}
+
+/// [`integrate_rows`] for N rows (inlined into each of its clones).
+#[inline(always)]
+fn rows_of<const N: usize>(a: &[f64], rows: &[f64], step_nm: f64, out: &mut [f64]) {
     let l = a.len();
-    let n = out.len();
-    debug_assert!(n <= MAX_FUSED_CHANNELS && rows.len() == n * l);
-    let mut acc = [[0.0f64; 4]; MAX_FUSED_CHANNELS];
+    assert!(N <= MAX_FUSED_CHANNELS && rows.len() == N * l && out.len() == N);
+    let row: [&[f64]; N] = std::array::from_fn(|i| &rows[i * l..(i + 1) * l]);
+    let mut acc = [[0.0f64; 4]; N];
     let body = l - l % 4;
-    for j in (0..body).step_by(4) {
-        let x = &a[j..j + 4];
-        for (i, acc) in acc.iter_mut().enumerate().take(n) {
-            let y = &rows[i * l + j..i * l + j + 4];
+    for (j, x) in a[..body].chunks_exact(4).enumerate() {
+        for (acc, row) in acc.iter_mut().zip(&row) {
+            let y = &row[4 * j..4 * j + 4];
             for k in 0..4 {
                 acc[k] += x[k] * y[k];
             }
         }
     }
-    for (i, o) in out.iter_mut().enumerate() {
-        let tail: f64 = a[body..]
-            .iter()
-            .zip(&rows[i * l + body..(i + 1) * l])
-            .map(|(x, y)| x * y)
-            .sum();
-        let s = &acc[i];
+    for ((o, s), row) in out.iter_mut().zip(&acc).zip(&row) {
+        let tail: f64 = a[body..].iter().zip(&row[body..]).map(|(x, y)| x * y).sum();
         *o = ((s[0] + s[1]) + (s[2] + s[3]) + tail) * step_nm;
     }
 }
