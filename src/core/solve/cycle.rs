@@ -492,3 +492,26 @@ fn replace_if_changed(previous: &mut [f64], now: &[f64]) -> bool {
     }
     changed
 }
+
+#[cfg(test)]
+mod tests {
+    use super::replace_if_changed;
+
+    #[test]
+    fn the_repeat_test_sees_a_change_at_any_sample_and_copies_it() {
+        let now: Vec<f64> = (0..81).map(|i| i as f64 * 0.25).collect();
+        let mut same = now.clone();
+        assert!(!replace_if_changed(&mut same, &now));
+        for i in 0..now.len() {
+            for changed in [now[i] + 1e-300, -now[i] - 1.0, f64::NAN] {
+                let mut before = now.clone();
+                before[i] = changed;
+                assert!(replace_if_changed(&mut before, &now), "sample {i}: {changed}");
+                assert_eq!(before, now, "sample {i} copied");
+            }
+        }
+        // A NaN differs from itself: a spectrum that holds one never counts as repeated.
+        let nan = vec![f64::NAN; 3];
+        assert!(replace_if_changed(&mut nan.clone(), &nan));
+    }
+}
