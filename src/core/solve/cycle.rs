@@ -503,10 +503,15 @@ mod tests {
         let mut same = now.clone();
         assert!(!replace_if_changed(&mut same, &now));
         for i in 0..now.len() {
-            for changed in [now[i] + 1e-300, -now[i] - 1.0, f64::NAN] {
+            // (The next float up, a sign flip, a NaN.)
+            let next_up = f64::from_bits(now[i].to_bits() + 1);
+            for changed in [next_up, -now[i] - 1.0, f64::NAN] {
                 let mut before = now.clone();
                 before[i] = changed;
-                assert!(replace_if_changed(&mut before, &now), "sample {i}: {changed}");
+                assert!(
+                    replace_if_changed(&mut before, &now),
+                    "sample {i}: {changed}"
+                );
                 assert_eq!(before, now, "sample {i} copied");
             }
         }
