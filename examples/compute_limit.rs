@@ -3,9 +3,9 @@
 //!
 //! 1. The work: the ColorChecker's 24 colours under the bench's settings (D65 reflectance, linear
 //!    sRGB, Base = the curves, S ≥ 0, relative ε = 1e-6) are solved and their steps counted. A
-//!    step over L samples and N channels is, per sample, one multiply-add (S + k·Base), a clamp
-//!    (max, min) and N multiply-adds (the sums): 2 + 2 + 2N floating-point operations, counting a
-//!    multiply-add as two.
+//!    step over L samples and N channels is, per sample, one multiply-add (S + k·Base), the clamp
+//!    (under S ≥ 0 a max alone: the step leaves out the min with +∞) and N multiply-adds (the
+//!    sums): 2 + 1 + 2N floating-point operations, counting a multiply-add as two.
 //! 2. The machine: the same kind of loop, a sum of products over L-long arrays that sit in the
 //!    first-level cache, timed two ways: *scalar* (one running sum, added strictly in order, as a
 //!    compiler must without licence to reassociate) and *SIMD* (interleaved sums, compiled for AVX2
@@ -88,10 +88,10 @@ fn main() {
         })
         .sum();
     let (n, l) = (setup.system.channels(), setup.system.samples());
-    let per_step = (2 + 2 + 2 * n) * l;
+    let per_step = (2 + 1 + 2 * n) * l;
     let per_colour = per_step as f64 * steps as f64 / patches.values.len() as f64;
     println!("ColorChecker, S ≥ 0: {steps} steps for 24 colours, {n} channels × {l} samples");
-    println!("operations per step: (2 + 2 + 2·{n})·{l} = {per_step}");
+    println!("operations per step: (2 + 1 + 2·{n})·{l} = {per_step}");
     println!("operations per colour: {per_colour:.0}");
     // 80 values in eight sums: the grid's 81 less its tail, as a step's sums run (eight lanes,
     // call and reduction included); 2048 values in 32 sums: the processor's steady rate (eight
