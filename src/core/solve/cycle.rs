@@ -21,6 +21,7 @@
 //! returns a [`Solution`] whose colour and residual are recomputed from the returned spectrum.
 
 use crate::core::error::{Error, Result};
+use crate::core::solve::norm_band::NormBand;
 use crate::core::solve::scale::{
     max_abs, scale_of, scaled_settings, scaled_target, unscale, NORMAL_EXPONENT,
 };
@@ -53,6 +54,11 @@ pub struct Run<S: Borrow<System>> {
     values: Vec<f64>,
     residual: Vec<f64>,
     norm: f64,
+    /// `norm` was not taken after the last step: the band settled it (then ‖r‖ is taken from r
+    /// when asked for).
+    norm_stale: bool,
+    /// What ‖r‖² settles without its square root ([`NormBand`]).
+    band: NormBand,
     steps: usize,
     /// steps mod N, kept by counting (a division per step costs as much as a step's sums).
     in_sweep: usize,
@@ -113,6 +119,8 @@ impl<S: Borrow<System>> Run<S> {
             values: Vec::new(),
             residual: Vec::new(),
             norm: 0.0,
+            norm_stale: false,
+            band: NormBand::empty(),
             steps: 0,
             in_sweep: 0,
             last: None,
@@ -183,6 +191,8 @@ impl<S: Borrow<System>> Run<S> {
         }
         self.sweeps.reset(self.norm);
         self.initial_norm = self.norm;
+        self.norm_stale = false;
+        self.band = NormBand::new(self.threshold, DIVERGENCE_LIMIT * self.initial_norm);
         if self.norm <= self.threshold {
             self.status = Some(Status::Converged);
         }
@@ -254,24 +264,35 @@ impl<S: Borrow<System>> Run<S> {
     pub(crate) fn after_step(&mut self, c: usize, k: f64, carried: bool) {
         let sys: &System = self.system.borrow();
         let n = sys.channels();
-        self.norm = norm(&self.residual);
-        // A residual carried from step to step is recomputed from S wherever a decision rests
-        // on it: the end of a sweep (the stall rule), a claim of convergence or divergence, a
-        // non-finite value. Between those, only the next k depends on it.
         self.in_sweep = if self.in_sweep + 1 == n {
             0
         } else {
             self.in_sweep + 1
         };
         let sweep_ends = self.in_sweep == 0;
+        self.steps += 1;
+        self.last = Some((c, k));
+        let squares = squares(&self.residual);
+        if !sweep_ends && self.band.settles(squares) {
+            // ‖r‖ is surely above the tolerance and below the divergence limit
+            // ([`crate::core::solve::norm_band`]): of the stop rules only the step cap can end
+            // the run here, and no decision rests on the residual, so a carried one stands. The
+            // norm is taken when asked for ([`Run::report`]).
+            self.norm_stale = true;
+            self.status = (self.steps >= self.settings.max_steps).then_some(Status::StepCap);
+            return;
+        }
+        self.norm = squares.sqrt();
+        self.norm_stale = false;
+        // A residual carried from step to step is recomputed from S wherever a decision rests
+        // on it: the end of a sweep (the stall rule), a claim of convergence or divergence, a
+        // non-finite value. Between those, only the next k depends on it.
         let decides =
             !(self.norm > self.threshold && self.norm <= DIVERGENCE_LIMIT * self.initial_norm);
         if carried && (sweep_ends || decides) {
             recompute_residual(sys, &self.values, &self.target.0, &mut self.residual);
             self.norm = norm(&self.residual);
         }
-        self.steps += 1;
-        self.last = Some((c, k));
         self.status = self.stop_reason();
     }
 
@@ -328,7 +349,11 @@ impl<S: Borrow<System>> Run<S> {
             channel,
             k,
             residual: self.residual.clone(),
-            residual_norm: self.norm,
+            residual_norm: if self.norm_stale {
+                norm(&self.residual)
+            } else {
+                self.norm
+            },
             elapsed: self.started.elapsed(),
         }
     }
@@ -466,10 +491,16 @@ impl<S: Borrow<System>> Run<S> {
     }
 }
 
-/// ‖r‖₂.
+/// ‖r‖₂, the square root of [`squares`].
 #[inline]
 fn norm(r: &[f64]) -> f64 {
-    r.iter().map(|r| r * r).sum::<f64>().sqrt()
+    squares(r).sqrt()
+}
+
+/// Σ rⱼ², summed in order.
+#[inline]
+fn squares(r: &[f64]) -> f64 {
+    r.iter().map(|r| r * r).sum::<f64>()
 }
 
 impl<S: Borrow<System>> Iterator for Run<S> {

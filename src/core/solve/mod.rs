@@ -23,6 +23,7 @@ pub mod control;
 pub mod cycle;
 pub mod dual_newton;
 pub mod lockstep;
+mod norm_band;
 pub mod outcome;
 pub mod reconstruct;
 pub mod record;
