@@ -8,6 +8,7 @@
 //! | [`cycle`] | the paper's iterative method as a step-by-step iterator |
 //! | [`lockstep`] | many colours under one system, their steps taken together |
 //! | `step` | one step's arithmetic: the update, the clamp and the residual that follows them |
+//! | `norm_band` | the steps whose ‖r‖² settles "go on" without its square root |
 //! | [`stall`] | the cycle's stall rule, a pure function of the residuals at the sweeps' ends |
 //! | [`bvls`] | bounded-variable least squares: the nearest colour a constraint can reach |
 //! | [`dual_newton`] | the minimum-norm spectrum under bounds, by Newton's method on the dual |
