@@ -176,15 +176,26 @@ pub(crate) fn fused<const M: usize>(colours: [ColourStep; M], system: &System, l
         flat: &system.response_flat,
         step_nm: system.grid().step_nm(),
     };
-    match (system.channels(), hi < f64::INFINITY) {
-        (1, false) => fused_clamp::<1, M, false>(colours, &rows, lo, hi),
-        (2, false) => fused_clamp::<2, M, false>(colours, &rows, lo, hi),
-        (3, false) => fused_clamp::<3, M, false>(colours, &rows, lo, hi),
-        (_, false) => fused_clamp::<4, M, false>(colours, &rows, lo, hi),
-        (1, true) => fused_clamp::<1, M, true>(colours, &rows, lo, hi),
-        (2, true) => fused_clamp::<2, M, true>(colours, &rows, lo, hi),
-        (3, true) => fused_clamp::<3, M, true>(colours, &rows, lo, hi),
-        (_, true) => fused_clamp::<4, M, true>(colours, &rows, lo, hi),
+    if hi < f64::INFINITY {
+        by_channels::<M, true>(colours, &rows, system.channels(), lo, hi);
+    } else {
+        by_channels::<M, false>(colours, &rows, system.channels(), lo, hi);
+    }
+}
+
+/// [`fused_clamp`] for `n` channels (one to four), with `CAPPED` chosen by [`fused`].
+fn by_channels<const M: usize, const CAPPED: bool>(
+    colours: [ColourStep; M],
+    rows: &Rows,
+    n: usize,
+    lo: f64,
+    hi: f64,
+) {
+    match n {
+        1 => fused_clamp::<1, M, CAPPED>(colours, rows, lo, hi),
+        2 => fused_clamp::<2, M, CAPPED>(colours, rows, lo, hi),
+        3 => fused_clamp::<3, M, CAPPED>(colours, rows, lo, hi),
+        _ => fused_clamp::<4, M, CAPPED>(colours, rows, lo, hi),
     }
 }
 

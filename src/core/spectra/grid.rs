@@ -165,16 +165,16 @@ pub fn integrate_rows(a: &[f64], rows: &[f64], step_nm: f64, out: &mut [f64]) {
     // chunks need no index checks.)
     match out.len() {
         0 => {}
-        1 => rows_of::<1>(a, rows, step_nm, out),
-        2 => rows_of::<2>(a, rows, step_nm, out),
-        3 => rows_of::<3>(a, rows, step_nm, out),
-        _ => rows_of::<4>(a, rows, step_nm, out),
+        1 => integrate_n_rows::<1>(a, rows, step_nm, out),
+        2 => integrate_n_rows::<2>(a, rows, step_nm, out),
+        3 => integrate_n_rows::<3>(a, rows, step_nm, out),
+        _ => integrate_n_rows::<4>(a, rows, step_nm, out),
     }
 }
 
 /// [`integrate_rows`] for N rows (inlined into each of its clones).
 #[inline(always)]
-fn rows_of<const N: usize>(a: &[f64], rows: &[f64], step_nm: f64, out: &mut [f64]) {
+fn integrate_n_rows<const N: usize>(a: &[f64], rows: &[f64], step_nm: f64, out: &mut [f64]) {
     let l = a.len();
     assert!(N <= MAX_FUSED_CHANNELS && rows.len() == N * l && out.len() == N);
     let row: [&[f64]; N] = std::array::from_fn(|i| &rows[i * l..(i + 1) * l]);
