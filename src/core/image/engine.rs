@@ -15,7 +15,7 @@ use crate::core::image::linear::LinearImage;
 use crate::core::image::pixel::{pixel_target, PixelOutcome};
 use crate::core::solve::control::{Cancelled, Control};
 use crate::core::solve::cycle::{Finish, Status};
-use crate::core::solve::reconstruct::{reconstruct, reconstruct_many, Setup};
+use crate::core::solve::reconstruct::{reconstruct, reconstruct_each, Setup};
 use crate::core::spectra::grid::WavelengthGrid;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -155,39 +155,40 @@ pub fn solve_palette(
             let count = vals.len() / k;
             let mut colours = Vec::with_capacity(count);
             palette.colours_from(c * CHUNK, count, &mut colours);
-            let mut full = Vec::with_capacity(if full_outcomes { count } else { 0 });
-            let mut status = Vec::with_capacity(if full_outcomes { 0 } else { count });
-            let mut achieved = Vec::with_capacity(if by_direction { count * channels } else { 0 });
+            // (Written by index: the solver answers the colours as their runs end.)
+            let mut full = vec![PixelOutcome::INVALID; if full_outcomes { count } else { 0 }];
+            let invalid = (PixelOutcome::INVALID.status, PixelOutcome::INVALID.finish);
+            let mut status = vec![invalid; if full_outcomes { 0 } else { count }];
+            let mut achieved = vec![f64::NAN; if by_direction { count * channels } else { 0 }];
             // (The chunk's colours go to the solver together: the cycle takes them several
             // at a time, [`crate::core::solve::lockstep`].)
             let targets: Vec<_> = colours
                 .iter()
                 .map(|&colour| pixel_target(&setup.space, colour))
                 .collect();
-            for (i, solved) in reconstruct_many(&targets, setup).into_iter().enumerate() {
-                let outcome = match solved {
+            reconstruct_each(&targets, setup, |i, solved| {
+                let outcome = match &solved {
                     Ok(s) => {
                         if !reading.is_empty() {
                             reading.read(&s.values, &mut vals[i * k..(i + 1) * k]);
                         }
                         if by_direction {
-                            achieved.extend_from_slice(&s.achieved.0);
+                            achieved[i * channels..(i + 1) * channels]
+                                .copy_from_slice(&s.achieved.0);
                         }
-                        PixelOutcome::of(&s)
+                        PixelOutcome::of(s)
                     }
-                    Err(_) => {
-                        if by_direction {
-                            achieved.extend(std::iter::repeat_n(f64::NAN, channels));
-                        }
-                        PixelOutcome::INVALID
-                    }
+                    // (Its achieved colour stays NaN.)
+                    Err(_) => PixelOutcome::INVALID,
                 };
                 if full_outcomes {
-                    full.push(outcome);
+                    full[i] = outcome;
                 } else {
-                    status.push((outcome.status, outcome.finish));
+                    status[i] = (outcome.status, outcome.finish);
                 }
-            }
+                // Only `reading`'s values were needed: the buffers serve the next colour.
+                solved.ok()
+            });
             let d = done.fetch_add(count, Ordering::Relaxed) + count;
             (control.progress)(d as f32 / n.max(1) as f32);
             Some((full, status, achieved))

@@ -421,6 +421,13 @@ impl<S: Borrow<System>> Run<S> {
         (solution, done)
     }
 
+    /// Takes back the buffers of a solution this run gave ([`Run::take_solution`]) that its
+    /// caller is done with: the next [restart](Run::restart) fills them instead of allocating.
+    pub(crate) fn reuse(&mut self, solution: Solution) {
+        self.values = solution.values;
+        self.target = solution.target;
+    }
+
     /// How the run ends, from where it is now (the explorer's live view asks this once its run
     /// has stopped; [`Run::finish`] returns it):
     ///

@@ -35,15 +35,40 @@ impl System {
         targets: &[Target],
         settings: &SolverSettings,
     ) -> Vec<Result<Solution>> {
-        let bounds = match Kernel::of(self) {
+        let mut out: Vec<Option<Result<Solution>>> = (0..targets.len()).map(|_| None).collect();
+        self.solve_each(targets, settings, |i, solved| {
+            out[i] = Some(solved);
+            None
+        });
+        out.into_iter()
+            .map(|o| o.expect("every target is answered"))
+            .collect()
+    }
+
+    /// [`System::solve_many`] without the list: each target's result goes to `each` with the
+    /// target's index as soon as it is known (not in order: the slots end when their colours do).
+    ///
+    /// `each` may hand the solution back when it is done with it: its spectrum's and target's
+    /// buffers then serve a later colour, so a caller that only reads a few values of each
+    /// spectrum (the image engine) allocates nothing per colour for them.
+    pub fn solve_each(
+        &self,
+        targets: &[Target],
+        settings: &SolverSettings,
+        mut each: impl FnMut(usize, Result<Solution>) -> Option<Solution>,
+    ) {
+        let kernel = Kernel::of(self);
+        let bounds = match kernel {
             Kernel::NonNegative => Some((0.0, f64::INFINITY)),
             Kernel::Box(lo, hi) => Some((lo, hi)),
             Kernel::Free | Kernel::Chain => None,
         };
         let Some((lo, hi)) = bounds.filter(|_| self.channels() <= MAX_FUSED_CHANNELS) else {
-            return targets.iter().map(|t| self.solve(t, settings)).collect();
+            for (i, t) in targets.iter().enumerate() {
+                each(i, self.solve(t, settings));
+            }
+            return;
         };
-        let mut out: Vec<Option<Result<Solution>>> = (0..targets.len()).map(|_| None).collect();
         // The slots' runs are made once and restarted in place for each colour (no run is
         // moved or rebuilt); `owner[s]` is the colour slot s is solving, if any.
         let mut runs: Vec<Run<&System>> = Vec::with_capacity(SLOTS);
@@ -59,7 +84,7 @@ impl System {
                     let (i, target) = (next, &targets[next]);
                     next += 1;
                     if target.validate().is_err() || scale_of(target).is_some() {
-                        out[i] = Some(self.solve(target, settings));
+                        each(i, self.solve(target, settings));
                         continue;
                     }
                     let started = if s < runs.len() {
@@ -68,10 +93,15 @@ impl System {
                         self.run(target, settings).map(|run| runs.push(run))
                     };
                     match started {
-                        Err(e) => out[i] = Some(Err(e)),
+                        Err(e) => {
+                            each(i, Err(e));
+                        }
                         Ok(()) if runs[s].status().is_some() => {
                             let (solution, done) = runs[s].take_solution();
-                            (out[i], clock) = (Some(Ok(solution)), done);
+                            clock = done;
+                            if let Some(back) = each(i, Ok(solution)) {
+                                runs[s].reuse(back);
+                            }
                         }
                         Ok(()) => *slot = Some(i),
                     }
@@ -87,13 +117,13 @@ impl System {
             for (run, slot) in runs.iter_mut().zip(owner.iter_mut()) {
                 if let Some(i) = slot.filter(|_| run.status().is_some()) {
                     let (solution, done) = run.take_solution();
-                    (out[i], clock, *slot) = (Some(Ok(solution)), done, None);
+                    (clock, *slot) = (done, None);
+                    if let Some(back) = each(i, Ok(solution)) {
+                        run.reuse(back);
+                    }
                 }
             }
         }
-        out.into_iter()
-            .map(|o| o.expect("every target is answered"))
-            .collect()
     }
 }
 

@@ -244,6 +244,26 @@ pub fn reconstruct_many(targets: &[Target], setup: &Setup) -> Vec<Result<Solutio
     }
 }
 
+/// [`reconstruct_many`] without the list: each result goes to `each` with its target's index as
+/// soon as it is known, and `each` may hand the solution back for its buffers to be reused
+/// ([`System::solve_each`]).
+pub fn reconstruct_each(
+    targets: &[Target],
+    setup: &Setup,
+    mut each: impl FnMut(usize, Result<Solution>) -> Option<Solution>,
+) {
+    match setup.kind {
+        SolverKind::Cycle | SolverKind::CycleSor => {
+            setup.system.solve_each(targets, &setup.solver, each)
+        }
+        SolverKind::Newton => {
+            for (i, t) in targets.iter().enumerate() {
+                each(i, reconstruct(t, setup));
+            }
+        }
+    }
+}
+
 /// [`System::solve_exact`] for a target in the normal range.
 fn solve_newton(system: &System, target: &Target, solver: &SolverSettings) -> Result<Solution> {
     target.validate()?;
