@@ -7,7 +7,8 @@
 //!
 //! ```text
 //!     best_before = min(r₀, …, r_{m−w})          (kept as a running minimum: O(1) per sweep)
-//!     recent      = min(r_{m−w+1}, …, r_m)       (the window, scanned: O(w))
+//!     recent      = min(r_{m−w+1}, …, r_m)       (kept with where it is: O(1) per sweep but
+//!                                                 when that leaves the window, then O(w))
 //!     no progress   ⇔  recent > best_before · (1 − p)            p = the least progress
 //!     too slow      ⇔  ρ = (recent / best_before)^(1/w) < 1  and  log(τ/recent) / log ρ > sweeps left
 //! ```
@@ -45,43 +46,64 @@ pub struct StallRule {
 pub struct SweepHistory {
     norms: Vec<f64>,
     best_before_window: f64,
+    /// The minimum of the last w norms (fewer while there are fewer), and the index in `norms`
+    /// of its latest occurrence ([`SweepHistory::push`]).
+    recent: (f64, usize),
 }
 
 impl SweepHistory {
     /// A history holding r₀, the residual norm before the first step.
     pub fn new(initial_norm: f64) -> Self {
-        Self {
-            norms: {
-                // (Room for the sweeps of most runs, so that few grow it.)
-                let mut norms = Vec::with_capacity(64);
-                norms.push(initial_norm);
-                norms
-            },
+        let mut history = Self {
+            // (Room for the sweeps of most runs, so that few grow it.)
+            norms: Vec::with_capacity(64),
             best_before_window: f64::INFINITY,
-        }
+            recent: (f64::INFINITY, 0),
+        };
+        history.reset(initial_norm);
+        history
     }
 
     /// Empties the history for a new run from `initial_norm` (keeping its room).
     pub fn reset(&mut self, initial_norm: f64) {
         self.norms.clear();
-        self.norms.push(initial_norm);
         self.best_before_window = f64::INFINITY;
+        self.recent = (f64::INFINITY, 0);
+        // (The window's length does not matter while only r₀ is in it.)
+        self.push(initial_norm, 1);
+    }
+
+    /// Appends a norm and keeps `recent` the window's minimum, as
+    /// `fold(∞, f64::min)` over the last w norms gives it (a NaN is never the minimum; a window
+    /// of NaNs gives ∞). A new norm at or below the minimum takes its place. Otherwise the
+    /// minimum stands while its index is still in the window, and is found again by a scan
+    /// when it has left. Residual norms mostly fall from sweep to sweep, so the scan is rare.
+    fn push(&mut self, norm: f64, w: usize) {
+        self.norms.push(norm);
+        let len = self.norms.len();
+        let start = len.saturating_sub(w);
+        if norm <= self.recent.0 {
+            self.recent = (norm, len - 1);
+        } else if self.recent.1 < start {
+            self.recent = self.norms[start..].iter().enumerate().fold(
+                (f64::INFINITY, len - 1),
+                |(min, at), (i, &v)| if v <= min { (v, start + i) } else { (min, at) },
+            );
+        }
     }
 
     /// Records `norm`, the residual norm at the end of a sweep, and judges progress (module doc);
     /// `sweeps_left` is how many sweeps the step cap still allows.
     pub fn end_sweep(&mut self, norm: f64, rule: &StallRule, sweeps_left: f64) -> SweepVerdict {
         let w = rule.window_sweeps;
-        self.norms.push(norm);
+        self.push(norm, w);
         let len = self.norms.len();
         if len <= w {
             return SweepVerdict::GoOn;
         }
         // r_{m−w} has just left the window (len − 1 = m).
         self.best_before_window = self.best_before_window.min(self.norms[len - 1 - w]);
-        let recent = self.norms[len - w..]
-            .iter()
-            .fold(f64::INFINITY, |m, &v| m.min(v));
+        let recent = self.recent.0;
         if recent > self.best_before_window * (1.0 - rule.min_progress) {
             return SweepVerdict::NoProgress;
         }
@@ -215,6 +237,51 @@ mod tests {
     }
 
     use SweepVerdict::{GoOn, NoProgress, TooSlow};
+
+    #[test]
+    fn the_kept_window_minimum_is_the_scanned_one_after_every_sweep() {
+        // Falling, rising, flat, repeated and NaN norms, for windows of 1 to 7 sweeps: after
+        // every push, `recent` is the minimum a scan of the window gives.
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) as f64 / (1u64 << 31) as f64
+        };
+        let mut checked = 0;
+        for w in 1..=7 {
+            for run in 0..40 {
+                let mut h = SweepHistory::new(1.0);
+                let mut norm = 1.0;
+                for m in 0..60 {
+                    let u = next();
+                    norm = match run % 4 {
+                        0 => norm * (0.5 + 0.6 * u),  // mostly falling
+                        1 => 0.1 * (u * 8.0).floor(), // few values: ties
+                        2 if u < 0.1 => f64::NAN,     // a NaN now and then
+                        _ => u,                       // anywhere
+                    };
+                    h.push(norm, w);
+                    let len = h.norms.len();
+                    let scanned = h.norms[len.saturating_sub(w)..]
+                        .iter()
+                        .fold(f64::INFINITY, |a, &v| a.min(v));
+                    assert_eq!(
+                        h.recent.0.to_bits(),
+                        scanned.to_bits(),
+                        "w {w} run {run} sweep {m}"
+                    );
+                    assert!(
+                        h.recent.1 + w >= len,
+                        "w {w} run {run} sweep {m}: index in the window"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 7 * 40 * 60);
+    }
 
     #[test]
     fn nothing_is_judged_before_the_window_is_full() {
