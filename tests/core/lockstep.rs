@@ -6,6 +6,7 @@
 
 use crate::shared::colorchecker;
 use metamer::core::report::stress::cases;
+use metamer::core::solve::reconstruct::reconstruct_each;
 use metamer::core::solve::{reconstruct, reconstruct_many, Settings, Setup, Solution};
 use metamer::core::spectra::Target;
 
@@ -30,10 +31,23 @@ fn key(s: &Solution) -> String {
     )
 }
 
-/// Asserts that the batch gives what one colour at a time gives; returns the steps taken.
+/// Asserts that the batch gives what one colour at a time gives, also when every solution is
+/// handed back for its buffers to serve the next colour (`reconstruct_each`, as the image engine
+/// does); returns the steps taken.
 fn same_as_alone(setup: &Setup, targets: &[Target], what: &str) -> usize {
     let batch = reconstruct_many(targets, setup);
     assert_eq!(batch.len(), targets.len(), "{what}");
+    let mut handed_back: Vec<Option<std::result::Result<String, String>>> =
+        vec![None; targets.len()];
+    reconstruct_each(targets, setup, |i, solved| {
+        assert!(handed_back[i].is_none(), "{what}: colour {i} answered twice");
+        handed_back[i] = Some(solved.as_ref().map(key).map_err(|e| e.to_string()));
+        solved.ok()
+    });
+    for (i, (b, h)) in batch.iter().zip(&handed_back).enumerate() {
+        let b = b.as_ref().map(key).map_err(|e| e.to_string());
+        assert_eq!(Some(b), *h, "{what}: colour {i}, buffers reused");
+    }
     let mut steps = 0;
     for (i, (t, b)) in targets.iter().zip(&batch).enumerate() {
         match (reconstruct(t, setup), b) {
