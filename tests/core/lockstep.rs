@@ -40,7 +40,10 @@ fn same_as_alone(setup: &Setup, targets: &[Target], what: &str) -> usize {
     let mut handed_back: Vec<Option<std::result::Result<String, String>>> =
         vec![None; targets.len()];
     reconstruct_each(targets, setup, |i, solved| {
-        assert!(handed_back[i].is_none(), "{what}: colour {i} answered twice");
+        assert!(
+            handed_back[i].is_none(),
+            "{what}: colour {i} answered twice"
+        );
         handed_back[i] = Some(solved.as_ref().map(key).map_err(|e| e.to_string()));
         solved.ok()
     });
