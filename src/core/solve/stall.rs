@@ -242,13 +242,9 @@ mod tests {
     fn the_kept_window_minimum_is_the_scanned_one_after_every_sweep() {
         // Falling, rising, flat, repeated and NaN norms, for windows of 1 to 7 sweeps: after
         // every push, `recent` is the minimum a scan of the window gives.
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 33) as f64 / (1u64 << 31) as f64
-        };
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(12345);
+        let mut next = || rng.random::<f64>();
         let mut checked = 0;
         for w in 1..=7 {
             for run in 0..40 {
