@@ -259,7 +259,7 @@ impl Solved {
         let kk = k.max(1);
         let values = &self.values[e * kk..e * kk + k];
         if lookup.same {
-            copy_few(out, values);
+            out.copy_from_slice(values);
             return outcome;
         }
         // Scaled spectrum: check k·achieved(entry) against the pixel's own target.
@@ -303,37 +303,6 @@ impl Solved {
                 out.fill(0.0);
                 PixelOutcome::INVALID
             }
-        }
-    }
-}
-
-/// `out.copy_from_slice(values)`, with the usual readings (one to four wavelengths) copied as
-/// fixed-size arrays: a copy of unknown length is a call to `memmove`, which for 4–16 bytes per
-/// pixel cost more than the copy (2.5 % of a 3-slice profile).
-fn copy_few(out: &mut [f32], values: &[f32]) {
-    fn fixed<const K: usize>(out: &mut [f32], values: &[f32]) {
-        let v: &[f32; K] = values.try_into().expect("K values");
-        let o: &mut [f32; K] = out.try_into().expect("room for K values");
-        *o = *v;
-    }
-    match values.len() {
-        1 => fixed::<1>(out, values),
-        2 => fixed::<2>(out, values),
-        3 => fixed::<3>(out, values),
-        4 => fixed::<4>(out, values),
-        _ => out.copy_from_slice(values),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn a_few_values_are_copied_whatever_their_count() {
-        for k in 0..=6 {
-            let values: Vec<f32> = (0..k).map(|i| i as f32 + 0.5).collect();
-            let mut out = vec![f32::NAN; k];
-            super::copy_few(&mut out, &values);
-            assert_eq!(out, values, "{k} values");
         }
     }
 }
