@@ -2,7 +2,7 @@
 //! the file's bytes, solve, encode and write), on images the bench generates itself
 //! ([`metamer::core::image::synthetic`]): a 4096×2048 8-bit photo-like PNG and a float EXR of the same
 //! size, and a 1024×512 crop of the same generator for the slower exports (81 slices and cubes,
-//! which at full size take a minute each; the README's `/usr/bin/time -v` commands time those).
+//! which at full size take a minute each; the `/usr/bin/time -v` commands of docs/images.md time those).
 //!
 //! Settings: the defaults (linear-sRGB curves, Base = the curves, the paper's cycle with S ≥ 0,
 //! relative ε = 1e-6). Throughput is in pixels per second (criterion's "elements"); the number of

@@ -1,6 +1,6 @@
 //! Writes the benchmark images: `cargo run --release --example bench_images -- DIR`
 //! gives DIR/photo_4096x2048.png (8-bit) and DIR/photo_4096x2048.exr (float), the inputs of the
-//! README's `/usr/bin/time -v` commands, and prints their distinct-colour counts.
+//! `/usr/bin/time -v` commands of docs/images.md, and prints their distinct-colour counts.
 
 use metamer::core::image::distinct::{Palette, View};
 use metamer::core::image::synthetic::{photo_like, photo_like_codes, photo_like_float};

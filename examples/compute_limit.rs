@@ -1,5 +1,5 @@
 //! `cargo run --release --no-default-features --example compute_limit`: how fast the paper's cycle
-//! could be on this machine, for the README's table against the compute limit.
+//! could be on this machine, for the table against the compute limit in docs/speed.md.
 //!
 //! 1. The work: the ColorChecker's 24 colours under the bench's settings (D65 reflectance, linear
 //!    sRGB, Base = the curves, S ≥ 0, relative ε = 1e-6) are solved and their steps counted. A

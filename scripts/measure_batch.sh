@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's batch timings: `reconstruct` of the same 20 000 colours (examples/batch_colours.rs)
+# The batch timings of docs/cli.md: `reconstruct` of the same 20 000 colours (examples/batch_colours.rs)
 # as CSV in, JSON lines out, and as .npy in, .npz out, each five times under /usr/bin/time; prints
 # the median wall time and peak memory of each. Release build, no GUI needed.
 #

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Whole-image timings and peak memory of the README's "Whole images" table: generates the
+# Whole-image timings and peak memory of the "Measured" table in docs/images.md: generates the
 # 4096×2048 benchmark images, then runs each command under /usr/bin/time -v, three times for the
-# 3-slice case (the README quotes the median), once for the others. Release build, no GUI needed.
+# 3-slice case (docs/images.md quotes the median), once for the others. Release build, no GUI needed.
 #
 #   scripts/measure_images.sh [WORKDIR]     (default target/measure-images; needs ~6 GB free for the cubes)
 set -euo pipefail

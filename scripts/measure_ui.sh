@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Measures the explorer's responsiveness under Xvfb (README, "Responsiveness"):
+# Measures the explorer's responsiveness under Xvfb (docs/explorer.md, "Responsiveness"):
 #  1. idle CPU: the open app on the built-in scene, after its first pick has converged;
 #  2. UI-thread time per frame while a 512×512 region of distinct colours solves in the background.
 # Needs: apt-get install -y --no-install-recommends xvfb xauth libgl1-mesa-dri libegl1 mesa-vulkan-drivers

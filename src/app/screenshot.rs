@@ -1,5 +1,5 @@
 //! `metamer --screenshot FILE`: wait until the explorer has computed what it shows, save the
-//! window as a PNG, and quit. This makes the README's screenshots reproducible.
+//! window as a PNG, and quit. This makes the screenshots in the README and docs/ reproducible.
 
 use std::path::PathBuf;
 

@@ -39,7 +39,7 @@ fn envelope_prints_the_contract_and_matches_the_core() {
     let lower = v["lower"].as_array().unwrap();
     let upper = v["upper"].as_array().unwrap();
     assert_eq!(v["wavelengths_nm"].as_array().unwrap().len(), 81);
-    // The counts the explorer and the README speak of, as the core computes them.
+    // The counts the explorer and docs/metamer-set.md speak of, as the core computes them.
     assert_eq!(
         v["samples_at_constraint_limits"].as_u64(),
         Some(core.at_region_limits() as u64)

@@ -269,7 +269,7 @@ fn a_screenshot_with_a_bad_session_or_image_fails_instead_of_saving_the_chart() 
 #[test]
 fn a_real_photo_converges_as_a_reflectance_white_included() {
     // assets/photos/astronaut.png has 213 pure-white pixels (255, 255, 255). The whole photo is
-    // the README's example (release build); here the crop that holds its white, to stay quick
+    // the example of docs/images.md (release build); here the crop that holds its white, to stay quick
     // in a debug build.
     let d = dir("photo");
     let img = image::open(photo()).unwrap().to_rgb8();

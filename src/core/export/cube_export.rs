@@ -52,6 +52,31 @@ fn description(setup: &Setup, image: &LinearImage) -> String {
 
 /// Writes the spectral cube of the whole `image` at `path` (`.exr` or `.hdr`). Progress is the
 /// fraction of rows written; cancel is checked between blocks and inside each block's solve.
+///
+/// ```
+/// use metamer::core::export::cube_export::export_cube;
+/// use metamer::core::image::synthetic::photo_like;
+/// use metamer::core::solve::{Control, Settings};
+/// use std::sync::atomic::AtomicBool;
+///
+/// // A small photo-like image, as reflectances under D65 within [0, 1], to a spectral OpenEXR
+/// // (a path ending in `.hdr` writes ENVI instead).
+/// let image = photo_like(32, 16, 4, 7);
+/// let setup = Settings {
+///     mode: "reflectance:d65".into(),
+///     constraints: vec!["box:0,1".into()],
+///     ..Settings::default()
+/// }
+/// .prepare()?;
+/// let path = std::env::temp_dir().join(format!("metamer-doc-{}.exr", std::process::id()));
+/// let never = AtomicBool::new(false);
+/// let export = export_cube(&setup, &image, &path, &Control { cancel: &never, progress: &|_| {} })?;
+///
+/// assert_eq!(export.counts.total(), 32 * 16); // every pixel with its status, in the file too
+/// assert!(std::fs::metadata(&path)?.len() > 0);
+/// std::fs::remove_file(&path)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn export_cube(
     setup: &Setup,
     image: &LinearImage,

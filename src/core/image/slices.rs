@@ -45,6 +45,28 @@ pub struct Slices {
 /// image engine ([`crate::core::image::engine`]): each distinct colour solved once, only these
 /// wavelengths kept. The planes are `width × height` of the strided view, which is what the
 /// explorer shows; an export at full resolution streams instead ([`crate::core::export::slice_png`]).
+///
+/// ```
+/// use metamer::core::image::scene::Scene;
+/// use metamer::core::image::slices::compute_slices;
+/// use metamer::core::solve::{Control, Settings};
+/// use std::sync::atomic::AtomicBool;
+///
+/// // The built-in scene (ColorChecker patches and a row of lights), every 4th pixel, at 450,
+/// // 550 and 650 nm, as emitted spectra S ≥ 0 (the default settings).
+/// let scene = Scene::builtin();
+/// let setup = Settings::default().prepare()?;
+/// let never = AtomicBool::new(false);
+/// let control = Control { cancel: &never, progress: &|_| {} };
+/// let slices = compute_slices(&setup, &scene.image, &[450.0, 550.0, 650.0], 4, &control)?;
+///
+/// assert_eq!(slices.planes.len(), 3);
+/// assert_eq!(slices.width, scene.image.width.div_ceil(4));
+/// assert_eq!(slices.planes[0].len(), slices.width * slices.height);
+/// // Each distinct colour was solved once, however many pixels share it.
+/// assert!(slices.colours < slices.planes[0].len());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn compute_slices(
     setup: &Setup,
     image: &LinearImage,

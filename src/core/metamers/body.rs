@@ -194,6 +194,32 @@ pub(crate) struct Found {
 }
 
 /// The body of `problem` (module doc), with progress and cancel between rounds.
+///
+/// ```
+/// use metamer::core::metamers::body::{mismatch_body, BodyOptions, BodyStatus};
+/// use metamer::core::metamers::body_setup::{body_problem, OtherViewing};
+/// use metamer::core::solve::{Control, Settings};
+/// use metamer::core::spectra::Target;
+/// use std::sync::atomic::AtomicBool;
+///
+/// // Every colour under F11 of the reflectances that give (0.3, 0.2, 0.1) under D65.
+/// let setup = Settings {
+///     mode: "reflectance:d65".into(),
+///     constraints: vec!["box:0,1".into()],
+///     ..Settings::default()
+/// }
+/// .prepare()?;
+/// let f11 = OtherViewing { illuminant: Some("f11".into()), response: None }.space(&setup)?;
+/// let problem = body_problem(&setup, &Target(vec![0.3, 0.2, 0.1]), &f11, &[])?;
+/// let never = AtomicBool::new(false);
+/// let control = Control { cancel: &never, progress: &|_| {} };
+/// let body = mismatch_body(&problem, BodyOptions::default(), &control)?;
+///
+/// assert_eq!(body.status, BodyStatus::Ok);
+/// assert!(body.volume > 0.0 && body.vertices.len() >= 4);
+/// assert_eq!(body.spectra.len(), body.vertices.len()); // a metamer behind every vertex
+/// # Ok::<(), metamer::core::error::Error>(())
+/// ```
 pub fn mismatch_body(
     problem: &BodyProblem,
     options: BodyOptions,

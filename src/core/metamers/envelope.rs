@@ -354,6 +354,30 @@ enum Extreme {
 
 /// The envelope of the metamer set of `target` under `system`'s response and constraints
 /// (module doc), of single samples or of `window_nm`-wide window means.
+///
+/// ```
+/// use metamer::core::metamers::envelope::{envelope, EnvelopeStatus};
+/// use metamer::core::solve::{reconstruct, Settings};
+/// use metamer::core::spectra::Target;
+///
+/// // Every reflectance within [0, 1] with this colour under D65 lies between the bounds.
+/// let setup = Settings {
+///     mode: "reflectance:d65".into(),
+///     constraints: vec!["box:0,1".into()],
+///     ..Settings::default()
+/// }
+/// .prepare()?;
+/// let target = Target(vec![0.4, 0.2, 0.05]);
+/// let band = envelope(&setup.system, &target, None)?;
+/// assert_eq!(band.status, EnvelopeStatus::Solved);
+///
+/// // The paper's answer is one of those spectra.
+/// let s = reconstruct(&target, &setup)?.values;
+/// for ((v, lo), hi) in s.iter().zip(&band.lower).zip(&band.upper) {
+///     assert!(lo.unwrap() - 1e-6 <= *v && *v <= hi.unwrap() + 1e-6);
+/// }
+/// # Ok::<(), metamer::core::error::Error>(())
+/// ```
 pub fn envelope(system: &System, target: &Target, window_nm: Option<f64>) -> Result<Envelope> {
     let never = AtomicBool::new(false);
     let control = Control {

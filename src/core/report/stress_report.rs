@@ -1,5 +1,5 @@
 //! The stress suite as tables: one row per case and solver (`stress.csv`), and a summary per group
-//! and solver (`stress.md`, the README's table). Made by `metamer report --out DIR`.
+//! and solver (`stress.md`, the table in docs/stiff-cases.md). Made by `metamer report --out DIR`.
 
 use crate::core::error::Result;
 use crate::core::report::stress::{cases, check, run, solvers_for, StressRun};

@@ -59,6 +59,30 @@ impl Choice for SolverKind {
 }
 
 /// Every choice of a reconstruction, by name: what is saved, printed and compared.
+///
+/// The names are the command line's (`metamer reconstruct --help` lists them); nothing is
+/// loaded or checked until [`Settings::prepare`], which refuses every bad choice with a specific
+/// error before anything is solved.
+///
+/// ```
+/// use metamer::core::error::Error;
+/// use metamer::core::solve::Settings;
+///
+/// // The plausible preset: the least-slope basis, reflectances within [0, 1].
+/// let preset = Settings {
+///     mode: "reflectance:d65".into(),
+///     basis: "least-slope:500".into(),
+///     constraints: vec!["box:0,1".into()],
+///     ..Settings::default()
+/// };
+/// let setup = preset.prepare()?;
+/// assert_eq!(setup.system.channels(), 3);
+///
+/// // A tolerance must be positive: refused when prepared, with the reason.
+/// let bad = Settings { rel_eps: Some(0.0), ..Settings::default() };
+/// assert!(matches!(bad.prepare(), Err(Error::BadTolerance { .. })));
+/// # Ok::<(), metamer::core::error::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
     /// A built-in response set or a CSV path.
@@ -205,6 +229,29 @@ impl Settings {
 /// Reconstructs a spectrum for `target` with the solver `setup` names.
 /// A target of extreme magnitude is solved scaled into the normal range, by either solver
 /// ([`crate::core::solve::scale`]).
+///
+/// The status is checked against the recomputed residual: `Converged` means
+/// ‖t − RGB(S)‖ ≤ ε for the spectrum returned, in the space the target was given in.
+///
+/// ```
+/// use metamer::core::solve::{reconstruct, Settings, Status};
+/// use metamer::core::spectra::Target;
+///
+/// // An orange surface in linear sRGB: a reflectance under D65, kept within [0, 1].
+/// let setup = Settings {
+///     mode: "reflectance:d65".into(),
+///     constraints: vec!["box:0,1".into()],
+///     ..Settings::default()
+/// }
+/// .prepare()?;
+/// let solution = reconstruct(&Target(vec![0.4, 0.2, 0.05]), &setup)?;
+///
+/// assert_eq!(solution.status, Status::Converged);
+/// assert!(solution.residual <= solution.threshold);
+/// assert_eq!(solution.values.len(), setup.settings.grid.len()); // 380–780 nm every 5 nm: 81
+/// assert!(solution.values.iter().all(|r| (0.0..=1.0).contains(r)));
+/// # Ok::<(), metamer::core::error::Error>(())
+/// ```
 pub fn reconstruct(target: &Target, setup: &Setup) -> Result<Solution> {
     match setup.kind {
         SolverKind::Cycle | SolverKind::CycleSor => setup.system.solve(target, &setup.solver),
