@@ -1,7 +1,7 @@
 //! The live convergence run: the paper's cycle stepped in the background, at a chosen speed, with
 //! play, pause, single step and (by starting anew) reset.
 //!
-//! The worker thread owns the core [`Run`] and sends an [`Update`] at most about 60 times a
+//! The worker thread owns the core [`Run`] and sends an `Update` at most about 60 times a
 //! second, carrying the new trace points and the current spectrum, then asks egui to repaint.
 //! While paused or finished it blocks on its control channel, so an idle run costs nothing.
 //! In [`Exec::Inline`] the run is stepped on the calling thread: `Step` makes one step and

@@ -12,7 +12,7 @@
 //! solved again and so is A (in the background), exactly as when they were made. `settings` is
 //! what the choices build, written for people and scripts reading the file; loading uses
 //! `choices`. Missing `choices` or `view` fields take their defaults, so a hand-written session
-//! need only say what differs. A file is written through [`PartialFile`] (never half-written) and checked in
+//! need only say what differs. A file is written through [`PartialFile`](crate::core::partial_file::PartialFile) (never half-written) and checked in
 //! full before anything of the running session changes.
 
 use crate::app::state::choices::Choices;

@@ -2,7 +2,7 @@
 //!
 //! The text is set in egui's own built-in fonts, handed to resvg's font database, so the PNG
 //! needs no system fonts and looks the same on every machine. Written through
-//! [`PartialFile`]: a failure leaves nothing behind.
+//! [`PartialFile`](crate::core::partial_file::PartialFile): a failure leaves nothing behind.
 
 use crate::core::error::{Error, Result};
 use crate::core::figure::data::Figure;

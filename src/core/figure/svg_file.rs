@@ -528,7 +528,7 @@ fn rule_plain(a: [f64; 2], b: [f64; 2]) -> SvgLine {
 }
 
 /// Writes the figure as a [`DEFAULT_WIDTH_PX`] × [`DEFAULT_HEIGHT_PX`] SVG to `path`, through a
-/// [`PartialFile`]: on any error there is no file at `path` (nor a temporary beside it).
+/// [`PartialFile`](crate::core::partial_file::PartialFile): on any error there is no file at `path` (nor a temporary beside it).
 pub fn write_svg(figure: &Figure, path: &Path) -> Result<()> {
     let text = to_svg(figure, DEFAULT_WIDTH_PX, DEFAULT_HEIGHT_PX);
     write_bytes(path, text.as_bytes())

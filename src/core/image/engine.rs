@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Which values of each spectrum to keep: linear interpolation between two grid samples,
-/// v = (1 − t)·S[i] + t·S[i + 1], one pair (i, t) per value kept.
+/// v = (1 − t)·S\[i\] + t·S\[i + 1\], one pair (i, t) per value kept.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reading {
     /// The wavelengths read, nm.

@@ -2,7 +2,7 @@
 //!
 //! | file | what it holds |
 //! |------|---------------|
-//! | [`envelope`] | per wavelength, the lowest and highest value any metamer can take |
+//! | [`envelope`](mod@envelope) | per wavelength, the lowest and highest value any metamer can take |
 //! | [`envelope_record`] | the record `metamer envelope` prints, and why an envelope is empty |
 //! | [`mismatch`] | how metamers under one viewing look under another (ΔE2000 tables) |
 //! | [`support`] | the most of a linear reading over the metamer set: a warm-started simplex |

@@ -14,13 +14,17 @@
 //! D = ΔᵀΔ (tridiagonal: 1, 2, …, 2, 1 on the diagonal, −1 beside it). The Lagrangian
 //! zᵀDz + μᵀ(A·e^z − t) is stationary where F(z, μ) = 0,
 //!
+//! ```text
 //!   F = [ g ]  =  [ 2Dz + e^z ∘ Aᵀμ ]
 //!       [ r ]     [ A·e^z − t       ],
+//! ```
 //!
 //! and each Newton step solves the (L+3)×(L+3) system J·(Δz, Δμ) = −F,
 //!
+//! ```text
 //!   [ 2D + diag(e^z ∘ Aᵀμ)   diag(e^z)·Aᵀ ] [ Δz ]      [ 2Dz + e^z ∘ Aᵀμ ]
 //!   [ A·diag(e^z)            0            ] [ Δμ ]  = − [ A·e^z − t       ],
+//! ```
 //!
 //! from z = 0, μ = 0 (ρ ≡ 1). The first step's J depends on A alone, so its inverse is computed
 //! once per frame; later steps use block elimination of J's tridiagonal-plus-border structure in

@@ -1,5 +1,5 @@
 //! Glassner 1989: the spectrum as a combination of a constant, a sine and a cosine over the
-//! visible range, with the weights from a 3×3 linear system (the paper's ref. [2]).
+//! visible range, with the weights from a 3×3 linear system (the paper's ref. \[2\]).
 //!
 //! A. S. Glassner, "How to derive a spectrum from an RGB triplet", IEEE Computer Graphics and
 //! Applications 9(4):95–99, 1989. doi:10.1109/38.31468

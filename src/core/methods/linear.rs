@@ -1,5 +1,5 @@
 //! A spectrum as a fixed linear combination of three basis functions, with the weights from a 3×3
-//! solve: the shape shared by the paper's refs. [1] and [2] and by Otsu et al.'s per-cluster step.
+//! solve: the shape shared by the paper's refs. \[1\] and \[2\] and by Otsu et al.'s per-cluster step.
 //!
 //! With basis B (L×3) and the frame's response A (3×L), the colour of ρ = m + B·w is A·m + (A·B)·w,
 //! so the exact weights for a target t are
@@ -16,7 +16,7 @@ use nalgebra::{Matrix3, Vector3};
 /// ρ = mean + Σₖ wₖ·basisₖ with w from the 3×3 solve (module doc).
 #[derive(Debug, Clone)]
 pub struct LinearCombination {
-    /// The offset m (zeros for refs. [1], [2]).
+    /// The offset m (zeros for refs. \[1\], \[2\]).
     pub mean: Vec<f64>,
     /// The three basis functions on the frame's grid.
     pub basis: [Vec<f64>; 3],
@@ -47,7 +47,7 @@ impl LinearCombination {
         })
     }
 
-    /// ρ = B·w with no offset, for the first three curves of `basis` (refs. [1] and [2]).
+    /// ρ = B·w with no offset, for the first three curves of `basis` (refs. \[1\] and \[2\]).
     pub fn of_basis(
         frame: &Frame,
         basis: &crate::core::spectra::curve_set::Curves,

@@ -9,9 +9,9 @@
 //! | name | module | kind |
 //! | --- | --- | --- |
 //! | `paper`, `paper-sor`, `paper-newton`, `paper-plausible` | [`paper`] | iterative (the paper's method) |
-//! | `phosphors` | [`phosphors`] | closed form, unbounded (the paper's ref. [1]) |
-//! | `glassner1989` | [`glassner1989`] | closed form, unbounded (ref. [2]) |
-//! | `smits1999` | [`smits1999`] | closed form, bounded (ref. [3]) |
+//! | `phosphors` | [`phosphors`] | closed form, unbounded (the paper's ref. \[1\]) |
+//! | `glassner1989` | [`glassner1989`] | closed form, unbounded (ref. \[2\]) |
+//! | `smits1999` | [`smits1999`] | closed form, bounded (ref. \[3\]) |
 //! | `jakob2019`, `jakob2019-table` | [`jakob2019`] | Gauss–Newton fit / coefficient table, bounded |
 //! | `burns2020-llss`, `burns2020-illss` | [`burns2020`] | Newton, positive / bounded |
 //! | `mallett2019` | [`mallett2019`] | closed form, bounded inside the sRGB cube |
@@ -150,7 +150,7 @@ impl Preparation<'_> {
 pub enum Method {
     /// The paper's iterative method with a basis, a constraint chain and a solver.
     Paper(paper::PaperMethod),
-    /// A 3×3 combination of CRT phosphor spectra (the paper's ref. [1]).
+    /// A 3×3 combination of CRT phosphor spectra (the paper's ref. \[1\]).
     Phosphors,
     /// Glassner 1989: constant, sine and cosine.
     Glassner1989,

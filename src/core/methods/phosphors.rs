@@ -1,4 +1,4 @@
-//! The paper's ref. [1]: the spectrum as a linear combination of the emission spectra of three
+//! The paper's ref. \[1\]: the spectrum as a linear combination of the emission spectra of three
 //! CRT phosphors, with the weights from a 3×3 linear system (module [`super::linear`]).
 //!
 //! The paper cites it without a bibliography in our copy, so the module is named after what it does;

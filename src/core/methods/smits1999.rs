@@ -1,6 +1,6 @@
 //! Smits 1999: seven smooth basis reflectances — white, cyan, magenta, yellow, red, green, blue —
 //! each the smoothest spectrum in [0, 1] with its colour, and a rule that builds any colour from
-//! the white and at most two of the others with non-negative weights (the paper's ref. [3]).
+//! the white and at most two of the others with non-negative weights (the paper's ref. \[3\]).
 //!
 //! B. Smits, "An RGB-to-Spectrum Conversion for Reflectances", Journal of Graphics Tools
 //! 4(4):11–22, 1999. doi:10.1080/10867651.1999.10487511
@@ -18,7 +18,7 @@
 //! and likewise for the other orders. The weights sum to max(r, g, b), so any pixel of the sRGB
 //! cube gives 0 ≤ ρ ≤ 1. Assumes: reflectance under D65, linear sRGB. Failure mode: a colour
 //! outside the cube (a component < 0 or > 1) takes a negative weight or a sum above 1, and the
-//! spectrum leaves [0, 1] — "some colours cannot be built", as the paper says of ref. [3].
+//! spectrum leaves [0, 1] — "some colours cannot be built", as the paper says of ref. \[3\].
 
 use super::linear::check_target;
 use super::{Frame, Recover, Recovery};

@@ -12,7 +12,7 @@
 //! Integrals are the piecewise-constant sums of [`crate::core::spectra::grid`]. The denominator
 //! ∫ Base_c·c is checked to be non-zero when the [`System`] is built. With no constraint and
 //! Base = the response curves this is Kaczmarz's method on T·S = t from S₀ = 0, which converges to
-//! the minimum-norm solution Tᵀ(TTᵀ)⁻¹t (the paper's equivalence with its ref. [1]); with a
+//! the minimum-norm solution Tᵀ(TTᵀ)⁻¹t (the paper's equivalence with its ref. \[1\]); with a
 //! constraint, convergence is not guaranteed, which is why the run also stops on a step cap and on
 //! a stall, and says which.
 //!
@@ -200,7 +200,7 @@ impl<S: Borrow<System>> Run<S> {
     }
 
     /// The same run with the residual recomputed from S after every step, as the paper writes
-    /// it, instead of carried from step to step ([`crate::core::solve::step`]). Slower; the
+    /// it, instead of carried from step to step (`step`). Slower; the
     /// reference that the carried residual is tested against.
     pub fn recomputing(mut self) -> Self {
         self.recompute = true;

@@ -1,7 +1,7 @@
 //! Many colours under one system, solved in lockstep: the same runs as one colour at a time,
 //! with their steps taken together.
 //!
-//! A step of the cycle under S ≥ 0 or a box ([`crate::core::solve::step::fused`]) reads the
+//! A step of the cycle under S ≥ 0 or a box (`step::fused`) reads the
 //! response rows once per block of samples; M colours stepping together share those reads and
 //! interleave M independent running sums, where one colour alone waits on its own. So a batch
 //! keeps up to [`SLOTS`] runs going, each with its own target, channel, k, spectrum and stop rules

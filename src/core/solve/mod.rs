@@ -13,7 +13,7 @@
 //! | [`bvls`] | bounded-variable least squares: the nearest colour a constraint can reach |
 //! | [`dual_newton`] | the minimum-norm spectrum under bounds, by Newton's method on the dual |
 //! | [`constraint`] | the constraints applied after each step, and their chains |
-//! | [`reconstruct`] | the dispatcher: settings → setup → the chosen solver |
+//! | [`reconstruct`](mod@reconstruct) | the dispatcher: settings → setup → the chosen solver |
 //! | [`scale`] | targets of extreme magnitude solved in the normal range (exact power-of-two scaling) |
 //! | [`record`] | the record `reconstruct` prints per colour, as a type |
 //! | [`control`] | progress and cancel for long work |

@@ -123,7 +123,7 @@ pub struct Solution {
     pub finish: Finish,
 }
 
-/// How a run ended ([`Run::conclusion`]): the spectrum it returns, its recomputed colour and
+/// How a run ended ([`Run::conclusion`](crate::core::solve::cycle::Run::conclusion)): the spectrum it returns, its recomputed colour and
 /// residual, the status, where the spectrum came from and, under bounds, the reachability.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Conclusion {

@@ -1,9 +1,9 @@
 //! Basis functions Base_c(λ): the direction the solver moves along when it corrects channel c.
 //!
 //! The paper's default is Base_c = the response curve of channel c. The others:
-//! - `phosphors`: the emission spectra of CRT phosphors (Brainard 1997), as in the paper's ref. [1];
+//! - `phosphors`: the emission spectra of CRT phosphors (Brainard 1997), as in the paper's ref. \[1\];
 //! - `glassner`: 1, sin x, cos x, sin 2x, cos 2x, … with x = 2π(λ − λ_first)/(λ_last − λ_first),
-//!   the constant/sine/cosine basis of ref. [2] (Glassner 1989), one function per channel;
+//!   the constant/sine/cosine basis of ref. \[2\] (Glassner 1989), one function per channel;
 //! - `gaussian:C/W,C/W,…`: exp(−(λ − C)²/(2W²)), one bump per channel, centre C and width
 //!   (standard deviation) W in nm;
 //! - `least-slope:L`: the response curves passed through the least-slope kernel

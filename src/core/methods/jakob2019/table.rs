@@ -23,7 +23,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// holds res 8 and 16 to it, and `metamer report` measures res 8, 16, 32 and 64 on its test sets
 /// (the `jakob2019-table` rows). Generating res 64 is 3·64³ ≈ 786 000 warm-started fits, hence the
 /// cache. Cells whose fit does not converge keep its best coefficients: black, the sRGB white
-/// (unreachable by the space, see [`Jakob2019Fit`]) and its nearest neighbours, and some cells of
+/// (unreachable by the space, see [`Jakob2019Fit`](super::fit::Jakob2019Fit)) and its nearest neighbours, and some cells of
 /// the darkest slice with a zero component.
 #[derive(Debug, Clone)]
 pub struct Jakob2019Table {
