@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import pathlib
+import signal
 import subprocess
 
 import numpy as np
@@ -50,3 +51,13 @@ def seeded_rgb():
     """200 seeded linear-sRGB colours inside the cube (reachable by S ≥ 0 lights and [0, 1]
     reflectances alike)."""
     return np.random.default_rng(7).uniform(0.02, 0.95, size=(200, 3))
+
+
+@pytest.fixture
+def ctrl_c():
+    """Python's own Ctrl-C handler for the test: a runner started in the background of a
+    non-interactive shell inherits SIGINT ignored, and Python then never raises
+    KeyboardInterrupt, whatever the package does."""
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, before)

@@ -37,7 +37,7 @@ def test_a_thread_keeps_running_during_a_large_batch():
     assert max(np.diff([started, *during, finished])) < 0.5 * (finished - started)
 
 
-def test_ctrl_c_stops_a_large_batch():
+def test_ctrl_c_stops_a_large_batch(ctrl_c):
     import os
     import signal
 

@@ -87,7 +87,7 @@ def test_the_grid_keyword_sets_the_solve_s_grid_not_the_slices():
         metamer.slices(np.zeros((2, 2, 3)), (float("nan"),))
 
 
-def test_ctrl_c_cancels_a_long_image():
+def test_ctrl_c_cancels_a_long_image(ctrl_c):
     codes = np.random.default_rng(9).integers(0, 256, size=(1500, 1500, 3), dtype=np.uint8)
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     started = time.perf_counter()
