@@ -98,6 +98,7 @@ def _problem(
     wavelengths: Any = None,
     dual_basis: bool = False,
     fallback: bool = True,
+    luminance: str = "auto",
 ) -> dict:
     """The problem's keywords as the dict every binding takes (the CLI's flags, by name)."""
     if int(max_steps) < 1:
@@ -120,6 +121,7 @@ def _problem(
         solver=solver,
         dual_basis=bool(dual_basis),
         fallback=bool(fallback),
+        luminance=str(luminance),
         response_curves=given["response"][0],
         basis_curves=given["basis"][0],
         illuminant_curves=given["illuminant"][0],
@@ -144,6 +146,7 @@ def reconstruct(
     rgb_space: str = "target",
     dual_basis: bool = False,
     fallback: bool = True,
+    luminance: str = "auto",
     invalid: str = "status",
 ) -> Reconstruction:
     """Reconstructs a spectrum for every colour of ``rgb``, in parallel with the GIL released.
@@ -175,6 +178,13 @@ def reconstruct(
         samples.
     dual_basis, fallback
         Use the basis's biorthogonal dual; finish a stalled cycle by bounded least squares.
+    luminance
+        Which ȳ sets reflectance mode's scale k = 1/∫I·ȳ, so that white has Y = 1: ``"auto"``
+        (an observer's own ȳ — curves labelled ``x_bar, y_bar, z_bar``, as colour-science's
+        ``MSDS_CMFS`` are — and the CIE 1931 ȳ for any other set, e.g. a camera), ``"cie1931"``,
+        or ``"channel:NAME"`` (a channel of the response, by label or index). For an observer,
+        XYZ and ΔE00 are in its own frame, as ``colour.sd_to_XYZ`` computes them.
+        ``settings["luminance"]`` records the rule resolved.
     invalid
         ``"status"``: a row that is no target gets the status ``invalid``; ``"raise"``:
         the first such row raises ``ValueError``.
@@ -209,6 +219,7 @@ def reconstruct(
         wavelengths=wavelengths,
         dual_basis=dual_basis,
         fallback=fallback,
+        luminance=luminance,
     )
     raw = _metamer.reconstruct(
         flat, problem=problem, rgb_space=rgb_space, raise_invalid=invalid == "raise"
@@ -235,6 +246,7 @@ def slices(
     grid: Any = None,
     dual_basis: bool = False,
     fallback: bool = True,
+    luminance: str = "auto",
 ) -> Slices:
     """Monochromatic slices of a whole image at ``wavelengths`` (nm, within the grid), as in the
     paper's Fig. 2 and as ``metamer slices --wavelengths`` makes them: each pixel's
@@ -282,6 +294,7 @@ def slices(
         wavelengths=grid,
         dual_basis=dual_basis,
         fallback=fallback,
+        luminance=luminance,
     )
     raw = _metamer.slices(
         [float(w) for w in np.atleast_1d(np.asarray(wavelengths, dtype=np.float64))],
@@ -322,6 +335,7 @@ def envelope(
     wavelengths: Any = None,
     rgb_space: str = "target",
     window_nm: Optional[float] = None,
+    luminance: str = "auto",
 ) -> Envelope:
     """The envelope of the metamer set of one colour: at each wavelength, the lowest and highest
     value any spectrum with this colour under the constraints takes (exact linear programmes).
@@ -342,6 +356,7 @@ def envelope(
         mode=mode,
         illuminant=illuminant,
         wavelengths=wavelengths,
+        luminance=luminance,
     )
     raw = _metamer.envelope(
         np.ascontiguousarray(values), problem=problem, rgb_space=rgb_space, window_nm=window_nm

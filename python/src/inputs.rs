@@ -74,6 +74,7 @@ pub(crate) struct ProblemArgs {
     grid_range: Option<(f64, f64, f64)>,
     dual_basis: bool,
     fallback: bool,
+    luminance: String,
     response_curves: Option<CurveTuple>,
     basis_curves: Option<CurveTuple>,
     illuminant_curves: Option<CurveTuple>,
@@ -95,6 +96,7 @@ impl ProblemArgs {
             grid: grid_of(self.wavelengths, self.grid_range)?,
             dual_basis: self.dual_basis,
             fallback: self.fallback,
+            luminance: self.luminance,
         };
         let given = GivenCurves {
             response: curve_set(self.response_curves)?,

@@ -296,6 +296,12 @@ pub struct SolverFlags {
     /// (by default bounded least squares finishes it, and `spectrum_from` says so).
     #[arg(long)]
     pub no_fallback: bool,
+    /// Which ȳ sets reflectance mode's scale k = 1/∫I·ȳ (white has Y = 1): auto (an observer's
+    /// own ȳ for a set labelled x_bar,y_bar,z_bar, CIE 1931's for any other set), cie1931, or
+    /// channel:NAME (a channel of the response set, by label or 0-based index: a camera whose
+    /// white should read 1 on it). The JSON `settings` record the rule resolved.
+    #[arg(long, value_name = "RULE", default_value = "auto")]
+    pub luminance: String,
 }
 
 /// The flags of `reconstruct`.

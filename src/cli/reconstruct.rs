@@ -230,6 +230,7 @@ pub(super) fn settings_from(args: &SolverFlags, defaults: Defaults) -> Result<Se
         grid: args.grid,
         dual_basis: args.dual_basis,
         fallback: !args.no_fallback,
+        luminance: args.luminance.clone(),
     })
 }
 

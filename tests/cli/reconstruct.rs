@@ -468,3 +468,62 @@ fn every_subcommand_is_listed_where_subcommands_are_named() {
         assert!(e.contains(name), "the error lacks {name}: {e}");
     }
 }
+
+/// Issue 36, item 1: the 10° observer's white is white. With the 1931 ȳ as every observer's
+/// scale it read `converged` with a spectrum from 3e-5 to 1; with the observer's own ȳ it is
+/// ρ ≡ 1, and the settings say which ȳ set the scale. (The white is colour-science's
+/// integration on the grid, `sd_to_XYZ(sd_ones, cmfs, D65, method="Integration") / 100` with
+/// both aligned to 380–780 nm at 5 nm; its ASTM E308 default differs by 4e-6.)
+#[test]
+fn the_10_degree_observer_s_white_is_the_perfect_reflector_and_the_settings_say_why() {
+    for response in ["cie1964-xyz", "../assets/curves/cie1964_xyz_10deg.csv"] {
+        let response = if response.ends_with(".csv") {
+            concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/assets/curves/cie1964_xyz_10deg.csv"
+            )
+        } else {
+            response
+        };
+        let o = metamer(&[
+            "reconstruct",
+            "--rgb",
+            "0.94811787,1,1.07324108",
+            "--response",
+            response,
+            "--mode",
+            "reflectance:d65",
+            "--constraint",
+            "box:0,1",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        assert_eq!(v["status"], "converged", "{response}");
+        assert_eq!(v["settings"]["luminance"], "channel:y_bar");
+        let values: Vec<f64> = serde_json::from_value(v["values"].clone()).unwrap();
+        let low = values.iter().cloned().fold(f64::INFINITY, f64::min);
+        assert!(low > 0.999, "{response}: ρ down to {low}");
+    }
+    // A camera keeps the 1931 scale unless told, and a wrong channel is one line on stderr.
+    let o = metamer(&[
+        "reconstruct",
+        "--rgb",
+        "0.3,0.3,0.3",
+        "--response",
+        "sigma-sd-merrill",
+        "--mode",
+        "reflectance:d65",
+    ]);
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["settings"]["luminance"], "cie1931");
+    let o = metamer(&[
+        "reconstruct",
+        "--rgb",
+        "0.3,0.3,0.3",
+        "--response",
+        "sigma-sd-merrill",
+        "--luminance",
+        "channel:y",
+    ]);
+    assert_one_line_error(&o, "red, green, blue");
+}

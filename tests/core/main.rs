@@ -21,6 +21,7 @@ mod loader_mutations;
 mod lockstep;
 mod min_norm;
 mod mismatch_body;
+mod observer_frames;
 mod out_of_gamut;
 mod pixel_contracts;
 mod reference_clarabel;

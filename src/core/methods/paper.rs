@@ -183,6 +183,7 @@ impl PaperMethod {
             dual_basis: false,
             // The report measures the method itself: its own iterate, never a fallback's.
             fallback: false,
+            luminance: "auto".into(),
         }
     }
 

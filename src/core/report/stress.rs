@@ -89,7 +89,14 @@ fn settings(response: &str, mode: &str, constraint: &str) -> Settings {
 /// Every case of the suite.
 pub fn cases() -> Result<Vec<StressCase>> {
     let mut out = Vec::new();
-    for (name, _) in RESPONSES {
+    // Every built-in set but the later CIE observers (1964 10°, 2015 2° and 10°): smooth x̄ȳz̄
+    // like the 1931 one, they add 239 monochromatic cases of the same kind and no new stiffness;
+    // their frames are tested against colour-science in tests/core/observer_frames.rs.
+    let later_observers = ["cie1964-xyz", "cie2015-2-xyz", "cie2015-10-xyz"];
+    for (name, _) in RESPONSES
+        .iter()
+        .filter(|(n, _)| !later_observers.contains(n))
+    {
         let s = settings(name, "emission", "nonneg");
         let setup = s.prepare()?;
         let a = setup.system.response_matrix();

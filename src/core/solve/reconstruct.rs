@@ -15,6 +15,7 @@ use crate::core::solve::system::{Reachability, System};
 use crate::core::spectra::basis::{dual_basis, BasisSpec};
 use crate::core::spectra::curve_set::CurveSet;
 use crate::core::spectra::grid::WavelengthGrid;
+use crate::core::spectra::luminance::Luminance;
 use crate::core::spectra::space::{load_response, Achieved, Mode, ResponseSpace, Target};
 use serde::{Deserialize, Serialize};
 
@@ -113,11 +114,23 @@ pub struct Settings {
     /// ([`SolverSettings::fallback`]); on by default.
     #[serde(default = "yes")]
     pub fallback: bool,
+    /// Which ȳ sets reflectance mode's scale k = 1/∫I·ȳ: `auto`, `cie1931` or `channel:NAME`
+    /// ([`crate::core::spectra::luminance`]). A prepared [`Setup`] holds the rule resolved
+    /// (`auto` becomes `channel:y_bar` for an observer, `cie1931` otherwise), which is what
+    /// every output records.
+    #[serde(default = "auto")]
+    pub luminance: String,
 }
 
 /// The default of [`Settings::fallback`] in files written before it existed.
 fn yes() -> bool {
     true
+}
+
+/// The default of [`Settings::luminance`] in files written before it existed (the rule that
+/// gives their 1931 and sRGB results unchanged).
+fn auto() -> String {
+    "auto".into()
 }
 
 impl Default for Settings {
@@ -137,6 +150,7 @@ impl Default for Settings {
             grid: WavelengthGrid::default(),
             dual_basis: false,
             fallback: solver.fallback,
+            luminance: auto(),
         }
     }
 }
@@ -184,8 +198,13 @@ impl Settings {
             Some(set) => set.clone(),
             None => load_response(&self.response)?,
         };
-        let space =
-            ResponseSpace::with_illuminant(&response, &self.grid, mode, given.illuminant.as_ref())?;
+        let space = ResponseSpace::with_luminance(
+            &response,
+            &self.grid,
+            mode,
+            given.illuminant.as_ref(),
+            &Luminance::parse(&self.luminance)?,
+        )?;
         let basis_spec = match &given.basis {
             Some(set) => BasisSpec::Given(set.clone()),
             None => BasisSpec::parse(&self.basis)?,
@@ -217,7 +236,10 @@ impl Settings {
             )));
         }
         Ok(Setup {
-            settings: self.clone(),
+            settings: Settings {
+                luminance: space.luminance.clone(),
+                ..self.clone()
+            },
             space,
             system,
             solver,

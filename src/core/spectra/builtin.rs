@@ -24,6 +24,9 @@ macro_rules! asset {
 
 const CIE1931_RGB: Asset = asset!("cie1931_rgb_wright_guild_2deg.csv");
 const CIE1931_XYZ: Asset = asset!("cie1931_xyz_2deg.csv");
+const CIE1964_XYZ: Asset = asset!("cie1964_xyz_10deg.csv");
+const CIE2015_2_XYZ: Asset = asset!("cie2015_xyz_2deg.csv");
+const CIE2015_10_XYZ: Asset = asset!("cie2015_xyz_10deg.csv");
 const LMS: Asset = asset!("stockman_sharpe_2deg_lms.csv");
 const SIGMA: Asset = asset!("camera_sigma_sdmerrill_npl.csv");
 const D65: Asset = asset!("cie_d65.csv");
@@ -53,6 +56,15 @@ pub const RESPONSES: &[(&str, &str)] = &[
         "CIE 1931 RGB colour-matching functions r̄ḡb̄ (Wright & Guild; the paper's Fig. 1)",
     ),
     ("cie1931-xyz", "CIE 1931 2° standard observer x̄ȳz̄"),
+    ("cie1964-xyz", "CIE 1964 10° standard observer x̄₁₀ȳ₁₀z̄₁₀"),
+    (
+        "cie2015-2-xyz",
+        "CIE 2015 2° observer (cone-fundamental-based x̄ȳz̄, 390 nm on)",
+    ),
+    (
+        "cie2015-10-xyz",
+        "CIE 2015 10° observer (cone-fundamental-based x̄ȳz̄, 390 nm on)",
+    ),
     ("lms", "Stockman & Sharpe 2000 2° cone fundamentals l̄m̄s̄"),
     (
         "sigma-sd-merrill",
@@ -113,6 +125,9 @@ pub fn response(name: &str) -> Result<CurveSet> {
     let mut set = match name {
         "cie1931-rgb" => parse(&CIE1931_RGB),
         "cie1931-xyz" => cie1931_xyz(),
+        "cie1964-xyz" => parse(&CIE1964_XYZ),
+        "cie2015-2-xyz" => parse(&CIE2015_2_XYZ),
+        "cie2015-10-xyz" => parse(&CIE2015_10_XYZ),
         "lms" => parse(&LMS),
         "sigma-sd-merrill" => parse(&SIGMA),
         "srgb" => linear_srgb_curves(),

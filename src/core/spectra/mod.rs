@@ -10,6 +10,7 @@
 //! | [`colour_npy`] | colours from a NumPy `.npy` array (`reconstruct --rgb-file X.npy`) |
 //! | [`builtin`] | the built-in response sets, illuminants and reflectances (`assets/curves/`) |
 //! | [`basis`] | the basis functions the solver moves along |
+//! | [`luminance`] | which ȳ sets reflectance mode's scale (the observer's own, CIE 1931's or a camera channel) and which XYZ colours are reported in |
 //! | [`space`] | response spaces: curves, emission or reflectance mode, the mapping of pixels and XYZ into them |
 //! | [`colorimetry`] | XYZ, xyY, CIELAB and ΔE2000 |
 //! | [`srgb`] | the sRGB transfer function and matrix |
@@ -23,6 +24,7 @@ pub mod colour_rows;
 pub mod csv_curves;
 pub mod curve_set;
 pub mod grid;
+pub mod luminance;
 pub mod space;
 pub mod srgb;
 

@@ -7,7 +7,10 @@
 //! **Reflectance under an illuminant I.** A spectrum ρ is a reflectance; its colour is
 //! ∫ ρ(λ) I(λ) c(λ) dλ / N with N = ∫ I(λ) ȳ(λ) dλ, so the perfect reflector ρ ≡ 1 has luminance
 //! Y = 1 and its colour is the illuminant's white point. The solver sees the *effective* curves
-//! c'(λ) = I(λ)·c(λ)/N, and nothing else changes.
+//! c'(λ) = I(λ)·c(λ)/N, and nothing else changes. Which ȳ (the observer's own, the CIE 1931 one
+//! or a camera channel), and which XYZ colours are reported in, is [`luminance`]'s rule.
+//!
+//! [`luminance`]: crate::core::spectra::luminance
 //!
 //! **Pixels.** A pixel is linear sRGB (after decoding), hence XYZ by the sRGB matrix. It reaches a
 //! response space through the N×3 matrix M that best expresses the effective response curves R
@@ -24,6 +27,7 @@ use crate::core::spectra::colorimetry::{delta_e_2000, Xyz};
 use crate::core::spectra::csv_curves::load_csv_path;
 use crate::core::spectra::curve_set::{CurveSet, Curves};
 use crate::core::spectra::grid::WavelengthGrid;
+use crate::core::spectra::luminance::{is_observer, Luminance, Resolved};
 use crate::core::spectra::srgb::{srgb_to_xyz_matrix, xy_to_xyz_unit, LinearSrgb, SRGB_WHITE_XY};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -159,7 +163,8 @@ pub struct ResponseSpace {
     pub raw: Curves,
     /// The curves the solver integrates against: `raw` in emission mode, I·c/N in reflectance mode.
     pub effective: Curves,
-    /// The CIE 1931 x̄ȳz̄ in the same mode, for reporting XYZ and CIELAB.
+    /// The XYZ curves colours are reported in, in the same mode: the set itself when it is an
+    /// observer, the CIE 1931 x̄ȳz̄ otherwise ([`crate::core::spectra::luminance`]).
     pub xyz: Curves,
     /// Emission or reflectance.
     pub mode: Mode,
@@ -167,6 +172,9 @@ pub struct ResponseSpace {
     pub white: Xyz,
     /// XYZ → target.
     pub mapping: PixelMapping,
+    /// The resolved rule for reflectance mode's scale (`cie1931` or `channel:LABEL`), as the
+    /// settings record it.
+    pub luminance: String,
 }
 
 /// A response set by built-in name or CSV path.
@@ -204,6 +212,18 @@ impl ResponseSpace {
         mode: Mode,
         illuminant_given: Option<&CurveSet>,
     ) -> Result<Self> {
+        Self::with_luminance(raw, grid, mode, illuminant_given, &Luminance::Auto)
+    }
+
+    /// As [`ResponseSpace::with_illuminant`], with reflectance mode's scale k = 1/∫I·ȳ taken by
+    /// `luminance`'s rule ([`crate::core::spectra::luminance`]).
+    pub fn with_luminance(
+        raw: &CurveSet,
+        grid: &WavelengthGrid,
+        mode: Mode,
+        illuminant_given: Option<&CurveSet>,
+        luminance: &Luminance,
+    ) -> Result<Self> {
         if let (Mode::Emission, Some(given)) = (&mode, illuminant_given) {
             return Err(Error::BadArgument(format!(
                 "an illuminant (`{}`) was given in emission mode: the spectra are lights, not \
@@ -216,10 +236,33 @@ impl ResponseSpace {
         if raw.is_empty() {
             return Err(Error::BadArgument("the response set has no curves".into()));
         }
-        let xyz_raw = builtin::cie1931_xyz().on_grid(grid);
+        // The reporting frame: an observer's own XYZ, else CIE 1931's (luminance.rs).
+        let cie1931 = builtin::cie1931_xyz().on_grid(grid);
+        let xyz_raw = if is_observer(&raw.labels) {
+            Curves {
+                labels: cie1931.labels.clone(),
+                ..raw.clone()
+            }
+        } else {
+            cie1931.clone()
+        };
+        let rule = luminance.resolve(&raw)?;
+        let y_curve = match rule {
+            Resolved::Cie1931 => &cie1931.values[1],
+            Resolved::Channel(c) => &raw.values[c],
+        };
+        // Sets that are not observers (sRGB, cameras) are balanced to the sRGB standard's D65
+        // white when k is the 1931 ȳ, so that pixel white is exactly ρ ≡ 1 on them. An observer's
+        // XYZ are colour-science's and CIE 15's: its own discrete white, untouched.
+        let standard_frame = !is_observer(&raw.labels) && matches!(rule, Resolved::Cie1931);
+        let luminance_spec = luminance.resolved_spec(&raw)?;
         let (effective, xyz, white) = match &mode {
             Mode::Emission => {
-                let white = Xyz(xy_to_xyz_unit(SRGB_WHITE_XY).into());
+                let white = if standard_frame {
+                    Xyz(xy_to_xyz_unit(SRGB_WHITE_XY).into())
+                } else {
+                    emission_white(&xyz_raw, grid)?
+                };
                 (raw.clone(), xyz_raw, white)
             }
             Mode::Reflectance { illuminant } => {
@@ -233,7 +276,7 @@ impl ResponseSpace {
                         "illuminant `{illuminant}` has the invalid power {bad}: it must be finite and ≥ 0"
                     )));
                 }
-                let norm = grid.integrate(power, &xyz_raw.values[1]);
+                let norm = grid.integrate(power, y_curve);
                 if norm.is_nan() || norm <= 0.0 {
                     return Err(Error::BadArgument(format!(
                         "illuminant `{illuminant}` has no luminance on {}–{} nm",
@@ -255,7 +298,7 @@ impl ResponseSpace {
                     &raw,
                     &xyz_raw,
                     illuminant,
-                    illuminant_given.is_none(),
+                    illuminant_given.is_none() && standard_frame,
                 )?;
                 (balanced.effective, balanced.xyz, balanced.white)
             }
@@ -277,6 +320,7 @@ impl ResponseSpace {
             mode,
             white,
             mapping,
+            luminance: luminance_spec,
         })
     }
 
@@ -363,6 +407,22 @@ fn adapt_xyz(xyz: nalgebra::Vector3<f64>, white: &Xyz) -> DVector<f64> {
     DVector::from_fn(3, |k, _| xyz[k] * white.0[k] / d65[k])
 }
 
+/// Emission mode's CIELAB white in a frame other than the standard one: the built-in D65 seen
+/// through the frame's own XYZ curves, scaled to Y = 1 (the sRGB white, as that observer sees it).
+fn emission_white(xyz: &Curves, grid: &WavelengthGrid) -> Result<Xyz> {
+    let d65 = builtin::illuminant("d65")?.on_grid(grid);
+    let w = xyz.response(&d65.values[0]);
+    if !(w[1].is_finite() && w[1] > 0.0) {
+        return Err(Error::BadArgument(format!(
+            "the observer `{}` sees no luminance in D65 on {}–{} nm",
+            xyz.name,
+            grid.start_nm(),
+            grid.end_nm()
+        )));
+    }
+    Ok(Xyz([w[0] / w[1], 1.0, w[2] / w[1]]))
+}
+
 /// The curves of reflectance mode after white balance (module doc).
 struct Balanced {
     /// x̄ȳz̄ under the illuminant, scaled so that ρ ≡ 1 gives `white`.
@@ -373,10 +433,11 @@ struct Balanced {
     white: Xyz,
 }
 
-/// The nominal white of an illuminant, Y = 1: for the built-in D65 the sRGB standard's
-/// (0.3127, 0.3290), which pixel white means; for any other illuminant, and for one given as data
-/// whatever its label (`by_name` false), its own white on this grid (`discrete`), which leaves its
-/// curves as they are — so colour-science's D65 integrates exactly as colour-science does.
+/// The nominal white of an illuminant, Y = 1: for the built-in D65 seen by a set that is not an
+/// observer, with k from the CIE 1931 ȳ, the sRGB standard's (0.3127, 0.3290), which pixel white
+/// means; otherwise (`by_name` false: any other illuminant, one given as data whatever its label,
+/// any observer's own frame) its own white on this grid (`discrete`), which leaves its curves as
+/// they are — so colour-science's D65 integrates exactly as colour-science does.
 fn nominal_white(illuminant: &str, by_name: bool, discrete: [f64; 3]) -> [f64; 3] {
     if by_name && illuminant.eq_ignore_ascii_case("d65") {
         let w = xy_to_xyz_unit(SRGB_WHITE_XY);
