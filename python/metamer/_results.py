@@ -86,7 +86,9 @@ class Reconstruction:
     status: np.ndarray
     """How each solve ended (..., str)."""
     spectrum_from: np.ndarray
-    """``solver``, ``exact_fallback`` or ``nearest_reachable`` (..., str)."""
+    """``solver``, ``least_change`` (a stalled cycle's spectrum moved as little as reaching the
+    colour needs), ``exact_fallback`` (bounded least squares, where that did not finish) or
+    ``nearest_reachable`` (..., str)."""
     reachability_decided: np.ndarray
     """Whether reachability was decided (...; a run under bounds that did not converge)."""
     nearest_reachable: np.ndarray

@@ -87,8 +87,12 @@ def test_a_perfect_white_comes_back_white_y_1(observer):
         exact, response=cmfs, illuminant=light, mode="reflectance", constraints=("box:0,1",)
     )
     assert str(r.status) == "converged"
-    seen = r.values[r.wavelengths >= 390]  # (the 2015 observers see nothing below 390 nm)
-    assert seen.min() > 1 - 1e-3, seen.min()
+    # White is a vertex of the metamer set under the box: ρ ≡ 1 wherever the observer sees the
+    # light (samples weighing under 1e-3 of the peak, e.g. 775–780 nm, are free within ε).
+    weight = (grid_cmfs.values * grid_light.values[:, None]).sum(axis=1)
+    grid_nm = grid_cmfs.wavelengths
+    seen = np.isin(r.wavelengths, grid_nm[weight >= 1e-3 * weight.max()])
+    assert r.values[seen].min() > 1 - 1e-3, r.values[seen].min()
 
 
 def test_on_colour_science_s_range_the_frames_are_one():

@@ -501,8 +501,10 @@ fn the_10_degree_observer_s_white_is_the_perfect_reflector_and_the_settings_say_
         assert_eq!(v["status"], "converged", "{response}");
         assert_eq!(v["settings"]["luminance"], "channel:y_bar");
         let values: Vec<f64> = serde_json::from_value(v["values"].clone()).unwrap();
-        let low = values.iter().cloned().fold(f64::INFINITY, f64::min);
-        assert!(low > 0.999, "{response}: ρ down to {low}");
+        // (At 775–780 nm the 10° observer sees 1e-5 of its peak: there ρ is free to ~0.4
+        // within the tolerance.)
+        let low = values[..79].iter().cloned().fold(f64::INFINITY, f64::min);
+        assert!(low > 0.999, "{response}: ρ down to {low} below 775 nm");
     }
     // A camera keeps the 1931 scale unless told, and a wrong channel is one line on stderr.
     let o = metamer(&[

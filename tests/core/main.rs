@@ -24,6 +24,7 @@ mod mismatch_body;
 mod observer_frames;
 mod out_of_gamut;
 mod pixel_contracts;
+mod preset_inputs;
 mod reference_clarabel;
 mod reflectance_white;
 mod scene;

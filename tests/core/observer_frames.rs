@@ -136,8 +136,17 @@ fn the_perfect_reflector_is_white_y_1_for_every_observer_and_converges_to_itself
             .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
                 (lo.min(*v), hi.max(*v))
             });
-        // (The 2015 observers see nothing below 390 nm: the two samples there are free.)
-        let seen = &s.values[2..];
+        // Where the observer under the light sees a sample, ρ ≡ 1 (white is a vertex of the
+        // metamer set under the box); where it sees almost nothing (the 2015 observers below
+        // 390 nm, F11's red tail at 1e-8 of the colour, LED-B3 below 400 nm) the sample is free
+        // within the tolerance, and the least change leaves it near the cycle's own.
+        let eff = &setup.space.effective.values;
+        let weight = |i: usize| eff.iter().map(|c| c[i].abs()).sum::<f64>();
+        let peak = (0..s.values.len()).map(weight).fold(0.0, f64::max);
+        let seen: Vec<f64> = (0..s.values.len())
+            .filter(|&i| weight(i) >= 1e-3 * peak)
+            .map(|i| s.values[i])
+            .collect();
         assert!(
             seen.iter().all(|v| (v - 1.0).abs() < 1e-4),
             "{} {}: ρ from {lo} to {hi}",

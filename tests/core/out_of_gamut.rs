@@ -51,7 +51,7 @@ fn the_plausible_preset_reaches_every_out_of_gamut_measured_reflectance() {
 }
 
 #[test]
-fn a_cycle_that_repeats_its_sweep_stops_at_once_and_is_finished_by_bounded_least_squares() {
+fn a_cycle_that_repeats_its_sweep_stops_at_once_and_is_finished_by_the_least_change() {
     // CES53: the red correction's k·Base_R is negative wherever S lives, the clamp wipes S to 0,
     // and every sweep restarts from there. The cycle alone says so after two sweeps.
     let own = preset(false);
@@ -67,7 +67,7 @@ fn a_cycle_that_repeats_its_sweep_stops_at_once_and_is_finished_by_bounded_least
     let s = reconstruct(&t, &preset(true).prepare().unwrap()).unwrap();
     assert_eq!(
         (s.status, s.finish),
-        (Status::Converged, Finish::ExactFallback)
+        (Status::Converged, Finish::LeastChange)
     );
     assert!(s.residual <= s.threshold);
 }

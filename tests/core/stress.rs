@@ -86,11 +86,12 @@ fn where_the_cycle_stalls_it_says_so_early_with_its_true_residual() {
     // And the target was reachable (a spike at 520 nm), which the reachability test confirms.
     let reach = r.solution.reachability.expect("decided for S ≥ 0");
     assert!(reach.distance_lower_bound <= r.solution.threshold);
-    // By default the stall is finished: bounded least squares reaches the colour, and says so.
+    // By default the stall is finished: the least change to the cycle's spectrum reaches the
+    // colour, and says so.
     let r = run(&case, SolverKind::Cycle).unwrap();
     assert_eq!(
         (r.solution.status, r.solution.finish),
-        (Status::Converged, Finish::ExactFallback)
+        (Status::Converged, Finish::LeastChange)
     );
     assert!(r.solution.residual <= r.solution.threshold);
 }

@@ -26,6 +26,12 @@ pub fn status_text(status: Option<Status>) -> (&'static str, Color32) {
 pub fn ending_note(s: &LiveState) -> Option<String> {
     let start = s.trace.first().map_or(f64::NAN, |p| p.residual);
     match (s.status, s.finish) {
+        (Some(Status::Converged), Finish::LeastChange) => Some(
+            "The cycle stalled short of this reachable colour; the spectrum shown is its own \
+             moved as little as reaching the colour within the bounds needs (least change; the \
+             plot is the cycle's own history)."
+                .into(),
+        ),
         (Some(Status::Converged), Finish::ExactFallback) => Some(
             "The cycle stalled short of this reachable colour; the spectrum shown is the bounded \
              least-squares one, which reaches it (the plot is the cycle's own history)."

@@ -80,7 +80,7 @@ impl PixelOutcome {
     pub fn code(&self) -> u32 {
         match (self.status, self.finish) {
             (None, _) => 0,
-            (Some(Status::Converged), Finish::ExactFallback) => 2,
+            (Some(Status::Converged), f) if f.is_exact_fallback() => 2,
             (Some(Status::Converged), _) => 1,
             (Some(Status::StepCap), _) => 3,
             (Some(Status::Stalled), _) => 4,
@@ -154,7 +154,7 @@ impl StatusCounts {
             None => self.invalid += 1,
         }
         match o.finish {
-            Finish::ExactFallback => self.exact_fallback += 1,
+            Finish::ExactFallback | Finish::LeastChange => self.exact_fallback += 1,
             Finish::NearestReachable => self.nearest_reachable += 1,
             Finish::Solver => {}
         }

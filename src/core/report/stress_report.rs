@@ -3,7 +3,7 @@
 
 use crate::core::error::Result;
 use crate::core::report::stress::{cases, check, run, solvers_for, StressRun};
-use crate::core::solve::cycle::{Finish, Status};
+use crate::core::solve::cycle::Status;
 
 /// Runs every case with every solver that applies; `progress(done, total)` after each case.
 pub fn run_suite(progress: &dyn Fn(usize, usize)) -> Result<Vec<StressRun>> {
@@ -107,7 +107,7 @@ pub fn summary_markdown(runs: &[StressRun]) -> String {
             rs.len(),
             count(Status::Converged),
             rs.iter()
-                .filter(|r| r.solution.finish == Finish::ExactFallback)
+                .filter(|r| r.solution.finish.is_exact_fallback())
                 .count(),
             count(Status::Stalled),
             count(Status::Diverged),

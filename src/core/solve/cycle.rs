@@ -28,7 +28,7 @@ use crate::core::solve::scale::{
 use crate::core::solve::stall::{sweeps_left, StallRule, SweepHistory, SweepVerdict};
 use crate::core::solve::step::{recompute_residual, step, Kernel};
 use crate::core::solve::system::System;
-use crate::core::spectra::space::{Achieved, Target};
+use crate::core::spectra::space::{euclidean, Achieved, Target};
 use std::borrow::Borrow;
 use std::sync::Arc;
 use std::time::Instant;
@@ -69,6 +69,9 @@ pub struct Run<S: Borrow<System>> {
     initial_norm: f64,
     /// S at the end of the last sweep, under a constraint (the repeat test; empty when free).
     previous_sweep: Vec<f64>,
+    /// The residual vector at the end of the last sweep: how far the colour moved over a sweep
+    /// is the stall rule's test of a transient ([`crate::core::solve::stall`]).
+    sweep_residual: Vec<f64>,
     status: Option<Status>,
     started: Instant,
     kernel: Kernel,
@@ -127,6 +130,7 @@ impl<S: Borrow<System>> Run<S> {
             sweeps: SweepHistory::new(0.0),
             initial_norm: 0.0,
             previous_sweep: Vec::new(),
+            sweep_residual: Vec::new(),
             status: None,
             started: Instant::now(),
             kernel,
@@ -190,6 +194,7 @@ impl<S: Borrow<System>> Run<S> {
             self.previous_sweep.extend_from_slice(&self.values);
         }
         self.sweeps.reset(self.norm);
+        self.sweep_residual.clone_from(&self.residual);
         self.initial_norm = self.norm;
         self.norm_stale = false;
         self.band = NormBand::new(self.threshold, DIVERGENCE_LIMIT * self.initial_norm);
@@ -329,7 +334,15 @@ impl<S: Borrow<System>> Run<S> {
                 threshold: self.threshold,
             };
             let sweeps_left = sweeps_left(self.settings.max_steps, self.steps, n);
-            match self.sweeps.end_sweep(self.norm, &rule, sweeps_left) {
+            // d = ‖r⃗ − r⃗_previous sweep‖: how far the colour moved over this sweep.
+            let moved = euclidean(
+                self.residual
+                    .iter()
+                    .zip(&self.sweep_residual)
+                    .map(|(r, p)| r - p),
+            );
+            self.sweep_residual.copy_from_slice(&self.residual);
+            match self.sweeps.end_sweep(self.norm, moved, &rule, sweeps_left) {
                 SweepVerdict::GoOn => {}
                 // No progress; ending above where it started, it went the wrong way.
                 SweepVerdict::NoProgress if self.norm > self.initial_norm => {
@@ -436,8 +449,10 @@ impl<S: Borrow<System>> Run<S> {
     /// 2. a run that did not converge under bounds is checked for reachability (bounded least
     ///    squares): a target whose proven distance exceeds the tolerance is `infeasible`;
     /// 3. with [`SolverSettings::fallback`] (the default), an infeasible target gets the nearest
-    ///    reachable spectrum, and a stalled run on a reachable colour gets the bounded
-    ///    least-squares spectrum that reaches it (`converged`, [`Finish::ExactFallback`]).
+    ///    reachable spectrum, and a stalled run on a reachable colour gets its own spectrum moved
+    ///    as little as reaching the colour within the bounds needs (`converged`,
+    ///    [`Finish::LeastChange`]: [`System::least_change`]), or where that does not finish the
+    ///    bounded least-squares spectrum that reaches it ([`Finish::ExactFallback`]).
     ///    A run that hit the step cap or diverged keeps its own iterate: those are lessons about
     ///    the method, not failures to hide.
     pub fn conclusion(&self) -> Conclusion {
@@ -471,6 +486,19 @@ impl<S: Borrow<System>> Run<S> {
             if r.proves_unreachable(self.threshold) {
                 status = Status::Infeasible;
                 end.status = status;
+            }
+            if self.settings.fallback && status == Status::Stalled {
+                // The least change to the cycle's spectrum first: it keeps the settings' intent
+                // (a smooth preset stays smooth) where bounded least squares gives a vertex.
+                if let Some(v) = sys.least_change(&end.values, &self.target, self.threshold) {
+                    end.achieved = colour_of(&v);
+                    end.residual = self.target.distance(&end.achieved);
+                    end.values = v;
+                    end.status = Status::Converged;
+                    end.finish = Finish::LeastChange;
+                    end.reachability = reachability;
+                    return end;
+                }
             }
             if self.settings.fallback {
                 let nearest = colour_of(&r.spectrum);

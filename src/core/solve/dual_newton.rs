@@ -40,12 +40,33 @@ pub fn dual_newton(
     threshold: f64,
     max_iterations: usize,
 ) -> NewtonResult {
+    let l = a.first().map_or(0, Vec::len);
+    dual_newton_within(a, t, &vec![lo; l], &vec![hi; l], threshold, max_iterations)
+}
+
+/// [`dual_newton`] with a bound per sample, lo_i ≤ S_i ≤ hi_i (lo_i ≤ hi_i): the same method,
+/// S(y)_i = clip((Aᵀy)_i, lo_i, hi_i) and D free where lo_i < (Aᵀy)_i < hi_i. The least change to
+/// a spectrum S₀ that reaches t within the box [lo, hi] is this problem in D = S − S₀, with the
+/// bounds lo − S₀, hi − S₀ and the target t − A·S₀ ([`crate::core::solve::system::System::least_change`]).
+pub fn dual_newton_within(
+    a: &[Vec<f64>],
+    t: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    threshold: f64,
+    max_iterations: usize,
+) -> NewtonResult {
     let n = a.len();
     let l = a.first().map_or(0, Vec::len);
     let am = DMatrix::from_fn(n, l, |c, i| a[c][i]);
     let tv = DVector::from_column_slice(t);
-    let project =
-        |y: &DVector<f64>| -> DVector<f64> { (am.transpose() * y).map(|v| v.clamp(lo, hi)) };
+    let project = |y: &DVector<f64>| -> DVector<f64> {
+        let mut z = am.transpose() * y;
+        for (i, v) in z.iter_mut().enumerate() {
+            *v = v.clamp(lo[i], hi[i]);
+        }
+        z
+    };
     let gram = &am * am.transpose();
     let mut y = gram
         .clone()
@@ -112,11 +133,16 @@ fn armijo_step(g: impl Fn(f64) -> f64, g0: f64, slope: f64) -> Option<f64> {
 
 /// J = A·D·Aᵀ = Σ aᵢaᵢᵀ over the samples i free at z = Aᵀy, i.e. strictly inside (lo, hi) (aᵢ is
 /// column i of A). A sample at a bound is clipped: S(y) does not move with y there.
-fn generalised_jacobian(am: &DMatrix<f64>, z: &DVector<f64>, lo: f64, hi: f64) -> DMatrix<f64> {
+fn generalised_jacobian(
+    am: &DMatrix<f64>,
+    z: &DVector<f64>,
+    lo: &[f64],
+    hi: &[f64],
+) -> DMatrix<f64> {
     let n = am.nrows();
     let mut j = DMatrix::zeros(n, n);
     for (i, &zi) in z.iter().enumerate() {
-        if zi > lo && zi < hi {
+        if zi > lo[i] && zi < hi[i] {
             let col = am.column(i);
             j += col * col.transpose();
         }
@@ -175,16 +201,16 @@ mod tests {
     fn the_jacobian_sums_the_columns_strictly_inside_the_bounds() {
         let z = DVector::from_vec(vec![0.5, 0.0, 2.0]);
         // In [0, 1] only sample 0 is free (sample 1 sits on the lower bound, sample 2 above).
-        let j = generalised_jacobian(&a(), &z, 0.0, 1.0);
+        let j = generalised_jacobian(&a(), &z, &[0.0; 3], &[1.0; 3]);
         assert_eq!(j, DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]));
         // Without an upper bound sample 2 is free too: (1, 0)(1, 0)ᵀ + (1, 1)(1, 1)ᵀ.
-        let j = generalised_jacobian(&a(), &z, 0.0, f64::INFINITY);
+        let j = generalised_jacobian(&a(), &z, &[0.0; 3], &[f64::INFINITY; 3]);
         assert_eq!(j, DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 1.0, 1.0]));
         // On the upper bound is not free either; a box that no sample reaches frees nothing.
-        let j = generalised_jacobian(&a(), &z, -1.0, 2.0);
+        let j = generalised_jacobian(&a(), &z, &[-1.0; 3], &[2.0; 3]);
         assert_eq!(j, DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 1.0]));
         assert_eq!(
-            generalised_jacobian(&a(), &z, 3.0, 4.0),
+            generalised_jacobian(&a(), &z, &[3.0; 3], &[4.0; 3]),
             DMatrix::zeros(2, 2)
         );
     }

@@ -41,17 +41,30 @@ pub enum Finish {
     Solver,
     /// The cycle stalled on a colour the bounds can reach; the spectrum is the bounded
     /// least-squares one, which reaches it (status `converged` when its recomputed residual holds).
+    /// The last resort, where the least change ([`Finish::LeastChange`]) does not finish.
     ExactFallback,
+    /// The cycle stalled on a colour the bounds can reach; the spectrum is the cycle's own moved
+    /// as little as reaching the colour within the bounds needs
+    /// ([`crate::core::solve::system::System::least_change`]), so it keeps the settings' intent
+    /// (smooth under a smooth basis). Status `converged`.
+    LeastChange,
     /// The colour is out of the bounds' reach (status `infeasible`); the spectrum is the nearest
     /// reachable one, by bounded least squares, instead of wherever the cycle stopped.
     NearestReachable,
 }
 
 impl Finish {
-    /// The name used in outputs: `solver`, `exact_fallback`, `nearest_reachable`.
+    /// True when an exact solve finished a stalled cycle (the least change, or bounded least
+    /// squares as the last resort): what the status counts call "by exact fallback".
+    pub fn is_exact_fallback(&self) -> bool {
+        matches!(self, Self::LeastChange | Self::ExactFallback)
+    }
+
+    /// The name used in outputs: `solver`, `least_change`, `exact_fallback`, `nearest_reachable`.
     pub fn name(&self) -> &'static str {
         match self {
             Self::Solver => "solver",
+            Self::LeastChange => "least_change",
             Self::ExactFallback => "exact_fallback",
             Self::NearestReachable => "nearest_reachable",
         }

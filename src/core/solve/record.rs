@@ -27,9 +27,10 @@ pub struct SolutionRecord {
     pub steps: usize,
     /// How the run ended.
     pub status: Status,
-    /// Where `values` came from: `solver` (its own iterate), `exact_fallback` (the cycle stalled
-    /// on a reachable colour; bounded least squares reached it) or `nearest_reachable` (the colour
-    /// is out of reach; the nearest reachable spectrum).
+    /// Where `values` came from: `solver` (its own iterate), `least_change` (the cycle stalled on
+    /// a reachable colour; its spectrum moved as little as reaching it needs), `exact_fallback`
+    /// (the same, where that did not finish: bounded least squares reached it) or
+    /// `nearest_reachable` (the colour is out of reach; the nearest reachable spectrum).
     pub spectrum_from: Finish,
     /// The reachable colour nearest the target, where reachability was decided.
     pub nearest_reachable: Option<Vec<f64>>,
@@ -101,11 +102,18 @@ pub fn solution_notes(s: &Solution) -> Vec<String> {
             if norm > 0.0 { s.residual / norm } else { s.residual }
         )]
         }
-        (_, Finish::ExactFallback) => vec![
-            "the cycle stalled short of this reachable colour; the spectrum is the bounded \
-             least-squares one, which reaches it (--no-fallback for the cycle's own)"
-                .into(),
-        ],
+        (_, Finish::LeastChange) => vec![format!(
+            "the cycle stalled after {} steps short of this reachable colour; the spectrum is \
+             its own moved as little as reaching the colour within the bounds needs (least \
+             change, dual Newton; --no-fallback for the cycle's own)",
+            s.steps
+        )],
+        (_, Finish::ExactFallback) => vec![format!(
+            "the cycle stalled after {} steps short of this reachable colour; the spectrum is \
+             the bounded least-squares one, which reaches it (a vertex of the metamer set: the \
+             least change to the cycle's own did not finish; --no-fallback for the cycle's own)",
+            s.steps
+        )],
         (_, Finish::NearestReachable) => vec![
             "no spectrum within the constraint gives this colour; the spectrum is the nearest \
              reachable one (bounded least squares)"

@@ -1,23 +1,45 @@
 //! The cycle's stall rule, on its own: a pure function of the residual norms at the ends of the
-//! sweeps, so that each boundary of the rule can be tested (the window length, the least progress,
-//! the projection against the step cap).
+//! sweeps and of how far the colour moved in the last one, so that each boundary of the rule can be
+//! tested (the window length, the least progress, the projection against the step cap, a transient).
 //!
 //! At the end of sweep m (a sweep is N steps) with residual norms r₀ (before the first step),
-//! r₁, …, r_m and a window of w sweeps:
+//! r₁, …, r_m, a window of w sweeps and the colour's move over the sweep d_m = ‖r⃗_m − r⃗_{m−1}‖:
 //!
 //! ```text
 //!     best_before = min(r₀, …, r_{m−w})          (kept as a running minimum: O(1) per sweep)
 //!     recent      = min(r_{m−w+1}, …, r_m)       (kept with where it is: O(1) per sweep but
 //!                                                 when that leaves the window, then O(w))
-//!     no progress   ⇔  recent > best_before · (1 − p)            p = the least progress
-//!     too slow      ⇔  ρ = (recent / best_before)^(1/w) < 1  and  log(τ/recent) / log ρ > sweeps left
+//!     q           = min(recent / best_before, r_m / r_{m−w})     the window's progress: against
+//!                   the best before it, or its own trend, whichever is faster
+//!     in time     ⇔  q < 1  and  w·log(τ/recent) / log q ≤ sweeps left     (ρ = q^(1/w) per sweep)
+//!     no progress ⇔  recent > best_before · (1 − p)                  p = the least progress
+//!     moving      ⇔  d_m > p · r_m,  r_m < r₀  and the best residual is less than 10·w sweeps old
+//!
+//!     rising      ⇔  r_m ≥ r_{m−w}                               the window climbs
+//!
+//!     in time                                → go on (a steady decline, however slow, that the
+//!                                              cap lets finish)
+//!     moving, and no progress or rising      → go on (a transient: the colour travels while ‖r‖
+//!                                              rises or wanders)
+//!     no progress                            → stalled (no progress)
+//!     progress, not in time                  → stalled (too slow)
 //! ```
 //!
 //! τ is the tolerance's bound on ‖t − achieved‖. Nothing is judged before the window is full
-//! (m < w). "Too slow" is the geometric projection: at the window's rate ρ per sweep, reaching τ
-//! needs log(τ/recent)/log ρ more sweeps; more than the step cap leaves means the cap would end
-//! the run with the target still missed, so it stops now. Most sweeps are far from that line; a
-//! bound without logarithms settles them (`surely_in_time`), and only the rest compute it.
+//! (m < w). "In time" is the geometric projection: at the window's rate ρ per sweep, reaching τ
+//! needs log(τ/recent)/log ρ more sweeps; more than the step cap leaves means the cap would end the
+//! run with the target still missed. Most sweeps are far from that line; a bound without logarithms
+//! settles them (`surely_in_time`), and only the rest compute it.
+//!
+//! Why the two rates and the transient (issue 36): from XYZ, the smooth preset's cycle on a grey
+//! falls for 29 sweeps, rises by 14 % over the next 20 while the colour still moves by 0.55 % of
+//! the residual per sweep, and then falls steadily at 0.75 % per sweep to converge after 966
+//! sweeps. The rule of a window against the best before it stopped it as stalled at sweep 49
+//! (where the fallback then wrote a vertex of the metamer set), and would have stopped it again
+//! when it first dipped below its old best, where the window's progress against that best is nil
+//! but its own trend is the steady rate. A true stall stops moving (its iterate settles on a
+//! point the constraint holds); a colour that keeps travelling without a new best for 10·w
+//! sweeps is stopped too.
 
 /// What the stall rule says at the end of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,6 +71,8 @@ pub struct SweepHistory {
     /// The minimum of the last w norms (fewer while there are fewer), and the index in `norms`
     /// of its latest occurrence ([`SweepHistory::push`]).
     recent: (f64, usize),
+    /// The least norm so far and the index of its first occurrence (how old the best is).
+    best: (f64, usize),
 }
 
 impl SweepHistory {
@@ -59,6 +83,7 @@ impl SweepHistory {
             norms: Vec::with_capacity(64),
             best_before_window: f64::INFINITY,
             recent: (f64::INFINITY, 0),
+            best: (f64::INFINITY, 0),
         };
         history.reset(initial_norm);
         history
@@ -69,6 +94,7 @@ impl SweepHistory {
         self.norms.clear();
         self.best_before_window = f64::INFINITY;
         self.recent = (f64::INFINITY, 0);
+        self.best = (initial_norm, 0);
         // (The window's length does not matter while only r₀ is in it.)
         self.push(initial_norm, 1);
     }
@@ -93,63 +119,79 @@ impl SweepHistory {
     }
 
     /// Records `norm`, the residual norm at the end of a sweep, and judges progress (module doc);
-    /// `sweeps_left` is how many sweeps the step cap still allows.
-    pub fn end_sweep(&mut self, norm: f64, rule: &StallRule, sweeps_left: f64) -> SweepVerdict {
+    /// `moved` is d_m, how far the colour moved over the sweep (‖r⃗_m − r⃗_{m−1}‖), and
+    /// `sweeps_left` how many sweeps the step cap still allows.
+    pub fn end_sweep(
+        &mut self,
+        norm: f64,
+        moved: f64,
+        rule: &StallRule,
+        sweeps_left: f64,
+    ) -> SweepVerdict {
         let w = rule.window_sweeps;
         self.push(norm, w);
         let len = self.norms.len();
+        if norm < self.best.0 {
+            self.best = (norm, len - 1);
+        }
         if len <= w {
             return SweepVerdict::GoOn;
         }
         // r_{m−w} has just left the window (len − 1 = m).
-        self.best_before_window = self.best_before_window.min(self.norms[len - 1 - w]);
+        let leaving = self.norms[len - 1 - w];
+        self.best_before_window = self.best_before_window.min(leaving);
         let recent = self.recent.0;
-        if recent > self.best_before_window * (1.0 - rule.min_progress) {
-            return SweepVerdict::NoProgress;
-        }
-        if rule.threshold > 0.0
-            && recent < self.best_before_window
-            && surely_in_time(
-                recent,
-                self.best_before_window,
-                rule.threshold,
-                w,
-                sweeps_left,
-            )
-        {
+        let q = (recent / self.best_before_window).min(norm / leaving);
+        if rule.threshold > 0.0 && q < 1.0 && in_time(recent, q, rule.threshold, w, sweeps_left) {
             return SweepVerdict::GoOn;
         }
-        // log ρ = log(recent / best_before) / w: the rate's logarithm without the power (the
-        // rule runs at the end of every sweep, and a power is two logarithms' work).
-        let log_rate = (recent / self.best_before_window).ln() / w as f64;
-        if rule.threshold > 0.0 && log_rate < 0.0 {
-            let sweeps_needed = (rule.threshold / recent).ln() / log_rate;
-            if sweeps_needed > sweeps_left {
-                return SweepVerdict::TooSlow;
-            }
+        let no_progress = recent > self.best_before_window * (1.0 - rule.min_progress);
+        // A transient: the colour still travels, below where it started (above it, the run went
+        // the wrong way), with a best at most 10 windows old, and either no progress or a rise
+        // over the window (the best at the window's start, ‖r‖ climbing since: a decline too
+        // slow for the cap is no transient).
+        let transient = (no_progress || norm >= leaving)
+            && moved > rule.min_progress * norm
+            && norm < self.norms[0]
+            && len - 1 - self.best.1 < TRANSIENT_WINDOWS * w;
+        if transient {
+            SweepVerdict::GoOn
+        } else if no_progress {
+            SweepVerdict::NoProgress
+        } else if rule.threshold > 0.0 {
+            SweepVerdict::TooSlow
+        } else {
+            SweepVerdict::GoOn
         }
-        SweepVerdict::GoOn
     }
+}
+
+/// How many windows a moving colour may go without a new best residual (module doc: `moving`).
+pub const TRANSIENT_WINDOWS: usize = 10;
+
+/// Whether τ is reached within `sweeps_left` at the window's progress q < 1 over w sweeps
+/// (module doc: `in time`), the shortcut first.
+fn in_time(recent: f64, q: f64, threshold: f64, w: usize, sweeps_left: f64) -> bool {
+    if surely_in_time(recent, q, threshold, w, sweeps_left) {
+        return true;
+    }
+    // log ρ = log q / w: the rate's logarithm without the power (the rule runs at the end of
+    // every sweep, and a power is two logarithms' work).
+    let log_rate = q.ln() / w as f64;
+    log_rate < 0.0 && (threshold / recent).ln() / log_rate <= sweeps_left
 }
 
 /// Whether the projection surely ends in time, judged without a logarithm (the rule runs at the end
 /// of every sweep, and its two logarithms are a good part of a short sweep's work).
 ///
-/// With x = recent/τ > 1 and q = recent/best_before < 1 the projection needs
+/// With x = recent/τ > 1 and the window's progress q < 1 the projection needs
 /// n = w·ln x / ln(1/q) sweeps. Bounds that need no logarithm: x = m·2ᵉ with 1 ≤ m < 2 gives
 /// ln x < (e + 1)·ln 2, and ln(1/q) ≥ 1 − q. So (e + 1)·ln 2·w ≤ (1 − q)·sweeps_left proves
 /// n < sweeps_left. A margin of 1e-9 covers the rounding of the rule's own floating-point
 /// result (whose relative error is below 1e-12 while 1 − q ≥ 1e-6, the only case taken here);
 /// anything else is left to the exact computation, so the verdict is always the exact rule's.
-fn surely_in_time(
-    recent: f64,
-    best_before: f64,
-    threshold: f64,
-    w: usize,
-    sweeps_left: f64,
-) -> bool {
+fn surely_in_time(recent: f64, q: f64, threshold: f64, w: usize, sweeps_left: f64) -> bool {
     let x = recent / threshold;
-    let q = recent / best_before;
     // Normal, finite and above 1 (recent > τ); an exponent from the bits (x > 1 is normal).
     if !(x > 1.0 && x < 2f64.powi(1000) && q > 0.0 && q <= 1.0 - 1e-6) {
         return false;
@@ -189,7 +231,7 @@ mod tests {
                         let threshold = 1e-7;
                         let recent = x * threshold;
                         let best = recent / q;
-                        if super::surely_in_time(recent, best, threshold, w, left) {
+                        if super::surely_in_time(recent, q, threshold, w, left) {
                             taken += 1;
                             assert!(
                                 !exact_too_slow(recent, best, threshold, w, left),
@@ -222,7 +264,10 @@ mod tests {
     /// The verdicts for r₀ = `start` followed by `norms`, with plenty of sweeps left.
     fn verdicts(start: f64, norms: &[f64], rule: &StallRule) -> Vec<SweepVerdict> {
         let mut h = SweepHistory::new(start);
-        norms.iter().map(|&r| h.end_sweep(r, rule, 1e12)).collect()
+        norms
+            .iter()
+            .map(|&r| h.end_sweep(r, 0.0, rule, 1e12))
+            .collect()
     }
 
     /// The verdict on the last of `norms` (after r₀ = 1) when `sweeps_left` remain; the sweeps
@@ -231,9 +276,9 @@ mod tests {
         let mut h = SweepHistory::new(1.0);
         let (last, before) = norms.split_last().unwrap();
         for &r in before {
-            assert_eq!(h.end_sweep(r, rule, 1e9), SweepVerdict::GoOn);
+            assert_eq!(h.end_sweep(r, 0.0, rule, 1e9), SweepVerdict::GoOn);
         }
-        h.end_sweep(*last, rule, sweeps_left)
+        h.end_sweep(*last, 0.0, rule, sweeps_left)
     }
 
     use SweepVerdict::{GoOn, NoProgress, TooSlow};
@@ -376,5 +421,116 @@ mod tests {
         let at = |sweeps_left: f64| last_verdict(&rule, &[0.5, 0.25], sweeps_left);
         assert_eq!(at(8.0), GoOn);
         assert_eq!(at(7.9), TooSlow);
+    }
+
+    /// The verdicts for r₀ = 1 followed by `norms`, each sweep moving the colour by `moved`·r_m,
+    /// with τ and the sweeps left given.
+    fn moving_verdicts(
+        norms: &[f64],
+        moved: f64,
+        rule: &StallRule,
+        left: f64,
+    ) -> Vec<SweepVerdict> {
+        let mut h = SweepHistory::new(1.0);
+        norms
+            .iter()
+            .map(|&r| h.end_sweep(r, moved * r, rule, left))
+            .collect()
+    }
+
+    #[test]
+    fn a_slow_steady_decline_that_the_cap_lets_finish_goes_on() {
+        // ρ = 0.99997 per sweep: over a window of 20 the best falls by 0.06 %, less than the least
+        // progress p = 0.1 %. From 1 to τ = 0.5 that takes ln 2 / 3e-5 ≈ 23 105 sweeps: with
+        // 30 000 left it goes on (it was stopped as "no progress"), with 20 000 it is too slow
+        // for the cap and stops as such.
+        let rule = StallRule {
+            window_sweeps: 20,
+            min_progress: 1e-3,
+            threshold: 0.5,
+        };
+        let norms: Vec<f64> = (1..=60).map(|m| 0.99997f64.powi(m)).collect();
+        assert!(moving_verdicts(&norms, 0.0, &rule, 3e4)
+            .iter()
+            .all(|v| *v == GoOn));
+        assert_eq!(moving_verdicts(&norms, 0.0, &rule, 2e4)[20], NoProgress);
+        // A decline of p or more per window that the cap cannot let finish is too slow.
+        let fast: Vec<f64> = (1..=30).map(|m| 0.999f64.powi(m)).collect();
+        assert_eq!(moving_verdicts(&fast, 0.0, &rule, 100.0)[20], TooSlow);
+    }
+
+    /// The shape of the preset's grey from XYZ (module doc): a fall, a rise of 14 % over 20
+    /// sweeps, then a steady fall; the colour moves by ≥ 0.55 % of ‖r‖ per sweep throughout.
+    fn fall_bump_fall() -> Vec<f64> {
+        let mut norms: Vec<f64> = (1..=29).map(|m| 0.9f64.powi(m)).collect();
+        let low = norms[28];
+        norms.extend((1..=20).map(|m| low * (1.0 + 0.007 * m as f64)));
+        let high = *norms.last().unwrap();
+        norms.extend((1..=200).map(|m| high * 0.9925f64.powi(m)));
+        norms
+    }
+
+    #[test]
+    fn a_transient_rise_while_the_colour_moves_is_not_a_stall() {
+        let rule = StallRule {
+            window_sweeps: 20,
+            min_progress: 1e-3,
+            threshold: 1e-6,
+        };
+        let norms = fall_bump_fall();
+        // Moving by 0.55 % per sweep: it goes on through the rise, and past its old best
+        // (where the window's trend, not the old best, gives the rate).
+        let v = moving_verdicts(&norms, 5.5e-3, &rule, 3e4);
+        assert!(
+            v.iter().all(|v| *v == GoOn),
+            "{:?}",
+            v.iter().position(|v| *v != GoOn)
+        );
+        // A colour that has stopped moving stalls in the rise, as before.
+        let still = moving_verdicts(&norms, 0.0, &rule, 3e4);
+        assert_eq!(still.iter().position(|v| *v != GoOn), Some(48));
+        assert_eq!(still[48], NoProgress);
+        // Moving by p·‖r‖ per sweep or less is not moving.
+        let v = moving_verdicts(&norms, 1e-3, &rule, 3e4);
+        assert_eq!(v[48], NoProgress);
+    }
+
+    #[test]
+    fn a_colour_that_travels_without_a_new_best_for_ten_windows_stalls() {
+        // A limit cycle: the residual wanders between 0.5 and 0.6 for ever, the colour moving.
+        let rule = StallRule {
+            window_sweeps: 5,
+            min_progress: 1e-3,
+            threshold: 1e-6,
+        };
+        let mut norms = vec![0.5];
+        norms.extend((1..200).map(|m| 0.55 + 0.05 * (m as f64).sin()));
+        let v = moving_verdicts(&norms, 0.1, &rule, 1e9);
+        let first = v.iter().position(|v| *v != GoOn).unwrap();
+        assert_eq!(v[first], NoProgress);
+        // The best (0.5, sweep 1) is 10·w = 50 sweeps old at sweep 51; until then it goes on, and
+        // after it stops within a period of the wander (2π sweeps: in its falling half the
+        // window's own trend projects in time).
+        let sweep = first + 1;
+        assert!((51..=51 + 7).contains(&sweep), "stopped at sweep {sweep}");
+    }
+
+    #[test]
+    fn a_rise_just_after_the_best_is_a_transient_too_but_a_slow_decline_is_not() {
+        // w = 3: the best 0.2399 opens the window, then ‖r‖ climbs to 0.26 above the 0.25 that
+        // left it. Against the best before (0.25) that is 4 % progress, too slow for 10 sweeps
+        // to reach τ; a moving colour goes on, a still one is too slow.
+        let rule = StallRule {
+            window_sweeps: 3,
+            min_progress: 1e-3,
+            threshold: 1e-9,
+        };
+        let norms = [0.5, 0.25, 0.2399, 0.245, 0.26];
+        assert_eq!(moving_verdicts(&norms, 0.01, &rule, 10.0)[4], GoOn);
+        assert_eq!(moving_verdicts(&norms, 0.0, &rule, 10.0)[4], TooSlow);
+        // A steady decline, moving by its own 4 % per sweep, that the cap cannot let finish
+        // stays too slow: it is no transient.
+        let decline: Vec<f64> = (1..=6).map(|m| 0.96f64.powi(m)).collect();
+        assert_eq!(moving_verdicts(&decline, 0.04, &rule, 10.0)[5], TooSlow);
     }
 }

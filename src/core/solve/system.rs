@@ -7,9 +7,10 @@
 use crate::core::error::{Error, Result};
 use crate::core::solve::bvls::{bvls, distance_lower_bound};
 use crate::core::solve::constraint::Chain;
+use crate::core::solve::dual_newton::dual_newton_within;
 use crate::core::spectra::curve_set::Curves;
 use crate::core::spectra::grid::{integrate_rows, WavelengthGrid, MAX_FUSED_CHANNELS};
-use crate::core::spectra::space::Target;
+use crate::core::spectra::space::{Achieved, Target};
 use nalgebra::DMatrix;
 
 /// A basis function whose ⟨Base_c, c⟩ is below this fraction of ‖Base_c‖·‖c‖ counts as orthogonal.
@@ -153,6 +154,39 @@ impl System {
             distance: r.distance,
             spectrum: r.x,
         })
+    }
+
+    /// For a chain of bounds only: the spectrum nearest `from` that gives `target` to within
+    /// `threshold` inside the bounds, the least change
+    ///
+    /// ```text
+    ///     min ½‖S − S₀‖²  subject to  A·S = t,  lo ≤ S ≤ hi          (S₀ = `from`)
+    /// ```
+    ///
+    /// solved as the minimum-norm problem in D = S − S₀ (target t − A·S₀, bounds lo − S₀ and
+    /// hi − S₀) by the dual Newton method. It is the cycle's fallback when it stalls on a
+    /// reachable colour: the cycle's own spectrum (smooth under a smooth basis) moved as little
+    /// as the colour needs, where bounded least squares would give a vertex of the metamer set
+    /// (mostly 0s and 1s under a box). `None` for other constraints, for `from` outside the
+    /// bounds, and when the method does not finish (its recomputed residual above `threshold`).
+    pub fn least_change(&self, from: &[f64], target: &Target, threshold: f64) -> Option<Vec<f64>> {
+        let (lo, hi) = self.constraint.bounds()?;
+        if from.iter().any(|s| !(lo..=hi).contains(s)) {
+            return None;
+        }
+        let achieved = self.colour(from);
+        let t: Vec<f64> = target.0.iter().zip(&achieved).map(|(t, a)| t - a).collect();
+        let lo_d: Vec<f64> = from.iter().map(|s| lo - s).collect();
+        let hi_d: Vec<f64> = from.iter().map(|s| hi - s).collect();
+        let a = self.response_matrix();
+        let d = dual_newton_within(&a, &t, &lo_d, &hi_d, 0.5 * threshold, 100);
+        let values: Vec<f64> = from
+            .iter()
+            .zip(&d.values)
+            .map(|(s, d)| (s + d).clamp(lo, hi))
+            .collect();
+        let residual = target.distance(&Achieved(self.colour(&values)));
+        (residual <= threshold).then_some(values)
     }
 
     /// The wavelength grid.
