@@ -256,7 +256,7 @@ pub(crate) fn reconstruct<'py>(
         out.set_item(key, (codes.into_pyarray(py), table))?;
     }
     out.set_item("notes", notes)?;
-    out.set_item("setup_notes", setup_notes(&setup))?;
+    out.set_item("setup_notes", setup_notes(&setup, input))?;
     out.set_item("errors", errors)?;
     out.set_item(
         "wavelengths",

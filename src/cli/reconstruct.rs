@@ -46,7 +46,11 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
     // How the --rgb numbers were read, beside the settings they were solved with.
     let mut settings_json = serde_json::to_value(&setup.settings).expect("settings serialise");
     settings_json["rgb_space"] = rgb_space_name(args.rgb_space).into();
-    let records = || solutions.iter().map(|s| SolutionRecord::of(s, &setup));
+    let records = || {
+        solutions
+            .iter()
+            .map(|s| SolutionRecord::of(s, &setup, args.rgb_space.input()))
+    };
     match sink {
         Sink::Text(format, to) => {
             let text = match format {
@@ -63,7 +67,12 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
         }
         Sink::Npz(path) => write_npz(
             &path,
-            &solution_arrays(&solutions, &setup, &settings_json.to_string())?,
+            &solution_arrays(
+                &solutions,
+                &setup,
+                args.rgb_space.input(),
+                &settings_json.to_string(),
+            )?,
         ),
         Sink::Npy(path) => write_npy(&path, &spectra_array(&spectra)?),
     }

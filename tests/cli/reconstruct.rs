@@ -529,3 +529,39 @@ fn the_10_degree_observer_s_white_is_the_perfect_reflector_and_the_settings_say_
     ]);
     assert_one_line_error(&o, "red, green, blue");
 }
+
+/// Issue 36, item 4: the pixel mapping's fit is a note only where pixels were mapped; a target
+/// given in the response space is not mapped at all.
+#[test]
+fn the_pixel_mapping_note_appears_only_where_pixels_are_mapped() {
+    let notes = |space: &str| -> Vec<String> {
+        let o = metamer(&[
+            "reconstruct",
+            "--rgb",
+            "0.3,0.3,0.3",
+            "--response",
+            "lms",
+            "--mode",
+            "reflectance:d65",
+            "--rgb-space",
+            space,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        serde_json::from_value(v["notes"].clone()).unwrap()
+    };
+    assert!(
+        notes("target").iter().all(|n| !n.contains("pixels map")),
+        "{:?}",
+        notes("target")
+    );
+    for space in ["linear-srgb", "srgb"] {
+        assert!(
+            notes(space)
+                .iter()
+                .any(|n| n.contains("pixels map into `lms` by least squares")),
+            "{space}: {:?}",
+            notes(space)
+        );
+    }
+}

@@ -1,7 +1,8 @@
 //! Targets of extreme magnitude (1e-300 … 1e300) end honestly: a finite residual, a status that
 //! the recomputed residual bears out, and a ΔE that is a number.
 
-use metamer::core::solve::{reconstruct, Settings, Status};
+use metamer::core::metamers::envelope::EnvelopeStatus;
+use metamer::core::solve::{reconstruct, Finish, Settings, Status};
 use metamer::core::spectra::Target;
 
 fn settings(constraints: &[&str], mode: &str, solver: &str) -> Settings {
@@ -59,7 +60,88 @@ fn a_huge_target_under_a_box_is_infeasible_at_its_true_distance() {
             assert!(r.distance_lower_bound.is_finite() && r.distance_lower_bound > s.threshold);
             // The spectrum stays a reflectance.
             assert!(s.values.iter().all(|v| (0.0..=1.0).contains(v)), "{solver}");
+            // The same kind of answer as at 1e10 (issue 36, item 3): the nearest reachable
+            // spectrum (here the brightest, ρ ≡ 1 where the light is seen), said so.
+            assert_eq!(s.finish, Finish::NearestReachable, "{solver} {scale:e}");
+            assert!(
+                s.values[10..70].iter().all(|v| *v > 0.99),
+                "{solver} {scale:e}"
+            );
         }
+    }
+}
+
+#[test]
+fn a_target_far_beyond_the_box_gets_the_support_point_of_its_direction() {
+    // From far enough the reachable colour nearest t is the one furthest along t's direction d:
+    // ρᵢ = 1 where d·aᵢ > 0 and 0 where d·aᵢ < 0 (aᵢ the colour of sample i). Scaled, the box
+    // would be [0, 1e-200] and bounded least squares returned a blue spectrum for this orange.
+    for solver in ["cycle", "newton"] {
+        let setup = settings(&["box:0,1"], "reflectance:d65", solver)
+            .prepare()
+            .unwrap();
+        let d = [1.5, 0.2, 0.1];
+        let t = Target(d.iter().map(|v| v * 1e200).collect());
+        let s = reconstruct(&t, &setup).unwrap();
+        assert_eq!(
+            (s.status, s.finish),
+            (Status::Infeasible, Finish::NearestReachable)
+        );
+        let eff = &setup.space.effective.values;
+        let mut decided = 0;
+        for (i, v) in s.values.iter().enumerate() {
+            let along: f64 = (0..3).map(|c| d[c] * eff[c][i]).sum();
+            let scale: f64 = (0..3).map(|c| (d[c] * eff[c][i]).abs()).sum();
+            if along.abs() > 0.05 * scale && scale > 1e-6 {
+                decided += 1;
+                let want = if along > 0.0 { 1.0 } else { 0.0 };
+                assert!(
+                    (v - want).abs() < 1e-6,
+                    "{solver}: sample {i} is {v}, not {want}"
+                );
+            }
+        }
+        assert!(decided > 60, "{decided} samples decided");
+        let r = s.reachability.expect("decided");
+        assert!(r.distance_lower_bound <= r.distance && r.distance <= s.residual * (1.0 + 1e-12));
+    }
+}
+
+#[test]
+fn a_colour_beyond_the_box_is_infeasible_with_the_same_answer_at_every_scale() {
+    // 1e10 is solved as it is, 1e300 scaled: the verdict, the kind of spectrum and the note are
+    // the same, and so is the envelope's verdict (it said "on the edge" at 1e300).
+    let setup = settings(&["box:0,1"], "reflectance:d65", "cycle")
+        .prepare()
+        .unwrap();
+    let mut spectra = Vec::new();
+    for scale in [1e10, 1e100, 1e300] {
+        let t = Target(vec![scale; 3]);
+        let s = reconstruct(&t, &setup).unwrap();
+        assert_eq!(
+            (s.status, s.finish),
+            (Status::Infeasible, Finish::NearestReachable),
+            "{scale:e}"
+        );
+        let notes = metamer::core::solve::record::solution_notes(&s);
+        assert!(
+            notes.iter().any(|n| n.contains("nearest reachable")),
+            "{scale:e}: {notes:?}"
+        );
+        let e = metamer::core::metamers::envelope::envelope(&setup.system, &t, None).unwrap();
+        assert_eq!(e.status, EnvelopeStatus::Infeasible, "{scale:e}");
+        spectra.push(s.values);
+    }
+    for s in &spectra[1..] {
+        let d = s
+            .iter()
+            .zip(&spectra[0])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            d < 1e-6,
+            "the nearest reachable spectrum differs by {d} between scales"
+        );
     }
 }
 
@@ -97,9 +179,9 @@ fn an_extreme_target_is_the_same_problem_as_its_scaled_copy_bit_for_bit() {
         let setup = settings(&["box:0,1"], "reflectance:d65", solver)
             .prepare()
             .unwrap();
-        for big in [1e200, 1e-200] {
-            // Far beyond the object-colour solid at 1e200 (infeasible, with a certificate), deep
-            // inside it at 1e-200 (converged).
+        // (Deep inside the object-colour solid at 1e-200: converged. A target far beyond it is
+        // not solved scaled, where the box would shrink to 1e-200 wide: see the next test.)
+        for big in [1e-200] {
             let t = Target(vec![1.5 * big, 0.2 * big, 0.1 * big]);
             let s = scale_of(&t).expect("out of the normal range");
             let small = Target(t.0.iter().map(|v| v / s).collect());
@@ -112,12 +194,7 @@ fn an_extreme_target_is_the_same_problem_as_its_scaled_copy_bit_for_bit() {
             let b = reconstruct(&small, &scaled_setup).unwrap();
             let what = format!("{solver} {big:e}");
             assert_eq!(a.status, b.status, "{what}");
-            let want = if big > 1.0 {
-                Status::Infeasible
-            } else {
-                Status::Converged
-            };
-            assert_eq!(a.status, want, "{what}");
+            assert_eq!(a.status, Status::Converged, "{what}");
             let times_s = |v: &[f64]| v.iter().map(|x| x * s).collect::<Vec<f64>>();
             assert_eq!(a.values, times_s(&b.values), "{what}");
             assert_eq!(a.steps, b.steps, "{what}");

@@ -14,6 +14,7 @@ use crate::core::partial_file::{write_error, PartialFile};
 use crate::core::solve::record::SolutionRecord;
 use crate::core::solve::record::{de2000, relative_residual, setup_notes, solution_notes};
 use crate::core::solve::{Reachability, Setup, Solution};
+use crate::core::spectra::colour_input::ColourInput;
 use npyz::{DType, WriteOptions, WriterBuilder};
 use rayon::prelude::*;
 use std::io::{BufWriter, Write};
@@ -280,6 +281,7 @@ fn grid_and_spectra<'a>(
 pub fn solution_arrays<'a>(
     solutions: &'a [Solution],
     setup: &Setup,
+    input: ColourInput,
     settings_json: &str,
 ) -> Result<Vec<NamedArray<'a>>> {
     let n = solutions.len();
@@ -320,7 +322,7 @@ pub fn solution_arrays<'a>(
         })
         .collect();
     // The settings' notes are the same for every row; each row adds its own.
-    let setup_notes = setup_notes(setup);
+    let setup_notes = setup_notes(setup, input);
     let notes = solutions
         .par_iter()
         .map(|s| {

@@ -426,6 +426,11 @@ pub fn envelope_with(
     if region.empty_at().is_some() {
         return Ok(infeasible(region));
     }
+    // A target beyond the bounds' reach is proven unreachable without a programme, at any scale
+    // (at 1e300 the programmes' equality rows lose their footing: src/core/solve/scale.rs).
+    if system.beyond_reach(target, 0.0).is_some() {
+        return Ok(infeasible(region));
+    }
     let programme = Programme::new(system, target, &region);
     // Objectives: min wᵢ·S (q = wᵢ) for every i, then max wᵢ·S (q = −wᵢ).
     let objectives: Vec<Vec<f64>> = weights

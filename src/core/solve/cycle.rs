@@ -23,7 +23,7 @@
 use crate::core::error::{Error, Result};
 use crate::core::solve::norm_band::NormBand;
 use crate::core::solve::scale::{
-    max_abs, scale_of, scaled_settings, scaled_target, unscale, NORMAL_EXPONENT,
+    max_abs, scale_of, scaled_settings, scaled_target, solve_beyond_reach, unscale, NORMAL_EXPONENT,
 };
 use crate::core::solve::stall::{sweeps_left, StallRule, SweepHistory, SweepVerdict};
 use crate::core::solve::step::{recompute_residual, step, Kernel};
@@ -92,6 +92,11 @@ impl System {
         match scale_of(target) {
             None => Ok(self.run(target, settings)?.finish()),
             Some(s) => {
+                if let Some(far) = solve_beyond_reach(self, target, settings, |t| {
+                    Ok(self.run(t, settings)?.finish())
+                }) {
+                    return far;
+                }
                 let threshold = settings.tolerance.threshold(target.norm());
                 let scaled = self
                     .scaled(s)

@@ -10,7 +10,9 @@ use crate::core::solve::cycle::{
     ChannelOrder, Finish, Solution, SolverSettings, Status, Tolerance,
 };
 use crate::core::solve::dual_newton::dual_newton;
-use crate::core::solve::scale::{scale_of, scaled_settings, scaled_target, unscale};
+use crate::core::solve::scale::{
+    scale_of, scaled_settings, scaled_target, solve_beyond_reach, unscale,
+};
 use crate::core::solve::system::{Reachability, System};
 use crate::core::spectra::basis::{dual_basis, BasisSpec};
 use crate::core::spectra::curve_set::CurveSet;
@@ -292,6 +294,11 @@ impl System {
         match scale_of(target) {
             None => solve_newton(self, target, settings),
             Some(s) => {
+                if let Some(far) =
+                    solve_beyond_reach(self, target, settings, |t| solve_newton(self, t, settings))
+                {
+                    return far;
+                }
                 let threshold = settings.tolerance.threshold(target.norm());
                 let solution = solve_newton(
                     &self.scaled(s),

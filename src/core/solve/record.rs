@@ -4,6 +4,7 @@
 
 use crate::core::solve::cycle::{Finish, Solution, Status};
 use crate::core::solve::reconstruct::{Settings, Setup};
+use crate::core::spectra::colour_input::ColourInput;
 use serde::{Deserialize, Serialize};
 
 /// One solution as the contract's JSON object, field by field in the printed order.
@@ -47,8 +48,8 @@ pub struct SolutionRecord {
 }
 
 impl SolutionRecord {
-    /// The record of `s`, solved under `setup`.
-    pub fn of(s: &Solution, setup: &Setup) -> Self {
+    /// The record of `s`, solved under `setup` from colours given as `input`.
+    pub fn of(s: &Solution, setup: &Setup, input: ColourInput) -> Self {
         let reach = s.reachability.as_ref();
         SolutionRecord {
             wavelengths_nm: setup.settings.grid.wavelengths_nm(),
@@ -67,7 +68,7 @@ impl SolutionRecord {
             elapsed_s: s.elapsed.as_secs_f64(),
             settings: setup.settings.clone(),
             notes: {
-                let mut notes = setup_notes(setup);
+                let mut notes = setup_notes(setup, input);
                 notes.extend(solution_notes(s));
                 notes
             },
@@ -123,8 +124,9 @@ pub fn solution_notes(s: &Solution) -> Vec<String> {
     }
 }
 
-/// What the user should know about how the settings were read (e.g. curves resampled).
-pub fn setup_notes(setup: &Setup) -> Vec<String> {
+/// What the user should know about how the settings were read (e.g. curves resampled), for
+/// colours given as `input`: the pixel mapping's fit is said only where pixels were mapped.
+pub fn setup_notes(setup: &Setup, input: ColourInput) -> Vec<String> {
     let grid = &setup.settings.grid;
     let mut notes = Vec::new();
     for (what, curves) in [
@@ -141,7 +143,7 @@ pub fn setup_notes(setup: &Setup) -> Vec<String> {
             ));
         }
     }
-    if !setup.space.mapping.is_exact() {
+    if input != ColourInput::Target && !setup.space.mapping.is_exact() {
         notes.push(format!(
             "pixels map into `{}` by least squares (fit residual {:.1e})",
             setup.settings.response, setup.space.mapping.fit_residual

@@ -10,6 +10,19 @@
 //! therefore solved as t/s with s = 2^⌊log₂ max|tᵢ|⌋; the spectrum is multiplied back by s, and
 //! its colour, residual and status are recomputed from that spectrum against the original target.
 //! A spectrum that overflows f64 when multiplied back is refused ([`Error::Unrepresentable`]).
+//!
+//! **Beyond the bounds' reach.** Scaling divides finite bounds by s too: a target of 1e300 under
+//! `box:0,1` becomes one of ~1 under a box of width 1e-300, where the linear programmes and bounded
+//! least squares lose their footing (the envelope called it "on the edge", `reconstruct` gave the
+//! cycle's iterate with no nearest reachable spectrum, where 1e10 gave `infeasible` with it). Under
+//! bounds lo ≤ S ≤ hi every colour has |c_j| = |Σᵢ a_ji·Sᵢ| ≤ Σᵢ |a_ji|·m with m = max(|lo|, |hi|),
+//! so its norm is at most R = ‖(Σᵢ |a_ji|·m)_j‖, and a target with ‖t‖ > R is at least ‖t‖ − R away
+//! from every reachable colour ([`System::beyond_reach`]: a proof that needs no solve, at any
+//! scale). Such a target is solved as its own direction brought to 2¹⁰·R ([`solve_beyond_reach`]),
+//! where the same solvers decide it as they decide 1e10: the nearest reachable colour of a far
+//! point of a polytope is the one nearest its direction from far enough (the projection of ρ·d is
+//! the same for every ρ beyond some ρ₀), and the record's colour, residual and distances are then
+//! recomputed against the target as given.
 
 use crate::core::error::{Error, Result};
 use crate::core::solve::outcome::Solution;
@@ -62,6 +75,29 @@ pub fn scaled_settings(settings: &SolverSettings, s: f64) -> SolverSettings {
 }
 
 impl System {
+    /// R, the largest norm of a colour the bounds reach can have (module doc); `None` for chains
+    /// that are not bounds only and for unbounded bounds.
+    pub fn bounds_reach(&self) -> Option<f64> {
+        let (lo, hi) = self.constraint.bounds()?;
+        let m = lo.abs().max(hi.abs());
+        m.is_finite().then(|| {
+            crate::core::spectra::space::euclidean(
+                self.response.values.iter().map(|row| {
+                    row.iter().map(|a| a.abs()).sum::<f64>() * m * self.grid().step_nm()
+                }),
+            )
+        })
+    }
+
+    /// A lower bound on the distance from `target` to every colour the bounds reach, ‖t‖ − R,
+    /// when it proves the target unreachable (exceeds `threshold`, and R itself, so that only a
+    /// target well beyond the reach is taken); `None` otherwise ([`System::bounds_reach`]).
+    pub fn beyond_reach(&self, target: &Target, threshold: f64) -> Option<f64> {
+        let reach = self.bounds_reach()?;
+        let bound = target.norm() - reach;
+        (bound > threshold && bound > reach).then_some(bound)
+    }
+
     /// The same system for spectra divided by s: the constraint divided by s, curves unchanged.
     pub fn scaled(&self, s: f64) -> System {
         System {
@@ -108,6 +144,44 @@ pub fn unscale(
         threshold,
         ..solution
     })
+}
+
+/// A target of extreme magnitude beyond the bounds' reach (module doc), solved by `solve` as its
+/// direction at 2¹⁰·R: `infeasible`, with the nearest reachable spectrum where `solve` gives it
+/// (the fallback), its colour, residual and distances against `target` itself. `None` when the
+/// target is not so far ([`System::beyond_reach`]).
+pub fn solve_beyond_reach(
+    system: &System,
+    target: &Target,
+    settings: &SolverSettings,
+    solve: impl Fn(&Target) -> Result<Solution>,
+) -> Option<Result<Solution>> {
+    let threshold = settings.tolerance.threshold(target.norm());
+    let bound = system.beyond_reach(target, threshold)?;
+    // (R from the curves: ‖t‖ − bound would lose it to rounding at 1e300.)
+    let reach = system.bounds_reach()?;
+    let f = 1024.0 * reach / target.norm();
+    let near = Target(target.0.iter().map(|v| v * f).collect());
+    Some(solve(&near).map(|s| {
+        let achieved = Achieved(system.response.response(&s.values));
+        let residual = target.distance(&achieved);
+        // The direction's nearest reachable colour, its distance from the target as given.
+        let reachability = s.reachability.map(|r| Reachability {
+            distance: target.distance(&Achieved(r.nearest.clone())),
+            distance_lower_bound: bound,
+            nearest: r.nearest,
+            spectrum: r.spectrum,
+        });
+        Solution {
+            target: target.clone(),
+            achieved,
+            residual,
+            threshold,
+            status: crate::core::solve::outcome::Status::Infeasible,
+            reachability,
+            ..s
+        }
+    }))
 }
 
 #[cfg(test)]
