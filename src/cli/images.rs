@@ -9,10 +9,17 @@ use metamer::core::solve::Control;
 
 /// `metamer slices`.
 pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
-    use metamer::core::export::slice_png::{check_wavelengths, write_slice_pngs, Depth};
+    use metamer::core::export::slice_png::{
+        check_wavelengths, wavelength_notes, write_slice_pngs, Depth,
+    };
     let setup = settings_from(&args.solve, FOR_IMAGES)?.prepare()?;
     let depth = Depth::parse(args.bits)?;
     check_wavelengths(&setup, &args.wavelengths)?;
+    if !args.quiet {
+        for note in wavelength_notes(&setup.settings.grid, &args.wavelengths) {
+            eprintln!("metamer: {note}");
+        }
+    }
     let started = std::time::Instant::now();
     let image = LinearImage::load(&args.image)?;
     if let Some(note) = image.input_note() {

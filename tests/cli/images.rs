@@ -89,6 +89,36 @@ fn slices_writes_one_png_per_wavelength_and_lists_them() {
     let o = metamer(&["slices", "--image", s(&input), "--out", s(&out)]);
     assert!(o.status.success());
     assert!(stderr(&o).contains("288 pixels"), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("interpolation"), "{}", stderr(&o));
+    // A wavelength between grid samples is read by interpolation, and said so (issue 36,
+    // item 9); one off the grid is refused in one line.
+    let o = metamer(&[
+        "slices",
+        "--image",
+        s(&input),
+        "--wavelengths",
+        "452",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(
+            "452 nm lies between the grid's samples 450 and 455 nm: read by linear interpolation"
+        ),
+        "{}",
+        stderr(&o)
+    );
+    let o = metamer(&[
+        "slices",
+        "--image",
+        s(&input),
+        "--wavelengths",
+        "452,850",
+        "--out",
+        s(&out),
+    ]);
+    assert_one_line_error(&o, "850 nm is outside the grid 380–780 nm");
     assert!(
         image::open(out.join("slice_650nm.png"))
             .unwrap()

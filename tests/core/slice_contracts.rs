@@ -4,8 +4,8 @@
 use super::image_export::{control, fresh_dir, read_png, setup_with};
 use metamer::core::error::Error;
 use metamer::core::export::slice_png::{
-    check_wavelengths, palette_budget, slice_file_name, write_slice_pngs, write_slice_pngs_within,
-    Depth, SliceRequest,
+    check_wavelengths, palette_budget, parse_wavelengths, slice_file_name, wavelength_notes,
+    write_slice_pngs, write_slice_pngs_within, Depth, SliceRequest,
 };
 use metamer::core::image::linear::{LinearImage, PixelData};
 use metamer::core::image::synthetic::photo_like;
@@ -30,6 +30,34 @@ fn wavelengths_must_lie_on_the_grid_once_each() {
     assert!(check_wavelengths(&setup, &[]).is_err());
     assert_eq!(slice_file_name(550.0), "slice_550nm.png");
     assert_eq!(slice_file_name(552.5), "slice_552.5nm.png");
+}
+
+/// What is typed is read by the same rules, a word refused by name; a wavelength between samples
+/// gets a note, one on a sample (or an end) none.
+#[test]
+fn typed_wavelengths_are_checked_and_interpolation_is_said() {
+    let grid = setup_with(&["nonneg"], None).settings.grid;
+    assert_eq!(
+        parse_wavelengths(" 450, 552.5 ,", &grid).unwrap(),
+        [450.0, 552.5]
+    );
+    let e = parse_wavelengths("450, abc", &grid)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("`abc` is not a wavelength in nm"), "{e}");
+    let e = parse_wavelengths("452, 850", &grid)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("850 nm is outside the grid 380–780 nm"), "{e}");
+    assert!(parse_wavelengths(" , ", &grid).is_err());
+    assert!(wavelength_notes(&grid, &[380.0, 550.0, 780.0]).is_empty());
+    assert_eq!(
+        wavelength_notes(&grid, &[452.0, 550.0, 777.5]),
+        [
+            "452 nm lies between the grid's samples 450 and 455 nm: read by linear interpolation",
+            "777.5 nm lies between the grid's samples 775 and 780 nm: read by linear interpolation"
+        ]
+    );
 }
 
 #[test]

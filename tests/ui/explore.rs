@@ -455,3 +455,65 @@ fn the_plausible_preset_is_one_click() {
     assert_eq!(live.state.status, Some(Status::Converged));
     assert!(live.state.values.iter().all(|v| (0.0..=1.0).contains(v)));
 }
+
+/// Whether some text on screen contains `text` (labels beside a field included).
+fn shows(h: &Harness<'_, Explorer>, text: &str) -> bool {
+    h.query_all(
+        egui_kittest::kittest::By::new()
+            .label_contains(text)
+            .include_labels(),
+    )
+    .next()
+    .is_some()
+}
+
+/// Types `text` into the Slices tab's wavelength list (replacing it) and leaves the field.
+fn type_wavelengths(h: &mut Harness<'_, Explorer>, text: &str) {
+    let current = h
+        .state()
+        .session
+        .saved
+        .view
+        .slice_wavelengths
+        .iter()
+        .map(|w| format!("{w}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    h.get_all_by_value(&current).next().unwrap().focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run();
+    h.get_all_by_value(&current).next().unwrap().type_text(text);
+    h.run();
+    h.key_press(egui::Key::Enter);
+    h.run();
+}
+
+/// Issue 36, item 9: a wavelength off the grid is refused with the reason, one between samples is
+/// said to be interpolated, and a word is refused by name; the list stays as it was.
+#[test]
+fn slice_wavelengths_off_the_grid_are_refused_and_between_samples_said_to_be_interpolated() {
+    let mut h = harness();
+    h.get_by_label("Slices").click();
+    h.run();
+    let before = h.state().session.saved.view.slice_wavelengths.clone();
+    type_wavelengths(&mut h, "452, 850");
+    assert_eq!(h.state().session.saved.view.slice_wavelengths, before);
+    assert!(shows(
+        &h,
+        "850 nm is outside the grid 380–780 nm: kept the last list"
+    ));
+    type_wavelengths(&mut h, "abc");
+    assert_eq!(h.state().session.saved.view.slice_wavelengths, before);
+    assert!(shows(&h, "`abc` is not a wavelength in nm"));
+    type_wavelengths(&mut h, "452, 600");
+    assert_eq!(
+        h.state().session.saved.view.slice_wavelengths,
+        [452.0, 600.0]
+    );
+    assert!(shows(
+        &h,
+        "452 nm lies between the grid's samples 450 and 455 nm: read by linear"
+    ));
+    assert!(!shows(&h, "not a wavelength"), "the refusal is gone");
+}

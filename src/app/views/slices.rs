@@ -6,6 +6,7 @@
 use crate::app::state::command::Command;
 use crate::app::state::session::{Session, SliceCache};
 use crate::app::views::image::{CachedTexture, ImageView};
+use crate::core::export::slice_png::{parse_wavelengths, wavelength_notes};
 use crate::core::image::slices::{wavelength_colour, Slices};
 use crate::core::spectra::srgb::srgb_encode;
 use egui::{Color32, ColorImage, Pos2, Rect, Vec2};
@@ -81,6 +82,11 @@ pub fn ui(
     textures: &mut SliceTextures,
     out: &mut Vec<Command>,
 ) {
+    let grid = session
+        .setup
+        .as_ref()
+        .map(|s| s.settings.grid)
+        .unwrap_or_default();
     let view = &mut session.saved.view;
     ui.horizontal_wrapped(|ui| {
         ui.strong("Monochromatic slices");
@@ -89,8 +95,10 @@ pub fn ui(
         ui.radio_value(&mut view.slice_tint, true, "tinted")
             .on_hover_text("Each slice tinted with the colour of its wavelength");
         ui.separator();
-        ui.label("wavelengths")
-            .on_hover_text("The grid's wavelengths, nm, separated by commas");
+        ui.label("wavelengths").on_hover_text(
+            "Wavelengths within the grid, nm, separated by commas; one between two samples is \
+             read by linear interpolation between them",
+        );
         let id = ui.make_persistent_id("slice_wavelengths");
         let mut text = ui
             .data_mut(|d| d.get_temp::<String>(id))
@@ -102,17 +110,24 @@ pub fn ui(
                     .join(", ")
             });
         let edit = ui.add(egui::TextEdit::singleline(&mut text).desired_width(220.0));
+        let refusal_id = id.with("refused");
+        if edit.changed() {
+            ui.data_mut(|d| d.remove::<String>(refusal_id));
+        }
         if edit.lost_focus() {
-            let parsed: Result<Vec<f64>, _> = text
-                .split(',')
-                .filter(|p| !p.trim().is_empty())
-                .map(|p| p.trim().parse::<f64>())
-                .collect();
-            match parsed {
-                Ok(v) if !v.is_empty() && v.iter().all(|w| (300.0..=900.0).contains(w)) => {
-                    view.slice_wavelengths = v;
+            // A list the grid refuses (a word, 850 nm on 380–780) keeps the old one, and says
+            // why beside the field until the next edit or a new list. (A frame may be laid out
+            // twice: the second pass reads the restored list back, which changes nothing and
+            // must not clear the reason.)
+            match parse_wavelengths(&text, &grid) {
+                Ok(v) => {
+                    if v != view.slice_wavelengths {
+                        view.slice_wavelengths = v;
+                        ui.data_mut(|d| d.remove::<String>(refusal_id));
+                    }
                 }
-                _ => {
+                Err(e) => {
+                    ui.data_mut(|d| d.insert_temp(refusal_id, format!("{e}: kept the last list")));
                     text = view
                         .slice_wavelengths
                         .iter()
@@ -123,12 +138,13 @@ pub fn ui(
             }
         }
         ui.data_mut(|d| d.insert_temp(id, text));
+        if let Some(why) = ui.data(|d| d.get_temp::<String>(refusal_id)) {
+            ui.colored_label(Color32::LIGHT_RED, why);
+        }
+        for note in wavelength_notes(&grid, &view.slice_wavelengths) {
+            ui.label(egui::RichText::new(note).small().weak());
+        }
     });
-    let grid = session
-        .setup
-        .as_ref()
-        .map(|s| s.settings.grid)
-        .unwrap_or_default();
     ui.horizontal(|ui| {
         ui.label("λ")
             .on_hover_text("The wavelength of the large slice");

@@ -28,6 +28,7 @@ use crate::core::image::pixel::StatusCounts;
 use crate::core::partial_file::{write_error, PartialFile};
 use crate::core::solve::control::Control;
 use crate::core::solve::reconstruct::Setup;
+use crate::core::spectra::grid::WavelengthGrid;
 use rayon::prelude::*;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -86,7 +87,11 @@ pub fn slice_file_name(nm: f64) -> String {
 
 /// Checks that every wavelength is finite and inside the grid.
 pub fn check_wavelengths(setup: &Setup, wavelengths_nm: &[f64]) -> Result<()> {
-    let grid = &setup.settings.grid;
+    check_wavelengths_on(&setup.settings.grid, wavelengths_nm)
+}
+
+/// [`check_wavelengths`] on a grid (the explorer checks what is typed before anything is solved).
+pub fn check_wavelengths_on(grid: &WavelengthGrid, wavelengths_nm: &[f64]) -> Result<()> {
     if wavelengths_nm.is_empty() {
         return Err(Error::BadArgument("no wavelength given".into()));
     }
@@ -108,6 +113,49 @@ pub fn check_wavelengths(setup: &Setup, wavelengths_nm: &[f64]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// What a user should know about how the wavelengths are read: one between two grid samples is
+/// read by linear interpolation between them (the slice is not a sample of the solve), e.g.
+/// "452 nm lies between the grid's samples 450 and 455 nm: read by linear interpolation".
+pub fn wavelength_notes(grid: &WavelengthGrid, wavelengths_nm: &[f64]) -> Vec<String> {
+    wavelengths_nm
+        .iter()
+        .filter_map(|&nm| {
+            let at = (nm - grid.start_nm()) / grid.step_nm();
+            let below = at.floor();
+            // (Within 1e-9 of a sample is that sample: 552.5 on a 2.5 nm grid is exact.)
+            if (at - at.round()).abs() <= 1e-9 || below < 0.0 || below + 1.0 >= grid.len() as f64 {
+                return None;
+            }
+            let lo = grid.wavelength_nm(below as usize);
+            let hi = grid.wavelength_nm(below as usize + 1);
+            Some(format!(
+                "{nm} nm lies between the grid's samples {lo} and {hi} nm: read by linear \
+                 interpolation"
+            ))
+        })
+        .collect()
+}
+
+/// Reads a comma-separated list of wavelengths, nm, as typed ("450, 550, 650"): every item a
+/// number, at least one, each checked against the grid ([`check_wavelengths_on`]). The error
+/// names the item ("`abc` is not a wavelength in nm").
+pub fn parse_wavelengths(text: &str, grid: &WavelengthGrid) -> Result<Vec<f64>> {
+    let items: Vec<&str> = text
+        .split(',')
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .collect();
+    let values = items
+        .iter()
+        .map(|p| {
+            p.parse::<f64>()
+                .map_err(|_| Error::BadArgument(format!("`{p}` is not a wavelength in nm")))
+        })
+        .collect::<Result<Vec<f64>>>()?;
+    check_wavelengths_on(grid, &values)?;
+    Ok(values)
 }
 
 /// A file sink that remembers its first I/O error and syncs the file when dropped. The PNG encoder
