@@ -517,3 +517,65 @@ fn slice_wavelengths_off_the_grid_are_refused_and_between_samples_said_to_be_int
     ));
     assert!(!shows(&h, "not a wavelength"), "the refusal is gone");
 }
+
+/// Issue 36, item 6: where a fallback produced the spectrum, the headline, the convergence plot
+/// and the spectrum's legend say which method produced what; the fallback can be switched off,
+/// as the CLI's --no-fallback. (x̄ȳz̄ curves, emission, S ≥ 0: on the narrow 530 nm light the
+/// cycle stalls, as the stress suite's 520 nm spike does.)
+#[test]
+fn a_fallback_is_named_where_its_spectrum_is_shown_and_can_be_switched_off() {
+    use metamer::app::state::choices::ConstraintChoice;
+    use metamer::app::state::command::Command;
+    use metamer::core::solve::Finish;
+    let mut h = harness();
+    {
+        let c = &mut h.state_mut().session.saved.choices;
+        c.response = "cie1931-xyz".into();
+        c.reflectance = false;
+        c.constraints = vec![ConstraintChoice::NonNegative];
+    }
+    h.state_mut().command(Command::SettingsChanged);
+    h.run();
+    let (x, y) = patch_centre(&h, "narrow 530 nm");
+    click_pixel(&mut h, x, y);
+    let live = h
+        .state()
+        .session
+        .live
+        .as_ref()
+        .expect("a live run")
+        .state
+        .clone();
+    assert_eq!(
+        (live.status, live.finish),
+        (Some(Status::Converged), Finish::LeastChange)
+    );
+    // One verdict, said once: where the cycle stopped and what finished it.
+    assert!(
+        shows(&h, "the cycle stalled at relative"),
+        "the headline names the stall"
+    );
+    assert!(shows(&h, "the least change to its spectrum finished it"));
+    let fig = metamer::app::views::convergence::figure(&live, false);
+    let names: Vec<&str> = fig.series.iter().map(|s| s.name.as_str()).collect();
+    assert!(names.contains(&"the cycle's residual"), "{names:?}");
+    assert!(
+        names.contains(&"the least change to its spectrum: residual"),
+        "{names:?}"
+    );
+    assert!(shows(
+        &h,
+        "S by the least change to its spectrum (the cycle stopped at step"
+    ));
+    // Off: the cycle's own spectrum, stalled, and said so.
+    h.get_by_label("finish a stall").click();
+    h.run();
+    assert!(!h.state().session.saved.choices.fallback);
+    let live = &h.state().session.live.as_ref().expect("re-solved").state;
+    assert_eq!(
+        (live.status, live.finish),
+        (Some(Status::Stalled), Finish::Solver)
+    );
+    assert!(!shows(&h, "finished it"));
+    assert!(shows(&h, "S after step"));
+}

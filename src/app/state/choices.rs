@@ -134,10 +134,20 @@ pub struct Choices {
     /// Use the basis's biorthogonal dual (each step leaves the other channels alone).
     #[serde(default)]
     pub dual_basis: bool,
+    /// Finish a stalled cycle by the least change to its spectrum (bounded least squares the
+    /// last resort) and an unreachable colour by the nearest reachable spectrum; off keeps the
+    /// cycle's own, as the CLI's `--no-fallback`.
+    #[serde(default = "yes")]
+    pub fallback: bool,
 }
 
 fn default_solver() -> String {
     "cycle".into()
+}
+
+/// The default of [`Choices::fallback`] in sessions saved before it existed.
+fn yes() -> bool {
+    true
 }
 
 impl Default for Choices {
@@ -157,6 +167,7 @@ impl Default for Choices {
             order: "cyclic".into(),
             solver: default_solver(),
             dual_basis: false,
+            fallback: true,
         }
     }
 }
@@ -210,6 +221,7 @@ impl Choices {
             order: self.order.clone(),
             solver: self.solver.clone(),
             dual_basis: self.dual_basis,
+            fallback: self.fallback,
             ..Settings::default()
         }
     }

@@ -22,6 +22,50 @@ pub fn status_text(status: Option<Status>) -> (&'static str, Color32) {
     }
 }
 
+/// What produced the spectrum shown, when it is not the solver's own iterate: the fallback's
+/// method, in words (`None` for the solver's own).
+pub fn finished_by(finish: Finish) -> Option<&'static str> {
+    match finish {
+        Finish::Solver => None,
+        Finish::LeastChange => Some("the least change to its spectrum"),
+        Finish::ExactFallback => Some("bounded least squares"),
+        Finish::NearestReachable => Some("bounded least squares (the nearest reachable spectrum)"),
+    }
+}
+
+/// The line beside the status: the steps and residual, and, where a fallback produced the
+/// spectrum, where the cycle itself stopped and which method finished it — one verdict, said once
+/// ("the cycle stalled at 1.4e-1 after 21 steps; bounded least squares finished it: …").
+pub fn headline(s: &LiveState) -> String {
+    let norm = s.target.norm().max(f64::MIN_POSITIVE);
+    let end = format!(
+        "residual {:.3e} (relative {:.2e}) · tolerance {:.1e}",
+        s.residual_norm(),
+        s.residual_norm() / norm,
+        s.threshold
+    );
+    match (finished_by(s.finish), s.trace.last()) {
+        (Some(method), Some(last)) => {
+            let how = if s.finish == Finish::NearestReachable {
+                "stopped"
+            } else {
+                "stalled"
+            };
+            let gave = if s.finish == Finish::NearestReachable {
+                "gives the spectrum"
+            } else {
+                "finished it"
+            };
+            format!(
+                "the cycle {how} at relative {:.2e} after {} steps; {method} {gave}: {end}",
+                last.residual / norm,
+                s.steps()
+            )
+        }
+        _ => format!("after {} steps · {end}", s.steps()),
+    }
+}
+
 /// What a person should know about how the run ended, beyond its status.
 pub fn ending_note(s: &LiveState) -> Option<String> {
     let start = s.trace.first().map_or(f64::NAN, |p| p.residual);
@@ -133,16 +177,9 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
         (_, colour) if s.status.is_none() && !s.playing => ("paused", colour),
         shown => shown,
     };
-    let rel = s.residual_norm() / s.target.norm().max(f64::MIN_POSITIVE);
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label(RichText::new(text).color(colour).strong().size(16.0));
-        ui.label(format!(
-            "after {} steps · residual {:.3e} (relative {:.2e}) · tolerance {:.1e}",
-            s.steps(),
-            s.residual_norm(),
-            rel,
-            s.threshold
-        ));
+        ui.label(headline(s));
     });
     if let Some(note) = ending_note(s) {
         ui.colored_label(Color32::from_rgb(255, 170, 120), note);
@@ -209,7 +246,27 @@ pub fn figure(s: &crate::app::jobs::live_run::LiveState, time_axis: bool) -> Fig
         "|t − achieved|",
     )
     .y_log10()
-    .with(Series::line("residual", [120, 190, 255], pts).width(2.0));
+    .with(Series::line("the cycle's residual", [120, 190, 255], pts).width(2.0));
+    // Where a fallback produced the spectrum, its residual is a point of its own at the last
+    // step, named by its method: the line is the cycle's history, not the answer's.
+    if let (Some(method), Some(last)) = (finished_by(s.finish), s.trace.last()) {
+        let r = s.residual_norm();
+        if r > 0.0 && r.is_finite() {
+            let x = if time_axis {
+                last.elapsed_s * 1e6
+            } else {
+                last.step as f64
+            };
+            fig = fig.with(
+                Series::points(
+                    format!("{method}: residual"),
+                    [255, 170, 120],
+                    vec![[x, r.log10()]],
+                )
+                .marker(crate::core::figure::data::Marker::Square, 5.0),
+            );
+        }
+    }
     if s.threshold > 0.0 {
         fig = fig.with(Series::hline(
             "tolerance",

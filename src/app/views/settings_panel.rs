@@ -152,6 +152,15 @@ fn problem_ui(ui: &mut egui::Ui, c: &mut Choices) {
              basis); off is the paper's method as written.",
         );
         ui.end_row();
+        ui.label("");
+        ui.checkbox(&mut c.fallback, "finish a stall").on_hover_text(
+            "Under bounds, finish a cycle that stalls on a reachable colour by the least change to \
+             its spectrum that reaches the colour (bounded least squares where that does not \
+             finish), and give an unreachable colour the nearest reachable spectrum. Off shows \
+             the cycle's own spectrum, as the CLI's --no-fallback. The headline and the legends \
+             say which method produced the spectrum.",
+        );
+        ui.end_row();
     });
 }
 

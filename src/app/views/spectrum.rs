@@ -119,7 +119,12 @@ pub fn figure(session: &Session) -> Option<(Figure, bool)> {
         peak = peak.max(peak_of(&l.values));
         curves.push(
             Series::line(
-                format!("S after step {}", l.steps()),
+                match crate::app::views::convergence::finished_by(l.finish) {
+                    None => format!("S after step {}", l.steps()),
+                    Some(method) => {
+                        format!("S by {method} (the cycle stopped at step {})", l.steps())
+                    }
+                },
                 rgb(SPECTRUM),
                 pts(&l.values),
             )
