@@ -22,6 +22,7 @@ mod lockstep;
 mod min_norm;
 mod mismatch_body;
 mod observer_frames;
+mod one_verdict;
 mod out_of_gamut;
 mod pixel_contracts;
 mod preset_inputs;

@@ -14,6 +14,7 @@
 //! | [`dual_newton`] | the minimum-norm spectrum under bounds, by Newton's method on the dual |
 //! | [`constraint`] | the constraints applied after each step, and their chains |
 //! | [`reconstruct`](mod@reconstruct) | the dispatcher: settings → setup → the chosen solver |
+//! | [`region_reach`] | reachability under a region that is not bounds alone (box + slope): a linear programme's proof |
 //! | [`scale`] | targets of extreme magnitude solved in the normal range (exact power-of-two scaling) |
 //! | [`record`] | the record `reconstruct` prints per colour, as a type |
 //! | [`control`] | progress and cancel for long work |
@@ -28,6 +29,7 @@ mod norm_band;
 pub mod outcome;
 pub mod reconstruct;
 pub mod record;
+pub mod region_reach;
 pub mod scale;
 pub mod settings;
 pub mod stall;

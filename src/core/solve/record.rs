@@ -115,6 +115,13 @@ pub fn solution_notes(s: &Solution) -> Vec<String> {
              least change to the cycle's own did not finish; --no-fallback for the cycle's own)",
             s.steps
         )],
+        (Status::Infeasible, Finish::Solver) => {
+            vec![format!(
+            "no spectrum within the constraints gives this colour (every one is proven at least \
+             {:.3e} away); the spectrum is the cycle's own",
+            s.reachability.as_ref().map_or(f64::NAN, |r| r.distance_lower_bound)
+        )]
+        }
         (_, Finish::NearestReachable) => vec![
             "no spectrum within the constraint gives this colour; the spectrum is the nearest \
              reachable one (bounded least squares)"

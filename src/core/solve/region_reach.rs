@@ -1,0 +1,122 @@
+//! Reachability under constraints that are sets but not bounds alone (a box with a slope limit, a
+//! band): a linear programme that proves a colour unreachable, so that the cycle's verdict is the
+//! envelope's (issue 36: under box + slope 0.05 the envelope said "infeasible" while
+//! `reconstruct` said `stalled` for the same colour).
+//!
+//! ```text
+//!     d₁ = min Σⱼ (uⱼ + vⱼ)   subject to   A·S + u − v = t,   S ∈ R,   u, v ≥ 0
+//! ```
+//!
+//! R = {lᵢ ≤ Sᵢ ≤ uᵢ, |Sᵢ₊₁ − Sᵢ| ≤ D} is the chain's region
+//! ([`crate::core::solve::constraint::LinearRegion`]); d₁ is the least 1-norm distance from t to a
+//! reachable colour. Since ‖r‖₂ ≥ ‖r‖₁/√N, every reachable colour is at least d₁/√N away. The
+//! bound used is the programme's *dual* objective (weak duality: a lower bound on d₁ whatever the
+//! solver's accuracy), less its stated tolerance, so the proof holds to the solver's rounding.
+
+use crate::core::solve::constraint::LinearRegion;
+use crate::core::solve::system::System;
+use crate::core::spectra::space::Target;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
+};
+
+/// The programme's gap and feasibility tolerance.
+const TOLERANCE: f64 = 1e-9;
+
+/// What the programme proves about a colour under a region.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegionReach {
+    /// A proven lower bound on ‖t − A·S‖₂ over every S in the region.
+    pub distance_lower_bound: f64,
+    /// The spectrum in the region nearest t in the 1-norm, and its colour.
+    pub spectrum: Vec<f64>,
+    /// A·spectrum.
+    pub nearest: Vec<f64>,
+}
+
+/// The least 1-norm distance programme (module doc) for `target` under `region`, or `None` when
+/// the solver does not finish.
+pub fn region_reach(
+    system: &System,
+    target: &Target,
+    region: &LinearRegion,
+) -> Option<RegionReach> {
+    let a = system.response_matrix();
+    let (n, l) = (a.len(), system.samples());
+    let vars = l + 2 * n;
+    let row = |entries: &[(usize, f64)]| {
+        let mut r = vec![0.0; vars];
+        for &(i, v) in entries {
+            r[i] = v;
+        }
+        r
+    };
+    let (mut rows, mut b) = (Vec::new(), Vec::new());
+    // A·S + u − v = t.
+    for (j, aj) in a.iter().enumerate() {
+        let mut r = aj.clone();
+        r.resize(vars, 0.0);
+        r[l + j] = 1.0;
+        r[l + n + j] = -1.0;
+        rows.push(r);
+        b.push(target.0[j]);
+    }
+    let equalities = rows.len();
+    for i in 0..l {
+        if region.upper[i].is_finite() {
+            rows.push(row(&[(i, 1.0)]));
+            b.push(region.upper[i]);
+        }
+        if region.lower[i].is_finite() {
+            rows.push(row(&[(i, -1.0)]));
+            b.push(-region.lower[i]);
+        }
+    }
+    if region.max_step.is_finite() {
+        for i in 0..l.saturating_sub(1) {
+            for sign in [1.0, -1.0] {
+                rows.push(row(&[(i + 1, sign), (i, -sign)]));
+                b.push(region.max_step);
+            }
+        }
+    }
+    for k in l..vars {
+        rows.push(row(&[(k, -1.0)]));
+        b.push(0.0);
+    }
+    let cones = [
+        ZeroConeT(equalities),
+        NonnegativeConeT(rows.len() - equalities),
+    ];
+    let mut q = vec![0.0; vars];
+    q[l..].iter_mut().for_each(|v| *v = 1.0);
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .tol_gap_abs(TOLERANCE)
+        .tol_gap_rel(TOLERANCE)
+        .tol_feas(TOLERANCE)
+        .max_iter(200)
+        .presolve_enable(false)
+        .build()
+        .ok()?;
+    let p = CscMatrix::zeros((vars, vars));
+    let am = CscMatrix::from(&rows);
+    let mut solver = DefaultSolver::new(&p, &q, &am, &b, &cones, settings).ok()?;
+    solver.solve();
+    if !matches!(
+        solver.solution.status,
+        SolverStatus::Solved | SolverStatus::AlmostSolved
+    ) {
+        return None;
+    }
+    let spectrum: Vec<f64> = solver.solution.x[..l].to_vec();
+    let nearest = system.colour(&spectrum);
+    let scale = 1.0 + target.0.iter().map(|v| v.abs()).sum::<f64>();
+    let dual = solver.solution.obj_val_dual - TOLERANCE * 10.0 * scale;
+    Some(RegionReach {
+        distance_lower_bound: (dual / (n as f64).sqrt()).max(0.0),
+        spectrum,
+        nearest,
+    })
+}
