@@ -504,3 +504,27 @@ fn every_plot_saves_as_svg_and_png() {
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+/// Issue 36, item 8: under the default box 0..1 the envelope's extremes reach 1 only to the
+/// programmes' rounding, and Mismatch must not say that the constraints do not bound a
+/// reflectance by 1; under S ≥ 0 alone they do not, and it says so.
+#[test]
+fn mismatch_says_a_reflectance_is_unbounded_only_when_it_is() {
+    let mut h = harness();
+    quick_methods(&mut h);
+    h.get_by_label("Mismatch").click();
+    settle(&mut h);
+    let says = |h: &mut Harness<'_, Explorer>, patch: &str| {
+        let (x, y) = patch_centre(h, patch);
+        click_pixel(h, x, y);
+        let shown = h.state().session.mismatch.shown.clone().expect("swatches");
+        metamer::app::views::mismatch::summary(&shown)
+            .iter()
+            .any(|l| l.contains("do not bound a reflectance"))
+    };
+    for patch in ["white 9.5 (.05 D)", "yellow", "cyan"] {
+        assert!(!says(&mut h, patch), "{patch} under box 0..1");
+    }
+    set_constraints(&mut h, vec![ConstraintChoice::NonNegative]);
+    assert!(says(&mut h, "white 9.5 (.05 D)"), "under S ≥ 0 the extreme exceeds 1");
+}

@@ -349,7 +349,9 @@ pub fn summary(shown: &crate::app::state::features::MismatchShown) -> Vec<String
     let wl = shown.metamers.grid.wavelengths_nm();
     for (name, s) in names.iter().zip(&shown.metamers.spectra) {
         let (top, at) = peak(&wl, s);
-        if reflectance && name.starts_with("envelope") && top > 1.0 {
+        // (An extreme within a box bounded by 1 reaches 1 to the programmes' rounding, 1e-9:
+        // only a true excess, beyond 1e-6, shows that the constraints do not bound it.)
+        if reflectance && name.starts_with("envelope") && top > 1.0 + 1e-6 {
             lines.push(format!(
                 "{name} reaches {top:.3e} at {at:.0} nm: the constraints do not bound a reflectance \
                  by 1, so this extreme is no physical surface (add box:0,1 to bound it)."
