@@ -47,6 +47,27 @@ fn the_export_menu_writes_slices_cubes_and_the_selection() {
         text.starts_with(&format!("wrote {} slice PNGs", wavelengths.len())),
         "{text}"
     );
+    // The status counts the CLI prints for the same settings and image (issue 36, item 10: the
+    // export said only how many files it wrote).
+    {
+        let s = &h.state().session;
+        let setup = s.setup.as_ref().unwrap();
+        let never = std::sync::atomic::AtomicBool::new(false);
+        let control = metamer::core::solve::Control {
+            cancel: &never,
+            progress: &|_| {},
+        };
+        let core = metamer::core::image::slices::compute_slices(
+            setup,
+            &s.image,
+            &wavelengths,
+            1,
+            &control,
+        )
+        .unwrap();
+        let counts = format!("{} pixels, {}", core.counts.total(), core.counts.summary());
+        assert!(text.ends_with(&counts), "{text} — the CLI's: {counts}");
+    }
     let (w, hh) = (
         h.state().session.image.width as u32,
         h.state().session.image.height as u32,

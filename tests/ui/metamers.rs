@@ -526,5 +526,8 @@ fn mismatch_says_a_reflectance_is_unbounded_only_when_it_is() {
         assert!(!says(&mut h, patch), "{patch} under box 0..1");
     }
     set_constraints(&mut h, vec![ConstraintChoice::NonNegative]);
-    assert!(says(&mut h, "white 9.5 (.05 D)"), "under S ≥ 0 the extreme exceeds 1");
+    assert!(
+        says(&mut h, "white 9.5 (.05 D)"),
+        "under S ≥ 0 the extreme exceeds 1"
+    );
 }

@@ -71,20 +71,23 @@ pub fn start(
                     };
                     let done =
                         write_slice_pngs(&setup, &image, &wavelengths, &path, depth, None, c)?;
+                    // The same status counts as `metamer slices` prints for these settings.
                     Ok(format!(
-                        "wrote {} slice PNGs to {} (white = {:.4}){}",
+                        "wrote {} slice PNGs to {} (white = {:.4}): {} pixels, {}",
                         done.files.len(),
                         path.display(),
                         done.white,
-                        invalid_note(done.counts.invalid)
+                        done.counts.total(),
+                        done.counts.summary()
                     ))
                 }
                 ExportKind::CubeExr | ExportKind::CubeEnvi => {
                     let done = export_cube(&setup, &image, &path, c)?;
                     Ok(format!(
-                        "wrote {}{}",
+                        "wrote {}: {} pixels, {}",
                         path.display(),
-                        invalid_note(done.counts.invalid)
+                        done.counts.total(),
+                        done.counts.summary()
                     ))
                 }
                 ExportKind::SelectionCsv => {

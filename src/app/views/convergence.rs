@@ -321,8 +321,18 @@ fn region_ui(ui: &mut egui::Ui, session: &Session, out: &mut Vec<Command>) {
                 };
                 let (_, colour) = status_text(status);
                 ui.colored_label(colour, name);
+                // The same counts as the CLI's summary: how many a fallback produced.
+                let by = match status {
+                    Some(Status::Converged) if r.counts.exact_fallback > 0 => {
+                        format!(", {} by exact fallback", r.counts.exact_fallback)
+                    }
+                    Some(Status::Infeasible) if r.counts.nearest_reachable > 0 => {
+                        format!(", {} nearest reachable", r.counts.nearest_reachable)
+                    }
+                    _ => String::new(),
+                };
                 ui.label(format!(
-                    "{} ({:.1} %)",
+                    "{} ({:.1} %{by})",
                     count,
                     100.0 * count as f64 / n as f64
                 ));
