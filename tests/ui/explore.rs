@@ -357,6 +357,21 @@ fn compare_overlays_every_method_for_the_pick() {
         );
         assert!(row.rmse.is_some() && row.time_s > 0.0, "{}", row.method);
     }
+    // A closed-form method has an error, not a convergence (issue 36, item 12: otsu2018 read
+    // "converged" at ΔE00 1.09); the paper's cycle iterates and has one.
+    for (method, iterative) in [
+        ("otsu2018", false),
+        ("smits1999", false),
+        ("mallett2019", false),
+    ] {
+        let row = c.rows.iter().find(|r| r.method == method).expect(method);
+        assert_eq!(row.iterative, iterative, "{method}");
+    }
+    assert!(c
+        .rows
+        .iter()
+        .any(|r| r.method.starts_with("paper") && r.iterative));
+    assert!(shows(&h, "closed form"));
     // The exact methods match the colour.
     let de = |name: &str| c.rows.iter().find(|r| r.method == name).unwrap().de2000;
     assert!(de("paper-newton") < 1e-6 && de("smits1999") < 1e-6);

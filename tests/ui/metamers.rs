@@ -531,3 +531,20 @@ fn mismatch_says_a_reflectance_is_unbounded_only_when_it_is() {
         "under S ≥ 0 the extreme exceeds 1"
     );
 }
+
+/// Issue 36, item 12: the envelope's caption names each open side: with no constraint at all the
+/// band is open below zero as well as above (it said "unbounded above").
+#[test]
+fn the_envelope_caption_names_each_open_side() {
+    let mut h = harness();
+    let (x, y) = patch_centre(&h, "blue sky");
+    click_pixel(&mut h, x, y);
+    set_constraints(&mut h, vec![]);
+    let caption = metamer::app::views::spectrum::envelope_caption(&h.state().session, false)
+        .expect("a caption")
+        .0;
+    assert!(
+        caption.contains("unbounded above at 81 and below at 81 of 81 wavelengths"),
+        "{caption}"
+    );
+}

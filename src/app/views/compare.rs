@@ -156,7 +156,12 @@ fn table_ui(ui: &mut egui::Ui, c: &crate::core::methods::compare::Comparison) {
                 } else {
                     ui.monospace(text);
                 }
-                if row.converged {
+                if !row.iterative {
+                    ui.weak("closed form").on_hover_text(
+                        "A closed-form method: it does not iterate toward an accuracy, so it has \
+                         no convergence; its error is its ΔE00",
+                    );
+                } else if row.converged {
                     ui.label("converged");
                 } else {
                     ui.colored_label(Color32::from_rgb(255, 170, 60), "not converged")

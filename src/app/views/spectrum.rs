@@ -215,7 +215,7 @@ pub fn figure(session: &Session) -> Option<(Figure, bool)> {
 }
 
 /// The envelope's line under the plot: how long it took and what it says, or why there is none.
-fn envelope_caption(session: &Session, clipped: bool) -> Option<(String, Color32)> {
+pub fn envelope_caption(session: &Session, clipped: bool) -> Option<(String, Color32)> {
     let view = &session.saved.view;
     if !view.show_envelope || !matches!(session.selection, Selection::Pixel { .. }) {
         return None;
@@ -253,8 +253,14 @@ fn envelope_caption(session: &Session, clipped: bool) -> Option<(String, Color32
         2 * n
     );
     if e.status == EnvelopeStatus::Unbounded {
-        let free = e.upper.iter().filter(|v| v.is_none()).count();
-        text += &format!(" · unbounded above at {free} of {n} wavelengths");
+        // Each side said as it is: with no constraint the band is open below zero too.
+        let above = e.upper.iter().filter(|v| v.is_none()).count();
+        let below = e.lower.iter().filter(|v| v.is_none()).count();
+        text += &match (above, below) {
+            (a, 0) => format!(" · unbounded above at {a} of {n} wavelengths"),
+            (0, b) => format!(" · unbounded below at {b} of {n} wavelengths"),
+            (a, b) => format!(" · unbounded above at {a} and below at {b} of {n} wavelengths"),
+        };
     }
     if clipped {
         text += &format!(" · drawn up to {ENVELOPE_CLIP}× the spectrum's peak");

@@ -81,6 +81,10 @@ pub struct CompareRow {
     pub time_s: f64,
     /// Whether the method met its accuracy.
     pub converged: bool,
+    /// Whether the method iterates toward an accuracy (the paper's cycle, Burns' ILLSS, …): only
+    /// then is "converged" a verdict. A closed-form method (Smits, Mallett, Otsu) has an error,
+    /// its ΔE00, and no convergence.
+    pub iterative: bool,
     /// The smallest and largest value of the spectrum.
     pub range: (f64, f64),
 }
@@ -150,6 +154,7 @@ pub fn compare_with<'a>(
             rmse: truth.as_ref().map(|t| rmse(&r.values, t)),
             time_s: times[REPEATS / 2],
             converged: r.converged,
+            iterative: r.iterations > 0 || !r.converged,
             range: (lo, hi),
             values: r.values,
         });
