@@ -72,8 +72,8 @@ fn every_observer_s_reflectance_frame_is_colour_science_s() {
                 format!("{} {} {}", row.observer, row.illuminant, row.patch),
             );
         }
-        for k in 0..3 {
-            let d = (target[k] - row.xyz[k]).abs();
+        for (k, (got, want)) in target.iter().zip(&row.xyz).enumerate() {
+            let d = (got - want).abs();
             if d > worst.0 {
                 worst = (
                     d,

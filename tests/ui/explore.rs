@@ -117,6 +117,10 @@ fn a_region_is_solved_and_summarised() {
     h.get_by_label("region mean");
     h.get_by_label("region min–max");
     h.get_by_label_contains("distinct colours");
+    // Its swatches and ΔE are means, and say so (issue 36, item 12).
+    assert!(shows(&h, "mean target"));
+    assert!(shows(&h, "mean spectrum's colour"));
+    assert!(shows(&h, "ΔE₀₀ of the means"));
 }
 
 #[test]

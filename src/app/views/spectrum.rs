@@ -412,6 +412,17 @@ fn swatches_ui(ui: &mut egui::Ui, session: &Session) {
         }
     };
     let de = (space.channels() == 3).then(|| space.delta_e(&target, &achieved));
+    // A region's swatches are means, and say so (its ΔE is between the two means).
+    let region = matches!(session.selection, Selection::Region(_));
+    let (t_name, a_name, de_name) = if region {
+        (
+            "mean target  ",
+            "mean spectrum's colour",
+            "ΔE₀₀ of the means",
+        )
+    } else {
+        ("target  ", "achieved", "ΔE₀₀")
+    };
     ui.horizontal(|ui| {
         let show = |c: &[f64]| {
             if space.channels() == 3 {
@@ -420,19 +431,32 @@ fn swatches_ui(ui: &mut egui::Ui, session: &Session) {
                 Color32::GRAY
             }
         };
-        swatch(ui, show(&target), "The target colour, as sRGB");
+        swatch(
+            ui,
+            show(&target),
+            if region {
+                "The region's mean target colour, as sRGB"
+            } else {
+                "The target colour, as sRGB"
+            },
+        );
         ui.vertical(|ui| {
-            ui.label(format!("target   {}", numbers(&target)));
-            ui.label(format!("achieved {}", numbers(&achieved)));
+            ui.label(format!("{t_name} {}", numbers(&target)));
+            ui.label(format!("{a_name} {}", numbers(&achieved)));
         });
         swatch(
             ui,
             show(&achieved),
-            "The colour of the reconstructed spectrum, as sRGB",
+            if region {
+                "The colour of the region's mean spectrum, as sRGB"
+            } else {
+                "The colour of the reconstructed spectrum, as sRGB"
+            },
         );
         if let Some(de) = de {
-            ui.label(format!("ΔE₀₀ {de:.4}")).on_hover_text(
-                "CIEDE2000 between target and achieved (CIELAB relative to the mode's white)",
+            ui.label(format!("{de_name} {de:.4}")).on_hover_text(
+                "CIEDE2000 between target and achieved (CIELAB relative to the mode's white); \
+                 for a region, between its mean target and the colour of its mean spectrum",
             );
         }
     });
