@@ -71,3 +71,54 @@ fn a_cycle_that_repeats_its_sweep_stops_at_once_and_is_finished_by_the_least_cha
     );
     assert!(s.residual <= s.threshold);
 }
+
+/// Issue 36, item 11: one display rule for every swatch, the image's. A narrow 450 nm light is
+/// outside the sRGB gamut (negative red and green, blue above 1 when bright): the image scales it
+/// down whole and clips the negatives, which keeps it blue-violet; clipping each component on its
+/// own made the mismatch swatch magenta. The swatch is also marked as not exact.
+#[test]
+fn a_swatch_is_drawn_by_the_image_s_rule_and_marked_when_the_screen_cannot_show_it() {
+    use metamer::core::image::linear::{display_srgb8, display_srgb8_marked};
+    use metamer::core::metamers::mismatch::{mismatch, Viewing};
+    use metamer::core::spectra::{Mode, WavelengthGrid};
+    let grid = WavelengthGrid::default();
+    // A narrow light at 450 nm, bright enough to leave [0, 1].
+    let light: Vec<f64> = grid
+        .wavelengths_nm()
+        .iter()
+        .map(|nm| 40.0 * (-((nm - 450.0) / 6.0f64).powi(2)).exp())
+        .collect();
+    let mode = Mode::Emission;
+    let rows = mismatch(
+        std::slice::from_ref(&light),
+        &grid,
+        &[Viewing::reference("srgb", &mode)],
+    )
+    .unwrap();
+    let sw = &rows[0].swatches[0];
+    let space = metamer::core::spectra::ResponseSpace::new(
+        &metamer::core::spectra::builtin::response("srgb").unwrap(),
+        &grid,
+        mode,
+    )
+    .unwrap();
+    let linear = space.achieved(&light).0;
+    let linear = [linear[0], linear[1], linear[2]];
+    assert!(linear[2] > 1.0 && linear[0] < linear[2], "{linear:?}");
+    assert_eq!(
+        sw.srgb8,
+        display_srgb8(linear.map(|v| v as f32)),
+        "the image's rule"
+    );
+    assert!(sw.clipped, "marked: the screen cannot show it");
+    let [r, _, b] = sw.srgb8;
+    assert!(
+        b == 255 && r < 200,
+        "blue-violet, not magenta: {:?}",
+        sw.srgb8
+    );
+    // Inside the gamut nothing is marked, and the rule is the plain encoding.
+    let (code, marked) = display_srgb8_marked([0.2, 0.4, 0.6]);
+    assert!(!marked);
+    assert_eq!(code, display_srgb8([0.2, 0.4, 0.6]));
+}

@@ -162,8 +162,8 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             ui.horizontal(|ui| {
                 // Each in its own space, so A and B show as they are whatever their settings.
                 for (label, p) in [("A", &*a), ("B", b)] {
-                    let c = crate::app::views::spectrum::display_colour(p.achieved_linear_srgb.0);
-                    crate::app::views::spectrum::swatch_sized(
+                    let c = crate::app::views::spectrum::display_swatch(p.achieved_linear_srgb.0);
+                    crate::app::views::spectrum::swatch_marked(
                         ui,
                         c,
                         egui::vec2(56.0, 32.0),

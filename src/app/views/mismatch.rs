@@ -171,9 +171,9 @@ fn controls(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     }
 }
 
-fn swatch(ui: &mut egui::Ui, rgb8: [u8; 3], tip: String) {
+fn swatch(ui: &mut egui::Ui, rgb8: [u8; 3], outside: bool, tip: String) {
     let colour = crate::app::views::figure_plot::colour(rgb8);
-    crate::app::views::spectrum::swatch_sized(ui, colour, egui::vec2(44.0, 24.0), &tip);
+    crate::app::views::spectrum::swatch_marked(ui, (colour, outside), egui::vec2(44.0, 24.0), &tip);
 }
 
 /// A column heading: `reference`, `under ILLUMINANT` or the other observer's name.
@@ -219,6 +219,7 @@ fn table(ui: &mut egui::Ui, session: &Session) {
                         swatch(
                             ui,
                             sw.srgb8,
+                            sw.clipped,
                             format!(
                                 "{n}\n{}\nXYZ {:.4}, {:.4}, {:.4}\nL*a*b* {:.2}, {:.2}, {:.2}{}",
                                 row.viewing.label,

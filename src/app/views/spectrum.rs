@@ -367,14 +367,34 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
 
 /// An sRGB display colour of a linear-sRGB value, clipped.
 pub fn display_colour(rgb: [f64; 3]) -> Color32 {
-    let e = rgb.map(|v| {
-        (crate::core::spectra::srgb::srgb_encode(v.clamp(0.0, 1.0)) * 255.0).round() as u8
-    });
-    Color32::from_rgb(e[0], e[1], e[2])
+    display_swatch(rgb).0
 }
+
+/// The one display rule of every swatch, the image's
+/// ([`crate::core::image::linear::display_srgb8_marked`]), and whether the screen cannot show
+/// the colour as it is.
+pub fn display_swatch(rgb: [f64; 3]) -> (Color32, bool) {
+    let (e, outside) = crate::core::image::linear::display_srgb8_marked(rgb);
+    (Color32::from_rgb(e[0], e[1], e[2]), outside)
+}
+
+/// What a marked swatch's hover says.
+pub const OUT_OF_GAMUT: &str = "⚠ outside what the screen shows (sRGB): drawn as the image draws it, \
+                                scaled down whole if too bright, negatives clipped; the numbers are exact";
 
 /// A colour swatch of `size` points with a grey outline and its explanation on hover.
 pub fn swatch_sized(ui: &mut egui::Ui, colour: Color32, size: egui::Vec2, tip: &str) {
+    swatch_marked(ui, (colour, false), size, tip);
+}
+
+/// [`swatch_sized`] for a colour from [`display_swatch`]: one the screen cannot show carries a
+/// visible mark (a white-on-black corner triangle with "!") and says so on hover.
+pub fn swatch_marked(
+    ui: &mut egui::Ui,
+    (colour, outside): (Color32, bool),
+    size: egui::Vec2,
+    tip: &str,
+) {
     let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::hover());
     ui.painter().rect_filled(rect, 3.0, colour);
     ui.painter().rect_stroke(
@@ -383,7 +403,25 @@ pub fn swatch_sized(ui: &mut egui::Ui, colour: Color32, size: egui::Vec2, tip: &
         egui::Stroke::new(1.0, Color32::GRAY),
         egui::StrokeKind::Inside,
     );
-    resp.on_hover_text(tip);
+    if outside {
+        let c = rect.right_top();
+        let s = rect.height().min(rect.width()) * 0.55;
+        ui.painter().add(egui::Shape::convex_polygon(
+            vec![c, c + egui::vec2(0.0, s), c + egui::vec2(-s, 0.0)],
+            Color32::BLACK,
+            egui::Stroke::new(1.0, Color32::WHITE),
+        ));
+        ui.painter().text(
+            c + egui::vec2(-s * 0.32, s * 0.3),
+            egui::Align2::CENTER_CENTER,
+            "!",
+            egui::FontId::proportional(s * 0.6),
+            Color32::WHITE,
+        );
+        resp.on_hover_text(format!("{tip}\n{OUT_OF_GAMUT}"));
+    } else {
+        resp.on_hover_text(tip);
+    }
 }
 
 fn numbers(v: &[f64]) -> String {
@@ -393,8 +431,8 @@ fn numbers(v: &[f64]) -> String {
         .join(", ")
 }
 
-fn swatch(ui: &mut egui::Ui, colour: Color32, tip: &str) {
-    swatch_sized(ui, colour, egui::vec2(36.0, 24.0), tip);
+fn swatch(ui: &mut egui::Ui, colour: (Color32, bool), tip: &str) {
+    swatch_marked(ui, colour, egui::vec2(36.0, 24.0), tip);
 }
 
 fn swatches_ui(ui: &mut egui::Ui, session: &Session) {
@@ -426,9 +464,9 @@ fn swatches_ui(ui: &mut egui::Ui, session: &Session) {
     ui.horizontal(|ui| {
         let show = |c: &[f64]| {
             if space.channels() == 3 {
-                display_colour(space.linear_srgb_of(c).0)
+                display_swatch(space.linear_srgb_of(c).0)
             } else {
-                Color32::GRAY
+                (Color32::GRAY, false)
             }
         };
         swatch(
@@ -466,9 +504,9 @@ fn swatches_ui(ui: &mut egui::Ui, session: &Session) {
     ) {
         ui.horizontal(|ui| {
             let colour = if space.channels() == 3 {
-                display_colour(space.linear_srgb_of(&n.colour).0)
+                display_swatch(space.linear_srgb_of(&n.colour).0)
             } else {
-                Color32::GRAY
+                (Color32::GRAY, false)
             };
             swatch(ui, colour, "The reachable colour nearest the target");
             ui.label(format!(

@@ -345,6 +345,19 @@ pub fn display_srgb8(p: [f32; 3]) -> [u8; 3] {
     p.map(|v| encode8((v / peak).max(0.0)))
 }
 
+/// The one display rule for a colour's swatch, as for the image ([`display_srgb8`]: brighter than
+/// the display scaled down whole, keeping its hue, then negatives clipped), and whether the
+/// screen cannot show it as it is (a component below 0 or above 1 by more than 1e-9): the 450 nm
+/// light is blue-violet on the image, and its swatch must be too, with a mark that it is not
+/// exact (clipping each component on its own made it magenta).
+pub fn display_srgb8_marked(rgb: [f64; 3]) -> ([u8; 3], bool) {
+    const TOLERANCE: f64 = 1e-9;
+    let outside = rgb
+        .iter()
+        .any(|&c| !(-TOLERANCE..=1.0 + TOLERANCE).contains(&c));
+    (display_srgb8(rgb.map(|v| v as f32)), outside)
+}
+
 /// Linear [0, 1] → 8-bit sRGB through a 4096-entry table of the encoding function (the display
 /// of a large image would otherwise spend most of its time in `powf`). Linear interpolation between
 /// entries is within 0.5 of a code value of the exact encoding.

@@ -32,7 +32,7 @@ use crate::core::error::{Error, Result};
 use crate::core::spectra::colorimetry::{delta_e_2000, Lab, Xyz};
 use crate::core::spectra::grid::WavelengthGrid;
 use crate::core::spectra::space::{load_response, Mode, ResponseSpace};
-use crate::core::spectra::srgb::{srgb_encode, LinearSrgb};
+use crate::core::spectra::srgb::LinearSrgb;
 use serde::{Deserialize, Serialize};
 
 /// How far outside [0, 1] a linear-sRGB component may lie before the swatch counts as clipped:
@@ -99,7 +99,8 @@ pub struct Swatch {
     pub xyz: Xyz,
     /// CIELAB against the viewing's white.
     pub lab: Lab,
-    /// The display colour: sRGB-encoded, 8 bits, after clipping to the gamut.
+    /// The display colour: sRGB-encoded, 8 bits, by the image's rule (scaled down whole when
+    /// brighter than the display, negatives clipped).
     pub srgb8: [u8; 3],
     /// Some linear-sRGB component lay outside [0, 1] (beyond [`GAMUT_TOLERANCE`]) before clipping.
     pub clipped: bool,
@@ -197,14 +198,11 @@ fn validate(spectra: &[Vec<f64>], grid: &WavelengthGrid) -> Result<()> {
     Ok(())
 }
 
-/// Linear sRGB → (8-bit encoded sRGB after clipping to [0, 1], whether anything was clipped).
+/// Linear sRGB → (8-bit encoded sRGB by the image's display rule, whether the screen cannot show
+/// it as it is: [`crate::core::image::linear::display_srgb8_marked`], whose tolerance is
+/// [`GAMUT_TOLERANCE`]).
 fn display(linear: LinearSrgb) -> ([u8; 3], bool) {
-    let clipped = linear
-        .0
-        .iter()
-        .any(|&c| !(-GAMUT_TOLERANCE..=1.0 + GAMUT_TOLERANCE).contains(&c));
-    let code = |c: f64| (srgb_encode(c.clamp(0.0, 1.0)) * 255.0).round() as u8;
-    (linear.0.map(code), clipped)
+    crate::core::image::linear::display_srgb8_marked(linear.0)
 }
 
 #[cfg(test)]
@@ -404,7 +402,12 @@ mod tests {
             display(LinearSrgb([0.5, 1.0 + 2.0 * t, 0.5])),
             ([188, 255, 188], true)
         );
-        assert_eq!(display(LinearSrgb([3.0, -1.0, 0.5])), ([255, 0, 188], true));
+        // Too bright and outside: scaled down whole (by 3, keeping the hue), then the negative
+        // clipped, as the image draws it: blue 0.5/3 encodes to 113.
+        let (code, marked) = display(LinearSrgb([3.0, -1.0, 0.5]));
+        assert!(marked);
+        assert_eq!((code[0], code[1]), (255, 0));
+        assert!((112..=114).contains(&code[2]), "{code:?}");
     }
 
     #[test]
