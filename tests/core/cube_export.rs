@@ -270,6 +270,33 @@ fn a_cube_carries_its_source_and_settings() {
         json["settings"],
         serde_json::to_value(&setup.settings).unwrap()
     );
+    // And what its residuals are against: the target rule, with the matrix and white it used
+    // (issue 36, item 5), enough to recompute a pixel's target from its linear sRGB.
+    assert!(
+        json["target"]
+            .as_str()
+            .unwrap()
+            .contains("relative residual"),
+        "{json}"
+    );
+    let m: Vec<Vec<f64>> = serde_json::from_value(json["from_xyz"].clone()).unwrap();
+    let white: Vec<f64> = serde_json::from_value(json["white_xyz"].clone()).unwrap();
+    let px = image.pixel(1, 1).unwrap();
+    let xyz = metamer::core::spectra::srgb::srgb_to_xyz_matrix() * nalgebra::Vector3::from(px.0);
+    let d65 =
+        metamer::core::spectra::srgb::xy_to_xyz_unit(metamer::core::spectra::srgb::SRGB_WHITE_XY);
+    let adapted: Vec<f64> = (0..3).map(|k| xyz[k] * white[k] / d65[k]).collect();
+    let from_file: Vec<f64> = m
+        .iter()
+        .map(|row| row.iter().zip(&adapted).map(|(a, b)| a * b).sum())
+        .collect();
+    let target = setup.space.target_from_linear_srgb(px).0;
+    for (a, b) in from_file.iter().zip(&target) {
+        assert!(
+            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+            "{from_file:?} against {target:?}"
+        );
+    }
     let header = std::fs::read_to_string(dir.join("c.hdr")).unwrap();
     let flat = comments.replace('{', "(").replace('}', ")");
     assert!(

@@ -42,10 +42,33 @@ pub struct CubeExport {
 
 /// The description stored in a cube: the source and the settings, as JSON.
 fn description(setup: &Setup, image: &LinearImage) -> String {
+    let space = &setup.space;
+    let m = &space.mapping.from_xyz;
+    let rows: Vec<Vec<f64>> = (0..m.nrows())
+        .map(|r| (0..m.ncols()).map(|c| m[(r, c)]).collect())
+        .collect();
+    // What the status channel's residuals are relative to (issue 36: a cube differed from
+    // colour-science's linear sRGB of the same pixel by up to 2e-4 while stating 1e-6): the
+    // target each pixel was mapped to, by the rule and the numbers stated here. (ASCII: an EXR
+    // text attribute is read back byte by byte.)
+    let adapt = match space.mode {
+        crate::core::spectra::Mode::Reflectance { .. } => {
+            ", adapted to the illuminant's white by XYZ scaling (X * X_white / X_D65 per component)"
+        }
+        crate::core::spectra::Mode::Emission => "",
+    };
     serde_json::json!({
         "software": format!("metamer {}", env!("CARGO_PKG_VERSION")),
         "source": image.name,
         "settings": setup.settings,
+        "target": format!(
+            "each pixel's linear sRGB, to XYZ by the sRGB matrix{adapt}, then to the response \
+             space by target = from_xyz * XYZ; the status channel's relative residual is \
+             |target - achieved| / |target| against that target"
+        ),
+        "from_xyz": rows,
+        "white_xyz": space.white.0,
+        "fit_residual": space.mapping.fit_residual,
     })
     .to_string()
 }
