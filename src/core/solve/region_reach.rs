@@ -14,8 +14,8 @@
 //! solver's accuracy), less its stated tolerance, so the proof holds to the solver's rounding.
 
 use crate::core::solve::constraint::LinearRegion;
-use crate::core::solve::system::System;
-use crate::core::spectra::space::Target;
+use crate::core::solve::system::{Reachability, System};
+use crate::core::spectra::space::{Achieved, Target};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
@@ -119,4 +119,25 @@ pub fn region_reach(
         spectrum,
         nearest,
     })
+}
+
+impl System {
+    /// For a chain that is a set but not bounds alone (a box with a slope limit, a band): the
+    /// least 1-norm distance to a reachable colour by linear programme, with its proven lower
+    /// bound on the Euclidean distance ([`crate::core::solve::region_reach`]). `None` for
+    /// bounds-only chains ([`System::reachability`] decides those), operators (smoothing) and a
+    /// programme that does not finish.
+    pub fn region_reachability(&self, target: &Target) -> Option<Reachability> {
+        if self.constraint.bounds().is_some() {
+            return None;
+        }
+        let region = self.constraint.linear_region(self.grid()).ok()?;
+        let r = region_reach(self, target, &region)?;
+        Some(Reachability {
+            distance: target.distance(&Achieved(r.nearest.clone())),
+            distance_lower_bound: r.distance_lower_bound,
+            nearest: r.nearest,
+            spectrum: r.spectrum,
+        })
+    }
 }

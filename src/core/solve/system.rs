@@ -156,25 +156,6 @@ impl System {
         })
     }
 
-    /// For a chain that is a set but not bounds alone (a box with a slope limit, a band): the
-    /// least 1-norm distance to a reachable colour by linear programme, with its proven lower
-    /// bound on the Euclidean distance ([`crate::core::solve::region_reach`]). `None` for
-    /// bounds-only chains ([`System::reachability`] decides those), operators (smoothing) and a
-    /// programme that does not finish.
-    pub fn region_reachability(&self, target: &Target) -> Option<Reachability> {
-        if self.constraint.bounds().is_some() {
-            return None;
-        }
-        let region = self.constraint.linear_region(self.grid()).ok()?;
-        let r = crate::core::solve::region_reach::region_reach(self, target, &region)?;
-        Some(Reachability {
-            distance: target.distance(&Achieved(r.nearest.clone())),
-            distance_lower_bound: r.distance_lower_bound,
-            nearest: r.nearest,
-            spectrum: r.spectrum,
-        })
-    }
-
     /// For a chain of bounds only: the spectrum nearest `from` that gives `target` to within
     /// `threshold` inside the bounds, the least change
     ///
