@@ -598,3 +598,36 @@ fn a_fallback_is_named_where_its_spectrum_is_shown_and_can_be_switched_off() {
     assert!(!shows(&h, "finished it"));
     assert!(shows(&h, "S after step"));
 }
+
+/// Issue 36, item 1 in the explorer: the scale's rule can be chosen (a camera's green channel),
+/// and reaches the core's settings.
+#[test]
+fn the_reflectance_scale_can_be_chosen_per_response_set() {
+    use metamer::app::state::command::Command;
+    let mut h = harness();
+    h.state_mut().session.saved.choices.response = "sigma-sd-merrill".into();
+    h.state_mut().command(Command::SettingsChanged);
+    h.run();
+    let setup = h.state().session.setup.as_ref().unwrap();
+    assert_eq!(
+        setup.settings.luminance, "cie1931",
+        "a camera keeps the 1931 ȳ by default"
+    );
+    h.get_by_value("auto").click();
+    h.run();
+    h.get_by_label("channel:green").click();
+    h.run();
+    let s = &h.state().session;
+    assert_eq!(s.saved.choices.luminance, "channel:green");
+    assert_eq!(
+        s.setup.as_ref().unwrap().settings.luminance,
+        "channel:green"
+    );
+    // The camera's white reads 1 on green.
+    let setup = s.setup.as_ref().unwrap();
+    let white = setup
+        .space
+        .achieved(&vec![1.0; setup.settings.grid.len()])
+        .0;
+    assert!((white[1] - 1.0).abs() < 1e-12, "{white:?}");
+}

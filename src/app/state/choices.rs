@@ -139,6 +139,15 @@ pub struct Choices {
     /// cycle's own, as the CLI's `--no-fallback`.
     #[serde(default = "yes")]
     pub fallback: bool,
+    /// Which ȳ sets reflectance mode's scale (`auto`, `cie1931`, `channel:NAME`:
+    /// [`crate::core::spectra::luminance`]).
+    #[serde(default = "auto")]
+    pub luminance: String,
+}
+
+/// The default of [`Choices::luminance`] in sessions saved before it existed.
+fn auto() -> String {
+    "auto".into()
 }
 
 fn default_solver() -> String {
@@ -168,6 +177,7 @@ impl Default for Choices {
             solver: default_solver(),
             dual_basis: false,
             fallback: true,
+            luminance: auto(),
         }
     }
 }
@@ -222,6 +232,7 @@ impl Choices {
             solver: self.solver.clone(),
             dual_basis: self.dual_basis,
             fallback: self.fallback,
+            luminance: self.luminance.clone(),
             ..Settings::default()
         }
     }

@@ -71,6 +71,7 @@ fn header_ui(ui: &mut egui::Ui, c: &mut Choices) {
 
 /// What is matched: the response curves, the mode (and illuminant), and the basis.
 fn problem_ui(ui: &mut egui::Ui, c: &mut Choices) {
+    let response_before = c.response.clone();
     egui::Grid::new("settings_grid").num_columns(2).show(ui, |ui| {
         ui.label("Response").on_hover_text("The curves that turn a spectrum into the colour to match (one per channel)");
         egui::ComboBox::from_id_salt("response")
@@ -98,6 +99,30 @@ fn problem_ui(ui: &mut egui::Ui, c: &mut Choices) {
                 .show_ui(ui, |ui| {
                     for (name, what) in ILLUMINANTS {
                         ui.selectable_value(&mut c.illuminant, name.to_string(), *name).on_hover_text(*what);
+                    }
+                });
+            ui.end_row();
+            ui.label("Scale by").on_hover_text(
+                "Which ȳ sets reflectance mode's scale k = 1/∫I·ȳ dλ, so that white has Y = 1: auto takes an \
+                 observer's own ȳ (curves labelled x_bar, y_bar, z_bar, as CIE 15 and colour-science do) \
+                 and the CIE 1931 ȳ for any other set (a camera, cone fundamentals); a channel of the set \
+                 makes white read 1 on it",
+            );
+            // A built-in set's channels are offered by name (a CSV set's are read when solving).
+            let channels: Vec<String> = crate::core::spectra::builtin::response(&c.response)
+                .map(|s| s.labels)
+                .unwrap_or_default();
+            egui::ComboBox::from_id_salt("luminance")
+                .selected_text(c.luminance.clone())
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut c.luminance, "auto".to_string(), "auto")
+                        .on_hover_text("the observer's own ȳ, or CIE 1931's for a set that is not an observer");
+                    ui.selectable_value(&mut c.luminance, "cie1931".to_string(), "cie1931")
+                        .on_hover_text("the CIE 1931 2° ȳ, whatever the set");
+                    for label in channels {
+                        let spec = format!("channel:{label}");
+                        ui.selectable_value(&mut c.luminance, spec.clone(), spec)
+                            .on_hover_text("white reads 1 on this channel of the set");
                     }
                 });
             ui.end_row();
@@ -162,6 +187,10 @@ fn problem_ui(ui: &mut egui::Ui, c: &mut Choices) {
         );
         ui.end_row();
     });
+    // A channel names a channel of the set it was chosen for: another set starts from auto.
+    if c.response != response_before && c.luminance.starts_with("channel:") {
+        c.luminance = "auto".into();
+    }
 }
 
 /// The parameters of a basis that has them: Gaussian bumps, the kernel's length, a CSV path.
