@@ -548,3 +548,20 @@ fn the_envelope_caption_names_each_open_side() {
         "{caption}"
     );
 }
+
+/// Issue 36, item 7 in the explorer: a pick the envelope proves unreachable (box + slope 0.05,
+/// the narrow 530 nm light read as a surface) is `infeasible` in the headline too (it read
+/// `stalled` beside the envelope's "infeasible").
+#[test]
+fn a_colour_the_envelope_proves_unreachable_is_infeasible_in_the_headline() {
+    let mut h = harness();
+    set_constraints(&mut h, box_and_slope());
+    let (x, y) = patch_centre(&h, "narrow 530 nm");
+    click_pixel(&mut h, x, y);
+    settle(&mut h);
+    let e = h.state().session.envelope.shown.clone().expect("an envelope");
+    assert_eq!(e.status, metamer::core::metamers::envelope::EnvelopeStatus::Infeasible);
+    let live = &h.state().session.live.as_ref().expect("a live run").state;
+    assert_eq!(live.status, Some(metamer::core::solve::Status::Infeasible));
+    h.get_by_label("infeasible");
+}
