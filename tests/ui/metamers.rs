@@ -559,8 +559,17 @@ fn a_colour_the_envelope_proves_unreachable_is_infeasible_in_the_headline() {
     let (x, y) = patch_centre(&h, "narrow 530 nm");
     click_pixel(&mut h, x, y);
     settle(&mut h);
-    let e = h.state().session.envelope.shown.clone().expect("an envelope");
-    assert_eq!(e.status, metamer::core::metamers::envelope::EnvelopeStatus::Infeasible);
+    let e = h
+        .state()
+        .session
+        .envelope
+        .shown
+        .clone()
+        .expect("an envelope");
+    assert_eq!(
+        e.status,
+        metamer::core::metamers::envelope::EnvelopeStatus::Infeasible
+    );
     let live = &h.state().session.live.as_ref().expect("a live run").state;
     assert_eq!(live.status, Some(metamer::core::solve::Status::Infeasible));
     h.get_by_label("infeasible");
