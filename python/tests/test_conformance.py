@@ -202,7 +202,9 @@ def keywords(response, mode, space, basis, chain, solver, fallback):
     return kw
 
 
-def check(case, cli=None):
+def check(case):
+    """Solves `case` on its surfaces and checks every answer (module doc); returns the result
+    and the colours asked."""
     response, mode, space, basis, chain, solver, fallback = case
     kind = "emission" if mode == "emission" else "reflectance"
     spectra = np.array([sd.values for sd in surfaces(kind)])
@@ -241,20 +243,26 @@ def check(case, cli=None):
                 assert r.distance_lower_bound[i] > EPS * norm * (1 - 1e-12), f"{what} colour {i}"
         if kind == "reflectance" and any(c.startswith("box") for c in chain):
             assert np.all((r.values[i] >= -1e-12) & (r.values[i] <= 1 + 1e-12)), f"{what} colour {i}"
-    if cli is not None and not response.startswith("data:") and space == "target":
-        flags = ["--response", response, "--basis", basis, "--mode", mode, "--solver", solver,
-                 "--max-steps", "30000", "--rgb-space", space]
-        for c in chain:
-            flags += ["--constraint", c]
-        if not fallback:
-            flags.append("--no-fallback")
-        return r, flags, asked
-    return r, None, asked
+    return r, asked
+
+
+def cli_flags(case):
+    """The CLI's flags for `case`, or None where the CLI cannot name it (curves given as data)
+    or the colours are pixels (compared elsewhere, in test_cli_agreement)."""
+    response, mode, space, basis, chain, solver, fallback = case
+    if response.startswith("data:") or space != "target":
+        return None
+    flags = ["--response", response, "--basis", basis, "--mode", mode, "--solver", solver,
+             "--max-steps", "30000", "--rgb-space", space]
+    for c in chain:
+        flags += ["--constraint", c]
+    return flags if fallback else [*flags, "--no-fallback"]
 
 
 @pytest.mark.parametrize("case", sample(), ids=lambda c: "|".join(map(str, c)))
 def test_every_answer_holds_in_the_user_s_frame(case, cli, tmp_path):
-    r, flags, asked = check(case, cli)
+    r, asked = check(case)
+    flags = cli_flags(case)
     if flags is None:
         return
     # One colour, one status: the command line agrees on the same colours.

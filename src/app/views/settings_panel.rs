@@ -19,7 +19,13 @@ use egui_plot::{Legend, Plot};
 pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
     egui::ScrollArea::vertical().show(ui, |ui| {
         let before = session.saved.choices.clone();
-        choices_ui(ui, &mut session.saved.choices);
+        // The response set's channel labels, from the prepared setup (no curves read per frame).
+        let channels: Vec<String> = session
+            .setup
+            .as_ref()
+            .map(|s| s.space.raw.labels.clone())
+            .unwrap_or_default();
+        choices_ui(ui, &mut session.saved.choices, &channels);
         if session.saved.choices != before {
             out.push(Command::SettingsChanged);
         }
@@ -33,9 +39,9 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
 
 /// Every choice, top to bottom: the preset, the problem (curves, mode, basis), the basis's own
 /// parameters, the constraint chain, the solver and its tolerances, and the defaults button.
-fn choices_ui(ui: &mut egui::Ui, c: &mut Choices) {
+fn choices_ui(ui: &mut egui::Ui, c: &mut Choices, channels: &[String]) {
     header_ui(ui, c);
-    problem_ui(ui, c);
+    problem_ui(ui, c, channels);
     basis_parameters_ui(ui, c);
     ui.separator();
     constraints_ui(ui, c);
@@ -70,7 +76,7 @@ fn header_ui(ui: &mut egui::Ui, c: &mut Choices) {
 }
 
 /// What is matched: the response curves, the mode (and illuminant), and the basis.
-fn problem_ui(ui: &mut egui::Ui, c: &mut Choices) {
+fn problem_ui(ui: &mut egui::Ui, c: &mut Choices, channels: &[String]) {
     let response_before = c.response.clone();
     egui::Grid::new("settings_grid").num_columns(2).show(ui, |ui| {
         ui.label("Response").on_hover_text("The curves that turn a spectrum into the colour to match (one per channel)");
@@ -108,10 +114,6 @@ fn problem_ui(ui: &mut egui::Ui, c: &mut Choices) {
                  and the CIE 1931 ȳ for any other set (a camera, cone fundamentals); a channel of the set \
                  makes white read 1 on it",
             );
-            // A built-in set's channels are offered by name (a CSV set's are read when solving).
-            let channels: Vec<String> = crate::core::spectra::builtin::response(&c.response)
-                .map(|s| s.labels)
-                .unwrap_or_default();
             egui::ComboBox::from_id_salt("luminance")
                 .selected_text(c.luminance.clone())
                 .show_ui(ui, |ui| {

@@ -161,44 +161,14 @@ impl Programme {
     /// ±(Sᵢ₊₁ − Sᵢ) ≤ D wherever finite (non-negative cone).
     fn new(system: &System, target: &Target, region: &LinearRegion) -> Self {
         let l = system.samples();
-        let unit = |i: usize, v: f64| {
-            let mut row = vec![0.0; l];
-            row[i] = v;
-            row
-        };
+        let region_rows = region.rows(l);
         let mut rows = system.response_matrix();
         let mut b = target.0.clone();
-        for i in 0..l {
-            if region.lower[i] == region.upper[i] {
-                rows.push(unit(i, 1.0));
-                b.push(region.lower[i]);
-            }
-        }
+        rows.extend(region_rows.equalities);
+        b.extend(region_rows.equal_to);
         let equalities = rows.len();
-        for i in 0..l {
-            if region.lower[i] == region.upper[i] {
-                continue;
-            }
-            if region.upper[i].is_finite() {
-                rows.push(unit(i, 1.0));
-                b.push(region.upper[i]);
-            }
-            if region.lower[i].is_finite() {
-                rows.push(unit(i, -1.0));
-                b.push(-region.lower[i]);
-            }
-        }
-        if region.max_step.is_finite() {
-            for i in 0..l.saturating_sub(1) {
-                for sign in [1.0, -1.0] {
-                    let mut row = vec![0.0; l];
-                    row[i + 1] = sign;
-                    row[i] = -sign;
-                    rows.push(row);
-                    b.push(region.max_step);
-                }
-            }
-        }
+        rows.extend(region_rows.inequalities);
+        b.extend(region_rows.at_most);
         let inequalities = rows.len() - equalities;
         let mut cones = vec![ZeroConeT(equalities)];
         if inequalities > 0 {

@@ -45,15 +45,9 @@ pub fn region_reach(
     let a = system.response_matrix();
     let (n, l) = (a.len(), system.samples());
     let vars = l + 2 * n;
-    let row = |entries: &[(usize, f64)]| {
-        let mut r = vec![0.0; vars];
-        for &(i, v) in entries {
-            r[i] = v;
-        }
-        r
-    };
+    let region_rows = region.rows(vars);
     let (mut rows, mut b) = (Vec::new(), Vec::new());
-    // A·S + u − v = t.
+    // A·S + u − v = t, and the samples the region fixes.
     for (j, aj) in a.iter().enumerate() {
         let mut r = aj.clone();
         r.resize(vars, 0.0);
@@ -62,27 +56,16 @@ pub fn region_reach(
         rows.push(r);
         b.push(target.0[j]);
     }
+    rows.extend(region_rows.equalities);
+    b.extend(region_rows.equal_to);
     let equalities = rows.len();
-    for i in 0..l {
-        if region.upper[i].is_finite() {
-            rows.push(row(&[(i, 1.0)]));
-            b.push(region.upper[i]);
-        }
-        if region.lower[i].is_finite() {
-            rows.push(row(&[(i, -1.0)]));
-            b.push(-region.lower[i]);
-        }
-    }
-    if region.max_step.is_finite() {
-        for i in 0..l.saturating_sub(1) {
-            for sign in [1.0, -1.0] {
-                rows.push(row(&[(i + 1, sign), (i, -sign)]));
-                b.push(region.max_step);
-            }
-        }
-    }
+    // The region's inequalities, then u, v ≥ 0.
+    rows.extend(region_rows.inequalities);
+    b.extend(region_rows.at_most);
     for k in l..vars {
-        rows.push(row(&[(k, -1.0)]));
+        let mut r = vec![0.0; vars];
+        r[k] = -1.0;
+        rows.push(r);
         b.push(0.0);
     }
     let cones = [

@@ -90,14 +90,16 @@ impl Luminance {
             }
         }
     }
+}
 
-    /// The resolved rule as a spelling, with the label a channel has in `set`: what the
-    /// settings record (`channel:y_bar` for an observer under `auto`).
-    pub fn resolved_spec(&self, set: &Curves) -> Result<String> {
-        Ok(match self.resolve(set)? {
+impl Resolved {
+    /// The rule as a spelling, with the label a channel has in `set` (the set it was resolved
+    /// for): what the settings record (`channel:y_bar` for an observer under `auto`).
+    pub fn spec(self, set: &Curves) -> String {
+        match self {
             Resolved::Cie1931 => "cie1931".into(),
             Resolved::Channel(c) => format!("channel:{}", set.labels[c]),
-        })
+        }
     }
 }
 
@@ -168,7 +170,7 @@ mod tests {
         let camera = set(&["R", "G", "B"]);
         let g = Luminance::parse("channel:g").unwrap();
         assert_eq!(g.resolve(&camera).unwrap(), Resolved::Channel(1));
-        assert_eq!(g.resolved_spec(&camera).unwrap(), "channel:G");
+        assert_eq!(g.resolve(&camera).unwrap().spec(&camera), "channel:G");
         let two = Luminance::parse("channel:2").unwrap();
         assert_eq!(two.resolve(&camera).unwrap(), Resolved::Channel(2));
         let err = Luminance::parse("channel:3")

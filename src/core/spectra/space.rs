@@ -238,7 +238,8 @@ impl ResponseSpace {
         }
         // The reporting frame: an observer's own XYZ, else CIE 1931's (luminance.rs).
         let cie1931 = builtin::cie1931_xyz().on_grid(grid);
-        let xyz_raw = if is_observer(&raw.labels) {
+        let observer = is_observer(&raw.labels);
+        let xyz_raw = if observer {
             Curves {
                 labels: cie1931.labels.clone(),
                 ..raw.clone()
@@ -254,8 +255,8 @@ impl ResponseSpace {
         // Sets that are not observers (sRGB, cameras) are balanced to the sRGB standard's D65
         // white when k is the 1931 ȳ, so that pixel white is exactly ρ ≡ 1 on them. An observer's
         // XYZ are colour-science's and CIE 15's: its own discrete white, untouched.
-        let standard_frame = !is_observer(&raw.labels) && matches!(rule, Resolved::Cie1931);
-        let luminance_spec = luminance.resolved_spec(&raw)?;
+        let standard_frame = !observer && matches!(rule, Resolved::Cie1931);
+        let luminance_spec = rule.spec(&raw);
         let (effective, xyz, white) = match &mode {
             Mode::Emission => {
                 let white = if standard_frame {

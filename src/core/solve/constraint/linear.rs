@@ -1,5 +1,6 @@
 //! The feasible set of a chain of constraints as linear inequalities, for the exact programmes
-//! (the metamer envelope, [`crate::core::metamers::envelope`]).
+//! (the metamer envelope, [`crate::core::metamers::envelope`], and the reachability programme,
+//! [`crate::core::solve::region_reach`]).
 //!
 //! Every set constraint of Metamer is linear in S: per-sample bounds lᵢ ≤ Sᵢ ≤ uᵢ (S ≥ 0, a box,
 //! a band, which fixes Sᵢ = 0 outside it) and a limit |Sᵢ₊₁ − Sᵢ| ≤ D on neighbouring samples
@@ -45,8 +46,61 @@ impl LinearRegion {
         self.max_step = self.max_step.min(d);
     }
 
+    /// The region as rows over `width` unknowns (the first L are S; a programme may have more,
+    /// left at 0 here): the samples fixed by lᵢ = uᵢ as equalities Sᵢ = lᵢ, then Sᵢ ≤ uᵢ,
+    /// −Sᵢ ≤ −lᵢ and ±(Sᵢ₊₁ − Sᵢ) ≤ D wherever finite, as inequalities G·x ≤ h. The envelope's
+    /// programmes and the reachability programme both build on these.
+    pub fn rows(&self, width: usize) -> LinearRows {
+        let l = self.lower.len();
+        let row = |entries: &[(usize, f64)]| {
+            let mut r = vec![0.0; width];
+            for &(i, v) in entries {
+                r[i] = v;
+            }
+            r
+        };
+        let mut out = LinearRows::default();
+        for i in 0..l {
+            if self.lower[i] == self.upper[i] {
+                out.equalities.push(row(&[(i, 1.0)]));
+                out.equal_to.push(self.lower[i]);
+                continue;
+            }
+            if self.upper[i].is_finite() {
+                out.inequalities.push(row(&[(i, 1.0)]));
+                out.at_most.push(self.upper[i]);
+            }
+            if self.lower[i].is_finite() {
+                out.inequalities.push(row(&[(i, -1.0)]));
+                out.at_most.push(-self.lower[i]);
+            }
+        }
+        if self.max_step.is_finite() {
+            for i in 0..l.saturating_sub(1) {
+                for sign in [1.0, -1.0] {
+                    out.inequalities.push(row(&[(i + 1, sign), (i, -sign)]));
+                    out.at_most.push(self.max_step);
+                }
+            }
+        }
+        out
+    }
+
     /// The first sample whose bounds do not meet (lᵢ > uᵢ): then the set is empty.
     pub fn empty_at(&self) -> Option<usize> {
         self.lower.iter().zip(&self.upper).position(|(l, u)| l > u)
     }
+}
+
+/// [`LinearRegion::rows`]: equalities E·x = e and inequalities G·x ≤ h.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LinearRows {
+    /// E, one row per fixed sample.
+    pub equalities: Vec<Vec<f64>>,
+    /// e.
+    pub equal_to: Vec<f64>,
+    /// G.
+    pub inequalities: Vec<Vec<f64>>,
+    /// h.
+    pub at_most: Vec<f64>,
 }

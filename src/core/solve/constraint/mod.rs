@@ -26,7 +26,7 @@ mod smooth;
 pub use band::Band;
 pub use box_bound::BoxBound;
 pub use chain::Chain;
-pub use linear::LinearRegion;
+pub use linear::{LinearRegion, LinearRows};
 pub use nonneg::NonNegative;
 pub use slope::SlopeLimit;
 pub use smooth::Smooth;

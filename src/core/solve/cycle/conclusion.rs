@@ -40,25 +40,6 @@ impl<S: Borrow<System>> Run<S> {
         } else {
             None
         };
-        // A region that is not bounds alone (box + slope, a band): a linear programme decides,
-        // so that a colour the envelope proves unreachable is `infeasible` here too.
-        // The programme's point is a vertex of the region, no answer in the settings' spirit:
-        // the spectrum stays the cycle's own, and only the verdict and distances change.
-        if reachability.is_none() && matches!(status, Status::Stalled | Status::StepCap) {
-            if let Some(r) = sys.region_reachability(&self.target) {
-                if r.proves_unreachable(self.threshold) {
-                    status = Status::Infeasible;
-                }
-                return Conclusion {
-                    values,
-                    achieved,
-                    residual,
-                    status,
-                    finish: Finish::Solver,
-                    reachability: Some(r),
-                };
-            }
-        }
         let mut end = Conclusion {
             values,
             achieved,
@@ -67,6 +48,19 @@ impl<S: Borrow<System>> Run<S> {
             finish: Finish::Solver,
             reachability: None,
         };
+        // A region that is not bounds alone (box + slope, a band): a linear programme decides,
+        // so that a colour the envelope proves unreachable is `infeasible` here too.
+        // The programme's point is a vertex of the region, no answer in the settings' spirit:
+        // the spectrum stays the cycle's own, and only the verdict and distances change.
+        if reachability.is_none() && matches!(status, Status::Stalled | Status::StepCap) {
+            if let Some(r) = sys.region_reachability(&self.target) {
+                if r.proves_unreachable(self.threshold) {
+                    end.status = Status::Infeasible;
+                }
+                end.reachability = Some(r);
+                return end;
+            }
+        }
         if let Some(r) = &reachability {
             if r.proves_unreachable(self.threshold) {
                 status = Status::Infeasible;
