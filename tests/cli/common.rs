@@ -34,3 +34,19 @@ pub fn tmp(name: &str, text: &str) -> std::path::PathBuf {
     std::fs::write(&p, text).unwrap();
     p
 }
+
+/// Plants in the cache folder `dir` a Jakob table whose coefficients are all 0, so that every
+/// look-up gives the sigmoid of 0, a flat 0.5: a command that reads the user's cache folder
+/// answers with it, one that looked elsewhere would generate the real table and answer with the
+/// colour's own spectrum. Returns the grid's length.
+pub fn plant_flat_jakob_table(dir: &std::path::Path) -> usize {
+    use metamer::core::methods::jakob2019::cache;
+    use metamer::core::methods::{Frame, JAKOB_TABLE_RESOLUTION};
+    std::fs::create_dir_all(dir).unwrap();
+    let frame = Frame::new().unwrap();
+    let (res, samples) = (JAKOB_TABLE_RESOLUTION, frame.samples());
+    let zeros = vec![0.0f32; 3 * res * res * res * 3];
+    let bytes = cache::encode(res, samples, &cache::fingerprint(&frame), &zeros);
+    cache::save(&cache::path(dir, res, samples), &bytes).unwrap();
+    samples
+}

@@ -1,7 +1,9 @@
 //! Tests of the command line: the `metamer` binary run as a user would, its output and exit codes.
 
 mod common;
+mod entry;
 mod envelope;
+mod image_notes;
 mod images;
 mod mismatch_body;
 mod npy_batches;

@@ -239,3 +239,27 @@ fn reconstruct_hits_a_colour_under_each_of_two_viewings() {
     ]);
     assert_one_line_error(&lonely, "needs a second viewing");
 }
+
+#[test]
+fn the_solid_of_the_second_viewing_holds_the_body_and_takes_no_further_colour() {
+    let body: Value = serde_json::from_str(&stdout(&with(&["--tolerance", "1e-2"]))).unwrap();
+    let o = with(&["--solid", "--tolerance", "1e-2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let solid: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(solid["status"], "ok");
+    // Every colour under F11 of a metamer of the colour is a colour of the solid, and the solid
+    // holds every other colour's body too (here about 7 times the volume).
+    let (vb, vs) = (
+        body["volume"].as_f64().unwrap(),
+        solid["volume"].as_f64().unwrap(),
+    );
+    assert!(vs > 3.0 * vb && vb > 0.0, "solid {vs}, body {vb}");
+    let o = with(&[
+        "--solid",
+        "--also-rgb",
+        "0.2,0.2,0.2",
+        "--also-illuminant",
+        "a",
+    ]);
+    assert_one_line_error(&o, "--solid fixes no colour");
+}

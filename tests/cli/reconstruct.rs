@@ -565,3 +565,30 @@ fn the_pixel_mapping_note_appears_only_where_pixels_are_mapped() {
         );
     }
 }
+
+#[test]
+fn the_jakob_table_is_read_from_the_users_cache_folder() {
+    let dir = std::env::temp_dir().join(format!("metamer-cli-cache-{}", std::process::id()));
+    let samples = plant_flat_jakob_table(&dir);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_metamer"))
+        .args([
+            "reconstruct",
+            "--method",
+            "jakob2019-table",
+            "--rgb",
+            "0.2,0.4,0.6",
+        ])
+        .env("METAMER_CACHE_DIR", &dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+    let values = v["values"].as_array().unwrap();
+    assert_eq!(values.len(), samples);
+    assert!(
+        values
+            .iter()
+            .all(|x| (x.as_f64().unwrap() - 0.5).abs() < 1e-6),
+        "{v}"
+    );
+}

@@ -17,6 +17,17 @@ fn report_writes_the_stress_tables() {
         !dir.join("report.csv").exists(),
         "only the stress suite was asked for"
     );
+    // The progress is one line, redrawn in place, ended once when every case has run.
+    let e = stderr(&o);
+    let progress: Vec<&str> = e.lines().filter(|l| l.contains("stress suite:")).collect();
+    assert_eq!(progress.len(), 1, "{e}");
+    let last = progress[0].rsplit('\r').next().unwrap();
+    let (done, total) = last
+        .trim_start_matches("stress suite: ")
+        .trim_end_matches(" cases")
+        .split_once('/')
+        .unwrap();
+    assert_eq!(done, total, "{last}");
     let csv = std::fs::read_to_string(dir.join("stress.csv")).unwrap();
     let md = std::fs::read_to_string(dir.join("stress.md")).unwrap();
     assert!(csv.starts_with("group,case,solver,status,spectrum_from,steps,relative_residual"));
@@ -184,4 +195,73 @@ fn report_refuses_bad_methods_and_images_before_writing() {
     assert_eq!(o.status.code(), Some(1));
     assert_eq!(stderr(&o).trim().lines().count(), 1);
     assert!(!dir.exists(), "nothing may be written for a refused report");
+}
+
+#[test]
+fn the_method_report_reads_the_jakob_table_from_the_users_cache_folder() {
+    use metamer::core::methods::JAKOB_TABLE_RESOLUTION;
+    // A planted table of flat 0.5 spectra at the explorer's resolution (the report's ladder makes
+    // the smaller ones): the report must score that table, far from every colour, not a table of
+    // its own making.
+    let dir = std::env::temp_dir().join(format!("metamer-report-jakob-{}", std::process::id()));
+    plant_flat_jakob_table(&dir.join("cache"));
+    let out = dir.join("out");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_metamer"))
+        .args([
+            "report",
+            "--suite",
+            "methods",
+            "--methods",
+            "jakob2019-table",
+            "--out",
+        ])
+        .arg(&out)
+        .env("METAMER_CACHE_DIR", dir.join("cache"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = report_rows(&std::fs::read_to_string(out.join("report.csv")).unwrap());
+    let colorchecker = rows
+        .iter()
+        .find(|r| {
+            r["method"] == "jakob2019-table"
+                && r["settings"] == format!("resolution={JAKOB_TABLE_RESOLUTION}")
+                && r["test_set"] == "colorchecker"
+        })
+        .expect("a ColorChecker row of the planted resolution");
+    let mean: f64 = colorchecker["de2000_mean"].parse().unwrap();
+    assert!(mean > 5.0, "ΔE00 {mean}: not the planted table");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn scene_writes_the_core_s_spectra_layout_and_image() {
+    use metamer::core::image::scene::{generate_patches, render, to_csv};
+    let dir = std::env::temp_dir().join(format!("metamer-scene-{}", std::process::id()));
+    let o = metamer(&["scene", "--out", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let patches = generate_patches();
+    let (spectra, layout) = to_csv(&patches);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("spectra.csv")).unwrap(),
+        spectra
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("layout.csv")).unwrap(),
+        layout
+    );
+    let want = render(&patches).unwrap();
+    let got = image::open(dir.join("chart.exr")).unwrap().to_rgb32f();
+    assert_eq!(
+        (got.width() as usize, got.height() as usize),
+        (want.width, want.height)
+    );
+    let flat: Vec<f32> = want.linear_pixels().flatten().collect();
+    assert_eq!(got.as_raw(), &flat);
+    assert!(
+        stderr(&o).contains(&format!("wrote {} patches", patches.len())),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

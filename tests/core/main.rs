@@ -26,6 +26,7 @@ mod one_verdict;
 mod out_of_gamut;
 mod pixel_contracts;
 mod preset_inputs;
+mod records;
 mod reference_clarabel;
 mod reflectance_white;
 mod scene;

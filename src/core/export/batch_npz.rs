@@ -415,3 +415,35 @@ pub fn method_arrays(records: &[MethodRecord]) -> Result<Vec<NamedArray<'_>>> {
     ]);
     Ok(arrays)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{ArrayData, NamedArray};
+
+    /// The bound that sizes the writer's buffer and decides Zip64 (past 4 GiB) holds every kind of
+    /// array: at least the `.npy` written, at most its 4 KiB header allowance more. (Only a file
+    /// past 4 GiB would show a wrong bound otherwise.)
+    #[test]
+    fn the_size_bound_holds_each_kind_of_array() {
+        let row = [0.5f64; 100];
+        let words: Vec<String> = (0..1000)
+            .map(|k| ["converged", "stalled", "ü"][k % 3].to_string())
+            .collect();
+        for array in [
+            NamedArray::new("f", &[500, 2], ArrayData::F64(vec![1.0; 1000])),
+            NamedArray::new("r", &[10, 100], ArrayData::F64Rows(vec![&row; 10])),
+            NamedArray::new("i", &[1000], ArrayData::I64(vec![-3; 1000])),
+            NamedArray::new("b", &[10_000], ArrayData::Bool(vec![true; 10_000])),
+            NamedArray::new("t", &[1000], ArrayData::Text(words.clone())),
+        ] {
+            let mut bytes = Vec::new();
+            array.write_npy(&mut bytes).unwrap();
+            let (bound, written) = (array.size_bound(), bytes.len() as u64);
+            assert!(
+                bound >= written && bound <= written + 4096,
+                "{}: bound {bound}, written {written}",
+                array.name
+            );
+        }
+    }
+}

@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 const MAGIC: &[u8; 8] = b"MTMRJH19";
 const VERSION: u32 = 1;
 
+/// The table's file in the cache folder `dir`, named by its resolution and the grid's length.
 pub fn path(dir: &Path, resolution: usize, samples: usize) -> PathBuf {
     dir.join(format!("jakob2019-d65-srgb-{resolution}-{samples}.bin"))
 }
@@ -44,6 +45,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
+/// The file's bytes for `coefficients` (3·res³·3 of them) of a table made for (res, L, key).
 pub fn encode(resolution: usize, samples: usize, key: &[f64], coefficients: &[f32]) -> Vec<u8> {
     let mut b = MAGIC.to_vec();
     for v in [VERSION, resolution as u32, samples as u32, key.len() as u32] {
@@ -86,6 +88,7 @@ pub fn decode(bytes: &[u8], resolution: usize, samples: usize, key: &[f64]) -> O
     c.iter().all(|v| v.is_finite()).then_some(c)
 }
 
+/// The coefficients of the file at `path` if it can be read and is a valid table, else `None`.
 pub fn load(path: &Path, resolution: usize, samples: usize, key: &[f64]) -> Option<Vec<f32>> {
     decode(&std::fs::read(path).ok()?, resolution, samples, key)
 }

@@ -32,7 +32,8 @@
 
 use crate::core::methods::Accuracy;
 
-mod cache;
+/// The table's file, public so that a caller can tell where a table is kept and what it holds.
+pub mod cache;
 mod fit;
 mod table;
 #[cfg(test)]
