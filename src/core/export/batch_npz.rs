@@ -317,8 +317,9 @@ pub fn solution_arrays<'a>(
     let nearest: Vec<f64> = solutions
         .iter()
         .flat_map(|s| match reach(s) {
-            Some(r) if r.nearest.len() == channels => r.nearest.clone(),
-            _ => vec![f64::NAN; channels],
+            // (Every reachability's nearest colour has one value per channel.)
+            Some(r) => r.nearest.clone(),
+            None => vec![f64::NAN; channels],
         })
         .collect();
     // The settings' notes are the same for every row; each row adds its own.
@@ -418,7 +419,39 @@ pub fn method_arrays(records: &[MethodRecord]) -> Result<Vec<NamedArray<'_>>> {
 
 #[cfg(test)]
 mod tests {
-    use super::{ArrayData, NamedArray};
+    use super::{write_npz, ArrayData, NamedArray};
+
+    /// A small `.npz` stays plain zip (readers without Zip64 read it): no entry's local header
+    /// asks for version 4.5 or carries the Zip64 extra field (id 0x0001).
+    #[test]
+    fn small_files_are_plain_zip() {
+        let dir = std::env::temp_dir().join(format!("metamer-npz-plain-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("small.npz");
+        let arrays = [
+            NamedArray::new("values", &[2, 3], ArrayData::F64(vec![0.5; 6])),
+            NamedArray::new("status", &[2], ArrayData::Text(vec!["converged".into(); 2])),
+        ];
+        write_npz(&path, &arrays).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let u16_at = |i: usize| u16::from_le_bytes([bytes[i], bytes[i + 1]]);
+        let mut headers = 0;
+        for at in 0..bytes.len() - 30 {
+            if bytes[at..at + 4] != [0x50, 0x4b, 0x03, 0x04] {
+                continue;
+            }
+            headers += 1;
+            assert!(u16_at(at + 4) < 45, "version needed {}", u16_at(at + 4));
+            let (name, extra) = (u16_at(at + 26) as usize, u16_at(at + 28) as usize);
+            let mut k = at + 30 + name;
+            while k + 4 <= at + 30 + name + extra {
+                assert_ne!(u16_at(k), 0x0001, "a Zip64 extra field");
+                k += 4 + u16_at(k + 2) as usize;
+            }
+        }
+        assert_eq!(headers, arrays.len());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     /// The bound that sizes the writer's buffer and decides Zip64 (past 4 GiB) holds every kind of
     /// array: at least the `.npy` written, at most its 4 KiB header allowance more. (Only a file

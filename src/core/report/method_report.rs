@@ -230,7 +230,8 @@ pub fn measure(
     }
     times.sort_by(f64::total_cmp);
     let n = set.targets.len();
-    let mean = |s: f64| if n > 0 { s / n as f64 } else { f64::NAN };
+    // (An empty set's mean is 0/0, NaN.)
+    let mean = |s: f64| s / n as f64;
     Ok(Entry {
         method: method.name().into(),
         settings: method.settings(),
@@ -438,78 +439,4 @@ pub fn to_markdown(entries: &[Entry], sets: &[TestSet], command: &str) -> String
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn quantiles_are_nearest_rank() {
-        let v: Vec<f64> = (1..=20).map(f64::from).collect();
-        assert_eq!(quantile(&v, 0.5), 10.0);
-        assert_eq!(quantile(&v, 0.95), 19.0);
-        assert_eq!(quantile(&v[..1], 0.95), 1.0);
-        assert!(quantile(&[], 0.5).is_nan());
-    }
-
-    #[test]
-    fn ladders_tighten_and_closed_forms_are_one_point() {
-        for m in Method::all() {
-            let l = ladder(&m);
-            if m.is_iterative() {
-                assert!(l.len() >= 6, "{}", m.name());
-                assert!(l.iter().all(|r| r.name() == m.name()));
-            }
-            // Every method's default setting is measured, so the summary tables have a row.
-            assert!(l.contains(&m), "{}: its default is not a rung", m.name());
-            // Budgets grow, then tolerances shrink, under one cap.
-            let acc: Vec<Accuracy> = l.iter().filter_map(|r| r.accuracy()).collect();
-            let (budgets, tolerances): (Vec<Accuracy>, Vec<Accuracy>) = acc
-                .iter()
-                .partition(|a| a.rel_tolerance == BUDGET_TOLERANCE);
-            assert!(budgets
-                .windows(2)
-                .all(|w| w[0].max_iterations < w[1].max_iterations));
-            assert!(tolerances
-                .windows(2)
-                .all(|w| w[0].rel_tolerance > w[1].rel_tolerance));
-            assert!(tolerances
-                .iter()
-                .all(|a| Some(a.max_iterations) == m.accuracy().map(|d| d.max_iterations)));
-            if !m.is_iterative() && !matches!(m, Method::Jakob2019Table(_)) {
-                assert_eq!(l, vec![m.clone()]);
-            }
-        }
-    }
-
-    #[test]
-    fn an_image_without_finite_pixels_is_refused() {
-        let f = Frame::new().unwrap();
-        let img = LinearImage::from_linear("nan.exr", 1, 1, &[[f32::NAN; 3]]);
-        let e = test_sets(&f, Some(&img)).unwrap_err().to_string();
-        assert!(
-            e.contains("nan.exr") && e.contains("no finite pixel"),
-            "{e}"
-        );
-    }
-
-    #[test]
-    fn measure_counts_range_violations_and_truth_errors() {
-        let f = Frame::new().unwrap();
-        let sets = test_sets(&f, None).unwrap();
-        let cc = &sets[0];
-        assert_eq!(cc.targets.len(), 24);
-        assert_eq!(sets[1].targets.len(), 81);
-        assert_eq!(sets[2].targets.len(), RANDOM_COUNT);
-        assert!(sets[3].truth.is_none() && !sets[3].targets.is_empty());
-        // Glassner goes negative on saturated patches, matches every colour, and has a truth error.
-        let m = Method::Glassner1989;
-        let p = m.prepare(&f, &Preparation::default()).unwrap();
-        let e = measure(&m, p.as_ref(), 0.0, &f, cc).unwrap();
-        assert_eq!(e.n, 24);
-        assert!(e.de2000_max < 1e-9);
-        assert!(e.n_negative > 0 && e.n_negative <= 24);
-        assert!(e.rmse_mean.unwrap() > 0.0 && e.rmse_max.unwrap() >= e.rmse_mean.unwrap());
-        assert!(e.time_per_colour_p95_s >= e.time_per_colour_median_s);
-        let csv = to_csv(std::slice::from_ref(&e));
-        assert!(csv.starts_with(&CSV_COLUMNS.join(",")));
-    }
-}
+mod tests;
