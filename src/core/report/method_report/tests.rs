@@ -190,3 +190,56 @@ fn measure_counts_range_violations_and_truth_errors() {
     let csv = to_csv(std::slice::from_ref(&e));
     assert!(csv.starts_with(&CSV_COLUMNS.join(",")));
 }
+
+#[test]
+fn the_markdown_has_each_default_once_per_set_every_row_and_each_preparation_once() {
+    let f = Frame::new().unwrap();
+    let sets = test_sets(&f, None).unwrap();
+    let newton = Method::parse("paper-newton").unwrap();
+    let methods = [Method::Glassner1989, newton.clone()];
+    let entries = run(
+        &f,
+        &sets,
+        &methods,
+        &Preparation::default(),
+        &mut |_, _, _| {},
+    )
+    .unwrap();
+    // The defaults of one set: Glassner's one point and Newton's default rung, nothing else.
+    let d = defaults(&entries, "colorchecker");
+    let rows: Vec<(&str, &str, &str)> = d
+        .iter()
+        .map(|e| (e.method.as_str(), e.settings.as_str(), e.test_set.as_str()))
+        .collect();
+    let newton_default = newton.settings();
+    assert_eq!(
+        rows,
+        [
+            ("glassner1989", "", "colorchecker"),
+            ("paper-newton", newton_default.as_str(), "colorchecker"),
+        ]
+    );
+    // A closed form has no settings: its cell says so with a dash; a rung names its own.
+    let table = set_table(&d, "colorchecker");
+    assert!(table.contains("| glassner1989 | — | 24 |"), "{table}");
+    assert!(
+        table.contains(&format!("| paper-newton | {newton_default} | 24 |")),
+        "{table}"
+    );
+    let md = to_markdown(&entries, &sets, "metamer report");
+    let preparation = md.split("## Preparation").nth(1).unwrap();
+    let prepared_rows = preparation
+        .lines()
+        .filter(|l| l.starts_with("| glassner1989") || l.starts_with("| paper-newton"))
+        .count();
+    let rungs = methods.iter().map(|m| ladder(m).len()).sum::<usize>();
+    assert_eq!(prepared_rows, rungs, "{preparation}");
+    // Every row of the CSV is in the "Every setting" half.
+    let every = md.split("## Every setting").nth(1).unwrap();
+    let every = every.split("## Preparation").next().unwrap();
+    let table_rows = every
+        .lines()
+        .filter(|l| l.starts_with("| glassner1989") || l.starts_with("| paper-newton"))
+        .count();
+    assert_eq!(table_rows, entries.len());
+}
