@@ -4,6 +4,7 @@
 use crate::core::error::Result;
 use crate::core::report::stress::{cases, check, run, solvers_for, StressRun};
 use crate::core::solve::cycle::Status;
+use crate::core::solve::record::relative_residual;
 
 /// Runs every case with every solver that applies; `progress(done, total)` after each case.
 pub fn run_suite(progress: &dyn Fn(usize, usize)) -> Result<Vec<StressRun>> {
@@ -16,15 +17,6 @@ pub fn run_suite(progress: &dyn Fn(usize, usize)) -> Result<Vec<StressRun>> {
         progress(i + 1, cases.len());
     }
     Ok(out)
-}
-
-fn relative(r: &StressRun) -> f64 {
-    let n = r.case.target.norm();
-    if n > 0.0 {
-        r.solution.residual / n
-    } else {
-        r.solution.residual
-    }
 }
 
 /// One CSV row per run: group, case, solver, status, where the spectrum came from, steps, relative residual, distance to the
@@ -55,7 +47,8 @@ pub fn to_csv(runs: &[StressRun]) -> String {
             r.solution.status.name().to_string(),
             r.solution.finish.name().to_string(),
             r.solution.steps.to_string(),
-            format!("{:e}", relative(r)),
+            // (The record's own relative residual: one definition for every table.)
+            format!("{:e}", relative_residual(&r.solution)),
             reach.map_or(String::new(), |x| format!("{:e}", x.distance_lower_bound)),
             reach.map_or(String::new(), |x| format!("{:e}", x.distance)),
             format!("{:e}", r.solution.elapsed.as_secs_f64()),
@@ -184,5 +177,36 @@ fn human_time(s: f64) -> String {
         format!("{:.0} µs", s * 1e6)
     } else {
         format!("{:.1} ms", s * 1e3)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{median, refused_markdown};
+
+    #[test]
+    fn every_refused_input_has_its_row_and_its_error() {
+        let t = refused_markdown();
+        let rows: Vec<&str> = t.lines().skip(2).collect();
+        assert_eq!(rows.len(), 3 + 2 * 2, "{t}");
+        for name in [
+            "absolute ε = 0",
+            "relative ε = 0",
+            "relative ε = −1e-6",
+            "NaN target component, cycle",
+            "+∞ target component, cycle",
+            "NaN target component, newton",
+            "+∞ target component, newton",
+        ] {
+            assert!(t.contains(&format!("| {name} | refused: ")), "{name}: {t}");
+        }
+    }
+
+    #[test]
+    fn the_median_is_the_middle_value_the_upper_of_two_and_nan_for_none() {
+        assert_eq!(median(&mut [30.0, 10.0, 20.0]), 20.0);
+        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), 3.0);
+        assert_eq!(median(&mut [7.5]), 7.5);
+        assert!(median(&mut []).is_nan());
     }
 }
