@@ -182,7 +182,15 @@ fn human_time(s: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::{median, refused_markdown};
+    use super::{human_time, median, refused_markdown};
+
+    #[test]
+    fn times_read_in_microseconds_below_a_millisecond_and_in_milliseconds_from_one() {
+        assert_eq!(human_time(42e-6), "42 µs");
+        assert_eq!(human_time(0.000_999_4), "999 µs");
+        assert_eq!(human_time(1e-3), "1.0 ms");
+        assert_eq!(human_time(0.25), "250.0 ms");
+    }
 
     #[test]
     fn every_refused_input_has_its_row_and_its_error() {
