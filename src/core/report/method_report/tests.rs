@@ -71,7 +71,7 @@ impl Recover for Given {
             values: self.0[k].clone(),
             iterations: 1,
             // Every third one says it missed its accuracy.
-            converged: k % 3 != 0,
+            converged: !k.is_multiple_of(3),
         })
     }
 }
