@@ -50,3 +50,11 @@ pub fn plant_flat_jakob_table(dir: &std::path::Path) -> usize {
     cache::save(&cache::path(dir, res, samples), &bytes).unwrap();
     samples
 }
+
+/// A new, empty temporary folder for one test (`name` tells them apart; the process id, runs).
+pub fn fresh_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("metamer-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}

@@ -20,8 +20,7 @@ fn a_bad_flag_is_one_line_without_clap_usage_page() {
 
 #[test]
 fn an_existing_file_is_taken_as_an_image_not_a_mistyped_subcommand() {
-    let d = std::env::temp_dir().join(format!("metamer-cli-entry-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
+    let d = fresh_dir("entry");
     let image = d.join("not-an-image.png");
     std::fs::write(&image, "these bytes are not a PNG").unwrap();
     let shot = d.join("shot.png");
@@ -47,8 +46,7 @@ fn an_existing_file_is_taken_as_an_image_not_a_mistyped_subcommand() {
 #[cfg(feature = "gui")]
 #[test]
 fn a_screenshot_of_a_broken_session_fails_before_any_window() {
-    let d = std::env::temp_dir().join(format!("metamer-cli-entry-s-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
+    let d = fresh_dir("entry-session");
     let session = d.join("broken.json");
     std::fs::write(&session, "{ not json").unwrap();
     let shot = d.join("shot.png");

@@ -5,13 +5,6 @@
 use super::common::*;
 use std::path::{Path, PathBuf};
 
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("metamer-cli-notes-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
@@ -28,7 +21,7 @@ fn two_bad_pixels(d: &Path) -> PathBuf {
 
 #[test]
 fn a_region_names_the_pixels_it_left_out_only_when_there_are_some() {
-    let d = dir("region");
+    let d = fresh_dir("notes-region");
     let input = two_bad_pixels(&d);
     let out = d.join("r.csv");
     let o = metamer(&[
@@ -71,7 +64,7 @@ fn a_region_names_the_pixels_it_left_out_only_when_there_are_some() {
 
 #[test]
 fn a_cube_counts_the_pixels_that_did_not_converge_and_says_where_their_status_is() {
-    let d = dir("unconverged");
+    let d = fresh_dir("notes-unconverged");
     let input = two_bad_pixels(&d);
     // One step cannot match three channels: all 22 valid pixels end unconverged (the 2 invalid
     // ones are counted apart, in their own line).
