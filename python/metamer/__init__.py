@@ -23,12 +23,19 @@ status ``invalid`` instead of failing the batch (``invalid="raise"`` to fail it)
 from __future__ import annotations
 
 import os
+import warnings
 from typing import Any, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _metamer
-from ._curves import CurveSet, curve_tuple, grid_arguments
+from ._chunks import reconstruct_chunks
+from ._curves import CurveSet
+from ._names import python_words, spelled
+from ._problem import colours as _colours
+from ._problem import grid_arguments
+from ._problem import problem as _problem
+from ._problem import whole as _whole
 from ._results import Envelope, MethodResult, MismatchRow, Reconstruction, Slices
 
 __all__ = [
@@ -44,6 +51,7 @@ __all__ = [
     "method",
     "mismatch",
     "reconstruct",
+    "reconstruct_chunks",
     "slices",
 ]
 
@@ -54,79 +62,51 @@ Curves = Union[str, CurveSet, Any]
 ``(wavelengths, values)`` pair."""
 
 
-def _colours(rgb: Any, what: str = "rgb") -> Tuple[np.ndarray, Tuple[int, ...]]:
-    """``rgb`` (..., N) as a C-contiguous (n, N) float64 array, and its leading shape."""
-    array = np.asarray(rgb, dtype=np.float64)
-    if array.ndim == 0:
-        raise ValueError(f"{what}: expected an array of shape (..., channels), got a scalar")
-    lead = array.shape[:-1]
-    return np.ascontiguousarray(array.reshape(-1, array.shape[-1])), lead
+# Every column `reconstruct` can return, in the order of `Reconstruction`'s fields;
+# "reachability" stands for its four columns.
+COLUMNS = (
+    "values",
+    "target",
+    "achieved",
+    "residual",
+    "relative_residual",
+    "steps",
+    "elapsed_s",
+    "spectrum_from",
+    "reachability",
+)
 
 
-def _mode(mode: str, illuminant: Optional[str]) -> str:
-    """The mode spelling. An illuminant (its name, or the label of its data) goes with
-    ``mode="reflectance"`` and names the light there: it is refused beside ``"emission"``
-    (nothing lights a light) and beside ``"reflectance:NAME"`` (two illuminants)."""
-    if illuminant is None:
-        return mode
-    if mode != "reflectance":
+def _keep(keep: Optional[Iterable[str]]) -> List[str]:
+    """The columns to compute: all by default; ``status`` is always there."""
+    if keep is None:
+        return list(COLUMNS)
+    if isinstance(keep, str):
+        keep = (keep,)
+    names = [str(k) for k in keep]
+    unknown = [k for k in names if k not in COLUMNS and k != "status"]
+    if unknown:
         raise ValueError(
-            f"illuminant= goes with mode='reflectance' (got mode={mode!r}): in emission mode the "
-            "spectra are lights, and 'reflectance:NAME' names an illuminant already"
+            f"keep={tuple(names)!r}: unknown column {unknown[0]!r}; the columns are "
+            + ", ".join(("status",) + COLUMNS)
         )
-    return f"reflectance:{illuminant}"
+    return [k for k in COLUMNS if k in names]
 
 
-def _constraints(constraints: Union[str, Iterable[str]]) -> List[str]:
-    if isinstance(constraints, str):
-        return [constraints]
-    return [str(c) for c in constraints]
+def _single(dtype: Any) -> bool:
+    """Whether ``dtype`` asks for float32 spectra (float64 is the default)."""
+    d = np.dtype(dtype)
+    if d not in (np.dtype(np.float32), np.dtype(np.float64)):
+        raise ValueError(f"dtype={dtype!r}: the spectra are float64 (default) or float32")
+    return d == np.dtype(np.float32)
 
 
-def _problem(
-    *,
-    response: Curves = "srgb",
-    basis: Curves = "response",
-    constraints: Union[str, Sequence[str]] = ("nonneg",),
-    mode: str = "emission",
-    illuminant: Curves = None,
-    rel_eps: Optional[float] = 1e-6,
-    eps: Optional[float] = None,
-    max_steps: int = 100_000,
-    solver: str = "cycle",
-    order: str = "cyclic",
-    wavelengths: Any = None,
-    dual_basis: bool = False,
-    fallback: bool = True,
-    luminance: str = "auto",
-) -> dict:
-    """The problem's keywords as the dict every binding takes (the CLI's flags, by name)."""
-    if int(max_steps) < 1:
-        raise ValueError(f"max_steps must be at least 1, got {max_steps}")
-    # Each curve argument converted once: the data (None for a name) and the name it goes by.
-    given = {
-        what: (curve_tuple(obj, what), obj)
-        for what, obj in (("response", response), ("basis", basis), ("illuminant", illuminant))
-    }
-    name = {what: tup[0] if tup else obj for what, (tup, obj) in given.items()}
-    return dict(
-        response=name["response"],
-        basis=name["basis"],
-        constraints=_constraints(constraints),
-        mode=_mode(mode, name["illuminant"]),
-        eps=eps,
-        rel_eps=rel_eps,
-        max_steps=int(max_steps),
-        order=order,
-        solver=solver,
-        dual_basis=bool(dual_basis),
-        fallback=bool(fallback),
-        luminance=str(luminance),
-        response_curves=given["response"][0],
-        basis_curves=given["basis"][0],
-        illuminant_curves=given["illuminant"][0],
-        **grid_arguments(wavelengths),
-    )
+def _call(function, *args, **kwargs):
+    """An extension call whose ValueError speaks in this package's keywords."""
+    try:
+        return function(*args, **kwargs)
+    except ValueError as e:
+        raise ValueError(python_words(str(e))) from None
 
 
 def reconstruct(
@@ -148,6 +128,8 @@ def reconstruct(
     fallback: bool = True,
     luminance: str = "auto",
     invalid: str = "status",
+    keep: Optional[Iterable[str]] = None,
+    dtype: Any = np.float64,
 ) -> Reconstruction:
     """Reconstructs a spectrum for every colour of ``rgb``, in parallel with the GIL released.
 
@@ -188,6 +170,15 @@ def reconstruct(
     invalid
         ``"status"``: a row that is no target gets the status ``invalid``; ``"raise"``:
         the first such row raises ``ValueError``.
+    keep
+        The columns to compute, of :data:`COLUMNS` (``"reachability"`` stands for its four);
+        the others are None. The status, notes and errors are always there. Default: all.
+    dtype
+        ``np.float64`` (default) or ``np.float32`` for ``values``: half the memory.
+
+    Rows that repeat another bit for bit (an image's pixels) are solved once, with the very
+    answer solving each would give; ``distinct`` says how many were solved. For inputs larger
+    than memory see :func:`reconstruct_chunks`.
 
     Returns
     -------
@@ -204,7 +195,7 @@ def reconstruct(
     """
     if invalid not in ("status", "raise"):
         raise ValueError(f"invalid={invalid!r}: expected 'status' or 'raise'")
-    flat, lead = _colours(rgb)
+    flat, lead, rgb_space = _colours(rgb, rgb_space)
     problem = _problem(
         response=response,
         basis=basis,
@@ -221,10 +212,20 @@ def reconstruct(
         fallback=fallback,
         luminance=luminance,
     )
-    raw = _metamer.reconstruct(
-        flat, problem=problem, rgb_space=rgb_space, raise_invalid=invalid == "raise"
+    raw = _call(
+        _metamer.reconstruct,
+        flat,
+        problem=problem,
+        rgb_space=rgb_space,
+        raise_invalid=invalid == "raise",
+        keep=_keep(keep),
+        single=_single(dtype),
     )
-    return Reconstruction._of(raw, lead, problem)
+    result = Reconstruction._of(raw, lead, problem)
+    for note in result.setup_notes:
+        if "0–100 scale" in note:
+            warnings.warn(note, UserWarning, stacklevel=2)
+    return result
 
 
 def slices(
@@ -266,8 +267,7 @@ def slices(
     >>> s.planes.shape, s.colours, s.counts["converged"]
     ((2, 2, 3), 1, 6)
     """
-    if int(stride) < 1:
-        raise ValueError(f"stride must be at least 1, got {stride}")
+    stride = _whole(stride, "stride")
     if rgb_space not in ("srgb", "linear-srgb"):
         raise ValueError(f"rgb_space={rgb_space!r}: an image is 'srgb' or 'linear-srgb'")
     if isinstance(image, (str, os.PathLike)):
@@ -275,9 +275,11 @@ def slices(
     else:
         file = None
         pixels = np.asarray(image)
+        if np.iscomplexobj(pixels):
+            raise ValueError(f"image pixels: complex values (dtype {pixels.dtype}); pixels are real")
         if pixels.dtype not in (np.uint8, np.uint16):
             pixels = pixels.astype(np.float64)
-        pixels = np.ascontiguousarray(pixels)
+        pixels = np.require(pixels, requirements=("C", "A"))  # C order, aligned
         if pixels.ndim != 3:
             raise ValueError(f"image pixels: expected shape (height, width, 3), got {pixels.shape}")
     problem = _problem(
@@ -296,7 +298,8 @@ def slices(
         fallback=fallback,
         luminance=luminance,
     )
-    raw = _metamer.slices(
+    raw = _call(
+        _metamer.slices,
         [float(w) for w in np.atleast_1d(np.asarray(wavelengths, dtype=np.float64))],
         file=file,
         pixels=pixels,
@@ -320,8 +323,10 @@ def method(
     >>> metamer.method("smits1999", [0.5, 0.3, 0.2]).values.shape
     (81,)
     """
-    flat, lead = _colours(rgb)
-    raw = _metamer.method(name, flat, rel_eps=rel_eps, rgb_space=rgb_space)
+    flat, lead, rgb_space = _colours(rgb, rgb_space)
+    raw = _call(
+        _metamer.method, spelled(name, "method"), flat, rel_eps=rel_eps, rgb_space=rgb_space
+    )
     return MethodResult._of(raw, lead)
 
 
@@ -336,10 +341,12 @@ def envelope(
     rgb_space: str = "target",
     window_nm: Optional[float] = None,
     luminance: str = "auto",
-) -> Envelope:
-    """The envelope of the metamer set of one colour: at each wavelength, the lowest and highest
+) -> Union[Envelope, List[Envelope]]:
+    """The envelope of the metamer set of a colour: at each wavelength, the lowest and highest
     value any spectrum with this colour under the constraints takes (exact linear programmes).
 
+    ``rgb`` is one colour (N,), which gives one :class:`Envelope`, or a batch (..., N), which
+    gives a list of them in flat order, solved in parallel (Ctrl-C stops the batch).
     ``window_nm`` bounds the mean over windows of that width instead of single samples.
 
     >>> import metamer
@@ -347,9 +354,7 @@ def envelope(
     >>> e.status, bool((e.lower <= e.upper).all())
     ('solved', True)
     """
-    values = np.asarray(rgb, dtype=np.float64)
-    if values.ndim != 1:
-        raise ValueError(f"rgb: the envelope is of one colour, shape (N,); got {values.shape}")
+    flat, lead, rgb_space = _colours(rgb, rgb_space)
     problem = _problem(
         response=response,
         constraints=constraints,
@@ -358,10 +363,11 @@ def envelope(
         wavelengths=wavelengths,
         luminance=luminance,
     )
-    raw = _metamer.envelope(
-        np.ascontiguousarray(values), problem=problem, rgb_space=rgb_space, window_nm=window_nm
+    raws = _call(
+        _metamer.envelope, flat, problem=problem, rgb_space=rgb_space, window_nm=window_nm
     )
-    return Envelope._of(raw, problem)
+    envelopes = [Envelope._of(raw, problem) for raw in raws]
+    return envelopes[0] if lead == () else envelopes
 
 
 def mismatch(
@@ -389,7 +395,7 @@ def mismatch(
     >>> bool(d65.delta_e[1] < 1e-3), bool(tungsten.delta_e[1] > 0.1)
     (True, True)
     """
-    array = np.ascontiguousarray(np.asarray(spectra, dtype=np.float64))
+    array = np.require(spectra, dtype=np.float64, requirements=("C", "A"))
     if array.ndim == 1:
         array = array[None, :]
     if array.ndim != 2:
@@ -403,7 +409,11 @@ def mismatch(
             triples.append(v)
         else:
             raise ValueError(f"a viewing is (response, mode) or (label, response, mode); got {v!r}")
-    rows = _metamer.mismatch(array, viewings=triples, **grid_arguments(wavelengths))
+    triples = [
+        (label, spelled(response, "response"), spelled(mode, "mode"))
+        for label, response, mode in triples
+    ]
+    rows = _call(_metamer.mismatch, array, viewings=triples, **grid_arguments(wavelengths))
     return [MismatchRow(**row) for row in rows]
 
 
@@ -417,7 +427,9 @@ def catalogue() -> dict:
 def builtin(kind: str, name: str) -> CurveSet:
     """A built-in curve set as shipped (``kind``: ``response``, ``illuminant`` or
     ``reflectances``), e.g. ``builtin("reflectances", "colorchecker")``."""
-    set_name, wavelengths, labels, columns = _metamer.builtin_curves(kind, name)
+    set_name, wavelengths, labels, columns = _call(
+        _metamer.builtin_curves, str(kind).lower(), spelled(name, str(kind).lower())
+    )
     return CurveSet(
         set_name, np.asarray(wavelengths), tuple(labels), np.asarray(columns, dtype=np.float64).T
     )

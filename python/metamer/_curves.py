@@ -79,17 +79,3 @@ def curve_tuple(obj: Any, what: str) -> Optional[Tuple[str, list, list, list]]:
         labels = [f"{i}" for i in range(values.shape[1])]
     labels = [str(label) for label in labels]
     return (str(name), wavelengths.tolist(), labels, values.T.tolist())
-
-
-def grid_arguments(wavelengths: Any) -> dict:
-    """The grid keyword for the extension: None (the default 380–780 nm at 5 nm), a tuple
-    ``(start, end, step)`` of nm (end included; the core checks that the steps fit), or uniformly
-    spaced wavelengths (any other sequence or array)."""
-    if wavelengths is None:
-        return {"wavelengths": None, "grid_range": None}
-    if isinstance(wavelengths, tuple) and len(wavelengths) == 3:
-        return {"wavelengths": None, "grid_range": tuple(float(v) for v in wavelengths)}
-    samples = np.asarray(wavelengths, dtype=np.float64)
-    if samples.ndim != 1:
-        raise ValueError(f"wavelengths: expected one dimension, got shape {samples.shape}")
-    return {"wavelengths": samples.tolist(), "grid_range": None}

@@ -9,25 +9,29 @@ from __future__ import annotations
 
 import functools
 import json
-from collections import Counter
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
-from . import _metamer
-from ._curves import _colour
+from . import _colour_objects, _metamer
+from ._names import python_words
 
 
 def _shaped(array: np.ndarray, lead: Tuple[int, ...]) -> np.ndarray:
     """``array`` (n, ...) with its first axis unflattened to ``lead``."""
-    return np.asarray(array).reshape(lead + np.asarray(array).shape[1:])
+    return array.reshape(lead + array.shape[1:])
+
+
+@functools.lru_cache(maxsize=16)
+def _names(names: Tuple[str, ...]) -> np.ndarray:
+    return np.asarray(names if names else ("",), dtype=str)
 
 
 def _decoded(coded) -> np.ndarray:
     """An array of str from (uint8 codes, the names they index)."""
     codes, names = coded
-    return np.asarray(names if names else [""], dtype=str)[codes]
+    return _names(tuple(names))[codes]
 
 
 def _settings(text: str, problem: dict) -> dict:
@@ -41,23 +45,6 @@ def _settings(text: str, problem: dict) -> dict:
     return settings
 
 
-def _sds(values: np.ndarray, wavelengths: np.ndarray, names: List[str]):
-    colour = _colour()
-    flat = values.reshape(-1, values.shape[-1])
-    return [
-        colour.SpectralDistribution(row, wavelengths, name=name)
-        for row, name in zip(flat, names)
-    ]
-
-
-def _msds(values: np.ndarray, wavelengths: np.ndarray, name: str):
-    colour = _colour()
-    flat = values.reshape(-1, values.shape[-1])
-    return colour.MultiSpectralDistributions(
-        flat.T, wavelengths, name=name, labels=[str(i) for i in range(flat.shape[0])]
-    )
-
-
 @dataclass(frozen=True)
 class Reconstruction:
     """Spectra reconstructed by :func:`metamer.reconstruct`, one per colour.
@@ -69,36 +56,36 @@ class Reconstruction:
     spectrum is within the tolerance.
     """
 
-    values: np.ndarray
+    values: Optional[np.ndarray]
     """The spectra, (..., L)."""
     wavelengths: np.ndarray
     """The grid, nm (L)."""
-    target: np.ndarray
+    target: Optional[np.ndarray]
     """The colours solved for, in the response space (..., N)."""
-    achieved: np.ndarray
+    achieved: Optional[np.ndarray]
     """The colour of each returned spectrum, recomputed (..., N)."""
-    residual: np.ndarray
+    residual: Optional[np.ndarray]
     """‖target − achieved‖ (...)."""
-    relative_residual: np.ndarray
+    relative_residual: Optional[np.ndarray]
     """‖target − achieved‖ / ‖target‖ (...; the residual itself for black)."""
-    steps: np.ndarray
+    steps: Optional[np.ndarray]
     """Correction steps taken (..., int64; one step corrects one channel)."""
     status: np.ndarray
     """How each solve ended (..., str)."""
-    spectrum_from: np.ndarray
+    spectrum_from: Optional[np.ndarray]
     """``solver``, ``least_change`` (a stalled cycle's spectrum moved as little as reaching the
     colour needs), ``exact_fallback`` (bounded least squares, where that did not finish) or
     ``nearest_reachable`` (..., str)."""
-    reachability_decided: np.ndarray
+    reachability_decided: Optional[np.ndarray]
     """Whether reachability was decided (...; a run under bounds that did not converge)."""
-    nearest_reachable: np.ndarray
+    nearest_reachable: Optional[np.ndarray]
     """The nearest colour the constraint allows (..., N; NaN where not decided)."""
-    distance_to_reachable: np.ndarray
+    distance_to_reachable: Optional[np.ndarray]
     """‖target − nearest reachable‖ (...; NaN where not decided)."""
-    distance_lower_bound: np.ndarray
+    distance_lower_bound: Optional[np.ndarray]
     """A proven lower bound on that distance: ``infeasible`` only when it exceeds the tolerance
     (...; NaN where not decided)."""
-    elapsed_s: np.ndarray
+    elapsed_s: Optional[np.ndarray]
     """Solve time per colour, s (...)."""
     notes: Dict[int, List[str]] = field(repr=False)
     """Flat row index → what that row's user should know beyond its status (rows with notes)."""
@@ -106,25 +93,36 @@ class Reconstruction:
     """What to know about how the settings were read (e.g. curves resampled onto the grid)."""
     errors: Dict[int, str] = field(repr=False)
     """Flat row index → why that row is ``invalid``."""
-    settings: Dict[str, object] = field(repr=False)
-    """The settings, as ``metamer reconstruct`` prints them, and ``curves_given_as_data``: which
-    of response, basis and illuminant were given as data (their names then only label them)."""
+    _settings_json: str = field(repr=False)
+    """The settings as the extension wrote them (read into :attr:`settings` on first use)."""
+    distinct: int = field(repr=False)
+    """Distinct colours solved: rows that repeat another bit for bit share its one solve (and
+    its ``elapsed_s``), with the very answer solving each gives."""
     _problem: dict = field(repr=False, compare=False)
     """The problem it was solved for (its response space gives :attr:`de2000` on first use)."""
+
+    @functools.cached_property
+    def settings(self) -> Dict[str, object]:
+        """The settings, as ``metamer reconstruct`` prints them, and ``curves_given_as_data``:
+        which of response, basis and illuminant were given as data (their names then only label
+        them)."""
+        return _settings(self._settings_json, self._problem)
 
     @functools.cached_property
     def de2000(self) -> np.ndarray:
         """CIEDE2000 between target and achieved (...), in the space's CIELAB, as ``metamer
         reconstruct``'s ``de2000``; computed on first use (it costs as much as a few steps of
         the solve). NaN for invalid rows; ``ValueError`` unless the space has three channels."""
-        flat = lambda a: np.ascontiguousarray(a.reshape(-1, a.shape[-1]))  # noqa: E731
+        if self.target is None or self.achieved is None:
+            raise ValueError("de2000 needs the target and achieved columns: keep them (keep=)")
+        flat = lambda a: np.require(a.reshape(-1, a.shape[-1]), requirements=("C", "A"))  # noqa: E731
         de = _metamer.delta_e(flat(self.target), flat(self.achieved), problem=self._problem)
         return de.reshape(self.shape)
 
     @classmethod
     def _of(cls, raw: dict, lead: Tuple[int, ...], problem: dict) -> "Reconstruction":
         shaped = {
-            k: _shaped(raw[k], lead)
+            k: _shaped(raw[k], lead) if k in raw else None
             for k in (
                 "values",
                 "target",
@@ -142,11 +140,14 @@ class Reconstruction:
         return cls(
             wavelengths=np.asarray(raw["wavelengths"]),
             status=_shaped(_decoded(raw["status"]), lead),
-            spectrum_from=_shaped(_decoded(raw["spectrum_from"]), lead),
-            notes=dict(raw["notes"]),
-            setup_notes=list(raw["setup_notes"]),
-            errors=dict(raw["errors"]),
-            settings=_settings(raw["settings"], problem),
+            spectrum_from=(
+                _shaped(_decoded(raw["spectrum_from"]), lead) if "spectrum_from" in raw else None
+            ),
+            notes={i: [python_words(t) for t in n] for i, n in raw["notes"].items()},
+            setup_notes=[python_words(t) for t in raw["setup_notes"]],
+            errors={i: python_words(m) for i, m in raw["errors"].items()},
+            distinct=int(raw["distinct"]),
+            _settings_json=raw["settings"],
             _problem=problem,
             **shaped,
         )
@@ -161,17 +162,32 @@ class Reconstruction:
         """True where the status is ``converged`` (...)."""
         return self.status == "converged"
 
+    @property
+    def counts(self) -> Dict[str, int]:
+        """Colours by status, e.g. ``{"converged": 22, "infeasible": 2}`` (statuses present only)."""
+        names, n = np.unique(self.status.reshape(-1), return_counts=True)
+        return {str(k): int(v) for k, v in zip(names, n)}
+
+    def _spectra(self) -> np.ndarray:
+        if self.values is None:
+            raise ValueError("the spectra were not kept (keep= without 'values')")
+        return self.values
+
     def to_sds(self) -> list:
-        """The spectra as a flat list of ``colour.SpectralDistribution`` (needs colour-science)."""
+        """The spectra as a flat list of ``colour.SpectralDistribution`` (needs colour-science),
+        each named ``metamer I: STATUS``."""
         names = [f"metamer {i}: {s}" for i, s in enumerate(self.status.reshape(-1))]
-        return _sds(self.values, self.wavelengths, names)
+        return _colour_objects.sds(self._spectra(), self.wavelengths, names)
 
     def to_msds(self):
-        """The spectra as one ``colour.MultiSpectralDistributions``, a column per colour."""
-        return _msds(self.values, self.wavelengths, "metamer reconstruct")
+        """The spectra as one ``colour.MultiSpectralDistributions``, a column per colour
+        labelled by its flat index (needs colour-science)."""
+        values = self._spectra()
+        labels = [str(i) for i in range(int(np.prod(self.shape)))]
+        return _colour_objects.msds(values, self.wavelengths, "metamer reconstruct", labels)
 
     def __repr__(self) -> str:
-        counts = ", ".join(f"{k}: {v}" for k, v in sorted(Counter(self.status.reshape(-1)).items()))
+        counts = ", ".join(f"{k}: {v}" for k, v in sorted(self.counts.items()))
         return (
             f"Reconstruction(shape={self.shape}, samples={self.wavelengths.size} "
             f"({self.wavelengths[0]:g}–{self.wavelengths[-1]:g} nm), {counts or 'empty'})"
@@ -220,7 +236,14 @@ class MethodResult:
     def to_sds(self) -> list:
         """The reflectances as a flat list of ``colour.SpectralDistribution``."""
         n = int(np.prod(self.converged.shape))
-        return _sds(self.values, self.wavelengths, [f"{self.method} {i}" for i in range(n)])
+        names = [f"{self.method} {i}" for i in range(n)]
+        return _colour_objects.sds(self.values, self.wavelengths, names)
+
+    def to_msds(self):
+        """The reflectances as one ``colour.MultiSpectralDistributions``, a column per colour
+        labelled by its flat index."""
+        labels = [str(i) for i in range(int(np.prod(self.converged.shape)))]
+        return _colour_objects.msds(self.values, self.wavelengths, self.method, labels)
 
 
 @dataclass(frozen=True)

@@ -109,7 +109,7 @@ pub(crate) fn slices<'py>(
     stride: usize,
     problem: ProblemArgs,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let setup = problem.prepare()?;
+    let setup = problem.prepare_cached()?;
     if stride == 0 {
         return Err(PyValueError::new_err("stride must be at least 1"));
     }

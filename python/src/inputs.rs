@@ -8,6 +8,8 @@ use metamer::core::solve::{GivenCurves, Settings, Setup};
 use metamer::core::spectra::{CurveSet, WavelengthGrid};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// A curve set as the Python package passes it: (name, wavelengths in nm, one label per curve,
 /// one list of values per curve).
@@ -80,7 +82,118 @@ pub(crate) struct ProblemArgs {
     illuminant_curves: Option<CurveTuple>,
 }
 
+/// Setups already prepared, by [`ProblemArgs::key`]: a loop over colours in a notebook calls with
+/// the same problem each time, and preparing it (reading and resampling curves, the basis's Gram
+/// matrix, the pixel mapping) costs far more than solving one colour. Preparing is a pure
+/// function of the arguments, so a cached setup is the one a fresh call would build.
+static SETUPS: OnceLock<Mutex<HashMap<Vec<u8>, Arc<Setup>>>> = OnceLock::new();
+
+/// Problems the cache keeps at most; past it, it starts again empty (a notebook uses a few).
+const CACHED_SETUPS: usize = 32;
+
 impl ProblemArgs {
+    /// The arguments as bytes that are equal exactly when the arguments are: every string with
+    /// its length, every number by its bits, each option marked. Curves given as data are part
+    /// of it, so two different data sets under one name are two problems; a name that is a file
+    /// (a CSV of curves) brings the file's size and modification time, so an edited file is
+    /// read again (a file edited twice within the file system's time resolution, to the same
+    /// size, would not be: the same limit as `make`'s).
+    fn key(&self) -> Vec<u8> {
+        fn text(out: &mut Vec<u8>, s: &str) {
+            out.extend((s.len() as u64).to_le_bytes());
+            out.extend(s.as_bytes());
+            // (The core reads a name as a file when it ends in `.csv`; a mode names one after
+            // its colon: `reflectance:light.csv`.)
+            let file = |p: &&str| p.to_ascii_lowercase().ends_with(".csv");
+            for path in std::iter::once(s)
+                .chain(s.split_once(':').map(|(_, p)| p))
+                .filter(file)
+            {
+                if let Ok(meta) = std::fs::metadata(path) {
+                    out.extend(meta.len().to_le_bytes());
+                    let modified = meta
+                        .modified()
+                        .ok()
+                        .and_then(|t| t.duration_since(std::time::UNIX_EPOCH).ok())
+                        .unwrap_or_default();
+                    out.extend(modified.as_nanos().to_le_bytes());
+                }
+            }
+        }
+        fn numbers(out: &mut Vec<u8>, v: &[f64]) {
+            out.extend((v.len() as u64).to_le_bytes());
+            for x in v {
+                out.extend(x.to_bits().to_le_bytes());
+            }
+        }
+        fn option(out: &mut Vec<u8>, v: Option<f64>) {
+            out.push(v.is_some() as u8);
+            out.extend(v.unwrap_or(0.0).to_bits().to_le_bytes());
+        }
+        let mut out = Vec::with_capacity(256);
+        for s in [
+            &self.response,
+            &self.basis,
+            &self.mode,
+            &self.order,
+            &self.solver,
+        ] {
+            text(&mut out, s);
+        }
+        text(&mut out, &self.luminance);
+        out.extend((self.constraints.len() as u64).to_le_bytes());
+        for c in &self.constraints {
+            text(&mut out, c);
+        }
+        option(&mut out, self.eps);
+        option(&mut out, self.rel_eps);
+        out.extend((self.max_steps as u64).to_le_bytes());
+        out.push(self.dual_basis as u8);
+        out.push(self.fallback as u8);
+        out.push(self.wavelengths.is_some() as u8);
+        numbers(&mut out, self.wavelengths.as_deref().unwrap_or(&[]));
+        out.push(self.grid_range.is_some() as u8);
+        let (a, b, c) = self.grid_range.unwrap_or_default();
+        numbers(&mut out, &[a, b, c]);
+        for curves in [
+            &self.response_curves,
+            &self.basis_curves,
+            &self.illuminant_curves,
+        ] {
+            out.push(curves.is_some() as u8);
+            if let Some((name, wavelengths, labels, columns)) = curves {
+                text(&mut out, name);
+                numbers(&mut out, wavelengths);
+                out.extend((labels.len() as u64).to_le_bytes());
+                for l in labels {
+                    text(&mut out, l);
+                }
+                out.extend((columns.len() as u64).to_le_bytes());
+                for c in columns {
+                    numbers(&mut out, c);
+                }
+            }
+        }
+        out
+    }
+
+    /// [`ProblemArgs::prepare`], from the cache of setups when this problem was prepared before.
+    pub fn prepare_cached(self) -> PyResult<Arc<Setup>> {
+        let key = self.key();
+        let cache = SETUPS.get_or_init(Default::default);
+        if let Some(setup) = cache.lock().ok().and_then(|c| c.get(&key).cloned()) {
+            return Ok(setup);
+        }
+        let setup = Arc::new(self.prepare()?);
+        if let Ok(mut c) = cache.lock() {
+            if c.len() >= CACHED_SETUPS {
+                c.clear();
+            }
+            c.insert(key, Arc::clone(&setup));
+        }
+        Ok(setup)
+    }
+
     /// The core's setup for these arguments, or a `ValueError` with the core's message.
     pub fn prepare(self) -> PyResult<Setup> {
         let settings = Settings {

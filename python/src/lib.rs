@@ -9,10 +9,12 @@
 //! |------|---------------|
 //! | `interrupt` | work with the GIL released that Ctrl-C still stops |
 //! | `inputs` | grids, curve sets given as data, the settings: Python values → core types |
+//! | `columns` | the columns `reconstruct` returns, written in place by the workers, only those kept |
 //! | `solve` | `reconstruct`: many colours through the cycle or `newton`, in parallel, GIL released; their ΔE₀₀ when asked |
 //! | `images` | `slices`: monochromatic slices of a whole image through the image engine, Ctrl-C cancels |
 //! | `tools` | reference methods, the envelope, the mismatch table, the built-in catalogue |
 
+mod columns;
 mod images;
 mod inputs;
 mod interrupt;

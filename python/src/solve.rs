@@ -6,17 +6,26 @@
 //! status `invalid`, NaN values and the core's message in `errors`, so one bad row does not
 //! lose a batch; `raise_invalid` turns the first such row into a `ValueError` instead (checked
 //! before solving where reading the rows tells). A wrong number of values per colour is refused
-//! whole. Every other
-//! row is solved exactly as `metamer reconstruct` does it (`reconstruct_many` on chunks of rows),
-//! with the same status rules.
+//! whole. Every other row is solved exactly as `metamer reconstruct` does it (`reconstruct_many`
+//! on chunks of rows), with the same status rules.
+//!
+//! **At scale.** Rows that repeat another bit for bit are solved once
+//! ([`metamer::core::solve::repeats`]: the answers are those of solving each), so an image costs
+//! its distinct colours. Each column is written in place by the worker that solves its rows, and
+//! only the columns asked for (`keep`) exist at all; the spectra may be float32. So a million
+//! colours kept as float32 spectra and statuses hold 4 bytes per sample and 1 per status, with no
+//! second copy. **Small calls** (a loop over colours in a notebook) reuse the prepared setup
+//! ([`crate::inputs`]) and are solved on the calling thread, without the worker thread or the pool.
 
+use crate::columns::{Columns, ColumnsMut, Keep, Sample, FINISHES, STATUSES};
 use crate::inputs::ProblemArgs;
 use crate::interrupt::cancellable;
 use crate::py_error;
 use metamer::core::error::Error;
 use metamer::core::names::Choice;
-use metamer::core::solve::record::{relative_residual, setup_notes, solution_notes};
-use metamer::core::solve::{reconstruct_many, Solution};
+use metamer::core::solve::record::{setup_notes, solution_notes, BatchScale};
+use metamer::core::solve::repeats::Repeats;
+use metamer::core::solve::{reconstruct_many, Setup};
 use metamer::core::spectra::colour_input::ColourInput;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray2};
@@ -24,78 +33,161 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
-use std::sync::atomic::Ordering;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Rows per parallel chunk (between two cancel checks).
 const CHUNK: usize = 256;
 
-/// The status of a row whose numbers are no target: the name the image engine gives such a pixel
-/// (`StatusCounts::summary`, the exports), so the same colour reads the same everywhere.
-const INVALID: &str = "invalid";
+/// Calls of at most this many rows run on the calling thread: they end in milliseconds, well
+/// within a Ctrl-C's patience, and a worker thread and the pool would cost more than their solve.
+const INLINE_ROWS: usize = 8;
 
-/// How one row came out: solved, or no target (with the core's message).
-enum Row {
-    Solved(Numbers),
-    Invalid(String),
+/// What a chunk says beyond its columns: the notes and errors of its rows (few), by row of the
+/// chunk, and its part of the batch's scale check.
+#[derive(Default)]
+struct Said {
+    notes: Vec<(usize, Vec<String>)>,
+    errors: Vec<(usize, String)>,
+    scale: BatchScale,
 }
 
-/// A solved row's numbers beside its spectrum, computed by the worker that solved it. (ΔE₀₀ is
-/// not among them: it costs as much as a few steps, so `delta_e` computes it when asked.)
-struct Numbers {
-    residual: f64,
-    relative_residual: f64,
-    elapsed_s: f64,
-    steps: i64,
-    status: &'static str,
-    spectrum_from: &'static str,
-    notes: Vec<String>,
-    /// Where reachability was decided (a run under bounds that did not converge): the nearest
-    /// reachable colour, the distance to it and its proven lower bound.
-    reach: Option<(Vec<f64>, f64, f64)>,
+/// A call's columns, what its chunks said, and the repeats when some rows repeated others.
+type Solved<T> = (Columns<T>, Vec<Said>, Option<Repeats>);
+
+/// The problem a call solves, shared by its workers.
+struct Batch<'a> {
+    setup: &'a Setup,
+    input: ColourInput,
+    /// The rows as given, row-major.
+    rows: &'a [f64],
+    /// Values per given row.
+    width: usize,
 }
 
-impl Numbers {
-    /// The record's numbers of `s` (the same functions as `metamer reconstruct`'s record).
-    fn of(s: &Solution) -> Self {
-        Numbers {
-            residual: s.residual,
-            relative_residual: relative_residual(s),
-            elapsed_s: s.elapsed.as_secs_f64(),
-            steps: s.steps as i64,
-            status: s.status.name(),
-            spectrum_from: s.finish.name(),
-            notes: solution_notes(s),
-            reach: s
-                .reachability
-                .as_ref()
-                .map(|r| (r.nearest.clone(), r.distance, r.distance_lower_bound)),
+impl Batch<'_> {
+    /// Solves the given rows `work` (indices into the batch) into `out` (one row each, in
+    /// order), unless `cancel` is raised first.
+    fn solve<T: Sample>(&self, work: &[usize], mut out: ColumnsMut<'_, T>) -> Result<Said, Error> {
+        let (channels, samples) = (self.setup.space.channels(), self.setup.settings.grid.len());
+        let row = |i: usize| self.rows[i * self.width..(i + 1) * self.width].to_vec();
+        let goals: Vec<_> = work
+            .iter()
+            .map(|&i| self.input.target(row(i), &self.setup.space, ""))
+            .collect();
+        let valid: Vec<_> = goals
+            .iter()
+            .filter_map(|g| g.as_ref().ok())
+            .cloned()
+            .collect();
+        let mut solved = reconstruct_many(&valid, self.setup).into_iter();
+        let mut said = Said::default();
+        for (k, goal) in goals.into_iter().enumerate() {
+            let s = match goal {
+                Err(e) => Err(e),
+                Ok(_) => solved.next().expect("one solution per valid row"),
+            };
+            // A colour the core cannot solve at all (e.g. a spectrum that overflows f64 once
+            // scaled back) is that row's invalid input too; only a cancel stops the batch.
+            match s {
+                Ok(s) => {
+                    out.solved(k, &s, channels);
+                    said.scale.add(&s);
+                    let notes = solution_notes(&s);
+                    if !notes.is_empty() {
+                        said.notes.push((k, notes));
+                    }
+                }
+                Err(Error::Cancelled) => return Err(Error::Cancelled),
+                Err(e) => {
+                    out.invalid(k, channels, samples);
+                    said.errors.push((k, e.to_string()));
+                }
+            }
         }
+        Ok(said)
+    }
+
+    /// Solves `work` into `out`, in chunks over the pool, each chunk first checking `cancel`.
+    fn solve_all<T: Sample>(
+        &self,
+        work: &[usize],
+        out: &mut Columns<T>,
+        cancel: &AtomicBool,
+    ) -> Result<Vec<Said>, Error> {
+        let (channels, samples) = (self.setup.space.channels(), self.setup.settings.grid.len());
+        let parts = out.split(CHUNK, work.len(), channels, samples);
+        if work.len() <= INLINE_ROWS {
+            // (One chunk: handing it to the pool would cost more than its solve.)
+            return parts
+                .into_iter()
+                .map(|part| self.solve(work, part))
+                .collect();
+        }
+        parts
+            .into_par_iter()
+            .enumerate()
+            .map(|(c, part)| {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(Error::Cancelled);
+                }
+                let rows = &work[(c * CHUNK).min(work.len())..((c + 1) * CHUNK).min(work.len())];
+                self.solve(rows, part)
+            })
+            .collect()
     }
 }
 
 /// Reconstructs a spectrum for every row of `rgb` (n × channels, C-contiguous float64).
 ///
-/// Returns a dict of flat arrays: `values` (n × L), `target`, `achieved` (n × N), `residual`,
-/// `relative_residual`, `elapsed_s` (n), `steps` (n, int64), `reachability_decided` (n, bool)
-/// with `nearest_reachable` (n × N), `distance_to_reachable` and `distance_lower_bound` (n; NaN
-/// where not decided); `status` and `spectrum_from`, each as (n uint8 codes, the names they
-/// index), which numpy turns into an array of str at once where n Python strings would not;
-/// `notes` (row → that row's notes, where it has any), `setup_notes` (the settings' own),
-/// `errors` (row → message), `wavelengths` (L) and `settings` (the JSON the CLI prints).
+/// Returns a dict of flat arrays, those `keep` names: `values` (n × L; float32 when `single`),
+/// `target`, `achieved` (n × N), `residual`, `relative_residual`, `elapsed_s` (n), `steps` (n,
+/// int64), `spectrum_from`, and for `reachability` the columns `reachability_decided` (n, bool),
+/// `nearest_reachable` (n × N), `distance_to_reachable` and `distance_lower_bound` (n; NaN where
+/// not decided). Always: `status` (and `spectrum_from`) as (n uint8 codes, the names they index),
+/// which numpy turns into an array of str at once where n Python strings would not; `notes` (row
+/// → that row's notes, where it has any), `setup_notes` (the settings' own, and the batch's scale
+/// hint), `errors` (row → message), `distinct` (colours solved), `wavelengths` (L) and `settings`
+/// (the JSON the CLI prints).
 #[pyfunction]
-#[pyo3(signature = (rgb, *, problem, rgb_space, raise_invalid))]
+#[pyo3(signature = (rgb, *, problem, rgb_space, raise_invalid, keep, single))]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn reconstruct<'py>(
     py: Python<'py>,
     rgb: PyReadonlyArray2<'py, f64>,
     problem: ProblemArgs,
     rgb_space: String,
     raise_invalid: bool,
+    keep: Vec<String>,
+    single: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let setup = problem.prepare()?;
-    let input = ColourInput::parse(&rgb_space).map_err(py_error)?;
-    let rows = rgb.as_array();
-    let (n, given_channels) = rows.dim();
-    let flat: Vec<f64> = rows.iter().copied().collect();
+    if single {
+        run::<f32>(py, rgb, problem, &rgb_space, raise_invalid, Keep::of(&keep))
+    } else {
+        run::<f64>(py, rgb, problem, &rgb_space, raise_invalid, Keep::of(&keep))
+    }
+}
+
+/// [`reconstruct`] with spectra of type `T`.
+fn run<'py, T: Sample>(
+    py: Python<'py>,
+    rgb: PyReadonlyArray2<'py, f64>,
+    problem: ProblemArgs,
+    rgb_space: &str,
+    raise_invalid: bool,
+    keep: Keep,
+) -> PyResult<Bound<'py, PyDict>> {
+    let setup = problem.prepare_cached()?;
+    let input = ColourInput::parse(rgb_space).map_err(py_error)?;
+    let (n, given_channels) = rgb.as_array().dim();
+    let owned;
+    let rows: &[f64] = match rgb.as_slice() {
+        Ok(rows) => rows,
+        Err(_) => {
+            owned = rgb.as_array().iter().copied().collect::<Vec<f64>>();
+            &owned
+        }
+    };
     let (channels, samples) = (setup.space.channels(), setup.settings.grid.len());
     // A wrong number of values per colour is the array's shape, not a row's fault (RGBA pixels,
     // a 4-channel set's targets): refused whole.
@@ -109,155 +201,161 @@ pub(crate) fn reconstruct<'py>(
             }
         )));
     }
-    let row = |i: usize| flat[i * given_channels..(i + 1) * given_channels].to_vec();
+    let batch = Batch {
+        setup: &setup,
+        input,
+        rows,
+        width: given_channels,
+    };
     if raise_invalid {
         // Every row is read before any is solved, so a bad one fails the call at once.
         for i in 0..n {
-            if let Err(e) = input.target(row(i), &setup.space, "") {
+            let row = rows[i * given_channels..(i + 1) * given_channels].to_vec();
+            if let Err(e) = input.target(row, &setup.space, "") {
                 return Err(PyValueError::new_err(format!("row {i}: {e}")));
             }
         }
     }
-    // Each row's spectrum and colours are written in place by the worker that solves it; the
-    // rows that are no target keep these NaNs.
-    let mut values = vec![f64::NAN; n * samples];
-    let mut target = vec![f64::NAN; n * channels];
-    let mut achieved = vec![f64::NAN; n * channels];
-    // The solve holds no Python object: other Python threads run meanwhile, and Ctrl-C stops
-    // it between rows.
-    let outcome: Result<Vec<Row>, Error> = cancellable(py, |cancel| {
-        // In chunks of rows, each solved several colours at a time (`reconstruct_many`, the same
-        // results as one by one); Ctrl-C stops the batch between chunks.
-        let chunks: Result<Vec<Vec<Row>>, Error> = values
-            .par_chunks_mut((samples * CHUNK).max(1))
-            .zip(target.par_chunks_mut((channels * CHUNK).max(1)))
-            .zip(achieved.par_chunks_mut((channels * CHUNK).max(1)))
-            .enumerate()
-            .map(|(c, ((v, t), a))| {
-                if cancel.load(Ordering::Relaxed) {
-                    return Err(Error::Cancelled);
-                }
-                let first = c * CHUNK;
-                let count = (n - first).min(CHUNK);
-                // (The row is named only in an error: "row i: " + the core's message is what
-                // the core writes with `at` = "row i: ", without formatting it for every row.)
-                let goals: Vec<_> = (first..first + count)
-                    .map(|i| input.target(row(i), &setup.space, ""))
-                    .collect();
-                let valid: Vec<_> = goals
-                    .iter()
-                    .filter_map(|g| g.as_ref().ok())
-                    .cloned()
-                    .collect();
-                let mut solved = reconstruct_many(&valid, &setup).into_iter();
-                let mut rows = Vec::with_capacity(count);
-                for (k, goal) in goals.into_iter().enumerate() {
-                    let i = first + k;
-                    let s = match goal {
-                        Err(e) => {
-                            rows.push(Row::Invalid(format!("row {i}: {e}")));
-                            continue;
-                        }
-                        Ok(_) => solved.next().expect("one solution per valid row"),
-                    };
-                    // A colour the core cannot solve at all (e.g. a spectrum that overflows f64
-                    // once scaled back) is that row's invalid input too; only a cancel stops the
-                    // batch.
-                    let s = match s {
-                        Ok(s) => s,
-                        Err(Error::Cancelled) => return Err(Error::Cancelled),
-                        Err(e) => {
-                            rows.push(Row::Invalid(format!("row {i}: {e}")));
-                            continue;
-                        }
-                    };
-                    v[k * samples..(k + 1) * samples].copy_from_slice(&s.values);
-                    t[k * channels..(k + 1) * channels].copy_from_slice(&s.target.0);
-                    a[k * channels..(k + 1) * channels].copy_from_slice(&s.achieved.0);
-                    rows.push(Row::Solved(Numbers::of(&s)));
-                }
-                Ok(rows)
-            })
-            .collect();
-        chunks.map(|c| c.into_iter().flatten().collect())
-    })?;
-    let solved = outcome.map_err(py_error)?;
+    // The solve holds no Python object: other Python threads run meanwhile.
+    let work = |cancel: &AtomicBool| -> Result<Solved<T>, Error> {
+        let repeats = Repeats::of(rows, given_channels);
+        if repeats.all_distinct() {
+            let mut out = Columns::new(keep, n, channels, samples);
+            let order: Vec<usize> = (0..n).collect();
+            let said = batch.solve_all(&order, &mut out, cancel)?;
+            return Ok((out, said, None));
+        }
+        let mut distinct = Columns::new(keep, repeats.distinct(), channels, samples);
+        let said = batch.solve_all(&repeats.first, &mut distinct, cancel)?;
+        if cancel.load(Ordering::Relaxed) {
+            return Err(Error::Cancelled);
+        }
+        let out = distinct.gather(&repeats.entry, channels, samples);
+        Ok((out, said, Some(repeats)))
+    };
+    let outcome = if n <= INLINE_ROWS {
+        // A few colours: on this thread, with the GIL released; a Ctrl-C meanwhile is raised by
+        // the next Python instruction after the call.
+        let never = AtomicBool::new(false);
+        py.detach(|| work(&never))
+    } else {
+        // Ctrl-C stops the batch between chunks.
+        cancellable(py, work)?
+    };
+    let (columns, said, repeats) = outcome.map_err(py_error)?;
+    // Each chunk's notes and errors, by the batch's rows: chunk c's row k is work row
+    // w = c·CHUNK + k; without repeats that is batch row w, with them it is entry w, whose
+    // notes or error every row of that entry shares.
+    let mut scale = BatchScale::default();
+    let mut entry_notes: HashMap<usize, &Vec<String>> = HashMap::new();
+    let mut entry_errors: HashMap<usize, &String> = HashMap::new();
+    for (c, part) in said.iter().enumerate() {
+        scale = scale.merge(part.scale);
+        for (k, text) in &part.notes {
+            entry_notes.insert(c * CHUNK + k, text);
+        }
+        for (k, message) in &part.errors {
+            entry_errors.insert(c * CHUNK + k, message);
+        }
+    }
+    let (notes, errors) = (PyDict::new(py), PyDict::new(py));
+    let mut first_error: Option<(usize, &String)> = None;
+    let mut row_says = |i: usize, w: usize| -> PyResult<()> {
+        if let Some(text) = entry_notes.get(&w) {
+            notes.set_item(i, *text)?;
+        }
+        if let Some(message) = entry_errors.get(&w) {
+            errors.set_item(i, format!("row {i}: {message}"))?;
+            if first_error.is_none_or(|(j, _)| i < j) {
+                first_error = Some((i, message));
+            }
+        }
+        Ok(())
+    };
+    match &repeats {
+        None => {
+            let mut ws: Vec<usize> = entry_notes
+                .keys()
+                .chain(entry_errors.keys())
+                .copied()
+                .collect();
+            ws.sort_unstable();
+            ws.dedup();
+            for w in ws {
+                row_says(w, w)?;
+            }
+        }
+        Some(r) if !entry_notes.is_empty() || !entry_errors.is_empty() => {
+            for (i, &e) in r.entry.iter().enumerate() {
+                row_says(i, e as usize)?;
+            }
+        }
+        Some(_) => {}
+    }
     if raise_invalid {
-        // (A row the solver refused, which reading could not tell.)
-        if let Some(Row::Invalid(message)) = solved.iter().find(|r| matches!(r, Row::Invalid(_))) {
-            return Err(PyValueError::new_err(message.clone()));
+        // (A row the solver refused, which reading could not tell: the first in the batch.)
+        if let Some((i, message)) = first_error {
+            return Err(PyValueError::new_err(format!("row {i}: {message}")));
         }
     }
-    let (mut residual, mut relative, mut elapsed, mut steps) = (
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-    );
-    let (mut status, mut from) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    // Reachability, where it was decided; NaN elsewhere beside `reachability_decided`, as in the
-    // CLI's `.npz`.
-    let mut decided = vec![false; n];
-    let mut nearest = vec![f64::NAN; n * channels];
-    let (mut distance, mut bound) = (vec![f64::NAN; n], vec![f64::NAN; n]);
-    // Notes are few: the settings' once, and a row's own only where it has any.
-    let (errors, notes) = (PyDict::new(py), PyDict::new(py));
-    for (i, row) in solved.into_iter().enumerate() {
-        match row {
-            Row::Solved(s) => {
-                residual.push(s.residual);
-                relative.push(s.relative_residual);
-                elapsed.push(s.elapsed_s);
-                steps.push(s.steps);
-                status.push(s.status);
-                from.push(s.spectrum_from);
-                if !s.notes.is_empty() {
-                    notes.set_item(i, s.notes)?;
-                }
-                if let Some((colour, d, lower)) = s.reach {
-                    decided[i] = true;
-                    if colour.len() == channels {
-                        nearest[i * channels..(i + 1) * channels].copy_from_slice(&colour);
-                    }
-                    (distance[i], bound[i]) = (d, lower);
-                }
-            }
-            Row::Invalid(message) => {
-                for column in [&mut residual, &mut relative, &mut elapsed] {
-                    column.push(f64::NAN);
-                }
-                steps.push(0);
-                status.push(INVALID);
-                from.push("none");
-                errors.set_item(i, message)?;
-            }
-        }
-    }
+    let out = PyDict::new(py);
     let matrix = |data: Vec<f64>, width: usize| {
         Array2::from_shape_vec((n, width), data).expect("one row of `width` per colour")
     };
-    let out = PyDict::new(py);
-    out.set_item("values", matrix(values, samples).into_pyarray(py))?;
-    out.set_item("target", matrix(target, channels).into_pyarray(py))?;
-    out.set_item("achieved", matrix(achieved, channels).into_pyarray(py))?;
-    out.set_item("residual", residual.into_pyarray(py))?;
-    out.set_item("relative_residual", relative.into_pyarray(py))?;
-    out.set_item("elapsed_s", elapsed.into_pyarray(py))?;
-    out.set_item("steps", steps.into_pyarray(py))?;
-    out.set_item("reachability_decided", decided.into_pyarray(py))?;
+    if keep.values {
+        let values = Array2::from_shape_vec((n, samples), columns.values).expect("n × L");
+        out.set_item("values", values.into_pyarray(py))?;
+    }
+    if keep.target {
+        out.set_item("target", matrix(columns.target, channels).into_pyarray(py))?;
+    }
+    if keep.achieved {
+        out.set_item(
+            "achieved",
+            matrix(columns.achieved, channels).into_pyarray(py),
+        )?;
+    }
+    for (kept, key, column) in [
+        (keep.residual, "residual", columns.residual),
+        (
+            keep.relative_residual,
+            "relative_residual",
+            columns.relative,
+        ),
+        (keep.elapsed_s, "elapsed_s", columns.elapsed),
+    ] {
+        if kept {
+            out.set_item(key, column.into_pyarray(py))?;
+        }
+    }
+    if keep.steps {
+        out.set_item("steps", columns.steps.into_pyarray(py))?;
+    }
+    if keep.reachability {
+        out.set_item("reachability_decided", columns.decided.into_pyarray(py))?;
+        out.set_item(
+            "nearest_reachable",
+            matrix(columns.nearest, channels).into_pyarray(py),
+        )?;
+        out.set_item("distance_to_reachable", columns.distance.into_pyarray(py))?;
+        out.set_item("distance_lower_bound", columns.bound.into_pyarray(py))?;
+    }
     out.set_item(
-        "nearest_reachable",
-        matrix(nearest, channels).into_pyarray(py),
+        "status",
+        (columns.status.into_pyarray(py), STATUSES.to_vec()),
     )?;
-    out.set_item("distance_to_reachable", distance.into_pyarray(py))?;
-    out.set_item("distance_lower_bound", bound.into_pyarray(py))?;
-    for (key, names) in [("status", status), ("spectrum_from", from)] {
-        let (codes, table) = coded(&names);
-        out.set_item(key, (codes.into_pyarray(py), table))?;
+    if keep.spectrum_from {
+        out.set_item(
+            "spectrum_from",
+            (columns.from.into_pyarray(py), FINISHES.to_vec()),
+        )?;
     }
     out.set_item("notes", notes)?;
-    out.set_item("setup_notes", setup_notes(&setup, input))?;
+    let mut said_once = setup_notes(&setup, input);
+    said_once.extend(scale.note());
+    out.set_item("setup_notes", said_once)?;
     out.set_item("errors", errors)?;
+    out.set_item("distinct", repeats.as_ref().map_or(n, Repeats::distinct))?;
     out.set_item(
         "wavelengths",
         setup.settings.grid.wavelengths_nm().into_pyarray(py),
@@ -280,7 +378,8 @@ pub(crate) fn delta_e<'py>(
     achieved: PyReadonlyArray2<'py, f64>,
     problem: ProblemArgs,
 ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-    let space = problem.prepare()?.space;
+    let setup = problem.prepare_cached()?;
+    let space = &setup.space;
     if space.channels() != 3 {
         return Err(PyValueError::new_err(format!(
             "ΔE2000 is for three-channel spaces; this one has {}",
@@ -314,21 +413,4 @@ pub(crate) fn delta_e<'py>(
             .collect()
     });
     Ok(de.into_pyarray(py))
-}
-
-/// `names` as indices into the list of the distinct names, in order of first appearance (a batch
-/// has at most the six statuses).
-fn coded(names: &[&'static str]) -> (Vec<u8>, Vec<&'static str>) {
-    let mut table: Vec<&'static str> = Vec::new();
-    let codes = names
-        .iter()
-        .map(|name| match table.iter().position(|t| t == name) {
-            Some(i) => i as u8,
-            None => {
-                table.push(name);
-                (table.len() - 1) as u8
-            }
-        })
-        .collect();
-    (codes, table)
 }

@@ -4,25 +4,28 @@
 
 use crate::inputs::CurveTuple;
 use crate::inputs::ProblemArgs;
+use crate::interrupt::cancellable;
 use crate::py_error;
 use metamer::core::error::Error;
 use metamer::core::metamers::envelope_record::infeasible_reason;
 use metamer::core::metamers::mismatch::{mismatch as mismatch_table, Viewing};
-use metamer::core::metamers::{envelope as envelope_of, EnvelopeStatus};
+use metamer::core::metamers::{envelope as envelope_of, Envelope, EnvelopeStatus};
 use metamer::core::methods::record::MethodRecord;
 use metamer::core::methods::{Accuracy, Frame, Method, Preparation, METHODS};
 use metamer::core::names::Choice;
 use metamer::core::solve::constraint::CONSTRAINT_FORMS;
-use metamer::core::solve::{ChannelOrder, SolverKind};
+use metamer::core::solve::{ChannelOrder, Setup, SolverKind};
 use metamer::core::spectra::basis::BASES;
 use metamer::core::spectra::builtin::{self, ILLUMINANTS, REFLECTANCES, RESPONSES};
 use metamer::core::spectra::colour_input::ColourInput;
 use metamer::core::spectra::{Mode, Target};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{IntoPyArray, PyReadonlyArray2};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
+use std::sync::atomic::Ordering;
 
 /// A reference method (`metamer curves` lists them) on every row of `rgb` (n × 3), in the
 /// methods' common frame: reflectance under D65, linear sRGB, 380–780 nm at 5 nm.
@@ -101,30 +104,78 @@ pub(crate) fn method<'py>(
     Ok(out)
 }
 
-/// The envelope of the metamer set of one colour: at each wavelength the lowest and highest
-/// value any spectrum with that colour under the constraints takes (linear programmes, exact).
+/// The envelopes of the metamer sets of the colours of `rgb` (n × N), one after another over
+/// the pool (each envelope's programmes run in parallel too), with the GIL released and Ctrl-C
+/// stopping the batch between colours: at each wavelength the lowest and highest value any
+/// spectrum with that colour under the constraints takes (linear programmes, exact). A row that
+/// is no target fails the call, naming the row, before any is solved.
 ///
-/// Returns `lower`, `upper` (L; −inf / +inf where unbounded; `None` when infeasible), `lowest`,
-/// `highest` (one spectrum per bound attaining it, × L; NaN rows where unbounded), `status`
-/// (`solved`, `unbounded`, `infeasible`), `reason` (why infeasible, else `None`),
-/// `samples_at_constraint_limits`, `programmes_at_reduced_accuracy`, `target`, `wavelengths`,
-/// `window_nm`, `elapsed_s` and `settings` (JSON).
+/// Returns one dict per colour: `lower`, `upper` (L; −inf / +inf where unbounded; `None` when
+/// infeasible), `lowest`, `highest` (one spectrum per bound attaining it, × L; NaN rows where
+/// unbounded), `status` (`solved`, `unbounded`, `infeasible`), `reason` (why infeasible, else
+/// `None`), `samples_at_constraint_limits`, `programmes_at_reduced_accuracy`, `target`,
+/// `wavelengths`, `window_nm`, `elapsed_s` and `settings` (JSON).
 #[pyfunction]
 #[pyo3(signature = (rgb, *, problem, rgb_space, window_nm))]
 pub(crate) fn envelope<'py>(
     py: Python<'py>,
-    rgb: PyReadonlyArray1<'py, f64>,
+    rgb: PyReadonlyArray2<'py, f64>,
     problem: ProblemArgs,
     rgb_space: &str,
     window_nm: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let setup = problem.prepare()?;
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let setup = problem.prepare_cached()?;
     let input = ColourInput::parse(rgb_space).map_err(py_error)?;
-    let values = rgb.as_array().to_vec();
-    let target = input.target(values, &setup.space, "").map_err(py_error)?;
-    let e = py
-        .detach(|| envelope_of(&setup.system, &target, window_nm))
-        .map_err(py_error)?;
+    let rows = rgb.as_array();
+    let targets: Vec<Target> = rows
+        .rows()
+        .into_iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let at = if rows.nrows() > 1 {
+                format!("row {i}: ")
+            } else {
+                String::new()
+            };
+            input
+                .target(row.to_vec(), &setup.space, "")
+                .map_err(|e| PyValueError::new_err(format!("{at}{e}")))
+        })
+        .collect::<PyResult<_>>()?;
+    let envelopes: Result<Vec<Envelope>, Error> = cancellable(py, |cancel| {
+        targets
+            .par_iter()
+            .map(|target| {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(Error::Cancelled);
+                }
+                envelope_of(&setup.system, target, window_nm)
+            })
+            .collect()
+    })?;
+    let envelopes = envelopes.map_err(py_error)?;
+    let settings = serde_json::json!({
+        "response": setup.settings.response,
+        "constraints": setup.system.constraint.specs(),
+        "mode": setup.settings.mode,
+        "grid": setup.settings.grid,
+    })
+    .to_string();
+    envelopes
+        .into_iter()
+        .zip(&targets)
+        .map(|(e, target)| envelope_dict(py, e, target, &setup, &settings))
+        .collect()
+}
+
+/// One envelope as the dict [`envelope`] returns.
+fn envelope_dict<'py>(
+    py: Python<'py>,
+    e: Envelope,
+    target: &Target,
+    setup: &Setup,
+    settings: &str,
+) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     let infeasible = e.status == EnvelopeStatus::Infeasible;
     let bound = |b: &[Option<f64>], unbounded: f64| -> Vec<f64> {
@@ -165,13 +216,7 @@ pub(crate) fn envelope<'py>(
     out.set_item("wavelengths", e.wavelengths_nm.clone().into_pyarray(py))?;
     out.set_item("window_nm", e.window_nm)?;
     out.set_item("elapsed_s", e.elapsed.as_secs_f64())?;
-    let settings = serde_json::json!({
-        "response": setup.settings.response,
-        "constraints": setup.system.constraint.specs(),
-        "mode": setup.settings.mode,
-        "grid": setup.settings.grid,
-    });
-    out.set_item("settings", settings.to_string())?;
+    out.set_item("settings", settings)?;
     Ok(out)
 }
 

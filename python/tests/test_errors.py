@@ -92,8 +92,8 @@ def test_methods_and_envelopes_raise_on_bad_input():
         metamer.method("nope", [0.2, 0.2, 0.2])
     with pytest.raises(ValueError, match="row 1: target channel 1 is NaN"):
         metamer.method("smits1999", [[0.2, 0.2, 0.2], [0.1, np.nan, 0.1]])
-    with pytest.raises(ValueError, match="one colour"):
-        metamer.envelope(np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="row 1: target channel 1 is NaN"):
+        metamer.envelope([[0.2, 0.2, 0.2], [0.1, np.nan, 0.1]])
     with pytest.raises(ValueError, match="target channel 0 is NaN"):
         metamer.envelope([np.nan, 0.1, 0.1])
     with pytest.raises(ValueError, match="unknown curve kind"):

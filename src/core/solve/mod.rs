@@ -17,6 +17,7 @@
 //! | [`region_reach`] | reachability under a region that is not bounds alone (box + slope): a linear programme's proof |
 //! | [`scale`] | targets of extreme magnitude solved in the normal range (exact power-of-two scaling) |
 //! | [`record`] | the record `reconstruct` prints per colour, as a type |
+//! | [`repeats`] | the distinct rows of a batch of colours: each solved once, bit-identical |
 //! | [`control`] | progress and cancel for long work |
 
 pub mod bvls;
@@ -30,6 +31,7 @@ pub mod outcome;
 pub mod reconstruct;
 pub mod record;
 pub mod region_reach;
+pub mod repeats;
 pub mod scale;
 pub mod settings;
 pub mod stall;

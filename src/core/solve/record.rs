@@ -158,3 +158,61 @@ pub fn setup_notes(setup: &Setup, input: ColourInput) -> Vec<String> {
     }
     notes
 }
+
+/// What a whole batch says when every colour in it is out of reach because its numbers are on
+/// another scale: colour-science and most tables give XYZ as 0–100 (white Y = 100), where Metamer
+/// reads 0–1 (white Y = 1), so under `box:0,1` such a batch is all `infeasible`, each row with the
+/// generic note. Collected row by row ([`BatchScale::add`]), merged across workers
+/// ([`BatchScale::merge`]), read once ([`BatchScale::note`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BatchScale {
+    /// Rows solved (not invalid).
+    pub solved: usize,
+    /// Of those, rows infeasible with their nearest reachable colour known.
+    pub out_of_reach: usize,
+    /// The largest ‖target‖ among those rows.
+    pub brightest_target: f64,
+    /// The largest ‖nearest reachable‖ among them: how bright a colour the constraint reaches
+    /// in the targets' directions.
+    pub brightest_reachable: f64,
+}
+
+impl BatchScale {
+    /// Counts one solved row.
+    pub fn add(&mut self, s: &Solution) {
+        self.solved += 1;
+        if let (Status::Infeasible, Some(r)) = (s.status, &s.reachability) {
+            self.out_of_reach += 1;
+            let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            self.brightest_target = self.brightest_target.max(s.target.norm());
+            self.brightest_reachable = self.brightest_reachable.max(norm(&r.nearest));
+        }
+    }
+
+    /// Both parts of a batch together.
+    pub fn merge(self, o: BatchScale) -> BatchScale {
+        BatchScale {
+            solved: self.solved + o.solved,
+            out_of_reach: self.out_of_reach + o.out_of_reach,
+            brightest_target: self.brightest_target.max(o.brightest_target),
+            brightest_reachable: self.brightest_reachable.max(o.brightest_reachable),
+        }
+    }
+
+    /// The note, when every solved row is out of reach and the brightest target lies 20–300×
+    /// beyond the brightest reachable colour: divided by 100, the batch would lie where the
+    /// constraint reaches (a 0–1 batch that is merely out of gamut lies within a few times it).
+    pub fn note(&self) -> Option<String> {
+        if self.solved == 0 || self.out_of_reach < self.solved || self.brightest_reachable <= 0.0 {
+            return None;
+        }
+        let ratio = self.brightest_target / self.brightest_reachable;
+        (20.0..=300.0).contains(&ratio).then(|| {
+            format!(
+                "every colour is out of reach, the brightest {ratio:.0}× beyond the brightest \
+                 reachable one: the numbers look like the 0–100 scale (colour-science's XYZ, \
+                 white Y = 100); Metamer reads 0–1 (white Y = 1), so divide them by 100"
+            )
+        })
+    }
+}
