@@ -16,6 +16,10 @@ use std::path::PathBuf;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// No progress and no notes on stderr (errors are still written): one flag for every
+    /// command, as a batch scheduler or a script wants it.
+    #[arg(long, global = true)]
+    pub quiet: bool,
     #[command(flatten)]
     pub explorer: ExplorerArgs,
 }
@@ -188,9 +192,6 @@ pub struct SlicesArgs {
     /// The value written as full scale (default: the 99th percentile of the slice values).
     #[arg(long, value_name = "W", allow_hyphen_values = true)]
     pub white: Option<f32>,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
     /// The problem and the solver.
     #[command(flatten)]
     pub solve: SolverFlags,
@@ -212,9 +213,6 @@ pub struct CubeArgs {
     /// Only this rectangle, to a CSV with one column per pixel.
     #[arg(long, value_name = "X,Y,W,H", value_parser = parse_rect)]
     pub region: Option<PixelRect>,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
     /// The problem and the solver.
     #[command(flatten)]
     pub solve: SolverFlags,

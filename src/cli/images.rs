@@ -1,6 +1,7 @@
 //! `metamer slices` and `metamer cube`: whole images, with a progress bar and Ctrl-C to cancel.
 
 use super::args::{CubeArgs, SlicesArgs};
+use super::output::quiet;
 use super::reconstruct::{settings_from, FOR_IMAGES};
 use metamer::core::error::Error;
 use metamer::core::image::LinearImage;
@@ -15,7 +16,7 @@ pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
     let setup = settings_from(&args.solve, FOR_IMAGES)?.prepare()?;
     let depth = Depth::parse(args.bits)?;
     check_wavelengths(&setup, &args.wavelengths)?;
-    if !args.quiet {
+    if !quiet() {
         for note in wavelength_notes(&setup.settings.grid, &args.wavelengths) {
             eprintln!("metamer: {note}");
         }
@@ -25,7 +26,7 @@ pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
     if let Some(note) = image.input_note() {
         eprintln!("metamer: {note}");
     }
-    let done = with_progress(args.quiet, "slices", |control| {
+    let done = with_progress(quiet(), "slices", |control| {
         write_slice_pngs(
             &setup,
             &image,
@@ -36,7 +37,7 @@ pub(super) fn run_slices(args: &SlicesArgs) -> Result<(), Error> {
             control,
         )
     })?;
-    if !args.quiet {
+    if !quiet() {
         eprintln!(
             "{}",
             summary(
@@ -99,11 +100,11 @@ pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
         eprintln!("metamer: {note}");
     }
     if let Some(rect) = rect {
-        let (columns, counts) = with_progress(args.quiet, "cube", |control| {
+        let (columns, counts) = with_progress(quiet(), "cube", |control| {
             region_spectra(&setup, &image, rect, control)
         })?;
         write_spectra_csv(&args.out, &setup.settings.grid.wavelengths_nm(), &columns)?;
-        if !args.quiet {
+        if !quiet() {
             eprintln!(
                 "{}",
                 summary(&counts, "the region solved", started.elapsed())
@@ -116,10 +117,10 @@ pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
             );
         }
     } else {
-        let done = with_progress(args.quiet, "cube", |control| {
+        let done = with_progress(quiet(), "cube", |control| {
             export_cube(&setup, &image, &args.out, control)
         })?;
-        if !args.quiet {
+        if !quiet() {
             eprintln!(
                 "{}",
                 summary(
@@ -137,7 +138,7 @@ pub(super) fn run_cube(args: &CubeArgs) -> Result<(), Error> {
             eprintln!("metamer: {note}");
         }
         let unsolved = done.counts.not_converged() - done.counts.invalid;
-        if unsolved > 0 && !args.quiet {
+        if unsolved > 0 && !quiet() {
             eprintln!(
                 "metamer: {unsolved} pixel(s) did not converge; {}",
                 status_where(&args.out)
@@ -179,8 +180,10 @@ fn fraction_bar(quiet: bool, what: &str) -> indicatif::ProgressBar {
         .with_message(what.to_string())
 }
 
-/// The cancel flag of the whole-image commands, set by Ctrl-C (SIGINT): the work stops at its next
-/// check, the temporaries are removed, and the command ends with `metamer: cancelled`.
+/// The cancel flag of the whole-image commands, set by Ctrl-C (SIGINT) and by SIGTERM (what
+/// `kill`, `timeout` and batch schedulers send; SIGHUP too, ctrlc's `termination` feature): the
+/// work stops at its next check, the temporaries are removed, and the command ends with
+/// `metamer: cancelled`.
 fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
     static FLAG: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
     static HANDLER: std::sync::Once = std::sync::Once::new();

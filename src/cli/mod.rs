@@ -53,6 +53,7 @@ pub fn main(args: Vec<String>) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    output::set_quiet(cli.quiet);
     let result = match cli.command {
         None => match &cli.explorer.image {
             // A word that is neither a subcommand nor a file is most likely a mistyped subcommand.

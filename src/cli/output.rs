@@ -3,6 +3,20 @@
 use metamer::core::error::Error;
 use metamer::core::spectra::WavelengthGrid;
 use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// `--quiet`, given to any command: set once, before the command runs.
+static QUIET: AtomicBool = AtomicBool::new(false);
+
+/// Records `--quiet` for the command about to run.
+pub(super) fn set_quiet(quiet: bool) {
+    QUIET.store(quiet, Ordering::Relaxed);
+}
+
+/// True when `--quiet` was given: no progress and no notes on stderr.
+pub(super) fn quiet() -> bool {
+    QUIET.load(Ordering::Relaxed)
+}
 
 pub(super) fn write_stdout(text: &str) -> Result<(), Error> {
     std::io::stdout()

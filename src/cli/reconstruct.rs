@@ -5,15 +5,16 @@ use super::args::{Format, ReconstructArgs, RgbSpace, SolverFlags};
 use super::output::{spectra_csv, write_stdout};
 use metamer::core::error::Error;
 use metamer::core::export::batch_npz::{
-    method_arrays, solution_arrays, spectra_array, write_npy, write_npz,
+    method_arrays, solution_arrays, spectra_array, write_npy, write_npz, NamedArray,
 };
 use metamer::core::methods::record::MethodRecord;
 use metamer::core::methods::{Frame, Method, Preparation};
 use metamer::core::names::Choice;
 use metamer::core::solve::SolutionRecord;
-use metamer::core::solve::{reconstruct_many, Settings, Setup};
-use metamer::core::spectra::colour_npy::colour_array;
+use metamer::core::solve::{reconstruct_many, Finish, Settings, Setup, Solution, Status};
+use metamer::core::spectra::colour_npy::colour_array_shaped;
 use metamer::core::spectra::colour_rows::{colour_rows, numbers};
+use metamer::core::spectra::space::Achieved;
 use metamer::core::spectra::Target;
 use rayon::prelude::*;
 use std::path::PathBuf;
@@ -31,50 +32,129 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
     let sink = Sink::of(args)?;
     let settings = settings_from(&args.solve, FOR_TARGETS)?;
     let setup = settings.prepare()?;
-    let targets: Vec<Target> = match (&args.rgb, &args.rgb_file) {
-        (Some(rgb), _) => vec![parse_target(rgb, &setup, args.rgb_space, None)?],
+    let batch = match (&args.rgb, &args.rgb_file) {
+        (Some(rgb), _) => Batch {
+            rows: vec![Ok(parse_target(rgb, &setup, args.rgb_space, None)?)],
+            lead: vec![1],
+        },
         (None, Some(path)) => read_targets(path, &setup, args.rgb_space)?,
         (None, None) => return Err(Error::BadArgument("give --rgb or --rgb-file".into())),
     };
     // All rows are solved before anything is printed, so a failure leaves no partial output.
-    // (In chunks, each solved several colours at a time: `reconstruct_many`.)
-    let solutions = targets
+    // (In chunks, each solved several colours at a time: `reconstruct_many`.) A row whose numbers
+    // are no target is `invalid`, with its reason, and the others are solved: the Python
+    // package's rule.
+    let valid: Vec<Target> = batch
+        .rows
+        .iter()
+        .filter_map(|r| r.as_ref().ok())
+        .cloned()
+        .collect();
+    let mut solved = valid
         .par_chunks(BATCH_CHUNK)
         .flat_map_iter(|chunk| reconstruct_many(chunk, &setup))
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter();
+    let (channels, samples) = (setup.space.channels(), setup.settings.grid.len());
+    let invalid: Vec<Option<String>> = batch
+        .rows
+        .iter()
+        .map(|r| r.as_ref().err().cloned())
+        .collect();
+    let solutions: Vec<Solution> = invalid
+        .iter()
+        .map(|bad| match bad {
+            None => solved.next().expect("one solution per valid row"),
+            Some(_) => no_solution(channels, samples),
+        })
+        .collect();
+    let bad = invalid.iter().flatten().count();
+    if bad > 0 && !super::output::quiet() {
+        eprintln!(
+            "metamer: {bad} of {} rows are no colour (NaN, infinite or out of range): status \
+             `invalid`, with the reason in `error`",
+            invalid.len()
+        );
+    }
     let spectra: Vec<&[f64]> = solutions.iter().map(|s| s.values.as_slice()).collect();
     // How the --rgb numbers were read, beside the settings they were solved with.
     let mut settings_json = serde_json::to_value(&setup.settings).expect("settings serialise");
     settings_json["rgb_space"] = rgb_space_name(args.rgb_space).into();
-    let records = || {
-        solutions
-            .iter()
-            .map(|s| SolutionRecord::of(s, &setup, args.rgb_space.input()))
+    let record = |(s, bad): (&Solution, &Option<String>)| -> serde_json::Value {
+        let mut v = match bad {
+            // (No number is written for a row that has none: no nulls, no NaNs.)
+            Some(why) => serde_json::json!({ "status": "invalid", "error": why }),
+            None => serde_json::to_value(SolutionRecord::of(s, &setup, args.rgb_space.input()))
+                .expect("a record serialises"),
+        };
+        v["settings"] = settings_json.clone();
+        v
     };
     match sink {
         Sink::Text(format, to) => {
             let text = match format {
-                Format::Json => records()
-                    .map(|r| {
-                        let mut v = serde_json::to_value(r).expect("a record serialises");
-                        v["settings"] = settings_json.clone();
-                        v.to_string() + "\n"
-                    })
+                Format::Json => solutions
+                    .iter()
+                    .zip(&invalid)
+                    .map(|row| record(row).to_string() + "\n")
                     .collect::<String>(),
                 Format::Csv => spectra_csv(&spectra, &setup.settings.grid),
             };
             emit(&text, to.as_deref())
         }
-        Sink::Npz(path) => write_npz(
-            &path,
-            &solution_arrays(
+        Sink::Npz(path) => {
+            let mut arrays = solution_arrays(
                 &solutions,
+                &invalid,
                 &setup,
                 args.rgb_space.input(),
                 &settings_json.to_string(),
-            )?,
-        ),
+            )?;
+            batch.shape(&mut arrays);
+            write_npz(&path, &arrays)
+        }
         Sink::Npy(path) => write_npy(&path, &spectra_array(&spectra)?),
+    }
+}
+
+/// The colours of a batch, each a target or the reason it is none, and the shape of their
+/// leading axes in the input (`[N]` for a table, `[H, W]` for an image's `.npy`).
+struct Batch {
+    rows: Vec<Result<Target, String>>,
+    lead: Vec<usize>,
+}
+
+impl Batch {
+    /// Gives the per-colour arrays of `arrays` the input's leading shape (an image's (H, W)
+    /// instead of H·W rows), when it has more than one axis.
+    fn shape(&self, arrays: &mut [NamedArray<'_>]) {
+        let n = self.rows.len() as u64;
+        if self.lead.len() < 2 {
+            return;
+        }
+        for a in arrays.iter_mut() {
+            if a.name != "wavelengths_nm" && a.shape.first() == Some(&n) {
+                let rest = a.shape[1..].to_vec();
+                a.shape = self.lead.iter().map(|&d| d as u64).chain(rest).collect();
+            }
+        }
+    }
+}
+
+/// The numbers of a row that has no solution: NaN spectrum, colours and residual, no steps.
+/// (Its status and reason are the batch's `invalid` entry; this only fills the columns.)
+fn no_solution(channels: usize, samples: usize) -> Solution {
+    Solution {
+        values: vec![f64::NAN; samples],
+        target: Target(vec![f64::NAN; channels]),
+        achieved: Achieved(vec![f64::NAN; channels]),
+        residual: f64::NAN,
+        threshold: f64::NAN,
+        steps: 0,
+        status: Status::Infeasible,
+        elapsed: std::time::Duration::ZERO,
+        reachability: None,
+        finish: Finish::Solver,
     }
 }
 
@@ -138,9 +218,14 @@ fn run_method(args: &ReconstructArgs, name: &str) -> Result<(), Error> {
         ..Settings::default()
     }
     .prepare()?;
+    // (Methods have no status to give a row that is no target: such a row fails the call.)
     let targets: Vec<Target> = match (&args.rgb, &args.rgb_file) {
         (Some(rgb), _) => vec![parse_target(rgb, &setup, args.rgb_space, None)?],
-        (None, Some(path)) => read_targets(path, &setup, args.rgb_space)?,
+        (None, Some(path)) => read_targets(path, &setup, args.rgb_space)?
+            .rows
+            .into_iter()
+            .collect::<Result<_, String>>()
+            .map_err(Error::BadArgument)?,
         (None, None) => return Err(Error::BadArgument("give --rgb or --rgb-file".into())),
     };
     // The same space the targets were read in.
@@ -267,32 +352,43 @@ fn target_of_values(
 
 /// Every target of a CSV file (the format of [`colour_rows`]: rows `r,g,b`, an optional header
 /// line, blank lines and `#` comments skipped), with the file and line named in any error; or of
-/// a `.npy` array ([`colour_array`]), with the file and the row (from 0, as numpy counts) named.
-fn read_targets(path: &PathBuf, setup: &Setup, space: RgbSpace) -> Result<Vec<Target>, Error> {
-    let in_file = |e: Error| Error::BadArgument(format!("{}: {e}", path.display()));
+/// a `.npy` array ([`colour_array_shaped`]: a table (N, C), or an image (H, W, C) whose shape
+/// the `.npz` keeps), with the file and the row (from 0, as numpy counts) named.
+///
+/// What is wrong with the file (unreadable, not a table, a word where a number belongs, a row
+/// with another number of values than the space's channels) refuses it whole; a row whose numbers
+/// are no target (NaN, infinite, an encoded value outside 0–1) is that row's reason.
+fn read_targets(path: &PathBuf, setup: &Setup, space: RgbSpace) -> Result<Batch, Error> {
+    let in_file = |e: Error| format!("{}: {e}", path.display());
+    let row_of = |values: Vec<f64>, at: String| -> Result<Result<Target, String>, Error> {
+        match target_of_values(values, setup, space, &at) {
+            Ok(t) => Ok(Ok(t)),
+            Err(e @ Error::Mismatch { .. }) => Err(Error::BadArgument(in_file(e))),
+            Err(e) => Ok(Err(in_file(e))),
+        }
+    };
     let is_npy = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("npy"));
     if is_npy {
         let bytes = std::fs::read(path).map_err(|e| Error::read(path, e))?;
-        return colour_array(&bytes)
-            .map_err(in_file)?
+        let (rows, lead) =
+            colour_array_shaped(&bytes).map_err(|e| Error::BadArgument(in_file(e)))?;
+        let rows = rows
             .into_iter()
             .enumerate()
-            .map(|(i, row)| {
-                target_of_values(row, setup, space, &format!("row {i}: ")).map_err(in_file)
-            })
-            .collect();
+            .map(|(i, row)| row_of(row, format!("row {i}: ")))
+            .collect::<Result<_, _>>()?;
+        return Ok(Batch { rows, lead });
     }
     let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
-    colour_rows(&text)
-        .map_err(in_file)?
+    let rows: Vec<_> = colour_rows(&text)
+        .map_err(|e| Error::BadArgument(in_file(e)))?
         .into_iter()
-        .map(|row| {
-            target_of_values(row.values, setup, space, &format!("line {}: ", row.line))
-                .map_err(in_file)
-        })
-        .collect()
+        .map(|row| row_of(row.values, format!("line {}: ", row.line)))
+        .collect::<Result<_, _>>()?;
+    let lead = vec![rows.len()];
+    Ok(Batch { rows, lead })
 }
 
 /// `reconstruct --rgb … --second-rgb …`: one spectrum with a colour under each of two viewings,

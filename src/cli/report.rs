@@ -68,7 +68,12 @@ fn write_method_report(
     use metamer::core::report::method_report::{run, test_sets, to_csv, to_markdown};
     let frame = Frame::new()?;
     let sets = test_sets(&frame, image)?;
-    let bar = indicatif::ProgressBar::new(0).with_style(
+    let bar = if super::output::quiet() {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(0)
+    }
+    .with_style(
         indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
             .expect("a valid template")
             .progress_chars("=> "),
@@ -122,6 +127,9 @@ fn write_method_report(
 fn write_stress_report(dir: &std::path::Path) -> Result<(), Error> {
     use metamer::core::report::stress_report::{run_suite, summary_markdown, to_csv};
     let progress = |done: usize, total: usize| {
+        if super::output::quiet() {
+            return;
+        }
         eprint!("\rstress suite: {done}/{total} cases");
         if done == total {
             eprintln!();

@@ -406,7 +406,21 @@ fn bad_inputs_get_one_line_and_leave_nothing() {
 
 #[test]
 fn ctrl_c_cancels_and_leaves_nothing() {
-    let d = dir("sigint");
+    signal_cancels_and_leaves_nothing("INT");
+}
+
+/// `kill`, `timeout` and batch schedulers send SIGTERM: the same clean cancel as Ctrl-C (and
+/// SIGHUP, a closed terminal's).
+#[test]
+fn sigterm_and_sighup_cancel_and_leave_nothing() {
+    signal_cancels_and_leaves_nothing("TERM");
+    signal_cancels_and_leaves_nothing("HUP");
+}
+
+/// `metamer cube` on a large image, sent `kill -SIGNAL` mid-way: `metamer: cancelled`, and no
+/// cube and no temporary left.
+fn signal_cancels_and_leaves_nothing(signal: &str) {
+    let d = dir(&format!("sig{signal}"));
     let input = d.join("noise.png");
     let codes = metamer::core::image::synthetic::photo_like_codes(512, 512, 60, 9);
     image::RgbImage::from_raw(512, 512, codes)
@@ -439,7 +453,7 @@ fn ctrl_c_cancels_and_leaves_nothing() {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     let killed = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args([&format!("-{signal}"), &child.id().to_string()])
         .status()
         .unwrap();
     assert!(killed.success());
@@ -448,7 +462,7 @@ fn ctrl_c_cancels_and_leaves_nothing() {
     assert_eq!(
         std::fs::read_dir(&out).unwrap().count(),
         0,
-        "no cube and no temporary"
+        "SIG{signal}: no cube and no temporary"
     );
 }
 

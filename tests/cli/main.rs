@@ -1,5 +1,6 @@
 //! Tests of the command line: the `metamer` binary run as a user would, its output and exit codes.
 
+mod batch_rows;
 mod common;
 mod entry;
 mod envelope;

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 /// the magic `\x93NUMPY`, version 1.0, the header's length as u16 little-endian, the header (a
 /// Python dict literal) padded with spaces and ended by a newline so that the data starts at a
 /// multiple of 64 bytes, then the data.
-fn npy(descr: &str, fortran: bool, shape: &[usize], data: &[u8]) -> Vec<u8> {
+pub(super) fn npy(descr: &str, fortran: bool, shape: &[usize], data: &[u8]) -> Vec<u8> {
     let dims: Vec<String> = shape.iter().map(|n| n.to_string()).collect();
     let shape = match dims.len() {
         1 => format!("({},)", dims[0]),
@@ -31,17 +31,17 @@ fn npy(descr: &str, fortran: bool, shape: &[usize], data: &[u8]) -> Vec<u8> {
     out
 }
 
-fn f64_bytes(values: &[f64]) -> Vec<u8> {
+pub(super) fn f64_bytes(values: &[f64]) -> Vec<u8> {
     values.iter().flat_map(|v| v.to_le_bytes()).collect()
 }
 
-fn write(name: &str, bytes: &[u8]) -> PathBuf {
+pub(super) fn write(name: &str, bytes: &[u8]) -> PathBuf {
     let path = tmp(name, "");
     std::fs::write(&path, bytes).unwrap();
     path
 }
 
-fn s(p: &Path) -> &str {
+pub(super) fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
@@ -254,13 +254,12 @@ fn float32_fortran_order_and_one_colour_read_the_same_targets() {
 fn bad_npy_files_get_one_line_and_write_nothing() {
     let rows = f64_bytes(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.6]);
     let ints: Vec<u8> = [1i64, 2, 3].iter().flat_map(|v| v.to_le_bytes()).collect();
-    let with_nan = f64_bytes(&[0.1, 0.2, 0.3, 0.4, f64::NAN, 0.6]);
     let cases: Vec<(&str, Vec<u8>, &str)> = vec![
         ("ints.npy", npy("<i8", false, &[1, 3], &ints), "dtype '<i8'"),
         (
-            "cube.npy",
-            npy("<f8", false, &[1, 2, 3], &rows),
-            "shape [1, 2, 3]",
+            "scalar.npy",
+            npy("<f8", false, &[], &rows[..8]),
+            "a scalar array",
         ),
         (
             "empty.npy",
@@ -273,7 +272,6 @@ fn bad_npy_files_get_one_line_and_write_nothing() {
             npy("<f8", false, &[1, 4], &rows[..32]),
             "target components",
         ),
-        ("nan.npy", npy("<f8", false, &[2, 3], &with_nan), "row 1"),
         (
             "text.npy",
             b"r,g,b\n0.1,0.2,0.3\n".to_vec(),
@@ -362,7 +360,7 @@ fn out_writes_the_format_its_extension_names() {
     assert!(stderr(&o).contains("--format"), "{}", stderr(&o));
     // A batch that fails (a bad row) leaves the earlier file untouched.
     let before = std::fs::read(&npy_out).unwrap();
-    let bad = tmp("bad-row.csv", "0.1,0.2,0.3\n0.1,nan,0.3\n");
+    let bad = tmp("bad-row.csv", "0.1,0.2,0.3\n0.1,x,0.3\n");
     let o = metamer(&["reconstruct", "--rgb-file", s(&bad), "--out", s(&npy_out)]);
     assert_one_line_error(&o, "line 2");
     assert_eq!(std::fs::read(&npy_out).unwrap(), before);

@@ -96,7 +96,8 @@ fn rgb_file_gives_one_json_line_per_row_in_order() {
 
 #[test]
 fn a_bad_row_in_an_rgb_file_names_the_line_and_prints_nothing() {
-    let path = tmp("bad.csv", "0.1,0.2,0.3\n0.1,nan,0.3\n");
+    // (A row of NaN is that row's `invalid`, not the file's fault: tests/cli/batch_rows.rs.)
+    let path = tmp("bad.csv", "0.1,0.2,0.3\n0.1,x,0.3\n");
     assert_one_line_error(
         &metamer(&["reconstruct", "--rgb-file", path.to_str().unwrap()]),
         "line 2",

@@ -269,29 +269,26 @@ fn grid_and_spectra<'a>(
 /// | `residual`, `relative_residual` | (N,) f8 | ‖target − achieved‖, and over ‖target‖ |
 /// | `de2000` | (N,) f8 | ΔE2000 (three-channel spaces only; absent otherwise) |
 /// | `steps` | (N,) i8 | correction steps |
-/// | `status`, `spectrum_from` | (N,) U | as in the JSON record |
+/// | `status`, `spectrum_from` | (N,) U | as in the JSON record; `invalid` and `none` for a row of `invalid` (no colour: its numbers are NaN) |
 /// | `reachability_decided` | (N,) b1 | whether reachability was decided for the row |
 /// | `nearest_reachable` | (N, C) f8 | the reachable colour nearest the target (NaN where not decided) |
 /// | `distance_to_reachable`, `distance_lower_bound` | (N,) f8 | (NaN where not decided) |
 /// | `elapsed_s` | (N,) f8 | solver time per row |
-/// | `notes` | (N,) U | the record's notes, one per line |
+/// | `notes` | (N,) U | the record's notes, one per line (an invalid row's: its reason) |
 /// | `settings` | () U | the settings as JSON (`settings_json`) |
 ///
 /// (NaN marks "not decided" only beside `reachability_decided`, which says so.)
 pub fn solution_arrays<'a>(
     solutions: &'a [Solution],
+    invalid: &[Option<String>],
     setup: &Setup,
     input: ColourInput,
     settings_json: &str,
 ) -> Result<Vec<NamedArray<'a>>> {
     let n = solutions.len();
+    // A row that is no colour: status `invalid`, its reason as its note, no ΔE or time.
+    let bad = |i: usize| invalid.get(i).and_then(Option::as_deref);
     let column = |f: &dyn Fn(&Solution) -> f64| solutions.iter().map(f).collect::<Vec<_>>();
-    let text = |f: fn(&Solution) -> &'static str| {
-        solutions
-            .iter()
-            .map(|s| f(s).to_string())
-            .collect::<Vec<_>>()
-    };
     let channels = setup.space.channels();
     let grid = setup.settings.grid.wavelengths_nm();
     let rows = solutions
@@ -307,7 +304,11 @@ pub fn solution_arrays<'a>(
         ),
     ]);
     // (ΔE2000 and the notes are the per-row work of this table: in parallel.)
-    let de: Option<Vec<f64>> = solutions.par_iter().map(|s| de2000(s, setup)).collect();
+    let de: Option<Vec<f64>> = solutions
+        .par_iter()
+        .enumerate()
+        .map(|(i, s)| de2000(s, setup).map(|d| if bad(i).is_some() { f64::NAN } else { d }))
+        .collect();
     if let Some(de) = de {
         arrays.push(NamedArray::new("de2000", &[n], ArrayData::F64(de)));
     }
@@ -326,23 +327,38 @@ pub fn solution_arrays<'a>(
     let setup_notes = setup_notes(setup, input);
     let notes = solutions
         .par_iter()
-        .map(|s| {
+        .enumerate()
+        .map(|(i, s)| {
             let mut all = setup_notes.clone();
-            all.extend(solution_notes(s));
+            match bad(i) {
+                Some(why) => all.push(why.to_string()),
+                None => all.extend(solution_notes(s)),
+            }
             all.join("\n")
         })
         .collect();
+    let names = |f: fn(&Solution) -> &'static str, invalid: &'static str| {
+        solutions
+            .iter()
+            .enumerate()
+            .map(|(i, s)| if bad(i).is_some() { invalid } else { f(s) }.to_string())
+            .collect::<Vec<_>>()
+    };
     arrays.extend([
         NamedArray::new(
             "steps",
             &[n],
             ArrayData::I64(solutions.iter().map(|s| s.steps as i64).collect()),
         ),
-        NamedArray::new("status", &[n], ArrayData::Text(text(|s| s.status.name()))),
+        NamedArray::new(
+            "status",
+            &[n],
+            ArrayData::Text(names(|s| s.status.name(), "invalid")),
+        ),
         NamedArray::new(
             "spectrum_from",
             &[n],
-            ArrayData::Text(text(|s| s.finish.name())),
+            ArrayData::Text(names(|s| s.finish.name(), "none")),
         ),
         NamedArray::new(
             "reachability_decided",
@@ -365,7 +381,13 @@ pub fn solution_arrays<'a>(
         NamedArray::new(
             "elapsed_s",
             &[n],
-            ArrayData::F64(column(&|s| s.elapsed.as_secs_f64())),
+            ArrayData::F64(
+                solutions
+                    .iter()
+                    .enumerate()
+                    .map(|(i, s)| bad(i).map_or(s.elapsed.as_secs_f64(), |_| f64::NAN))
+                    .collect(),
+            ),
         ),
         NamedArray::new("notes", &[n], ArrayData::Text(notes)),
         NamedArray::new(

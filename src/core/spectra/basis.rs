@@ -201,7 +201,10 @@ impl BasisSpec {
                 values: least_slope_kernel(&grid, *length, &response.values)?,
                 ..response.clone()
             },
-            Self::Csv(path) => load_csv_path(path)?.on_grid(&grid),
+            Self::Csv(path) => {
+                crate::core::spectra::space::csv_file(&path.to_string_lossy(), "basis functions")?;
+                load_csv_path(path)?.on_grid(&grid)
+            }
             Self::Given(set) => set.on_grid(&grid),
         };
         if curves.len() != n {

@@ -71,6 +71,13 @@ fn one_line(message: &str) -> String {
 
 /// The colours of a `.npy` file's bytes, one row each, in array order.
 pub fn colour_array(bytes: &[u8]) -> Result<Vec<Vec<f64>>> {
+    colour_array_shaped(bytes).map(|(rows, _)| rows)
+}
+
+/// The colours of a `.npy` array of any shape (…, C) — a table (N, C), one colour (C,), an image
+/// (H, W, C) — one row each in C order of the leading axes, and those axes' shape (`[]` for one
+/// colour, `[N]`, `[H, W]`), so results can be given back in the input's shape.
+pub fn colour_array_shaped(bytes: &[u8]) -> Result<(Vec<Vec<f64>>, Vec<usize>)> {
     let bad = |why: String| Error::BadArgument(why);
     if let Some(depth) = header_depth(bytes).filter(|&d| d > MAX_HEADER_DEPTH) {
         return Err(bad(format!(
@@ -85,16 +92,15 @@ pub fn colour_array(bytes: &[u8]) -> Result<Vec<Vec<f64>>> {
         ))
     })?;
     let shape = file.shape().to_vec();
-    let (rows, columns) = match shape[..] {
-        [c] => (1, c),
-        [n, c] => (n, c),
-        _ => {
-            return Err(bad(format!(
-                "an array of shape {shape:?}: colours are one row per colour, shape (N, C), or one \
-                 colour, shape (C,)"
-            )))
-        }
+    let Some((&columns, lead)) = shape.split_last() else {
+        return Err(bad(
+            "a scalar array: colours have their channels along the last axis, shape (…, C)".into(),
+        ));
     };
+    let rows = lead
+        .iter()
+        .try_fold(1u64, |n, &d| n.checked_mul(d))
+        .unwrap_or(u64::MAX);
     if rows == 0 || columns == 0 {
         return Err(bad(format!("an array of shape {shape:?} holds no colour")));
     }
@@ -131,15 +137,35 @@ pub fn colour_array(bytes: &[u8]) -> Result<Vec<Vec<f64>>> {
         }
     };
     let (rows, columns) = (rows as usize, columns as usize);
-    // Element (i, j) is at i·C + j in C order, at j·N + i in Fortran order.
-    Ok((0..rows)
+    let lead: Vec<usize> = lead.iter().map(|&d| d as usize).collect();
+    // Element (i, j), i the row's C-order index over the leading axes and j the channel, is at
+    // i·C + j in C order. In Fortran order the first axis varies fastest: the row's own index
+    // over the leading axes in that order, f(i) = Σ_d i_d·Π_{e<d} n_e, plus j·N.
+    let strides: Vec<usize> = lead
+        .iter()
+        .scan(1, |stride, &n| {
+            let s = *stride;
+            *stride *= n;
+            Some(s)
+        })
+        .collect();
+    let fortran = |i: usize| {
+        let (mut rest, mut at) = (i, 0);
+        for (&n, &stride) in lead.iter().zip(&strides).rev() {
+            at += (rest % n) * stride;
+            rest /= n;
+        }
+        at
+    };
+    let rows_out = (0..rows)
         .map(|i| {
             (0..columns)
                 .map(|j| match order {
                     Order::C => values[i * columns + j],
-                    Order::Fortran => values[j * rows + i],
+                    Order::Fortran => values[j * rows + fortran(i)],
                 })
                 .collect()
         })
-        .collect())
+        .collect();
+    Ok((rows_out, lead))
 }

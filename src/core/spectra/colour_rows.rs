@@ -25,8 +25,16 @@ pub fn numbers<'a>(cells: impl IntoIterator<Item = &'a str>, at: &str) -> Result
         .into_iter()
         .map(|cell| {
             let cell = cell.trim();
-            cell.parse::<f64>()
-                .map_err(|_| Error::BadArgument(format!("{at}`{cell}` is not a number")))
+            cell.parse::<f64>().map_err(|_| {
+                // (A semicolon inside a cell: the file's columns are separated by semicolons.)
+                let why = if cell.contains(';') {
+                    ": the columns look separated by semicolons; Metamer reads comma-separated \
+                     values with a point as the decimal mark"
+                } else {
+                    ""
+                };
+                Error::BadArgument(format!("{at}`{cell}` is not a number{why}"))
+            })
         })
         .collect()
 }

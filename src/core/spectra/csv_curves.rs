@@ -39,6 +39,19 @@ pub fn parse_csv(name: &str, text: &str) -> Result<CurveSet, CurveFileError> {
     if text.trim().is_empty() {
         return Err(fail(None, CsvProblem::Empty));
     }
+    // A spreadsheet in a locale whose decimal mark is a comma saves "CSV" with semicolons: say so
+    // rather than that the header has no curve column.
+    let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
+    if first.contains(';') && !first.contains(',') {
+        return Err(fail(
+            Some(1),
+            CsvProblem::Malformed(
+                "the columns are separated by semicolons; Metamer reads comma-separated values \
+                 with a point as the decimal mark (save the file as CSV with commas)"
+                    .into(),
+            ),
+        ));
+    }
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(true)

@@ -180,8 +180,9 @@ pub struct ResponseSpace {
 /// A response set by built-in name or CSV path.
 pub fn load_response(spec: &str) -> Result<CurveSet> {
     if spec.to_ascii_lowercase().ends_with(".csv") {
-        Ok(load_csv_path(Path::new(spec))?)
+        Ok(load_csv_path(csv_file(spec, "response curves")?)?)
     } else {
+        not_a_path(spec, "response curves")?;
         builtin::response(spec)
     }
 }
@@ -189,11 +190,40 @@ pub fn load_response(spec: &str) -> Result<CurveSet> {
 /// An illuminant by built-in name or CSV path (its first curve column).
 pub fn load_illuminant(spec: &str) -> Result<CurveSet> {
     if spec.to_ascii_lowercase().ends_with(".csv") {
-        let set = load_csv_path(Path::new(spec))?;
+        let set = load_csv_path(csv_file(spec, "an illuminant")?)?;
         Ok(set.select(&[0]))
     } else {
+        not_a_path(spec, "an illuminant")?;
         builtin::illuminant(spec)
     }
+}
+
+/// `spec` as the path of a CSV file of `what`; a folder of that name is refused as one.
+pub fn csv_file<'a>(spec: &'a str, what: &str) -> Result<&'a Path> {
+    let path = Path::new(spec);
+    if path.is_dir() {
+        return Err(Error::BadArgument(format!(
+            "{spec} is a folder; {what} are read from one CSV file (a wavelength column, then one \
+             column per curve)"
+        )));
+    }
+    Ok(path)
+}
+
+/// An error when `spec`, which is no built-in name's spelling, names a folder or a file that is
+/// not a CSV: it is meant as a path, and "unknown name" would not say what is wrong.
+pub fn not_a_path(spec: &str, what: &str) -> Result<()> {
+    let path = Path::new(spec);
+    if path.is_dir() {
+        csv_file(spec, what)?;
+    }
+    if path.is_file() && (spec.contains('/') || spec.contains('\\') || spec.contains('.')) {
+        return Err(Error::BadArgument(format!(
+            "{spec}: {what} are read from a file whose name ends in .csv (a wavelength column, \
+             then one column per curve)"
+        )));
+    }
+    Ok(())
 }
 
 impl ResponseSpace {
