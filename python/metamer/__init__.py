@@ -220,6 +220,7 @@ def reconstruct(
         raise_invalid=invalid == "raise",
         keep=_keep(keep),
         single=_single(dtype),
+        lead=list(lead),
     )
     result = Reconstruction._of(raw, lead, problem)
     for note in result.setup_notes:

@@ -30,12 +30,20 @@ class Problem(TypedDict):
     grid_range: Optional[GridRange]
     dual_basis: bool
     fallback: bool
+    luminance: str
     response_curves: Optional[CurveTuple]
     basis_curves: Optional[CurveTuple]
     illuminant_curves: Optional[CurveTuple]
 
 def reconstruct(
-    rgb: npt.NDArray[np.float64], *, problem: Problem, rgb_space: str, raise_invalid: bool
+    rgb: npt.NDArray[np.float64],
+    *,
+    problem: Problem,
+    rgb_space: str,
+    raise_invalid: bool,
+    keep: Sequence[str],
+    single: bool,
+    lead: Sequence[int],
 ) -> Dict[str, object]: ...
 def delta_e(
     target: npt.NDArray[np.float64], achieved: npt.NDArray[np.float64], *, problem: Problem
@@ -54,7 +62,7 @@ def method(
 ) -> Dict[str, object]: ...
 def envelope(
     rgb: npt.NDArray[np.float64], *, problem: Problem, rgb_space: str, window_nm: Optional[float]
-) -> Dict[str, object]: ...
+) -> List[Dict[str, object]]: ...
 def mismatch(
     spectra: npt.NDArray[np.float64],
     *,

@@ -29,6 +29,15 @@ def colours(rgb: Any, rgb_space: str = "target", what: str = "rgb") -> Tuple[np.
     are refused beside another ``rgb_space`` (codes are no targets). Complex and non-numeric
     arrays are refused.
     """
+    if (
+        type(rgb) is np.ndarray
+        and rgb.dtype == np.float64
+        and rgb.ndim > 0
+        and rgb.flags.c_contiguous
+        and rgb.flags.aligned
+    ):
+        # (The common case, checked first: a loop over single colours pays for every test.)
+        return rgb.reshape(-1, rgb.shape[-1]), rgb.shape[:-1], rgb_space
     array = np.asarray(rgb)
     if array.dtype in _CODES:
         if rgb_space not in ("srgb", "target"):
@@ -136,6 +145,11 @@ _BUILT: dict = {}
 _PLAIN = (str, int, float, bool, type(None))
 
 
+def _simple(value: Any) -> bool:
+    """A name, a number, None, or a tuple of names (a constraint chain)."""
+    return type(value) in _PLAIN or (type(value) is tuple and all(type(c) is str for c in value))
+
+
 def _frozen(value: Any) -> Any:
     """``value`` as a hashable key, or a TypeError when it is not a plain value."""
     if isinstance(value, _PLAIN):
@@ -148,10 +162,16 @@ def _frozen(value: Any) -> Any:
 def problem(**arguments: Any) -> dict:
     """The problem's keywords (those of :func:`build`) as the dict every binding takes, built
     once per distinct set of plain arguments. The dict is shared: the bindings only read it."""
-    try:
-        key = tuple(sorted((k, _frozen(v)) for k, v in arguments.items()))
-    except TypeError:
-        return build(**arguments)
+    if all(_simple(v) for v in arguments.values()):
+        # (The common case: names and numbers only. The keywords come in one order per caller,
+        # and a key in another order is only a second entry; the types are part of the key, so
+        # True is not taken for 1.)
+        key = tuple((k, type(v), v) for k, v in arguments.items())
+    else:
+        try:
+            key = tuple(sorted((k, _frozen(v)) for k, v in arguments.items()))
+        except TypeError:
+            return build(**arguments)
     built = _BUILT.get(key)
     if built is None:
         if len(_BUILT) >= 64:

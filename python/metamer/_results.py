@@ -23,15 +23,33 @@ def _shaped(array: np.ndarray, lead: Tuple[int, ...]) -> np.ndarray:
     return array.reshape(lead + array.shape[1:])
 
 
-@functools.lru_cache(maxsize=16)
-def _names(names: Tuple[str, ...]) -> np.ndarray:
-    return np.asarray(names if names else ("",), dtype=str)
+# The columns a Reconstruction may hold as arrays shaped like the colours.
+_COLUMNS = (
+    "values",
+    "target",
+    "achieved",
+    "residual",
+    "relative_residual",
+    "steps",
+    "elapsed_s",
+    "reachability_decided",
+    "nearest_reachable",
+    "distance_to_reachable",
+    "distance_lower_bound",
+)
+
+# The extension's tables of names (fixed: the status codes and the finish codes), as arrays.
+_TABLES: Dict[Tuple[str, ...], np.ndarray] = {}
 
 
 def _decoded(coded) -> np.ndarray:
     """An array of str from (uint8 codes, the names they index)."""
     codes, names = coded
-    return _names(tuple(names))[codes]
+    key = tuple(names)
+    table = _TABLES.get(key)
+    if table is None:
+        table = _TABLES[key] = np.asarray(names if names else ("",), dtype=str)
+    return table[codes]
 
 
 def _settings(text: str, problem: dict) -> dict:
@@ -121,36 +139,26 @@ class Reconstruction:
 
     @classmethod
     def _of(cls, raw: dict, lead: Tuple[int, ...], problem: dict) -> "Reconstruction":
-        shaped = {
-            k: _shaped(raw[k], lead) if k in raw else None
-            for k in (
-                "values",
-                "target",
-                "achieved",
-                "residual",
-                "relative_residual",
-                "steps",
-                "elapsed_s",
-                "reachability_decided",
-                "nearest_reachable",
-                "distance_to_reachable",
-                "distance_lower_bound",
-            )
-        }
-        return cls(
-            wavelengths=np.asarray(raw["wavelengths"]),
-            status=_shaped(_decoded(raw["status"]), lead),
-            spectrum_from=(
-                _shaped(_decoded(raw["spectrum_from"]), lead) if "spectrum_from" in raw else None
-            ),
+        # (The extension gives every column in the colours' leading shape already.)
+        fields = {k: raw.get(k) for k in _COLUMNS}
+        fields["status"] = _decoded(raw["status"])
+        fields["spectrum_from"] = (
+            _decoded(raw["spectrum_from"]) if "spectrum_from" in raw else None
+        )
+        fields.update(
+            wavelengths=raw["wavelengths"],
             notes={i: [python_words(t) for t in n] for i, n in raw["notes"].items()},
             setup_notes=[python_words(t) for t in raw["setup_notes"]],
             errors={i: python_words(m) for i, m in raw["errors"].items()},
             distinct=int(raw["distinct"]),
             _settings_json=raw["settings"],
             _problem=problem,
-            **shaped,
         )
+        # Every field set at once, as the generated __init__ would set them one by one (through
+        # the frozen class's object.__setattr__, which a loop over single colours pays for).
+        result = cls.__new__(cls)
+        result.__dict__.update(fields)
+        return result
 
     @property
     def shape(self) -> Tuple[int, ...]:

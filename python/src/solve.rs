@@ -27,7 +27,6 @@ use metamer::core::solve::record::{setup_notes, solution_notes, BatchScale};
 use metamer::core::solve::repeats::Repeats;
 use metamer::core::solve::{reconstruct_many, Setup};
 use metamer::core::spectra::colour_input::ColourInput;
-use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -140,7 +139,8 @@ impl Batch<'_> {
 
 /// Reconstructs a spectrum for every row of `rgb` (n × channels, C-contiguous float64).
 ///
-/// Returns a dict of flat arrays, those `keep` names: `values` (n × L; float32 when `single`),
+/// Returns a dict of arrays shaped `lead` (the colours' leading shape, whose product is n) and
+/// their own axis, those `keep` names: `values` (n × L; float32 when `single`),
 /// `target`, `achieved` (n × N), `residual`, `relative_residual`, `elapsed_s` (n), `steps` (n,
 /// int64), `spectrum_from`, and for `reachability` the columns `reachability_decided` (n, bool),
 /// `nearest_reachable` (n × N), `distance_to_reachable` and `distance_lower_bound` (n; NaN where
@@ -150,7 +150,7 @@ impl Batch<'_> {
 /// hint), `errors` (row → message), `distinct` (colours solved), `wavelengths` (L) and `settings`
 /// (the JSON the CLI prints).
 #[pyfunction]
-#[pyo3(signature = (rgb, *, problem, rgb_space, raise_invalid, keep, single))]
+#[pyo3(signature = (rgb, *, problem, rgb_space, raise_invalid, keep, single, lead))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn reconstruct<'py>(
     py: Python<'py>,
@@ -160,11 +160,19 @@ pub(crate) fn reconstruct<'py>(
     raise_invalid: bool,
     keep: Vec<String>,
     single: bool,
+    lead: Vec<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let keep = Keep::of(&keep);
+    if lead.iter().product::<usize>() != rgb.as_array().nrows() {
+        return Err(PyValueError::new_err(format!(
+            "lead {lead:?} does not hold the {} rows of rgb",
+            rgb.as_array().nrows()
+        )));
+    }
     if single {
-        run::<f32>(py, rgb, problem, &rgb_space, raise_invalid, Keep::of(&keep))
+        run::<f32>(py, rgb, problem, &rgb_space, raise_invalid, keep, &lead)
     } else {
-        run::<f64>(py, rgb, problem, &rgb_space, raise_invalid, Keep::of(&keep))
+        run::<f64>(py, rgb, problem, &rgb_space, raise_invalid, keep, &lead)
     }
 }
 
@@ -176,6 +184,7 @@ fn run<'py, T: Sample>(
     rgb_space: &str,
     raise_invalid: bool,
     keep: Keep,
+    lead: &[usize],
 ) -> PyResult<Bound<'py, PyDict>> {
     let setup = problem.prepare_cached()?;
     let input = ColourInput::parse(rgb_space).map_err(py_error)?;
@@ -218,7 +227,8 @@ fn run<'py, T: Sample>(
     }
     // The solve holds no Python object: other Python threads run meanwhile.
     let work = |cancel: &AtomicBool| -> Result<Solved<T>, Error> {
-        let repeats = Repeats::of(rows, given_channels);
+        let repeats =
+            Repeats::of_cancellable(rows, given_channels, cancel).ok_or(Error::Cancelled)?;
         if repeats.all_distinct() {
             let mut out = Columns::new(keep, n, channels, samples);
             let order: Vec<usize> = (0..n).collect();
@@ -298,56 +308,74 @@ fn run<'py, T: Sample>(
             return Err(PyValueError::new_err(format!("row {i}: {message}")));
         }
     }
+    // Each column in the colours' own leading shape (`lead`: `[]` for one colour, `[n]` for a
+    // table, `[h, w]` for an image), so the package hands them on as they are.
+    fn shaped<'py, X: numpy::Element>(
+        py: Python<'py>,
+        data: Vec<X>,
+        lead: &[usize],
+        width: Option<usize>,
+    ) -> Bound<'py, numpy::PyArrayDyn<X>> {
+        let shape: Vec<usize> = lead.iter().copied().chain(width).collect();
+        numpy::ndarray::ArrayD::from_shape_vec(numpy::ndarray::IxDyn(&shape), data)
+            .expect("one row per colour")
+            .into_pyarray(py)
+    }
     let out = PyDict::new(py);
-    let matrix = |data: Vec<f64>, width: usize| {
-        Array2::from_shape_vec((n, width), data).expect("one row of `width` per colour")
-    };
     if keep.values {
-        let values = Array2::from_shape_vec((n, samples), columns.values).expect("n × L");
-        out.set_item("values", values.into_pyarray(py))?;
+        out.set_item("values", shaped(py, columns.values, lead, Some(samples)))?;
     }
-    if keep.target {
-        out.set_item("target", matrix(columns.target, channels).into_pyarray(py))?;
-    }
-    if keep.achieved {
-        out.set_item(
-            "achieved",
-            matrix(columns.achieved, channels).into_pyarray(py),
-        )?;
-    }
-    for (kept, key, column) in [
-        (keep.residual, "residual", columns.residual),
+    for (kept, key, column, width) in [
+        (keep.target, "target", columns.target, Some(channels)),
+        (keep.achieved, "achieved", columns.achieved, Some(channels)),
+        (keep.residual, "residual", columns.residual, None),
         (
             keep.relative_residual,
             "relative_residual",
             columns.relative,
+            None,
         ),
-        (keep.elapsed_s, "elapsed_s", columns.elapsed),
+        (keep.elapsed_s, "elapsed_s", columns.elapsed, None),
+        (
+            keep.reachability,
+            "nearest_reachable",
+            columns.nearest,
+            Some(channels),
+        ),
+        (
+            keep.reachability,
+            "distance_to_reachable",
+            columns.distance,
+            None,
+        ),
+        (
+            keep.reachability,
+            "distance_lower_bound",
+            columns.bound,
+            None,
+        ),
     ] {
         if kept {
-            out.set_item(key, column.into_pyarray(py))?;
+            out.set_item(key, shaped(py, column, lead, width))?;
         }
     }
     if keep.steps {
-        out.set_item("steps", columns.steps.into_pyarray(py))?;
+        out.set_item("steps", shaped(py, columns.steps, lead, None))?;
     }
     if keep.reachability {
-        out.set_item("reachability_decided", columns.decided.into_pyarray(py))?;
         out.set_item(
-            "nearest_reachable",
-            matrix(columns.nearest, channels).into_pyarray(py),
+            "reachability_decided",
+            shaped(py, columns.decided, lead, None),
         )?;
-        out.set_item("distance_to_reachable", columns.distance.into_pyarray(py))?;
-        out.set_item("distance_lower_bound", columns.bound.into_pyarray(py))?;
     }
     out.set_item(
         "status",
-        (columns.status.into_pyarray(py), STATUSES.to_vec()),
+        (shaped(py, columns.status, lead, None), STATUSES.to_vec()),
     )?;
     if keep.spectrum_from {
         out.set_item(
             "spectrum_from",
-            (columns.from.into_pyarray(py), FINISHES.to_vec()),
+            (shaped(py, columns.from, lead, None), FINISHES.to_vec()),
         )?;
     }
     out.set_item("notes", notes)?;

@@ -9,11 +9,18 @@
 //! image engine's palettes ([`crate::core::image::distinct`]), no two colours on one ray through
 //! black are merged: that would be equal only up to rounding.
 //!
-//! How: the row indices sorted (stably) by their rows' bits, `O(n log n)`, in parallel; each run
-//! of equal rows is one entry, numbered in that order, and its first row (the lowest index) is
-//! the one solved. Memory: 12 bytes per row (the sorted index and the entry).
+//! How: each row's bits hashed (in parallel, in chunks that each first check a cancel flag),
+//! the (hash, row) pairs sorted, `O(n log n)` on 16-byte keys, and each run of equal hashes split
+//! into groups of rows whose bits are equal (a hash collision only splits a run further, so it
+//! can never merge two different rows). Each group is one entry, numbered in that order, and its
+//! first row (the lowest index) is the one solved. Memory: 20 bytes per row.
 
 use rayon::prelude::*;
+use std::hash::{DefaultHasher, Hash, Hasher};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Rows hashed per parallel chunk (between two cancel checks).
+const CHUNK: usize = 1 << 16;
 
 /// The distinct rows of a batch (n rows of `width` numbers) and the entry of each row.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -38,28 +45,72 @@ impl Repeats {
     /// assert_eq!(r.first[r.entry[2] as usize], 0);
     /// ```
     pub fn of(values: &[f64], width: usize) -> Self {
+        Self::of_cancellable(values, width, &AtomicBool::new(false)).expect("never cancelled")
+    }
+
+    /// [`Repeats::of`], or None as soon as `cancel` is seen raised (checked between chunks of
+    /// rows), so a caller can stop a large batch while its rows are still being grouped.
+    pub fn of_cancellable(values: &[f64], width: usize, cancel: &AtomicBool) -> Option<Self> {
         let n = values.len().checked_div(width).unwrap_or(0);
         if n > u32::MAX as usize || n < 2 {
-            return Self::identity(n);
+            return Some(Self::identity(n));
         }
         let row = |i: usize| &values[i * width..(i + 1) * width];
-        let key = |a: &[f64], b: &[f64]| {
-            a.iter()
-                .map(|v| v.to_bits())
-                .cmp(b.iter().map(|v| v.to_bits()))
+        let bits_equal = |i: usize, j: usize| {
+            row(i)
+                .iter()
+                .zip(row(j))
+                .all(|(a, b)| a.to_bits() == b.to_bits())
         };
-        let mut order: Vec<usize> = (0..n).collect();
-        // Stable: within a run the rows keep their order, so a run's first is its lowest index.
-        order.par_sort_by(|&i, &j| key(row(i), row(j)));
+        let hashed: Option<Vec<Vec<(u64, u32)>>> = (0..n.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                if cancel.load(Ordering::Relaxed) {
+                    return None;
+                }
+                Some(
+                    (c * CHUNK..((c + 1) * CHUNK).min(n))
+                        .map(|i| {
+                            let mut h = DefaultHasher::new();
+                            for v in row(i) {
+                                v.to_bits().hash(&mut h);
+                            }
+                            (h.finish(), i as u32)
+                        })
+                        .collect(),
+                )
+            })
+            .collect();
+        let mut order: Vec<(u64, u32)> = hashed?.into_iter().flatten().collect();
+        // (By hash, then by row: within a run of one hash the rows keep their order.)
+        order.par_sort_unstable();
+        if cancel.load(Ordering::Relaxed) {
+            return None;
+        }
         let mut first = Vec::new();
         let mut entry = vec![0u32; n];
-        for (k, &i) in order.iter().enumerate() {
-            if k == 0 || key(row(order[k - 1]), row(i)).is_ne() {
-                first.push(i);
+        let mut run_start = 0;
+        while run_start < n {
+            let hash = order[run_start].0;
+            let run_end = order[run_start..]
+                .iter()
+                .position(|&(h, _)| h != hash)
+                .map_or(n, |k| run_start + k);
+            // The groups of this run: usually one; more only where different rows collide.
+            let groups_from = first.len();
+            for &(_, i) in &order[run_start..run_end] {
+                let i = i as usize;
+                let e = (groups_from..first.len())
+                    .find(|&e| bits_equal(first[e], i))
+                    .unwrap_or_else(|| {
+                        first.push(i);
+                        first.len() - 1
+                    });
+                entry[i] = e as u32;
             }
-            entry[i] = (first.len() - 1) as u32;
+            run_start = run_end;
         }
-        Repeats { first, entry }
+        Some(Repeats { first, entry })
     }
 
     /// Every row its own entry.
@@ -109,6 +160,14 @@ mod tests {
         assert_eq!(r.distinct(), 4, "{r:?}");
         assert_eq!(r.entry[2], r.entry[4]);
         assert_ne!(r.entry[0], r.entry[1]);
+    }
+
+    #[test]
+    fn a_raised_cancel_flag_stops_the_grouping() {
+        let rows = vec![0.5; 3 * 1000];
+        assert!(Repeats::of_cancellable(&rows, 3, &AtomicBool::new(true)).is_none());
+        let r = Repeats::of_cancellable(&rows, 3, &AtomicBool::new(false)).unwrap();
+        assert_eq!((r.distinct(), r.first[0]), (1, 0));
     }
 
     #[test]
