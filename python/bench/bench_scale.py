@@ -138,6 +138,11 @@ def ctrl_c() -> None:
 
 
 def dask_sections() -> None:
+    """400 000 colours over a local cluster, each worker's solver pool held to its thread count
+    (RAYON_NUM_THREADS; by default a worker's calls use every core of its machine, which is what
+    one worker per machine wants), so that the cluster's own parallelism shows: one worker of one
+    thread, two workers of one thread, one worker of two threads (the GIL is released, so a
+    worker's threads solve side by side)."""
     try:
         import dask.array as da  # noqa: PLC0415
         import distributed  # noqa: PLC0415
@@ -147,26 +152,26 @@ def dask_sections() -> None:
         print("Dask: n/a")
         return
     rgb = np.random.default_rng(5).uniform(0.02, 0.95, (400_000, 3))
-    kwargs = dict(keep=("values", "status"), dtype=np.float32)
+    kwargs = dict(keep=("status", "residual"), **PHOTO)
     memory = median_time(lambda: metamer.reconstruct(rgb, **kwargs), 3)
-    line = [f"in memory {memory:.2f} s"]
-    for workers in (1, 2):
+    line = [f"in memory (every core) {memory:.2f} s"]
+    for workers, threads in ((1, 1), (2, 1), (1, 2)):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            with distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
-                                          processes=True, dashboard_address=None) as cluster:
+            with distributed.LocalCluster(n_workers=workers, threads_per_worker=threads,
+                                          processes=True, dashboard_address=None,
+                                          env={"RAYON_NUM_THREADS": str(threads)}) as cluster:
                 with distributed.Client(cluster) as client:
-                    x = da.from_array(rgb, chunks=(25_000, 3))
                     # (The array is sent to the workers once, before the timing.)
-                    x = client.persist(x)
+                    x = client.persist(da.from_array(rgb, chunks=(25_000, 3)))
 
                     def run():
                         r = metamer.dask.reconstruct(x, **kwargs)
-                        return client.compute([r["values"], r["status"]], sync=True)
+                        return client.compute([r["status"], r["residual"]], sync=True)
 
                     run()
-                    line.append(f"{workers} worker(s) {median_time(run, 3):.2f} s")
-    print("Dask, 400 000 colours in 16 blocks (float32 spectra and status): " + ", ".join(line))
+                    line.append(f"{workers} worker × {threads} thread {median_time(run, 3):.2f} s")
+    print("Dask, 400 000 reflectances in 16 blocks: " + ", ".join(line))
 
 
 def main() -> None:
