@@ -10,6 +10,7 @@ use metamer::core::export::batch_npz::{
 use metamer::core::methods::record::MethodRecord;
 use metamer::core::methods::{Frame, Method, Preparation};
 use metamer::core::names::Choice;
+use metamer::core::solve::record::BatchScale;
 use metamer::core::solve::SolutionRecord;
 use metamer::core::solve::{reconstruct_many, Finish, Settings, Setup, Solution, Status};
 use metamer::core::spectra::colour_npy::colour_array_shaped;
@@ -68,6 +69,18 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
             Some(_) => no_solution(channels, samples),
         })
         .collect();
+    // A batch wholly out of reach on another scale (0–100 XYZ) is said once, as Python says it.
+    let scale = solutions
+        .iter()
+        .zip(&invalid)
+        .filter(|(_, bad)| bad.is_none())
+        .fold(BatchScale::default(), |mut b, (s, _)| {
+            b.add(s);
+            b
+        });
+    if let (Some(note), false) = (scale.note(), super::output::quiet()) {
+        eprintln!("metamer: {note}");
+    }
     let bad = invalid.iter().flatten().count();
     if bad > 0 && !super::output::quiet() {
         eprintln!(

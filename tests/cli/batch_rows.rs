@@ -262,3 +262,66 @@ fn a_semicolon_file_and_a_folder_where_a_csv_belongs_are_named_as_such() {
     ]);
     assert_one_line_error(&o, "is a folder; an illuminant");
 }
+
+#[test]
+fn a_batch_on_the_0_to_100_scale_is_named_as_such() {
+    // The ColorChecker's XYZ × 100 under box:0,1: every row infeasible, and the note says why.
+    let patches = metamer::core::spectra::builtin::reflectances("colorchecker").unwrap();
+    let setup = metamer::core::solve::Settings {
+        response: "cie1931-xyz".into(),
+        mode: "reflectance:d65".into(),
+        constraints: vec!["box:0,1".into()],
+        ..Default::default()
+    }
+    .prepare()
+    .unwrap();
+    let on_grid = patches.on_grid(&setup.settings.grid);
+    let rows: Vec<String> = on_grid
+        .values
+        .iter()
+        .map(|patch| {
+            let xyz = setup.space.target_of(patch).0;
+            format!("{},{},{}", 100.0 * xyz[0], 100.0 * xyz[1], 100.0 * xyz[2])
+        })
+        .collect();
+    let input = tmp("xyz100.csv", &(rows.join("\n") + "\n"));
+    let args = [
+        "reconstruct",
+        "--rgb-file",
+        s(&input),
+        "--response",
+        "cie1931-xyz",
+        "--mode",
+        "reflectance:d65",
+        "--constraint",
+        "box:0,1",
+    ];
+    let o = metamer(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("look like the 0–100 scale"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(json_lines(&stdout(&o))
+        .iter()
+        .all(|l| l["status"] == "infeasible"));
+    let fine: Vec<String> = rows
+        .iter()
+        .map(|r| {
+            r.split(',')
+                .map(|v| (v.parse::<f64>().unwrap() / 100.0).to_string())
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect();
+    let input = tmp("xyz1.csv", &(fine.join("\n") + "\n"));
+    let mut args = args;
+    args[2] = s(&input);
+    let o = metamer(&args);
+    assert!(
+        o.status.success() && !stderr(&o).contains("0–100"),
+        "{}",
+        stderr(&o)
+    );
+}

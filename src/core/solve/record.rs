@@ -211,8 +211,42 @@ impl BatchScale {
             format!(
                 "every colour is out of reach, the brightest {ratio:.0}× beyond the brightest \
                  reachable one: the numbers look like the 0–100 scale (colour-science's XYZ, \
-                 white Y = 100); Metamer reads 0–1 (white Y = 1), so divide them by 100"
+                 white Y = 100; or 8-bit codes, 0–255); Metamer reads 0–1 (white Y = 1), so \
+                 divide them by 100 (or 255)"
             )
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::BatchScale;
+
+    fn batch(solved: usize, out_of_reach: usize, target: f64, reachable: f64) -> BatchScale {
+        BatchScale {
+            solved,
+            out_of_reach,
+            brightest_target: target,
+            brightest_reachable: reachable,
+        }
+    }
+
+    #[test]
+    fn the_scale_note_needs_every_row_out_of_reach_20_to_300_times_over() {
+        assert!(batch(24, 24, 160.0, 1.8)
+            .note()
+            .unwrap()
+            .contains("89× beyond"));
+        assert!(batch(3, 3, 20.0, 1.0).note().is_some());
+        assert!(batch(3, 3, 300.0, 1.0).note().is_some());
+        // Merely out of gamut, or beyond any such scale: no note.
+        assert!(batch(3, 3, 19.9, 1.0).note().is_none());
+        assert!(batch(3, 3, 301.0, 1.0).note().is_none());
+        // One row in reach, no rows, or nothing reachable: no note.
+        assert!(batch(24, 23, 160.0, 1.8).note().is_none());
+        assert!(batch(0, 0, 0.0, 0.0).note().is_none());
+        assert!(batch(2, 2, 50.0, 0.0).note().is_none());
+        let merged = batch(1, 1, 100.0, 1.0).merge(batch(2, 2, 40.0, 1.5));
+        assert_eq!(merged, batch(3, 3, 100.0, 1.5));
     }
 }
