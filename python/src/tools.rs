@@ -53,7 +53,9 @@ pub(crate) fn method<'py>(
     let rows = rgb.as_array();
     let (n, width) = rows.dim();
     let flat: Vec<f64> = rows.iter().copied().collect();
-    let records = py.detach(|| -> Result<Vec<MethodRecord>, Error> {
+    // With the GIL released; Ctrl-C stops the batch between colours (not a Jakob table being
+    // generated: that is the preparation's, once per machine).
+    let records = cancellable(py, |cancel| -> Result<Vec<MethodRecord>, Error> {
         let targets = (0..n)
             .map(|i| {
                 let row = flat[i * width..(i + 1) * width].to_vec();
@@ -70,13 +72,16 @@ pub(crate) fn method<'py>(
         targets
             .par_iter()
             .map(|t| {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(Error::Cancelled);
+                }
                 let started = std::time::Instant::now();
                 let r = prepared.recover(t)?;
                 let secs = started.elapsed().as_secs_f64();
                 Ok(MethodRecord::of(&method, &frame, t, &r, secs))
             })
             .collect()
-    });
+    })?;
     let records = records.map_err(py_error)?;
     let samples = frame.samples();
     let matrix = |f: &dyn Fn(&MethodRecord) -> &[f64], width: usize| {

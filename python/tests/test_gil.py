@@ -59,3 +59,27 @@ def test_ctrl_c_stops_a_large_batch(ctrl_c):
     # The whole batch takes about twenty times its first 50 000 colours; the cancel lands between
     # rows, well before half of it (the output's allocation comes first, whatever happens).
     assert cancelled < 0.2 + 0.5 * 20 * twentieth, (cancelled, twentieth)
+
+
+def test_ctrl_c_stops_a_large_method_batch(ctrl_c):
+    import os
+    import signal
+
+    rgb = np.random.default_rng(5).uniform(0.05, 0.9, size=(400_000, 3))
+    started = time.perf_counter()
+    metamer.method("jakob2019", rgb[:20_000])
+    twentieth = time.perf_counter() - started
+    timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
+    started = time.perf_counter()
+    timer.start()
+    try:
+        metamer.method("jakob2019", rgb)
+    except KeyboardInterrupt:
+        pass
+    else:
+        raise AssertionError("the method batch ran to its end through Ctrl-C")
+    cancelled = time.perf_counter() - started
+    timer.join()
+    # The whole batch takes about twenty times its first 20 000 colours; the cancel lands
+    # between colours, well before half of it.
+    assert cancelled < 0.2 + 0.5 * 20 * twentieth, (cancelled, twentieth)
