@@ -276,6 +276,8 @@ def slices(
     else:
         file = None
         pixels = np.asarray(image)
+        if pixels.dtype.byteorder not in ("=", "|") and pixels.dtype.kind in "uif":
+            pixels = pixels.astype(pixels.dtype.newbyteorder("="))  # (a file's big-endian codes)
         if np.iscomplexobj(pixels):
             raise ValueError(f"image pixels: complex values (dtype {pixels.dtype}); pixels are real")
         if pixels.dtype not in (np.uint8, np.uint16):

@@ -37,10 +37,11 @@ def _source(source: Any) -> np.ndarray:
         if not path.endswith(".npy"):
             raise ValueError(f"{path}: reconstruct_chunks reads a .npy file (or an array)")
         try:
-            return np.load(path, mmap_mode="r")
+            array = np.load(path, mmap_mode="r")
         except (OSError, ValueError) as e:
             raise ValueError(f"{path}: not a readable .npy file ({e})") from None
-    array = source if isinstance(source, np.ndarray) else np.asarray(source)
+    else:
+        array = source if isinstance(source, np.ndarray) else np.asarray(source)
     if array.ndim < 2:
         raise ValueError(
             f"reconstruct_chunks: expected a batch of colours, shape (rows, ..., N); got {array.shape}"

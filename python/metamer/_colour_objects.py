@@ -18,8 +18,18 @@ import numpy as np
 
 from ._curves import _colour
 
-# What a copy replaces of its template's attributes (colour.continuous.Signal, 0.4.x).
-_OWN = ("_range", "_name", "_display_name", "_function", "_callbacks")
+# What a copy replaces of its template's attributes (colour.continuous.Signal, 0.4.x): its
+# values and names, its continuous function (built on first use), and its own copies of every
+# mutable attribute (the interpolator's and extrapolator's settings, the callbacks' lists).
+_OWN = (
+    "_range",
+    "_name",
+    "_display_name",
+    "_function",
+    "_callbacks",
+    "_interpolator_kwargs",
+    "_extrapolator_kwargs",
+)
 
 
 def _copies_of(template, rows: np.ndarray, names: Sequence[str]) -> List:
@@ -31,7 +41,12 @@ def _copies_of(template, rows: np.ndarray, names: Sequence[str]) -> List:
     for row, name in zip(rows, names):
         sd = copy.copy(template)
         d = sd.__dict__
-        d["_callbacks"] = copy.copy(own["_callbacks"])
+        callbacks = copy.copy(own["_callbacks"])  # (the same mapping type, e.g. a defaultdict)
+        for key, listed in own["_callbacks"].items():
+            callbacks[key] = list(listed)
+        d["_callbacks"] = callbacks
+        d["_interpolator_kwargs"] = dict(own["_interpolator_kwargs"])
+        d["_extrapolator_kwargs"] = dict(own["_extrapolator_kwargs"])
         d["_range"] = np.array(row, dtype=template.dtype)
         d["_name"] = d["_display_name"] = name
         d["_function"] = None  # (its continuous function is built on first use, from its values)

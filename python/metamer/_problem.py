@@ -39,6 +39,9 @@ def colours(rgb: Any, rgb_space: str = "target", what: str = "rgb") -> Tuple[np.
         # (The common case, checked first: a loop over single colours pays for every test.)
         return rgb.reshape(-1, rgb.shape[-1]), rgb.shape[:-1], rgb_space
     array = np.asarray(rgb)
+    if array.dtype.byteorder not in ("=", "|") and array.dtype.kind in "uif":
+        # (A file's big-endian numbers, e.g. 16-bit codes: the same values in this machine's order.)
+        array = array.astype(array.dtype.newbyteorder("="))
     if array.dtype in _CODES:
         if rgb_space not in ("srgb", "target"):
             raise ValueError(

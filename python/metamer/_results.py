@@ -145,10 +145,19 @@ class Reconstruction:
         fields["spectrum_from"] = (
             _decoded(raw["spectrum_from"]) if "spectrum_from" in raw else None
         )
+        # (Rows that repeat a colour share its notes' strings: each distinct text is reworded once.)
+        worded: Dict[str, str] = {}
+
+        def words(text: str) -> str:
+            out = worded.get(text)
+            if out is None:
+                out = worded[text] = python_words(text)
+            return out
+
         fields.update(
             wavelengths=raw["wavelengths"],
-            notes={i: [python_words(t) for t in n] for i, n in raw["notes"].items()},
-            setup_notes=[python_words(t) for t in raw["setup_notes"]],
+            notes={i: [words(t) for t in n] for i, n in raw["notes"].items()},
+            setup_notes=[words(t) for t in raw["setup_notes"]],
             errors={i: python_words(m) for i, m in raw["errors"].items()},
             distinct=int(raw["distinct"]),
             _settings_json=raw["settings"],

@@ -102,13 +102,19 @@ impl ProblemArgs {
         fn text(out: &mut Vec<u8>, s: &str) {
             out.extend((s.len() as u64).to_le_bytes());
             out.extend(s.as_bytes());
-            // (The core reads a name as a file when it ends in `.csv`; a mode names one after
-            // its colon: `reflectance:light.csv`.)
+            // (The core reads a name as a file when, trimmed, it ends in `.csv`; a mode names
+            // one after its colon: `reflectance:light.csv`. The file is keyed by where it is —
+            // a relative name means another file after a change of directory — and by its size
+            // and modification time.)
             let file = |p: &&str| p.to_ascii_lowercase().ends_with(".csv");
             for path in std::iter::once(s)
                 .chain(s.split_once(':').map(|(_, p)| p))
+                .map(str::trim)
                 .filter(file)
             {
+                if let Ok(real) = std::fs::canonicalize(path) {
+                    out.extend(real.to_string_lossy().as_bytes());
+                }
                 if let Ok(meta) = std::fs::metadata(path) {
                     out.extend(meta.len().to_le_bytes());
                     let modified = meta

@@ -13,8 +13,8 @@
 //! ([`metamer::core::solve::repeats`]: the answers are those of solving each), so an image costs
 //! its distinct colours. Each column is written in place by the worker that solves its rows, and
 //! only the columns asked for (`keep`) exist at all; the spectra may be float32. So a million
-//! colours kept as float32 spectra and statuses hold 4 bytes per sample and 1 per status, with no
-//! second copy. **Small calls** (a loop over colours in a notebook) reuse the prepared setup
+//! colours kept as float32 spectra and statuses hold 4 bytes per sample and 1 per status (with
+//! repeats, the distinct colours' columns are held beside the batch's while they are copied out). **Small calls** (a loop over colours in a notebook) reuse the prepared setup
 //! ([`crate::inputs`]) and are solved on the calling thread, without the worker thread or the pool.
 
 use crate::columns::{Columns, ColumnsMut, Keep, Sample, FINISHES, STATUSES};
@@ -30,7 +30,7 @@ use metamer::core::spectra::colour_input::ColourInput;
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList, PyString};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -189,14 +189,13 @@ fn run<'py, T: Sample>(
     let setup = problem.prepare_cached()?;
     let input = ColourInput::parse(rgb_space).map_err(py_error)?;
     let (n, given_channels) = rgb.as_array().dim();
-    let owned;
-    let rows: &[f64] = match rgb.as_slice() {
-        Ok(rows) => rows,
-        Err(_) => {
-            owned = rgb.as_array().iter().copied().collect::<Vec<f64>>();
-            &owned
-        }
+    // A copy, made while the GIL is held: during the solve another Python thread may write into
+    // the caller's array, and the rows must be the numbers as they were at the call.
+    let owned: Vec<f64> = match rgb.as_slice() {
+        Ok(rows) => rows.to_vec(),
+        Err(_) => rgb.as_array().iter().copied().collect(),
     };
+    let rows: &[f64] = &owned;
     let (channels, samples) = (setup.space.channels(), setup.settings.grid.len());
     // A wrong number of values per colour is the array's shape, not a row's fault (RGBA pixels,
     // a 4-channel set's targets): refused whole.
@@ -270,9 +269,14 @@ fn run<'py, T: Sample>(
     }
     let (notes, errors) = (PyDict::new(py), PyDict::new(py));
     let mut first_error: Option<(usize, &String)> = None;
+    // Each entry's notes as Python strings once: the rows that share an entry share them.
+    let mut said_in_python: HashMap<usize, Vec<Bound<'py, PyString>>> = HashMap::new();
     let mut row_says = |i: usize, w: usize| -> PyResult<()> {
         if let Some(text) = entry_notes.get(&w) {
-            notes.set_item(i, *text)?;
+            let strings = said_in_python
+                .entry(w)
+                .or_insert_with(|| text.iter().map(|t| PyString::new(py, t)).collect());
+            notes.set_item(i, PyList::new(py, strings.iter())?)?;
         }
         if let Some(message) = entry_errors.get(&w) {
             errors.set_item(i, format!("row {i}: {message}"))?;
@@ -297,6 +301,10 @@ fn run<'py, T: Sample>(
         }
         Some(r) if !entry_notes.is_empty() || !entry_errors.is_empty() => {
             for (i, &e) in r.entry.iter().enumerate() {
+                // (Many rows may share an entry's notes: Ctrl-C still stops the call here.)
+                if i.is_multiple_of(CHUNK) {
+                    py.check_signals()?;
+                }
                 row_says(i, e as usize)?;
             }
         }

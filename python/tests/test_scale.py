@@ -230,3 +230,55 @@ def test_an_unaligned_array_is_read_as_well_as_an_aligned_one():
     assert np.array_equal(metamer.reconstruct(unaligned).values, metamer.reconstruct(rgb).values)
     assert np.array_equal(metamer.method("smits1999", unaligned).values,
                           metamer.method("smits1999", rgb).values)
+
+
+def test_a_relative_curve_file_is_the_one_in_the_current_folder(tmp_path, monkeypatch):
+    # Two folders, each with a `curves.csv` of the same size and modification time but other
+    # numbers (the second twice the first): after a change of folder, the other file is read.
+    srgb = metamer.builtin("response", "srgb")
+    for folder, scale in (("a", 1.0), ("b", 2.0)):
+        (tmp_path / folder).mkdir()
+        rows = ["wavelength,r,g,b"] + [
+            f"{w:g}," + ",".join(f"{float(v) * scale:.12e}" for v in values)
+            for w, values in zip(srgb.wavelengths, srgb.values)
+        ]
+        path = tmp_path / folder / "curves.csv"
+        path.write_text("\n".join(rows) + "\n")
+        os.utime(path, ns=(1_700_000_000 * 10**9, 1_700_000_000 * 10**9))
+    assert (tmp_path / "a/curves.csv").stat().st_size == (tmp_path / "b/curves.csv").stat().st_size
+    monkeypatch.chdir(tmp_path / "a")
+    a = metamer.reconstruct([0.2, 0.3, 0.1], response="curves.csv")
+    monkeypatch.chdir(tmp_path / "b")
+    b = metamer.reconstruct([0.2, 0.3, 0.1], response="curves.csv")
+    np.testing.assert_allclose(b.values, a.values / 2, rtol=1e-6, atol=1e-12)
+
+
+def test_copied_colour_science_objects_own_their_settings():
+    pytest.importorskip("colour")
+    r = metamer.reconstruct(np.random.default_rng(13).uniform(0.05, 0.9, (3, 3)))
+    sds = r.to_sds()
+    sds[1].extrapolator_kwargs["method"] = "Linear"
+    sds[1].interpolator_kwargs["x"] = 1
+    for i in (0, 2):
+        assert sds[i].extrapolator_kwargs.get("method") != "Linear"
+        assert "x" not in sds[i].interpolator_kwargs
+    msds = r.to_msds()
+    signals = list(msds.signals.values())
+    signals[2].extrapolator_kwargs["method"] = "Linear"
+    assert signals[1].extrapolator_kwargs.get("method") != "Linear"
+
+
+def test_chunks_of_a_one_dimensional_npy_are_refused(tmp_path):
+    np.save(tmp_path / "one.npy", np.array([0.2, 0.3, 0.1]))
+    with pytest.raises(ValueError, match=r"a batch of colours, shape \(rows, \.\.\., N\)"):
+        next(metamer.reconstruct_chunks(tmp_path / "one.npy"))
+
+
+def test_big_endian_codes_are_the_same_codes():
+    codes = np.array([[[65535, 32768, 1000]]], dtype=np.uint16)
+    native = metamer.reconstruct(codes, rgb_space="srgb", mode="reflectance:d65",
+                                 constraints="box:0,1")
+    swapped = metamer.reconstruct(codes.astype(">u2"), rgb_space="srgb", mode="reflectance:d65",
+                                  constraints="box:0,1")
+    assert np.array_equal(native.values, swapped.values)
+    assert np.array_equal(metamer.slices(codes.astype(">u2")).planes, metamer.slices(codes).planes)

@@ -16,8 +16,8 @@ use std::path::PathBuf;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
-    /// No progress and no notes on stderr (errors are still written): one flag for every
-    /// command, as a batch scheduler or a script wants it.
+    /// No progress bars or progress lines and no summaries on stderr (errors, and what is wrong
+    /// with the input, are still written): one flag for every command.
     #[arg(long, global = true)]
     pub quiet: bool,
     #[command(flatten)]

@@ -36,6 +36,7 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
     let batch = match (&args.rgb, &args.rgb_file) {
         (Some(rgb), _) => Batch {
             rows: vec![Ok(parse_target(rgb, &setup, args.rgb_space, None)?)],
+            at: vec![String::new()],
             lead: vec![1],
         },
         (None, Some(path)) => read_targets(path, &setup, args.rgb_space)?,
@@ -54,21 +55,38 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
     let mut solved = valid
         .par_chunks(BATCH_CHUNK)
         .flat_map_iter(|chunk| reconstruct_many(chunk, &setup))
-        .collect::<Result<Vec<_>, _>>()?
+        .collect::<Vec<_>>()
         .into_iter();
     let (channels, samples) = (setup.space.channels(), setup.settings.grid.len());
-    let invalid: Vec<Option<String>> = batch
-        .rows
-        .iter()
-        .map(|r| r.as_ref().err().cloned())
-        .collect();
-    let solutions: Vec<Solution> = invalid
-        .iter()
-        .map(|bad| match bad {
-            None => solved.next().expect("one solution per valid row"),
-            Some(_) => no_solution(channels, samples),
-        })
-        .collect();
+    // A row the solver refuses (e.g. a spectrum beyond f64 once scaled back) is that row's
+    // `invalid` too, as in Python.
+    let mut invalid: Vec<Option<String>> = Vec::with_capacity(batch.rows.len());
+    let mut solutions: Vec<Solution> = Vec::with_capacity(batch.rows.len());
+    for (row, at) in batch.rows.iter().zip(&batch.at) {
+        let outcome = match row {
+            Ok(_) => solved
+                .next()
+                .expect("one solution per valid row")
+                .map_err(|e| format!("{at}{e}")),
+            Err(why) => Err(why.clone()),
+        };
+        match outcome {
+            Ok(s) => {
+                solutions.push(s);
+                invalid.push(None);
+            }
+            Err(why) => {
+                solutions.push(no_solution(channels, samples));
+                invalid.push(Some(why));
+            }
+        }
+    }
+    if args.rgb.is_some() {
+        // (One colour given on the command line: its refusal is the command's error.)
+        if let Some(Some(why)) = invalid.first() {
+            return Err(Error::BadArgument(why.clone()));
+        }
+    }
     // A batch wholly out of reach on another scale (0–100 XYZ) is said once, as Python says it.
     let scale = solutions
         .iter()
@@ -134,6 +152,8 @@ pub(super) fn run_reconstruct(args: &ReconstructArgs) -> Result<(), Error> {
 /// leading axes in the input (`[N]` for a table, `[H, W]` for an image's `.npy`).
 struct Batch {
     rows: Vec<Result<Target, String>>,
+    /// Where each row is, to start its messages: `FILE: line 3: `, `FILE: row 2: `.
+    at: Vec<String>,
     lead: Vec<usize>,
 }
 
@@ -387,21 +407,28 @@ fn read_targets(path: &PathBuf, setup: &Setup, space: RgbSpace) -> Result<Batch,
         let bytes = std::fs::read(path).map_err(|e| Error::read(path, e))?;
         let (rows, lead) =
             colour_array_shaped(&bytes).map_err(|e| Error::BadArgument(in_file(e)))?;
+        let at: Vec<String> = (0..rows.len())
+            .map(|i| format!("{}: row {i}: ", path.display()))
+            .collect();
         let rows = rows
             .into_iter()
             .enumerate()
             .map(|(i, row)| row_of(row, format!("row {i}: ")))
             .collect::<Result<_, _>>()?;
-        return Ok(Batch { rows, lead });
+        return Ok(Batch { rows, at, lead });
     }
     let text = std::fs::read_to_string(path).map_err(|e| Error::read(path, e))?;
-    let rows: Vec<_> = colour_rows(&text)
-        .map_err(|e| Error::BadArgument(in_file(e)))?
+    let parsed = colour_rows(&text).map_err(|e| Error::BadArgument(in_file(e)))?;
+    let at: Vec<String> = parsed
+        .iter()
+        .map(|row| format!("{}: line {}: ", path.display(), row.line))
+        .collect();
+    let rows: Vec<_> = parsed
         .into_iter()
         .map(|row| row_of(row.values, format!("line {}: ", row.line)))
         .collect::<Result<_, _>>()?;
     let lead = vec![rows.len()];
-    Ok(Batch { rows, lead })
+    Ok(Batch { rows, at, lead })
 }
 
 /// `reconstruct --rgb … --second-rgb …`: one spectrum with a colour under each of two viewings,

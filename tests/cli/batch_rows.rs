@@ -325,3 +325,33 @@ fn a_batch_on_the_0_to_100_scale_is_named_as_such() {
         stderr(&o)
     );
 }
+
+#[test]
+fn a_folder_that_shares_a_built_in_name_changes_nothing() {
+    // Folders called `srgb` and `d65` where the command runs: the built-ins are still read.
+    let d = fresh_dir("builtin-folders");
+    for name in ["srgb", "d65", "cie1931-xyz"] {
+        std::fs::create_dir_all(d.join(name)).unwrap();
+    }
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_metamer"))
+        .current_dir(&d)
+        .args([
+            "reconstruct",
+            "--rgb",
+            "0.2,0.3,0.1",
+            "--mode",
+            "reflectance:d65",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(json_lines(&stdout(&o))[0]["status"], "converged");
+    // A folder that names no built-in is still named as a folder.
+    std::fs::create_dir_all(d.join("mine")).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_metamer"))
+        .current_dir(&d)
+        .args(["reconstruct", "--rgb", "0.2,0.3,0.1", "--response", "mine"])
+        .output()
+        .unwrap();
+    assert_one_line_error(&o, "mine is a folder");
+}

@@ -221,6 +221,50 @@ impl BatchScale {
 #[cfg(test)]
 mod tests {
     use super::BatchScale;
+    use crate::core::solve::cycle::{Finish, Solution, Status};
+    use crate::core::solve::system::Reachability;
+    use crate::core::spectra::{Achieved, Target};
+
+    /// A solution with `status` for `target`, its nearest reachable colour `nearest` if any.
+    fn solution(status: Status, target: [f64; 3], nearest: Option<[f64; 3]>) -> Solution {
+        Solution {
+            values: vec![0.0; 3],
+            target: Target(target.to_vec()),
+            achieved: Achieved(vec![0.0; 3]),
+            residual: 0.0,
+            threshold: 0.0,
+            steps: 0,
+            status,
+            elapsed: std::time::Duration::ZERO,
+            reachability: nearest.map(|n| Reachability {
+                nearest: n.to_vec(),
+                distance: 0.0,
+                distance_lower_bound: 0.0,
+                spectrum: vec![],
+            }),
+            finish: Finish::Solver,
+        }
+    }
+
+    #[test]
+    fn the_scale_counts_each_row_and_keeps_the_brightest_out_of_reach() {
+        let mut b = BatchScale::default();
+        b.add(&solution(Status::Converged, [9.0, 9.0, 9.0], None));
+        b.add(&solution(
+            Status::Infeasible,
+            [30.0, 40.0, 0.0],
+            Some([0.6, 0.8, 0.0]),
+        ));
+        b.add(&solution(
+            Status::Infeasible,
+            [3.0, 4.0, 0.0],
+            Some([0.3, 0.4, 0.0]),
+        ));
+        // (An infeasible row whose reachability is unknown counts as solved, not out of reach.)
+        b.add(&solution(Status::Infeasible, [99.0, 0.0, 0.0], None));
+        assert_eq!(b, batch(4, 2, 50.0, 1.0));
+        assert!(b.note().is_none(), "two rows are in reach or undecided");
+    }
 
     fn batch(solved: usize, out_of_reach: usize, target: f64, reachable: f64) -> BatchScale {
         BatchScale {

@@ -13,7 +13,9 @@
 //! the (hash, row) pairs sorted, `O(n log n)` on 16-byte keys, and each run of equal hashes split
 //! into groups of rows whose bits are equal (a hash collision only splits a run further, so it
 //! can never merge two different rows). Each group is one entry, numbered in that order, and its
-//! first row (the lowest index) is the one solved. Memory: 20 bytes per row.
+//! first row (the lowest index) is the one solved. Memory while grouping: the (hash, row) pairs,
+//! 16 bytes per row (twice that while they are gathered from the workers), the entry of each row,
+//! 4 bytes, and the first row of each entry, 8.
 
 use rayon::prelude::*;
 use std::hash::{DefaultHasher, Hash, Hasher};
@@ -27,7 +29,8 @@ const CHUNK: usize = 1 << 16;
 pub struct Repeats {
     /// For each entry, the index of its first row.
     pub first: Vec<usize>,
-    /// For each row, its entry (an index into `first`).
+    /// For each row, its entry (an index into `first`); empty for a batch of more than 2³² rows,
+    /// each then its own entry.
     pub entry: Vec<u32>,
 }
 
@@ -90,7 +93,12 @@ impl Repeats {
         let mut first = Vec::new();
         let mut entry = vec![0u32; n];
         let mut run_start = 0;
+        let mut runs = 0usize;
         while run_start < n {
+            runs += 1;
+            if runs.is_multiple_of(CHUNK) && cancel.load(Ordering::Relaxed) {
+                return None;
+            }
             let hash = order[run_start].0;
             let run_end = order[run_start..]
                 .iter()
@@ -113,11 +121,16 @@ impl Repeats {
         Some(Repeats { first, entry })
     }
 
-    /// Every row its own entry.
+    /// Every row its own entry (beyond 2³² rows, `entry` is left empty: no `u32` numbers them,
+    /// and [`Repeats::all_distinct`] says there is nothing to copy).
     fn identity(n: usize) -> Self {
         Repeats {
             first: (0..n).collect(),
-            entry: (0..n).map(|i| i as u32).collect(),
+            entry: if n > u32::MAX as usize {
+                Vec::new()
+            } else {
+                (0..n).map(|i| i as u32).collect()
+            },
         }
     }
 
@@ -128,7 +141,7 @@ impl Repeats {
 
     /// True when no row repeats another (then solving the rows in place needs no copying).
     pub fn all_distinct(&self) -> bool {
-        self.first.len() == self.entry.len()
+        self.entry.is_empty() || self.first.len() == self.entry.len()
     }
 }
 

@@ -1,11 +1,12 @@
 //! Colours from a NumPy `.npy` file (`reconstruct --rgb-file colours.npy`): a batch with no text to
 //! parse.
 //!
-//! The array is N colours of C numbers each, shape (N, C), or one colour, shape (C,); its dtype
-//! float64 or float32 (either byte order; float32 is widened exactly), in C or Fortran order. What
-//! the numbers mean, and how many a row must have, is the caller's (as for [`super::colour_rows`]).
-//! Anything else (integers, strings, a structured or pickled array, three or more dimensions, no
-//! colour, a file that ends early) is refused with what was found.
+//! The array holds colours of C numbers along its last axis: a table (N, C), one colour (C,), or
+//! an image (H, W, C) or any other (…, C), whose leading shape [`colour_array_shaped`] gives back;
+//! its dtype float64 or float32 (either byte order; float32 is widened exactly), in C or Fortran
+//! order. What the numbers mean, and how many a row must have, is the caller's (as for
+//! [`super::colour_rows`]). Anything else (integers, strings, a structured or pickled array, a
+//! scalar, no colour, a file that ends early) is refused with what was found.
 //!
 //! The header is a Python literal, which npyz parses with a backtracking grammar: brackets nested
 //! a few dozen deep took it half a minute on a 200-byte file (found by the fuzz target `rgb_npy`).

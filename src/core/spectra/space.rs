@@ -182,8 +182,8 @@ pub fn load_response(spec: &str) -> Result<CurveSet> {
     if spec.to_ascii_lowercase().ends_with(".csv") {
         Ok(load_csv_path(csv_file(spec, "response curves")?)?)
     } else {
-        not_a_path(spec, "response curves")?;
-        builtin::response(spec)
+        // (A built-in name wins over a folder that happens to share it.)
+        builtin::response(spec).or_else(|e| not_a_path(spec, "response curves").and(Err(e)))
     }
 }
 
@@ -193,8 +193,7 @@ pub fn load_illuminant(spec: &str) -> Result<CurveSet> {
         let set = load_csv_path(csv_file(spec, "an illuminant")?)?;
         Ok(set.select(&[0]))
     } else {
-        not_a_path(spec, "an illuminant")?;
-        builtin::illuminant(spec)
+        builtin::illuminant(spec).or_else(|e| not_a_path(spec, "an illuminant").and(Err(e)))
     }
 }
 
@@ -210,8 +209,9 @@ pub fn csv_file<'a>(spec: &'a str, what: &str) -> Result<&'a Path> {
     Ok(path)
 }
 
-/// An error when `spec`, which is no built-in name's spelling, names a folder or a file that is
-/// not a CSV: it is meant as a path, and "unknown name" would not say what is wrong.
+/// An error when `spec`, which named no built-in, names a folder or a file that is not a CSV: it
+/// was meant as a path, and "unknown name" would not say what is wrong. (Called only after the
+/// built-in look-up failed, so a folder that shares a built-in's name changes nothing.)
 pub fn not_a_path(spec: &str, what: &str) -> Result<()> {
     let path = Path::new(spec);
     if path.is_dir() {
