@@ -38,15 +38,19 @@ def _copies_of(template, rows: np.ndarray, names: Sequence[str]) -> List:
     if not all(k in own for k in _OWN):
         raise LookupError("colour-science lays out its signals otherwise")
     out = []
+    cls = type(template)
+    callbacks = own["_callbacks"]
+    interpolator, extrapolator = own["_interpolator_kwargs"], own["_extrapolator_kwargs"]
     for row, name in zip(rows, names):
-        sd = copy.copy(template)
+        sd = object.__new__(cls)
         d = sd.__dict__
-        callbacks = copy.copy(own["_callbacks"])  # (the same mapping type, e.g. a defaultdict)
-        for key, listed in own["_callbacks"].items():
-            callbacks[key] = list(listed)
-        d["_callbacks"] = callbacks
-        d["_interpolator_kwargs"] = dict(own["_interpolator_kwargs"])
-        d["_extrapolator_kwargs"] = dict(own["_extrapolator_kwargs"])
+        d.update(own)
+        own_callbacks = copy.copy(callbacks)  # (the same mapping type, e.g. a defaultdict)
+        for key, listed in callbacks.items():
+            own_callbacks[key] = list(listed)
+        d["_callbacks"] = own_callbacks
+        d["_interpolator_kwargs"] = dict(interpolator)
+        d["_extrapolator_kwargs"] = dict(extrapolator)
         d["_range"] = np.array(row, dtype=template.dtype)
         d["_name"] = d["_display_name"] = name
         d["_function"] = None  # (its continuous function is built on first use, from its values)
