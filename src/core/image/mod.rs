@@ -10,6 +10,7 @@
 //! | [`slices`] | monochromatic slices S(x, y, λ) as in the paper's Fig. 2 |
 //! | [`scene`] | the built-in scene: a chart rendered from real spectra |
 //! | [`synthetic`] | generated photo-like images for benchmarks and tests |
+//! | [`spectral_cube`] | spectral images read as truth (ENVI), a value per pixel per band |
 
 pub mod distinct;
 pub mod engine;
@@ -18,6 +19,7 @@ pub mod pixel;
 pub mod region;
 pub mod scene;
 pub mod slices;
+pub mod spectral_cube;
 pub mod synthetic;
 
 // The group's entry points, so callers (the CLI, the tests) need not know which file holds them.

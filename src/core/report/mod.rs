@@ -7,8 +7,10 @@
 //! | [`error_plot`] | the error-against-time plot |
 //! | [`stress`] | the stress suite: its cases and what each solver reported |
 //! | [`stress_report`] | the stress suite as CSV and Markdown tables |
+//! | [`recovery_metrics`] | a recovered spectrum against the true one: RMSE, MRAE, spectral angle, and their statistics |
 
 pub mod error_plot;
 pub mod method_report;
+pub mod recovery_metrics;
 pub mod stress;
 pub mod stress_report;

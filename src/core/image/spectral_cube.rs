@@ -1,0 +1,569 @@
+//! Spectral images read as truth: a value per pixel per band, with the bands' wavelengths.
+//!
+//! **ENVI** (what `metamer cube --out X.hdr` writes, and what most hyperspectral cameras export):
+//! a text header `X.hdr` and the raw data beside it (`X.raw`, `X.img`, `X.dat`, or `X` itself;
+//! `data file = NAME` in the header names another). The header's keys read here:
+//!
+//! | key | meaning |
+//! |-----|---------|
+//! | `samples`, `lines`, `bands` | width, height, band count |
+//! | `interleave` | `bsq` (band after band), `bil` (per row, band after band), `bip` (per pixel, band after band) |
+//! | `data type` | 1 (u8), 2 (i16), 4 (f32), 5 (f64), 12 (u16) |
+//! | `byte order` | 0 little-endian, 1 big-endian |
+//! | `header offset` | bytes to skip at the data file's start |
+//! | `wavelength`, `wavelength units` | one per band; nanometers (default), micrometers or millimeters |
+//! | `reflectance scale factor` | what the stored numbers are divided by (integer cubes, e.g. 10000) |
+//!
+//! Every value is kept as f32, pixel after pixel with each pixel's bands together (the layout of
+//! [`crate::core::export::cube_file::RowBlock`]): `value(x, y, b) = values[(y·W + x)·B + b]`.
+//! The data is read a block at a time into that array, so reading holds the cube once, not twice.
+//! A header or a data file that does not add up (a missing key, a size that does not match, a
+//! wavelength list of another length, wavelengths out of order) is refused with what was found.
+
+use crate::core::error::{Error, Result};
+use std::collections::HashMap;
+use std::io::{Read, Seek, SeekFrom};
+use std::path::{Path, PathBuf};
+
+/// A spectral image in memory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectralCube {
+    /// Pixels per row.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// The bands' wavelengths, nm, increasing.
+    pub wavelengths_nm: Vec<f64>,
+    /// `values[(y·width + x)·bands + b]`: band b of pixel (x, y).
+    pub values: Vec<f32>,
+}
+
+/// How an ENVI data file orders its numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Interleave {
+    /// Band sequential: band 0's whole image, then band 1's, …
+    Bsq,
+    /// Band interleaved by line: row 0's band 0, row 0's band 1, …, then row 1.
+    Bil,
+    /// Band interleaved by pixel: pixel 0's bands, pixel 1's bands, …
+    Bip,
+}
+
+/// An ENVI number type: its size in bytes and how to read one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum DataType {
+    U8,
+    I16,
+    F32,
+    F64,
+    U16,
+}
+
+impl DataType {
+    fn of(code: u32) -> Option<Self> {
+        Some(match code {
+            1 => Self::U8,
+            2 => Self::I16,
+            4 => Self::F32,
+            5 => Self::F64,
+            12 => Self::U16,
+            _ => return None,
+        })
+    }
+
+    fn size(self) -> usize {
+        match self {
+            Self::U8 => 1,
+            Self::I16 | Self::U16 => 2,
+            Self::F32 => 4,
+            Self::F64 => 8,
+        }
+    }
+
+    /// The number in `b` (`size()` bytes), big-endian when `big`.
+    fn read(self, b: &[u8], big: bool) -> f64 {
+        macro_rules! num {
+            ($t:ty, $n:expr) => {{
+                let mut a = [0u8; $n];
+                a.copy_from_slice(&b[..$n]);
+                f64::from(if big {
+                    <$t>::from_be_bytes(a)
+                } else {
+                    <$t>::from_le_bytes(a)
+                })
+            }};
+        }
+        match self {
+            Self::U8 => f64::from(b[0]),
+            Self::I16 => num!(i16, 2),
+            Self::U16 => num!(u16, 2),
+            Self::F32 => num!(f32, 4),
+            Self::F64 => {
+                let mut a = [0u8; 8];
+                a.copy_from_slice(&b[..8]);
+                if big {
+                    f64::from_be_bytes(a)
+                } else {
+                    f64::from_le_bytes(a)
+                }
+            }
+        }
+    }
+}
+
+/// The `key = value` pairs of an ENVI header's text (keys lower-cased; a `{…}` value may span
+/// lines), after its first line `ENVI`.
+fn header_fields(text: &str) -> Result<HashMap<String, String>> {
+    let bad = |why: String| Error::BadArgument(format!("not an ENVI header: {why}"));
+    let mut lines = text.lines();
+    if lines.next().map(str::trim) != Some("ENVI") {
+        return Err(bad("its first line is not `ENVI`".into()));
+    }
+    let mut fields = HashMap::new();
+    let mut pending: Option<(String, String)> = None;
+    for line in lines {
+        if let Some((key, mut value)) = pending.take() {
+            value.push(' ');
+            value.push_str(line.trim());
+            if value.contains('}') {
+                fields.insert(key, value);
+            } else {
+                pending = Some((key, value));
+            }
+            continue;
+        }
+        let Some((key, value)) = line.split_once('=') else {
+            continue; // (blank lines and comments)
+        };
+        let (key, value) = (key.trim().to_ascii_lowercase(), value.trim().to_string());
+        if value.starts_with('{') && !value.contains('}') {
+            pending = Some((key, value));
+        } else {
+            fields.insert(key, value);
+        }
+    }
+    if let Some((key, _)) = pending {
+        return Err(bad(format!(
+            "the value of `{key}` opens a `{{` that is never closed"
+        )));
+    }
+    Ok(fields)
+}
+
+/// The items of a `{a, b, c}` value.
+fn list(value: &str) -> Vec<String> {
+    value
+        .trim()
+        .trim_start_matches('{')
+        .trim_end_matches('}')
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .collect()
+}
+
+/// The data file of header `hdr`: `data file` if the header names one, else `X.raw`, `X.img`,
+/// `X.dat` or `X` beside `X.hdr`, the first that exists.
+fn data_path(hdr: &Path, fields: &HashMap<String, String>) -> Result<PathBuf> {
+    if let Some(name) = fields.get("data file") {
+        return Ok(hdr.with_file_name(name.trim()));
+    }
+    let candidates = [
+        hdr.with_extension("raw"),
+        hdr.with_extension("img"),
+        hdr.with_extension("dat"),
+        hdr.with_extension(""),
+    ];
+    candidates
+        .iter()
+        .find(|p| p.is_file())
+        .cloned()
+        .ok_or_else(|| {
+            Error::BadArgument(format!(
+                "{}: no data file beside the header (looked for {})",
+                hdr.display(),
+                candidates
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+        })
+}
+
+impl SpectralCube {
+    /// The number of bands.
+    pub fn bands(&self) -> usize {
+        self.wavelengths_nm.len()
+    }
+
+    /// Pixel (x, y)'s spectrum, one value per band.
+    pub fn spectrum(&self, x: usize, y: usize) -> &[f32] {
+        let b = self.bands();
+        let i = (y * self.width + x) * b;
+        &self.values[i..i + b]
+    }
+
+    /// Reads the ENVI cube whose header is `hdr` (module doc).
+    pub fn read_envi(hdr: &Path) -> Result<Self> {
+        let in_file = |e: Error| Error::BadArgument(format!("{}: {e}", hdr.display()));
+        let text = std::fs::read_to_string(hdr).map_err(|e| Error::read(hdr, e))?;
+        let fields = header_fields(&text).map_err(in_file)?;
+        let number = |key: &str| -> Result<usize> {
+            let value = fields
+                .get(key)
+                .ok_or_else(|| in_file(Error::BadArgument(format!("the header has no `{key}`"))))?;
+            value.trim().parse::<usize>().map_err(|_| {
+                in_file(Error::BadArgument(format!(
+                    "`{key} = {value}` is not a whole number"
+                )))
+            })
+        };
+        let (width, height, bands) = (number("samples")?, number("lines")?, number("bands")?);
+        if width == 0 || height == 0 || bands == 0 {
+            return Err(in_file(Error::BadArgument(format!(
+                "an empty cube: {width} samples, {height} lines, {bands} bands"
+            ))));
+        }
+        let code = number("data type")?;
+        let dtype = DataType::of(code as u32).ok_or_else(|| {
+            in_file(Error::BadArgument(format!(
+                "data type {code}: read are 1 (8-bit), 2 (16-bit signed), 4 (32-bit float), \
+                 5 (64-bit float) and 12 (16-bit unsigned)"
+            )))
+        })?;
+        let interleave = match fields
+            .get("interleave")
+            .map(|s| s.trim().to_ascii_lowercase())
+        {
+            None => Interleave::Bsq,
+            Some(s) if s == "bsq" => Interleave::Bsq,
+            Some(s) if s == "bil" => Interleave::Bil,
+            Some(s) if s == "bip" => Interleave::Bip,
+            Some(s) => {
+                return Err(in_file(Error::BadArgument(format!(
+                    "interleave `{s}`: read are bsq, bil and bip"
+                ))))
+            }
+        };
+        let big = match fields.get("byte order").map(|s| s.trim()) {
+            None | Some("0") => false,
+            Some("1") => true,
+            Some(s) => {
+                return Err(in_file(Error::BadArgument(format!(
+                    "byte order `{s}`: 0 (little-endian) or 1 (big-endian)"
+                ))))
+            }
+        };
+        let offset = if fields.contains_key("header offset") {
+            number("header offset")?
+        } else {
+            0
+        };
+        let wavelengths_nm = wavelengths(&fields, bands).map_err(in_file)?;
+        let scale = match fields.get("reflectance scale factor") {
+            None => 1.0,
+            Some(s) => match s.trim().parse::<f64>() {
+                Ok(v) if v.is_finite() && v > 0.0 => v,
+                _ => {
+                    return Err(in_file(Error::BadArgument(format!(
+                        "`reflectance scale factor = {s}` is not a positive number"
+                    ))))
+                }
+            },
+        };
+        let data = data_path(hdr, &fields)?;
+        let size = dtype.size();
+        let count = width
+            .checked_mul(height)
+            .and_then(|n| n.checked_mul(bands))
+            .ok_or_else(|| in_file(Error::BadArgument("the cube's size overflows".into())))?;
+        let needed = count as u64 * size as u64 + offset as u64;
+        let found = std::fs::metadata(&data)
+            .map_err(|e| Error::read(&data, e))?
+            .len();
+        if found != needed {
+            return Err(Error::BadArgument(format!(
+                "{}: holds {found} bytes; the header's {width} × {height} × {bands} values of \
+                 {size} byte(s) after an offset of {offset} need {needed}",
+                data.display()
+            )));
+        }
+        let mut file = std::fs::File::open(&data).map_err(|e| Error::read(&data, e))?;
+        file.seek(SeekFrom::Start(offset as u64))
+            .map_err(|e| Error::read(&data, e))?;
+        let mut values = vec![0.0f32; count];
+        // The file's k-th number, as (pixel, band): bsq k = b·H·W + y·W + x, bil k = y·B·W + b·W
+        // + x, bip k = (y·W + x)·B + b.
+        let place = |k: usize| -> usize {
+            let (pixel, band) = match interleave {
+                Interleave::Bsq => (k % (width * height), k / (width * height)),
+                Interleave::Bil => {
+                    let (y, rest) = (k / (bands * width), k % (bands * width));
+                    (y * width + rest % width, rest / width)
+                }
+                Interleave::Bip => (k / bands, k % bands),
+            };
+            pixel * bands + band
+        };
+        let mut buffer = vec![0u8; size * (1 << 16)];
+        let mut k = 0;
+        while k < count {
+            let n = (count - k).min(1 << 16);
+            file.read_exact(&mut buffer[..n * size])
+                .map_err(|e| Error::read(&data, e))?;
+            for (i, bytes) in buffer[..n * size].chunks_exact(size).enumerate() {
+                values[place(k + i)] = (dtype.read(bytes, big) / scale) as f32;
+            }
+            k += n;
+        }
+        Ok(SpectralCube {
+            width,
+            height,
+            wavelengths_nm,
+            values,
+        })
+    }
+}
+
+/// The header's wavelengths in nm, one per band, increasing.
+fn wavelengths(fields: &HashMap<String, String>, bands: usize) -> Result<Vec<f64>> {
+    let bad = Error::BadArgument;
+    let given = fields.get("wavelength").ok_or_else(|| {
+        bad("the header has no `wavelength` list: a spectral cube needs one".into())
+    })?;
+    let unit = match fields
+        .get("wavelength units")
+        .map(|u| u.trim().to_ascii_lowercase())
+        .as_deref()
+    {
+        None | Some("nanometers" | "nanometer" | "nm") => 1.0,
+        Some("micrometers" | "micrometer" | "microns" | "micron" | "um" | "µm") => 1e3,
+        Some("millimeters" | "millimeter" | "mm") => 1e6,
+        Some(u) => {
+            return Err(bad(format!(
+                "wavelength units `{u}`: read are nanometers, micrometers and millimeters"
+            )))
+        }
+    };
+    let items = list(given);
+    if items.len() != bands {
+        return Err(bad(format!(
+            "{} wavelengths for {bands} bands",
+            items.len()
+        )));
+    }
+    let nm: Vec<f64> = items
+        .iter()
+        .map(|s| {
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .map(|v| v * unit)
+                .ok_or_else(|| bad(format!("wavelength `{s}` is not a positive number")))
+        })
+        .collect::<Result<_>>()?;
+    if let Some(w) = nm.windows(2).find(|w| w[1] <= w[0]) {
+        return Err(bad(format!(
+            "the wavelengths must increase: {} nm is followed by {} nm",
+            w[0], w[1]
+        )));
+    }
+    Ok(nm)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3 × 2 cube of 4 bands whose value at (x, y, b) is 60·b + 10·y + x (within a byte), in `layout`
+    /// as `dtype` numbers (`big`-endian or not) after `offset` bytes, with its header.
+    fn write(dir: &Path, layout: &str, dtype: u32, big: bool, offset: usize) -> PathBuf {
+        let (w, h, b) = (3usize, 2usize, 4usize);
+        let value = |x: usize, y: usize, band: usize| (60 * band + 10 * y + x) as f64;
+        let mut order = Vec::new();
+        match layout {
+            "bsq" => {
+                for band in 0..b {
+                    for y in 0..h {
+                        for x in 0..w {
+                            order.push(value(x, y, band));
+                        }
+                    }
+                }
+            }
+            "bil" => {
+                for y in 0..h {
+                    for band in 0..b {
+                        for x in 0..w {
+                            order.push(value(x, y, band));
+                        }
+                    }
+                }
+            }
+            _ => {
+                for y in 0..h {
+                    for x in 0..w {
+                        for band in 0..b {
+                            order.push(value(x, y, band));
+                        }
+                    }
+                }
+            }
+        }
+        let mut bytes = vec![7u8; offset];
+        for v in order {
+            let mut push = |le: Vec<u8>, be: Vec<u8>| bytes.extend(if big { be } else { le });
+            match dtype {
+                1 => push(vec![v as u8], vec![v as u8]),
+                2 => push(
+                    (v as i16).to_le_bytes().to_vec(),
+                    (v as i16).to_be_bytes().to_vec(),
+                ),
+                12 => push(
+                    (v as u16).to_le_bytes().to_vec(),
+                    (v as u16).to_be_bytes().to_vec(),
+                ),
+                4 => push(
+                    (v as f32).to_le_bytes().to_vec(),
+                    (v as f32).to_be_bytes().to_vec(),
+                ),
+                _ => push(v.to_le_bytes().to_vec(), v.to_be_bytes().to_vec()),
+            }
+        }
+        let name = format!("c_{layout}_{dtype}_{big}_{offset}");
+        std::fs::write(dir.join(format!("{name}.img")), bytes).unwrap();
+        let hdr = dir.join(format!("{name}.hdr"));
+        std::fs::write(
+            &hdr,
+            format!(
+                "ENVI\nsamples = {w}\nlines = {h}\nbands = {b}\nheader offset = {offset}\n\
+                 data type = {dtype}\ninterleave = {layout}\nbyte order = {}\n\
+                 wavelength units = Micrometers\nwavelength = {{0.4, 0.5,\n 0.6, 0.7}}\n",
+                big as u8
+            ),
+        )
+        .unwrap();
+        hdr
+    }
+
+    fn dir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("metamer-envi-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn every_layout_type_and_byte_order_reads_the_same_cube() {
+        let d = dir("layouts");
+        for layout in ["bsq", "bil", "bip"] {
+            for dtype in [1, 2, 4, 5, 12] {
+                for big in [false, true] {
+                    let hdr = write(&d, layout, dtype, big, if big { 5 } else { 0 });
+                    let cube = SpectralCube::read_envi(&hdr)
+                        .unwrap_or_else(|e| panic!("{layout} {dtype} {big}: {e}"));
+                    assert_eq!((cube.width, cube.height, cube.bands()), (3, 2, 4));
+                    assert_eq!(cube.wavelengths_nm, [400.0, 500.0, 600.0, 700.0]);
+                    for y in 0..2 {
+                        for x in 0..3 {
+                            let expected: Vec<f32> =
+                                (0..4).map(|b| (60 * b + 10 * y + x) as f32).collect();
+                            assert_eq!(cube.spectrum(x, y), expected, "{layout} {dtype} {big}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_header_that_does_not_add_up_is_refused_with_what_was_found() {
+        let d = dir("bad");
+        let hdr = write(&d, "bsq", 4, false, 0);
+        let text = std::fs::read_to_string(&hdr).unwrap();
+        for (change, needle) in [
+            (
+                text.replace("bands = 4", "bands = 5"),
+                "4 wavelengths for 5 bands",
+            ),
+            (
+                text.replace("data type = 4", "data type = 3"),
+                "data type 3",
+            ),
+            (
+                text.replace("interleave = bsq", "interleave = xyz"),
+                "interleave `xyz`",
+            ),
+            (text.replace("0.6, 0.7", "0.6, 0.55"), "must increase"),
+            (
+                text.replace("wavelength = {0.4, 0.5,\n 0.6, 0.7}\n", ""),
+                "no `wavelength`",
+            ),
+            (text.replace("ENVI\n", "NOPE\n"), "first line"),
+            (
+                text.replace("samples = 3", "samples = x"),
+                "not a whole number",
+            ),
+            (
+                text.replace(
+                    "wavelength units = Micrometers",
+                    "wavelength units = Parsecs",
+                ),
+                "parsecs",
+            ),
+        ] {
+            std::fs::write(&hdr, &change).unwrap();
+            let e = SpectralCube::read_envi(&hdr).unwrap_err().to_string();
+            assert!(
+                needle.split('|').any(|n| e.contains(n)),
+                "{e:?} lacks {needle:?}"
+            );
+            assert!(
+                e.contains(&*hdr.file_name().unwrap().to_string_lossy()),
+                "{e}"
+            );
+        }
+        // A data file of another size than the header says.
+        std::fs::write(&hdr, &text).unwrap();
+        std::fs::write(hdr.with_extension("img"), [0u8; 10]).unwrap();
+        let e = SpectralCube::read_envi(&hdr).unwrap_err().to_string();
+        assert!(e.contains("holds 10 bytes") && e.contains("need 96"), "{e}");
+    }
+
+    #[test]
+    fn a_cube_written_by_metamer_cube_reads_back_exactly() {
+        use crate::core::export::cube_file::{write_cube, CubeHeader, RowBlock, SpectrumKind};
+        let d = dir("round-trip");
+        let path = d.join("cube.hdr");
+        let header = CubeHeader {
+            width: 5,
+            height: 19,
+            wavelengths_nm: vec![380.0, 450.5, 550.0, 700.0],
+            kind: SpectrumKind::Reflectance,
+            description: "round trip".into(),
+        };
+        let value = |x: usize, y: usize, b: usize| 0.001 * (x + 10 * y + 1000 * b) as f32;
+        write_cube(&path, &header, &mut |block: &mut RowBlock| {
+            let (y0, width) = (block.y0, block.width);
+            for r in 0..block.rows {
+                for x in 0..width {
+                    for (b, v) in block.spectrum_mut(r, x).iter_mut().enumerate() {
+                        *v = value(x, y0 + r, b);
+                    }
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+        let cube = SpectralCube::read_envi(&path).unwrap();
+        assert_eq!((cube.width, cube.height), (5, 19));
+        assert_eq!(cube.wavelengths_nm, header.wavelengths_nm);
+        for y in 0..19 {
+            for x in 0..5 {
+                let expected: Vec<f32> = (0..4).map(|b| value(x, y, b)).collect();
+                assert_eq!(cube.spectrum(x, y), expected);
+            }
+        }
+    }
+}
