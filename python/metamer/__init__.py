@@ -36,9 +36,10 @@ from ._problem import colours as _colours
 from ._problem import grid_arguments
 from ._problem import problem as _problem
 from ._problem import whole as _whole
-from ._results import Envelope, MethodResult, MismatchRow, Reconstruction, Slices
+from ._results import COLUMNS, Envelope, MethodResult, MismatchRow, Reconstruction, Slices
 
 __all__ = [
+    "COLUMNS",
     "CurveSet",
     "Envelope",
     "MethodResult",
@@ -60,21 +61,6 @@ __version__ = _metamer.__version__
 Curves = Union[str, CurveSet, Any]
 """A built-in name or CSV path, a :class:`CurveSet`, a colour-science spectral distribution or a
 ``(wavelengths, values)`` pair."""
-
-
-# Every column `reconstruct` can return, in the order of `Reconstruction`'s fields;
-# "reachability" stands for its four columns.
-COLUMNS = (
-    "values",
-    "target",
-    "achieved",
-    "residual",
-    "relative_residual",
-    "steps",
-    "elapsed_s",
-    "spectrum_from",
-    "reachability",
-)
 
 
 def _keep(keep: Optional[Iterable[str]]) -> List[str]:

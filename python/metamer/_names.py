@@ -27,9 +27,6 @@ _ALIASES: Dict[str, Dict[str, str]] = {
         "srgb": "srgb",
     },
     "illuminant": {"fl2": "f2", "fl7": "f7", "fl11": "f11"},
-    # colour.RGB_to_sd / XYZ_to_sd method names ("Jakob 2019", "Mallett 2019", "Smits 1999",
-    # "Otsu 2018"): lower case without the space.
-    "method": {},
 }
 
 
@@ -72,6 +69,8 @@ def spelled(name: object, kind: str) -> object:
     if key in aliases:
         return aliases[key]
     if kind == "method":
+        # colour.RGB_to_sd / XYZ_to_sd method names ("Jakob 2019", "Mallett 2019", "Smits 1999",
+        # "Otsu 2018"): lower case without the space.
         return key.replace(" ", "")
     return key
 

@@ -23,8 +23,9 @@ def _shaped(array: np.ndarray, lead: Tuple[int, ...]) -> np.ndarray:
     return array.reshape(lead + array.shape[1:])
 
 
-# The columns a Reconstruction may hold as arrays shaped like the colours.
-_COLUMNS = (
+# Every column `reconstruct` can compute, by the names `keep=` takes, in the order of
+# Reconstruction's fields; "reachability" stands for its four columns.
+COLUMNS = (
     "values",
     "target",
     "achieved",
@@ -32,11 +33,19 @@ _COLUMNS = (
     "relative_residual",
     "steps",
     "elapsed_s",
+    "spectrum_from",
+    "reachability",
+)
+_REACHABILITY = (
     "reachability_decided",
     "nearest_reachable",
     "distance_to_reachable",
     "distance_lower_bound",
 )
+# The numeric columns as the extension returns them, shaped like the colours (`spectrum_from`
+# comes as codes, decoded apart).
+_ARRAYS = tuple(c for c in COLUMNS if c not in ("spectrum_from", "reachability")) + _REACHABILITY
+
 
 # The extension's tables of names (fixed: the status codes and the finish codes), as arrays.
 _TABLES: Dict[Tuple[str, ...], np.ndarray] = {}
@@ -140,7 +149,7 @@ class Reconstruction:
     @classmethod
     def _of(cls, raw: dict, lead: Tuple[int, ...], problem: dict) -> "Reconstruction":
         # (The extension gives every column in the colours' leading shape already.)
-        fields = {k: raw.get(k) for k in _COLUMNS}
+        fields = {k: raw.get(k) for k in _ARRAYS}
         fields["status"] = _decoded(raw["status"])
         fields["spectrum_from"] = (
             _decoded(raw["spectrum_from"]) if "spectrum_from" in raw else None

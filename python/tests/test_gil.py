@@ -37,49 +37,37 @@ def test_a_thread_keeps_running_during_a_large_batch():
     assert max(np.diff([started, *during, finished])) < 0.5 * (finished - started)
 
 
-def test_ctrl_c_stops_a_large_batch(ctrl_c):
+def _ctrl_c_lands_between_rows(call, rgb, part: int) -> None:
+    """Ctrl-C 0.2 s into ``call(rgb)`` raises KeyboardInterrupt well before the whole batch
+    (about len(rgb) / part times ``call(rgb[:part])``) could have ended."""
     import os
     import signal
 
-    rgb = np.random.default_rng(4).uniform(0.02, 0.95, size=(1_000_000, 3))
     started = time.perf_counter()
-    metamer.reconstruct(rgb[:50_000])
-    twentieth = time.perf_counter() - started
+    call(rgb[:part])
+    share = time.perf_counter() - started
+    whole = len(rgb) / part
     timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
     started = time.perf_counter()
     timer.start()
     try:
-        metamer.reconstruct(rgb)
+        call(rgb)
     except KeyboardInterrupt:
         pass
     else:
         raise AssertionError("the batch ran to its end through Ctrl-C")
     cancelled = time.perf_counter() - started
     timer.join()
-    # The whole batch takes about twenty times its first 50 000 colours; the cancel lands between
-    # rows, well before half of it (the output's allocation comes first, whatever happens).
-    assert cancelled < 0.2 + 0.5 * 20 * twentieth, (cancelled, twentieth)
+    # The cancel lands between rows, well before half of the batch (the output's allocation
+    # comes first, whatever happens).
+    assert cancelled < 0.2 + 0.5 * whole * share, (cancelled, share)
+
+
+def test_ctrl_c_stops_a_large_batch(ctrl_c):
+    rgb = np.random.default_rng(4).uniform(0.02, 0.95, size=(1_000_000, 3))
+    _ctrl_c_lands_between_rows(metamer.reconstruct, rgb, 50_000)
 
 
 def test_ctrl_c_stops_a_large_method_batch(ctrl_c):
-    import os
-    import signal
-
     rgb = np.random.default_rng(5).uniform(0.05, 0.9, size=(400_000, 3))
-    started = time.perf_counter()
-    metamer.method("jakob2019", rgb[:20_000])
-    twentieth = time.perf_counter() - started
-    timer = threading.Timer(0.2, lambda: os.kill(os.getpid(), signal.SIGINT))
-    started = time.perf_counter()
-    timer.start()
-    try:
-        metamer.method("jakob2019", rgb)
-    except KeyboardInterrupt:
-        pass
-    else:
-        raise AssertionError("the method batch ran to its end through Ctrl-C")
-    cancelled = time.perf_counter() - started
-    timer.join()
-    # The whole batch takes about twenty times its first 20 000 colours; the cancel lands
-    # between colours, well before half of it.
-    assert cancelled < 0.2 + 0.5 * 20 * twentieth, (cancelled, twentieth)
+    _ctrl_c_lands_between_rows(lambda x: metamer.method("jakob2019", x), rgb, 20_000)

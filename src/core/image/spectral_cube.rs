@@ -98,15 +98,7 @@ impl DataType {
             Self::I16 => num!(i16, 2),
             Self::U16 => num!(u16, 2),
             Self::F32 => num!(f32, 4),
-            Self::F64 => {
-                let mut a = [0u8; 8];
-                a.copy_from_slice(&b[..8]);
-                if big {
-                    f64::from_be_bytes(a)
-                } else {
-                    f64::from_le_bytes(a)
-                }
-            }
+            Self::F64 => num!(f64, 8),
         }
     }
 }
