@@ -77,6 +77,10 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Suite::All)]
         suite: Suite,
     },
+    /// Score spectral recovery on a spectral image (.exr, .hdr or a folder of band images): every
+    /// pixel's true spectrum rendered to its colour, recovered by the paper's method and each
+    /// --method, and compared (evaluate.json, evaluate.csv, error maps, error_vs_time.svg in DIR).
+    Evaluate(Box<EvaluateArgs>),
     /// Monochromatic slices of a whole image, one greyscale PNG per wavelength (slice_<λ>nm.png).
     Slices(Box<SlicesArgs>),
     /// The spectral cube of a whole image (.exr: spectral OpenEXR, .hdr: ENVI with .raw), or the
@@ -193,6 +197,41 @@ pub struct SlicesArgs {
     #[arg(long, value_name = "W", allow_hyphen_values = true)]
     pub white: Option<f32>,
     /// The problem and the solver.
+    #[command(flatten)]
+    pub solve: SolverFlags,
+}
+
+/// The flags of `evaluate`.
+#[derive(Debug, Args)]
+pub struct EvaluateArgs {
+    /// The spectral image: FILE.exr (spectral OpenEXR, Fichet et al. 2021), FILE.hdr (ENVI) or a
+    /// folder of single-band images named …_<wavelength>.png (the CAVE layout).
+    #[arg(long, value_name = "CUBE")]
+    pub image: PathBuf,
+    /// Reference methods to score beside the paper's, comma-separated or repeated (`metamer
+    /// curves` lists them).
+    #[arg(long = "method", value_name = "NAME", value_delimiter = ',')]
+    pub methods: Vec<String>,
+    /// The second light of the `de2000_second_light` column (a built-in illuminant or a CSV).
+    #[arg(long, value_name = "NAME", default_value = "f11")]
+    pub second_light: String,
+    /// The wavelengths of a folder's band images, nm, one per band in name order (for names
+    /// that number the bands, as CAVE's do).
+    #[arg(
+        long,
+        value_name = "NM,NM,...",
+        value_delimiter = ',',
+        conflicts_with = "band_grid"
+    )]
+    pub band_wavelengths: Option<Vec<f64>>,
+    /// The same as START,END,STEP (CAVE: 400,700,10).
+    #[arg(long, value_name = "START,END,STEP", value_parser = parse_grid)]
+    pub band_grid: Option<WavelengthGrid>,
+    /// The folder to write into (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// The problem and the solver of the paper's method (defaults: reflectance:d65 and box:0,1
+    /// for a reflectance cube, emission and nonneg for an emission cube).
     #[command(flatten)]
     pub solve: SolverFlags,
 }

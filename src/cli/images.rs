@@ -196,7 +196,7 @@ fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
 
 /// Runs `work` with the Ctrl-C cancel flag and, unless `quiet`, a progress bar on stderr that is
 /// cleared when it returns.
-fn with_progress<T>(quiet: bool, what: &str, work: impl FnOnce(&Control) -> T) -> T {
+pub(super) fn with_progress<T>(quiet: bool, what: &str, work: impl FnOnce(&Control) -> T) -> T {
     let bar = fraction_bar(quiet, what);
     let progress = |f: f32| bar.set_position((f * 1000.0) as u64);
     let control = Control {

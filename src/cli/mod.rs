@@ -10,12 +10,14 @@
 //! | [`reconstruct`] | `reconstruct`: one colour or a file of them, by the solver or a reference method |
 //! | [`envelope`] | `envelope`: the bounds of the metamer set |
 //! | [`images`] | `slices` and `cube`: whole images with progress and Ctrl-C |
+//! | [`evaluate`] | `evaluate`: a spectral image as truth, scored per pixel and per method |
 //! | [`report`] | `report`, `scene` and `curves` |
 //! | [`output`] | standard output, CSV of spectra, files written whole |
 //! | [`explorer`] | no subcommand: the explorer |
 
 mod args;
 mod envelope;
+mod evaluate;
 mod explorer;
 mod images;
 mod mismatch_body;
@@ -79,6 +81,7 @@ pub fn main(args: Vec<String>) -> ExitCode {
             &command_line(&args),
         ),
         Some(Command::Reconstruct(args)) => run_reconstruct(&args),
+        Some(Command::Evaluate(args)) => evaluate::run_evaluate(&args),
         Some(Command::Slices(args)) => run_slices(&args),
         Some(Command::Cube(args)) => run_cube(&args),
         Some(Command::Envelope(args)) => run_envelope(&args),

@@ -10,8 +10,10 @@
 //! | [`slices`] | monochromatic slices S(x, y, λ) as in the paper's Fig. 2 |
 //! | [`scene`] | the built-in scene: a chart rendered from real spectra |
 //! | [`synthetic`] | generated photo-like images for benchmarks and tests |
-//! | [`spectral_cube`] | spectral images read as truth (ENVI), a value per pixel per band |
+//! | [`spectral_cube`] | spectral images read as truth (ENVI, spectral EXR, band folders), a value per pixel per band |
+//! | [`cube_truth`] | a cube's spectra on the working grid (the resampling rule) and the picture they make |
 
+pub mod cube_truth;
 pub mod distinct;
 pub mod engine;
 pub mod linear;

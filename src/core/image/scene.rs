@@ -19,8 +19,10 @@
 //! back exactly to its own colour in its own mode.
 
 use crate::core::error::{Error, Result};
+use crate::core::image::cube_truth::seen_in_mode;
 use crate::core::image::linear::LinearImage;
 use crate::core::image::pixel::PixelRect;
+use crate::core::image::spectral_cube::SpectrumKind;
 use crate::core::spectra::basis::gaussian;
 use crate::core::spectra::builtin;
 use crate::core::spectra::csv_curves::parse_csv;
@@ -342,19 +344,9 @@ pub fn truth_in_mode(patch: &Patch, mode: &Mode, grid: &WavelengthGrid) -> Resul
     .on_grid(grid)
     .values
     .remove(0);
-    let d65 = builtin::illuminant("d65")?.on_grid(grid).values.remove(0);
-    let ybar = builtin::cie1931_xyz().on_grid(grid).values.remove(1);
-    let norm = grid.integrate(&d65, &ybar);
-    Ok(match (patch.kind, mode) {
-        (PatchKind::Reflectance, Mode::Reflectance { .. })
-        | (PatchKind::Emission, Mode::Emission) => native,
-        (PatchKind::Reflectance, Mode::Emission) => {
-            native.iter().zip(&d65).map(|(r, i)| r * i / norm).collect()
-        }
-        (PatchKind::Emission, Mode::Reflectance { .. }) => native
-            .iter()
-            .zip(&d65)
-            .map(|(s, i)| if *i > 0.0 { s * norm / i } else { 0.0 })
-            .collect(),
-    })
+    let kind = match patch.kind {
+        PatchKind::Reflectance => SpectrumKind::Reflectance,
+        PatchKind::Emission => SpectrumKind::Emission,
+    };
+    seen_in_mode(kind, native, mode, grid)
 }

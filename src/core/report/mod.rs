@@ -7,9 +7,13 @@
 //! | [`error_plot`] | the error-against-time plot |
 //! | [`stress`] | the stress suite: its cases and what each solver reported |
 //! | [`stress_report`] | the stress suite as CSV and Markdown tables |
+//! | [`evaluate`] | a spectral image as truth: every pixel recovered by each method and scored |
+//! | [`evaluate_files`] | an evaluation written out: evaluate.json, evaluate.csv, error-map PNGs, the SVG plot |
 //! | [`recovery_metrics`] | a recovered spectrum against the true one: RMSE, MRAE, spectral angle, and their statistics |
 
 pub mod error_plot;
+pub mod evaluate;
+pub mod evaluate_files;
 pub mod method_report;
 pub mod recovery_metrics;
 pub mod stress;

@@ -95,6 +95,7 @@
 
 use crate::core::error::{Error, Result};
 pub use crate::core::image::pixel::{status_legend, STATUS_CODES};
+pub use crate::core::image::spectral_cube::SpectrumKind;
 use std::path::{Path, PathBuf};
 
 /// Rows per block handed to `fill`: the 16 scan lines of one ZIP chunk of the EXR, and the same
@@ -142,34 +143,6 @@ impl CubeFormat {
                     None => "(none)".to_string(),
                 }
             ))),
-        }
-    }
-}
-
-/// How to read the spectra: emission (radiance-like, EXR channels `S0.<λ>nm`) or reflectance
-/// (EXR channels `T.<λ>nm`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SpectrumKind {
-    /// Light leaving the pixel, in the units of [`EXR_EMISSIVE_UNITS`].
-    Emission,
-    /// A reflectance factor, unitless.
-    Reflectance,
-}
-
-impl SpectrumKind {
-    /// The EXR channel prefix of Fichet et al. 2021: `S0` (unpolarised emission) or `T`.
-    pub fn exr_prefix(self) -> &'static str {
-        match self {
-            SpectrumKind::Emission => "S0",
-            SpectrumKind::Reflectance => "T",
-        }
-    }
-
-    /// The word written in the ENVI header's `spectrum kind`.
-    pub fn name(self) -> &'static str {
-        match self {
-            SpectrumKind::Emission => "emission",
-            SpectrumKind::Reflectance => "reflectance",
         }
     }
 }

@@ -1,8 +1,7 @@
-//! Spectral images read as truth: a value per pixel per band, with the bands' wavelengths.
-//!
-//! **ENVI** (what `metamer cube --out X.hdr` writes, and what most hyperspectral cameras export):
-//! a text header `X.hdr` and the raw data beside it (`X.raw`, `X.img`, `X.dat`, or `X` itself;
-//! `data file = NAME` in the header names another). The header's keys read here:
+//! The ENVI reader of [`SpectralCube`]: what `metamer cube --out X.hdr` writes, and what most
+//! hyperspectral cameras export: a text header `X.hdr` and the raw data beside it (`X.raw`,
+//! `X.img`, `X.dat`, or `X` itself; `data file = NAME` in the header names another). The header's
+//! keys read here:
 //!
 //! | key | meaning |
 //! |-----|---------|
@@ -13,30 +12,18 @@
 //! | `header offset` | bytes to skip at the data file's start |
 //! | `wavelength`, `wavelength units` | one per band; nanometers (default), micrometers or millimeters |
 //! | `reflectance scale factor` | what the stored numbers are divided by (integer cubes, e.g. 10000) |
+//! | `spectrum kind` | `emission` or `reflectance` (metamer's own key; without it, reflectance, and a note says so) |
 //!
-//! Every value is kept as f32, pixel after pixel with each pixel's bands together (the layout of
-//! [`crate::core::export::cube_file::RowBlock`]): `value(x, y, b) = values[(y·W + x)·B + b]`.
-//! The data is read a block at a time into that array, so reading holds the cube once, not twice.
-//! A header or a data file that does not add up (a missing key, a size that does not match, a
-//! wavelength list of another length, wavelengths out of order) is refused with what was found.
+//! The data is read a block at a time into the cube's array, so reading holds the cube once, not
+//! twice. A header or a data file that does not add up (a missing key, a size that does not
+//! match, a wavelength list of another length, wavelengths out of order) is refused with what was
+//! found.
 
+use super::{SpectralCube, SpectrumKind};
 use crate::core::error::{Error, Result};
 use std::collections::HashMap;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
-
-/// A spectral image in memory.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SpectralCube {
-    /// Pixels per row.
-    pub width: usize,
-    /// Rows.
-    pub height: usize,
-    /// The bands' wavelengths, nm, increasing.
-    pub wavelengths_nm: Vec<f64>,
-    /// `values[(y·width + x)·bands + b]`: band b of pixel (x, y).
-    pub values: Vec<f32>,
-}
 
 /// How an ENVI data file orders its numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -184,18 +171,6 @@ fn data_path(hdr: &Path, fields: &HashMap<String, String>) -> Result<PathBuf> {
 }
 
 impl SpectralCube {
-    /// The number of bands.
-    pub fn bands(&self) -> usize {
-        self.wavelengths_nm.len()
-    }
-
-    /// Pixel (x, y)'s spectrum, one value per band.
-    pub fn spectrum(&self, x: usize, y: usize) -> &[f32] {
-        let b = self.bands();
-        let i = (y * self.width + x) * b;
-        &self.values[i..i + b]
-    }
-
     /// Reads the ENVI cube whose header is `hdr` (module doc).
     pub fn read_envi(hdr: &Path) -> Result<Self> {
         let in_file = |e: Error| Error::BadArgument(format!("{}: {e}", hdr.display()));
@@ -309,11 +284,35 @@ impl SpectralCube {
             }
             k += n;
         }
+        let mut notes = Vec::new();
+        let kind = match fields
+            .get("spectrum kind")
+            .map(|s| s.trim().to_ascii_lowercase())
+            .as_deref()
+        {
+            Some("emission") => SpectrumKind::Emission,
+            Some("reflectance") => SpectrumKind::Reflectance,
+            None => {
+                notes.push(format!(
+                    "{}: the header has no `spectrum kind`; read as reflectance (what camera \
+                     cubes calibrated to a white reference hold)",
+                    hdr.display()
+                ));
+                SpectrumKind::Reflectance
+            }
+            Some(other) => {
+                return Err(in_file(Error::BadArgument(format!(
+                    "`spectrum kind = {other}`: emission or reflectance"
+                ))))
+            }
+        };
         Ok(SpectralCube {
             width,
             height,
             wavelengths_nm,
             values,
+            kind,
+            notes,
         })
     }
 }
