@@ -98,12 +98,16 @@ pub(super) fn evaluate_cube(
     let setup = settings_from(flags, defaults_for(cube.kind))?.prepare()?;
     let (kind, width, height) = (cube.kind, cube.width, cube.height);
     let cube_nm = cube.wavelengths_nm.clone();
-    let truth = CubeTruth::new(cube, &setup.settings.grid)?;
-    if !quiet() {
-        for note in &truth.notes {
-            eprintln!("metamer: {note}");
+    if kind == SpectrumKind::Emission {
+        if let Some(m) = methods.first() {
+            return Err(Error::BadArgument(format!(
+                "{}: the reference methods recover reflectances under D65, and this cube holds \
+                 emission spectra; evaluate it with the paper's method (in emission mode)",
+                m.name()
+            )));
         }
     }
+    let truth = CubeTruth::new(cube, &setup.settings.grid)?;
     let how = Preparation {
         cache_dir: Preparation::default_cache_dir(),
         ..Preparation::default()
@@ -151,6 +155,11 @@ pub(super) fn evaluate_cube(
         "notes": truth.notes,
     });
     let files = write_evaluation(out, &evaluation, width, height, &scored, settings)?;
+    if !quiet() {
+        for note in &truth.notes {
+            eprintln!("metamer: {note}");
+        }
+    }
     Ok(Written {
         pixels: width * height,
         evaluation,

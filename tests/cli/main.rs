@@ -4,6 +4,7 @@ mod batch_rows;
 mod common;
 mod entry;
 mod envelope;
+mod evaluate;
 mod image_notes;
 mod images;
 mod mismatch_body;

@@ -100,7 +100,7 @@ impl CubeTruth {
         }
         Ok(Self {
             cube,
-            grid: grid.clone(),
+            grid: *grid,
             taps,
             scored,
             notes,
@@ -229,4 +229,112 @@ pub fn seen_in_mode(
             .map(|(s, i)| if *i > 0.0 { s * norm / i } else { 0.0 })
             .collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cube(nm: Vec<f64>, values: Vec<f32>, kind: SpectrumKind) -> SpectralCube {
+        SpectralCube {
+            width: 1,
+            height: values.len() / nm.len(),
+            wavelengths_nm: nm,
+            values,
+            kind,
+            notes: vec![],
+        }
+    }
+
+    #[test]
+    fn the_truth_is_interpolated_inside_held_outside_and_scored_inside_only() {
+        // Bands at 400, 420, 460 nm; s = λ/100 there, so the interpolation is exact for a line.
+        let c = cube(
+            vec![400.0, 420.0, 460.0, 900.0],
+            vec![4.0, 4.2, 4.6, 0.5],
+            SpectrumKind::Reflectance,
+        );
+        let grid = WavelengthGrid::new(390.0, 10.0, 9).unwrap(); // 390 … 470
+        let t = CubeTruth::new(c, &grid).unwrap();
+        let s = t.spectrum(0);
+        let expected = [4.0, 4.0, 4.1, 4.2, 4.3, 4.4, 4.5, 4.6];
+        for (i, (a, b)) in s.iter().zip(expected).enumerate() {
+            assert!((a - b).abs() < 1e-6, "sample {i}: {a} vs {b}");
+        }
+        // 470 nm lies between 460 and 900: interpolated, not held.
+        let at470 = 4.6 + (470.0 - 460.0) / 440.0 * (0.5 - 4.6);
+        assert!((s[8] - at470).abs() < 1e-6, "{}", s[8]);
+        assert_eq!(
+            t.scored,
+            [false, true, true, true, true, true, true, true, true]
+        );
+        let notes = t.notes.join(" | ");
+        assert!(
+            notes.contains("1 of the cube's 4 bands lie beyond"),
+            "{notes}"
+        );
+        assert!(
+            notes.contains("1 of the 9 grid samples lie outside"),
+            "{notes}"
+        );
+        // No grid sample inside the cube: refused.
+        let far = cube(
+            vec![800.0, 900.0],
+            vec![1.0, 1.0],
+            SpectrumKind::Reflectance,
+        );
+        let e = CubeTruth::new(far, &grid).unwrap_err().to_string();
+        assert!(e.contains("outside the working grid"), "{e}");
+    }
+
+    #[test]
+    fn the_picture_of_a_cube_is_the_built_in_scene_s_rendering() {
+        use crate::core::image::pixel::PixelRect;
+        use crate::core::image::scene::{patch_colour, Patch, PatchKind};
+        let grid = WavelengthGrid::default();
+        let cc = builtin::reflectances("colorchecker")
+            .unwrap()
+            .on_grid(&grid)
+            .values;
+        let light: Vec<f64> = grid
+            .wavelengths_nm()
+            .iter()
+            .map(|l| (-((l - 520.0) / 30.0f64).powi(2)).exp())
+            .collect();
+        for (kind, spectrum) in [
+            (SpectrumKind::Reflectance, cc[6].clone()),
+            (SpectrumKind::Emission, light),
+        ] {
+            let c = cube(
+                grid.wavelengths_nm(),
+                spectrum.iter().map(|v| *v as f32).collect(),
+                kind,
+            );
+            let t = CubeTruth::new(c, &grid).unwrap();
+            let picture = t.picture("cube").unwrap();
+            let patch = Patch {
+                name: "p".into(),
+                kind: match kind {
+                    SpectrumKind::Reflectance => PatchKind::Reflectance,
+                    SpectrumKind::Emission => PatchKind::Emission,
+                },
+                rect: PixelRect {
+                    x: 0,
+                    y: 0,
+                    width: 1,
+                    height: 1,
+                },
+                // The cube holds f32: the patch the same numbers.
+                spectrum: spectrum.iter().map(|v| f64::from(*v as f32)).collect(),
+            };
+            let expected = patch_colour(&patch).unwrap();
+            let got = picture.linear(0);
+            for c in 0..3 {
+                assert!(
+                    (got[c] - expected[c]).abs() < 1e-6,
+                    "{kind:?}: {got:?} vs {expected:?}"
+                );
+            }
+        }
+    }
 }

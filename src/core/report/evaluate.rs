@@ -66,8 +66,8 @@ pub enum Recoverer<'a> {
         name: String,
         /// The method, prepared.
         method: Box<dyn Recover>,
-        /// Its frame on the working grid.
-        frame: Frame,
+        /// Its frame on the working grid (boxed: a frame is large beside a reference).
+        frame: Box<Frame>,
     },
 }
 
@@ -91,7 +91,7 @@ pub fn reference<'a>(
     Ok(Recoverer::Reference {
         name: method.name().to_string(),
         method: method.prepare(&frame, how)?,
-        frame,
+        frame: Box::new(frame),
     })
 }
 
@@ -176,7 +176,7 @@ fn viewings(
             Ok((
                 [
                     observer(builtin::cie1931_xyz())?,
-                    observer(builtin::response("cie1964-10")?)?,
+                    observer(builtin::response("cie1964-xyz")?)?,
                 ],
                 "emission seen by the CIE 1964 10° observer (an emission has no second light)"
                     .into(),

@@ -45,7 +45,7 @@ fn stats_json(s: &Stats) -> Value {
 pub fn map_colour(v: f32, max: f64, x: usize, y: usize) -> [u8; 3] {
     if !v.is_finite() {
         // Hatching (diagonal stripes of two greys): no colour of the scale looks like it.
-        return if (x + y) / 3 % 2 == 0 {
+        return if ((x + y) / 3).is_multiple_of(2) {
             [70, 70, 70]
         } else {
             [160, 160, 160]
