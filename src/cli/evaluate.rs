@@ -113,7 +113,8 @@ pub(super) fn evaluate_cube(
         ..Preparation::default()
     };
     let mut recoverers = vec![Recoverer::Paper(&setup)];
-    for m in methods {
+    // (`paper` itself is always scored, under the user's settings.)
+    for m in methods.iter().filter(|m| m.name() != "paper") {
         recoverers.push(reference(m, &setup.settings.grid, &how)?);
     }
     let evaluation = with_progress(quiet(), "evaluate", |control| {
@@ -130,6 +131,7 @@ pub(super) fn evaluate_cube(
         .collect();
     let frames: Vec<serde_json::Value> = methods
         .iter()
+        .filter(|m| m.name() != "paper")
         .map(|m| {
             serde_json::json!({
                 "name": m.name(),
@@ -190,4 +192,35 @@ pub(super) fn summary_lines(evaluation: &Evaluation) -> Vec<String> {
             )
         })
         .collect()
+}
+
+/// The evaluation as a Markdown table: one row per method, the means and the time.
+pub(super) fn markdown_table(evaluation: &Evaluation) -> String {
+    let mut md = String::from("| method |");
+    for (_, label, unit) in METRICS {
+        md.push_str(&format!(
+            " mean {label}{} |",
+            if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" ({unit})")
+            }
+        ));
+    }
+    md.push_str(" µs per pixel | statuses |\n|---|");
+    md.push_str(&"---:|".repeat(METRICS.len() + 1));
+    md.push_str("---|\n");
+    for m in &evaluation.methods {
+        md.push_str(&format!("| {} |", m.name));
+        for s in &m.stats {
+            md.push_str(&format!(" {:.4} |", s.mean));
+        }
+        let statuses: Vec<String> = m.statuses.iter().map(|(k, v)| format!("{v} {k}")).collect();
+        md.push_str(&format!(
+            " {:.2} | {} |\n",
+            m.us_per_pixel,
+            statuses.join(", ")
+        ));
+    }
+    md
 }

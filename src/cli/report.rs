@@ -4,6 +4,7 @@
 use super::args::Suite;
 use super::output::write_whole;
 use metamer::core::error::Error;
+use metamer::core::image::spectral_cube::{SpectralCube, SpectrumKind};
 use metamer::core::image::LinearImage;
 use metamer::core::methods::{Frame, Method, Preparation, METHODS};
 use metamer::core::names::Choice;
@@ -33,7 +34,7 @@ pub(super) fn command_line(args: &[String]) -> String {
 /// `metamer report`: the methods' error against time and the stress suite, with progress on stderr.
 pub(super) fn write_report(
     dir: &std::path::Path,
-    image: Option<&std::path::Path>,
+    image_path: Option<&std::path::Path>,
     methods: Option<&[String]>,
     suite: Suite,
     command: &str,
@@ -46,14 +47,91 @@ pub(super) fn write_report(
             .collect::<Result<Vec<_>, _>>()?,
         None => Method::all(),
     };
-    let image = image.map(LinearImage::load).transpose()?;
+    let image = image_path;
+    // A spectral image is scored against its truth as `metamer evaluate` does, and its picture
+    // joins the colour test sets; any other image is read for its colours.
+    let cube = match image {
+        Some(path) => spectral_image(path)?,
+        None => None,
+    };
+    let image = match (&cube, image) {
+        (Some(c), _) => Some(cube_picture(c)?),
+        (None, Some(path)) => Some(LinearImage::load(path)?),
+        (None, None) => None,
+    };
     std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
     if suite != Suite::Stress {
         write_method_report(dir, image.as_ref(), &methods, command)?;
+        if let (Some(cube), Some(path)) = (cube, image_path) {
+            write_spectral_section(dir, cube, path, &methods)?;
+        }
     }
     if suite != Suite::Methods {
         write_stress_report(dir)?;
     }
+    Ok(())
+}
+
+/// The spectral cube at `path` if it is one: a folder or `.hdr` must be (their errors are the
+/// command's), an `.exr` is one when it has spectral channels (else it is an RGB image).
+fn spectral_image(path: &std::path::Path) -> Result<Option<SpectralCube>, Error> {
+    let extension = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match extension.as_deref() {
+        _ if path.is_dir() => SpectralCube::open(path).map(Some),
+        Some("hdr") => SpectralCube::open(path).map(Some),
+        Some("exr") => Ok(SpectralCube::open(path).ok()),
+        _ => Ok(None),
+    }
+}
+
+/// A cube's picture on the default grid (its colours join the report's test sets).
+fn cube_picture(cube: &SpectralCube) -> Result<LinearImage, Error> {
+    use metamer::core::image::cube_truth::CubeTruth;
+    use metamer::core::spectra::grid::WavelengthGrid;
+    CubeTruth::new(cube.clone(), &WavelengthGrid::default())?.picture("spectral image")
+}
+
+/// `metamer evaluate`'s files for the cube, with the paper's method at the defaults and the
+/// report's methods, and their table appended to report.md.
+fn write_spectral_section(
+    dir: &std::path::Path,
+    cube: SpectralCube,
+    path: &std::path::Path,
+    methods: &[Method],
+) -> Result<(), Error> {
+    use super::evaluate::{evaluate_cube, markdown_table};
+    use clap::Parser;
+    /// The solver flags at their defaults, as `metamer evaluate` has them.
+    #[derive(Parser)]
+    struct Defaults {
+        #[command(flatten)]
+        solve: super::args::SolverFlags,
+    }
+    let flags = Defaults::parse_from(["metamer"]).solve;
+    let methods: Vec<Method> = if cube.kind == SpectrumKind::Emission {
+        eprintln!("metamer: an emission cube: the spectral section scores the paper's method only");
+        Vec::new()
+    } else {
+        methods.to_vec()
+    };
+    let written = evaluate_cube(cube, path, &methods, "f11", &flags, dir)?;
+    let mut md = std::fs::read_to_string(dir.join("report.md")).unwrap_or_default();
+    md.push_str(&format!(
+        "\n## Spectral image: {}\n\n{} pixels, each rendered from its true spectrum, recovered \
+         and scored (the files of `metamer evaluate`: evaluate.json, evaluate.csv, error maps, \
+         error_vs_time.svg).\n\n",
+        path.display(),
+        written.pixels
+    ));
+    md.push_str(&markdown_table(&written.evaluation));
+    write_whole(dir, "report.md", &md)?;
+    eprintln!(
+        "spectral image: {} methods in {}",
+        written.evaluation.methods.len(),
+        dir.join("evaluate.csv").display()
+    );
     Ok(())
 }
 

@@ -196,3 +196,42 @@ fn an_emission_cube_is_scored_in_emission_mode_and_refuses_reference_methods() {
     ]);
     assert_one_line_error(&o, "emission spectra");
 }
+
+#[test]
+fn report_with_a_spectral_image_includes_the_evaluate_section() {
+    let out = fresh_dir("report-cube");
+    let o = metamer(&[
+        "report",
+        "--image",
+        CUBE,
+        "--suite",
+        "methods",
+        "--methods",
+        "smits1999",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let d = json(&out.join("evaluate.json"));
+    let names: Vec<&str> = d["methods"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["paper", "smits1999"]);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let section = md.split("## Spectral image").nth(1).expect("the section");
+    let mean = d["methods"][1]["rmse"]["mean"].as_f64().unwrap();
+    assert!(
+        section.contains(&format!("| smits1999 | {mean:.4} |")),
+        "{section}"
+    );
+    // The cube's picture is the report's image set.
+    let csv = std::fs::read_to_string(out.join("report.csv")).unwrap();
+    assert!(
+        csv.lines()
+            .any(|l| l.contains(",image,") || l.starts_with("image,")),
+        "{csv}"
+    );
+}

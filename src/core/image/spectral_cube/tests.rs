@@ -288,3 +288,32 @@ fn colour_science_resources_read_when_given() {
         );
     }
 }
+
+#[test]
+fn the_shipped_ces99_cube_holds_the_shipped_csv_in_its_documented_layout() {
+    use crate::core::spectra::builtin;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let cube = SpectralCube::open(&root.join("assets/cubes/ces99.hdr")).unwrap();
+    let ces = builtin::reflectances("cie2017-ces").unwrap();
+    assert_eq!(cube.wavelengths_nm, ces.wavelengths_nm);
+    assert_eq!(
+        (cube.width, cube.height, cube.kind),
+        (66, 54, SpectrumKind::Reflectance)
+    );
+    assert!(cube.notes.is_empty(), "{:?}", cube.notes);
+    for y in 0..54 {
+        for x in 0..66 {
+            let n = (y / 6) * 11 + x / 6;
+            let expected: Vec<f32> = ces.columns[n].iter().map(|v| *v as f32).collect();
+            assert_eq!(
+                cube.spectrum(x, y),
+                expected,
+                "({x}, {y}) is CES{:02}",
+                n + 1
+            );
+        }
+    }
+    let ohta = SpectralCube::open(&root.join("assets/cubes/ohta1997_colorchecker.exr")).unwrap();
+    assert_eq!((ohta.width, ohta.height, ohta.bands()), (6, 4, 16));
+    assert_eq!(ohta.kind, SpectrumKind::Reflectance);
+}
