@@ -31,6 +31,7 @@ import numpy as np
 from . import _metamer
 from ._chunks import reconstruct_chunks
 from ._curves import CurveSet
+from ._evaluate import Evaluation, MethodScores, SpectralImage, evaluate, read_cube
 from ._names import python_words, spelled
 from ._problem import colours as _colours
 from ._problem import grid_arguments
@@ -42,6 +43,9 @@ __all__ = [
     "COLUMNS",
     "CurveSet",
     "Envelope",
+    "Evaluation",
+    "MethodScores",
+    "SpectralImage",
     "MethodResult",
     "MismatchRow",
     "Reconstruction",
@@ -49,9 +53,11 @@ __all__ = [
     "builtin",
     "catalogue",
     "envelope",
+    "evaluate",
     "method",
     "mismatch",
     "reconstruct",
+    "read_cube",
     "reconstruct_chunks",
     "slices",
 ]

@@ -57,6 +57,16 @@ def slices(
     stride: int,
     problem: Problem,
 ) -> Dict[str, object]: ...
+def read_cube(path: str, *, band_wavelengths: Optional[Sequence[float]]) -> Dict[str, object]: ...
+def evaluate(
+    values: npt.NDArray[np.float32],
+    wavelengths: Sequence[float],
+    *,
+    kind: str,
+    methods: Sequence[str],
+    second_light: str,
+    problem: Problem,
+) -> Dict[str, object]: ...
 def method(
     name: str, rgb: npt.NDArray[np.float64], *, rel_eps: Optional[float], rgb_space: str
 ) -> Dict[str, object]: ...

@@ -12,9 +12,11 @@
 //! | `columns` | the columns `reconstruct` returns, written in place by the workers, only those kept |
 //! | `solve` | `reconstruct`: many colours through the cycle or `newton`, in parallel, GIL released; their ΔE₀₀ when asked |
 //! | `images` | `slices`: monochromatic slices of a whole image through the image engine, Ctrl-C cancels |
+//! | `evaluate` | `read_cube` and `evaluate`: spectral images as truth, scored per pixel and per method |
 //! | `tools` | reference methods, the envelope, the mismatch table, the built-in catalogue |
 
 mod columns;
+mod evaluate;
 mod images;
 mod inputs;
 mod interrupt;
@@ -40,6 +42,8 @@ fn _metamer(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(solve::reconstruct, m)?)?;
     m.add_function(wrap_pyfunction!(solve::delta_e, m)?)?;
     m.add_function(wrap_pyfunction!(images::slices, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluate::read_cube, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluate::evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(tools::method, m)?)?;
     m.add_function(wrap_pyfunction!(tools::envelope, m)?)?;
     m.add_function(wrap_pyfunction!(tools::mismatch, m)?)?;

@@ -25,15 +25,21 @@ def _binary():
 
 
 @pytest.fixture(scope="session")
-def cli():
-    """Runs ``metamer ARGS…`` and returns its JSON lines as dicts. CI builds the binary first
-    (``cargo test``) and sets METAMER_REQUIRE_CLI, so there a missing binary fails instead of
-    skipping."""
+def cli_path():
+    """The ``metamer`` binary. CI builds it first (``cargo test``) and sets METAMER_REQUIRE_CLI,
+    so there a missing binary fails instead of skipping."""
     binary = _binary()
     if binary is None or not binary.exists():
         if os.environ.get("METAMER_REQUIRE_CLI"):
             pytest.fail(f"no metamer binary (looked for {binary or 'target/*/metamer'})")
         pytest.skip("no metamer binary: cargo build first, or set METAMER_BIN")
+    return binary
+
+
+@pytest.fixture(scope="session")
+def cli(cli_path):
+    """Runs ``metamer ARGS…`` and returns its JSON lines as dicts."""
+    binary = cli_path
 
     def run(*args: str):
         done = subprocess.run(
