@@ -111,7 +111,8 @@ pub(crate) fn evaluate<'py>(
         kind,
         notes: Vec::new(),
     };
-    let truth = CubeTruth::new(cube, &setup.settings.grid).map_err(py_error)?;
+    let truth =
+        CubeTruth::new(std::sync::Arc::new(cube), &setup.settings.grid).map_err(py_error)?;
     let how = Preparation {
         cache_dir: Preparation::default_cache_dir(),
         ..Preparation::default()

@@ -455,6 +455,8 @@ pub enum View {
     Ab,
     /// The pick's metamer mismatch body in 3-D.
     Body,
+    /// A spectral image's error against its truth, per pixel.
+    ErrorMap,
 }
 
 /// Whole numbers separated by commas, exactly `n` of them (clap names the flag in its message).

@@ -107,7 +107,7 @@ pub(super) fn evaluate_cube(
             )));
         }
     }
-    let truth = CubeTruth::new(cube, &setup.settings.grid)?;
+    let truth = CubeTruth::new(std::sync::Arc::new(cube), &setup.settings.grid)?;
     let how = Preparation {
         cache_dir: Preparation::default_cache_dir(),
         ..Preparation::default()

@@ -14,21 +14,30 @@ pub(super) fn explorer(args: &ExplorerArgs) -> Result<(), Error> {
         View::Compare => Tab::Compare,
         View::Mismatch => Tab::Mismatch,
         View::Body => Tab::Body,
+        View::ErrorMap => Tab::ErrorMap,
         View::Xy => Tab::Chromaticity,
         View::Ab => Tab::AB,
     });
     if args.screenshot.is_some() {
         // A screenshot run has no one to read the explorer's error notice: a bad session or
         // image must fail the command, not save a picture of the built-in chart.
+        use metamer::core::image::spectral_cube::{is_spectral_path, SpectralCube};
         use metamer::core::image::LinearImage;
+        let check = |path: &std::path::Path| -> Result<(), Error> {
+            if is_spectral_path(path) {
+                SpectralCube::open(path).map(|_| ())
+            } else {
+                LinearImage::load(path).map(|_| ()).map_err(Error::from)
+            }
+        };
         if let Some(path) = &args.session {
             let file = metamer::app::state::session_file::load(path).map_err(Error::BadArgument)?;
             if let Some(image) = &file.image {
-                LinearImage::load(image)?;
+                check(image)?;
             }
         }
         if let Some(image) = &args.image {
-            LinearImage::load(image)?;
+            check(image)?;
         }
     }
     let start = metamer::app::StartOptions {

@@ -4,7 +4,7 @@
 use super::args::Suite;
 use super::output::write_whole;
 use metamer::core::error::Error;
-use metamer::core::image::spectral_cube::{SpectralCube, SpectrumKind};
+use metamer::core::image::spectral_cube::{is_spectral_path, SpectralCube, SpectrumKind};
 use metamer::core::image::LinearImage;
 use metamer::core::methods::{Frame, Method, Preparation, METHODS};
 use metamer::core::names::Choice;
@@ -72,17 +72,12 @@ pub(super) fn write_report(
     Ok(())
 }
 
-/// The spectral cube at `path` if it is one: a folder or `.hdr` must be (their errors are the
-/// command's), an `.exr` is one when it has spectral channels (else it is an RGB image).
+/// The spectral cube at `path` if it is one ([`is_spectral_path`]).
 fn spectral_image(path: &std::path::Path) -> Result<Option<SpectralCube>, Error> {
-    let extension = path
-        .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase());
-    match extension.as_deref() {
-        _ if path.is_dir() => SpectralCube::open(path).map(Some),
-        Some("hdr") => SpectralCube::open(path).map(Some),
-        Some("exr") => Ok(SpectralCube::open(path).ok()),
-        _ => Ok(None),
+    if is_spectral_path(path) {
+        SpectralCube::open(path).map(Some)
+    } else {
+        Ok(None)
     }
 }
 
@@ -90,7 +85,11 @@ fn spectral_image(path: &std::path::Path) -> Result<Option<SpectralCube>, Error>
 fn cube_picture(cube: &SpectralCube) -> Result<LinearImage, Error> {
     use metamer::core::image::cube_truth::CubeTruth;
     use metamer::core::spectra::grid::WavelengthGrid;
-    CubeTruth::new(cube.clone(), &WavelengthGrid::default())?.picture("spectral image")
+    CubeTruth::new(
+        std::sync::Arc::new(cube.clone()),
+        &WavelengthGrid::default(),
+    )?
+    .picture("spectral image")
 }
 
 /// `metamer evaluate`'s files for the cube, with the paper's method at the defaults and the

@@ -7,8 +7,12 @@ use crate::app::state::command::Command;
 use crate::app::state::dialogs::{self, Answer, PathPrompt, PathPurpose};
 use crate::app::state::session::Selection;
 use crate::app::state::session_file::{SavedSelection, SessionFile};
+use crate::core::error::ImageError;
 use crate::core::figure::data::Figure;
+use crate::core::image::cube_truth::CubeTruth;
 use crate::core::image::linear::LinearImage;
+use crate::core::image::spectral_cube::{is_spectral_path, SpectralCube};
+use crate::core::spectra::grid::WavelengthGrid;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -174,10 +178,26 @@ impl Explorer {
         s.info(format!("loading {}…", path.display()));
         let ctx = self.ctx.clone();
         s.load_job = Some(Job::start("load-image", self.exec, &self.ctx, move |_| {
-            let image = LinearImage::load(&path)?;
+            let (image, cube) = if is_spectral_path(&path) {
+                // A spectral image: its truth kept, its picture drawn from the spectra.
+                let unreadable = |e: crate::core::error::Error| ImageError::Unreadable {
+                    file: path.display().to_string(),
+                    why: e.to_string(),
+                };
+                let cube = Arc::new(SpectralCube::open(&path).map_err(unreadable)?);
+                let truth =
+                    CubeTruth::new(cube.clone(), &WavelengthGrid::default()).map_err(unreadable)?;
+                let name = path.file_name().map_or_else(
+                    || path.display().to_string(),
+                    |n| n.to_string_lossy().into(),
+                );
+                (truth.picture(&name).map_err(unreadable)?, Some(cube))
+            } else {
+                (LinearImage::load(&path)?, None)
+            };
             let max_side = ctx.input(|i| i.max_texture_side);
             let display = crate::app::state::display::display_image(&image, max_side);
-            Ok((image, display, path))
+            Ok((image, display, path, cube))
         }));
         self.poll_load();
     }
@@ -189,6 +209,7 @@ impl Explorer {
         let image = scene.image.clone();
         let display = crate::app::state::display::display_image(&image, 2048);
         s.scene = Some(scene);
+        s.cube = None;
         s.image_path = None;
         self.replace_image(image, display);
     }

@@ -15,8 +15,8 @@ use crate::app::state::command::Command;
 use crate::app::state::session::{Saved, Selection, Session, Tab};
 use crate::app::views::image::ImageView;
 use crate::app::views::{
-    ab, body, chromaticity, compare, convergence, mismatch, settings_panel, slices, spectrum,
-    status_bar,
+    ab, body, chromaticity, compare, convergence, error_map, mismatch, settings_panel, slices,
+    spectrum, status_bar,
 };
 use crate::core::image::linear::LinearImage;
 use crate::core::image::region::solve_region;
@@ -195,6 +195,7 @@ impl Explorer {
         crate::app::jobs::compare::forget(&mut s.compare);
         s.envelope = Default::default();
         s.mismatch = Default::default();
+        s.error_map = Default::default();
         self.image_view.reset();
     }
 
@@ -207,10 +208,24 @@ impl Explorer {
         };
         self.session.load_job = None;
         match result {
-            Ok((image, display, path)) => {
+            Ok((image, display, path, cube)) => {
                 self.session.scene = None;
                 self.session.image_path = Some(path);
                 self.replace_image(image, display);
+                if let Some(c) = &cube {
+                    self.session.info(format!(
+                        "{}: a spectral image, {} × {} pixels, {} bands ({}–{} nm), {}: picks \
+                         show its truth, and the Error map view scores every pixel",
+                        self.session.image.name,
+                        c.width,
+                        c.height,
+                        c.bands(),
+                        c.wavelengths_nm[0],
+                        c.wavelengths_nm[c.bands() - 1],
+                        c.kind.name()
+                    ));
+                }
+                self.session.cube = cube;
                 for c in std::mem::take(&mut self.after_load) {
                     self.apply(c);
                 }
@@ -318,6 +333,7 @@ impl Explorer {
         crate::app::jobs::export::poll(s);
         crate::app::jobs::envelope::poll(s);
         crate::app::jobs::mismatch::poll(s);
+        crate::app::jobs::error_map::poll(s);
         crate::app::jobs::body::poll(s, self.exec, &self.ctx);
         if let Some(result) = s.pin_job.as_mut().and_then(|j| j.poll()) {
             s.pin_job = None;
@@ -359,8 +375,9 @@ impl eframe::App for Explorer {
             Tab::Compare | Tab::Mismatch => {
                 crate::app::jobs::compare::ensure(&mut self.session, self.exec, &self.ctx)
             }
-            Tab::Explore | Tab::Chromaticity | Tab::AB | Tab::Body => {}
+            Tab::Explore | Tab::Chromaticity | Tab::AB | Tab::Body | Tab::ErrorMap => {}
         }
+        crate::app::jobs::error_map::ensure(&mut self.session, self.exec, &self.ctx);
         self.poll_jobs();
         // The envelope is drawn in Explore and used by Mismatch; the swatches only in Mismatch.
         if matches!(self.session.saved.view.tab, Tab::Explore | Tab::Mismatch) {
@@ -425,6 +442,16 @@ impl eframe::App for Explorer {
                     if cancel {
                         out.push(Command::CancelCompare);
                     }
+                });
+            }
+            Tab::ErrorMap => {
+                ui.columns(2, |cols| {
+                    self.image_view.ui(&mut cols[0], &self.session, &mut out);
+                    egui::ScrollArea::vertical()
+                        .id_salt("error_map_view")
+                        .show(&mut cols[1], |ui| {
+                            error_map::ui(ui, &mut self.session, &mut out)
+                        });
                 });
             }
             Tab::Mismatch | Tab::Chromaticity | Tab::AB | Tab::Body => {

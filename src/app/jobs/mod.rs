@@ -11,12 +11,14 @@
 //! | [`envelope`] | the pick's metamer envelope |
 //! | [`mismatch`] | the mismatch view's spectra and swatches |
 //! | [`body`] | the pick's mismatch body (coarse, then exact) and the metamer of a point in it |
+//! | [`error_map`] | a spectral image's every pixel recovered and scored against its truth |
 //! | [`export`] | slice PNGs, cubes and the selection's spectra as files |
 //! | [`pin`] | A of the A/B view, from the current pick or solved again from a session |
 
 pub mod body;
 pub mod compare;
 pub mod envelope;
+pub mod error_map;
 pub mod export;
 pub mod job;
 pub mod live_run;

@@ -67,9 +67,11 @@ impl PathPurpose {
     pub fn check(&self, path: &Path) -> Result<(), String> {
         let shown = path.display();
         match self {
-            Self::OpenImage | Self::OpenSession if !path.is_file() => {
-                Err(format!("{shown} is not a file"))
+            // (A folder of band images is a spectral image.)
+            Self::OpenImage if !path.is_file() && !path.is_dir() => {
+                Err(format!("{shown} is not a file or a folder of band images"))
             }
+            Self::OpenSession if !path.is_file() => Err(format!("{shown} is not a file")),
             Self::Export(ExportKind::SlicesPng { .. }) if !path.is_dir() => {
                 Err(format!("{shown} is not a folder"))
             }

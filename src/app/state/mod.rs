@@ -10,6 +10,7 @@
 //! | [`command`] | what a panel asks for, applied between frames |
 //! | [`session_file`] | sessions as JSON files |
 //! | [`features`] | each feature's job state: compare, envelope, mismatch, exports, the pinned A |
+//! | [`error_map_state`] | the Error map view's: method, metric, the last map and its job |
 //! | [`body_state`] | the Body view's: the body, its solid, how it is drawn, the point's metamer |
 //! | [`display`] | the display copy of an image (sRGB-encoded, at most a given size) |
 //! | [`dialogs`] | file dialogs, and the typed path that stands in when none can open |
@@ -19,6 +20,7 @@ pub mod choices;
 pub mod command;
 pub mod dialogs;
 pub mod display;
+pub mod error_map_state;
 pub mod features;
 pub mod session;
 pub mod session_file;

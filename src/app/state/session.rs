@@ -11,6 +11,7 @@ use crate::core::image::pixel::PixelRect;
 use crate::core::image::region::RegionResult;
 use crate::core::image::scene::Scene;
 use crate::core::image::slices::Slices;
+use crate::core::image::spectral_cube::SpectralCube;
 use crate::core::solve::control::Cancelled;
 use crate::core::solve::reconstruct::Setup;
 use serde::{Deserialize, Serialize};
@@ -33,6 +34,8 @@ pub enum Tab {
     AB,
     /// The pick's metamer mismatch body under the second viewing, in 3-D.
     Body,
+    /// A spectral image's error against its truth, pixel by pixel.
+    ErrorMap,
 }
 
 /// How the region's spread is drawn.
@@ -154,7 +157,12 @@ pub struct Notice {
 }
 
 /// An image read in the background: the image, its display form and the file it came from.
-pub type LoadedImage = (LinearImage, egui::ColorImage, std::path::PathBuf);
+pub type LoadedImage = (
+    LinearImage,
+    egui::ColorImage,
+    std::path::PathBuf,
+    Option<Arc<SpectralCube>>,
+);
 
 /// Everything the explorer shows.
 pub struct Session {
@@ -170,6 +178,10 @@ pub struct Session {
     pub image_path: Option<std::path::PathBuf>,
     /// The truth behind the image, when it is the built-in scene.
     pub scene: Option<Arc<Scene>>,
+    /// The truth behind the image, when it is a spectral image (its picture is `image`).
+    pub cube: Option<Arc<SpectralCube>>,
+    /// The error map of the spectral image, and the job computing it.
+    pub error_map: crate::app::state::error_map_state::ErrorMapState,
     /// The problem the settings build, or why they build none.
     pub setup: Result<Arc<Setup>, String>,
     /// Bumped whenever `setup` changes.
@@ -240,6 +252,8 @@ impl Session {
             image_generation: 1,
             image_path: None,
             scene: Some(scene),
+            cube: None,
+            error_map: Default::default(),
             setup,
             settings_generation: 1,
             selection: Selection::None,
@@ -294,6 +308,7 @@ impl Session {
             || self.body.busy()
             || self.plot_export.is_some()
             || self.pin_job.is_some()
+            || self.error_map.job.is_some()
             || self.live.as_ref().is_some_and(|l| l.state.playing)
     }
 }

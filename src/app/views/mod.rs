@@ -17,6 +17,7 @@
 //! | [`chromaticity`] | the xy diagram |
 //! | [`ab`] | A and B side by side |
 //! | [`figure_plot`] | a core figure drawn with egui_plot, with its save menu |
+//! | [`error_map`] | a spectral image's error per pixel against its truth: map, colour bar, histogram |
 //! | [`palette`] | one colour per source of a spectrum (each method by name), shared by every view |
 //! | [`plot_png`] | a plot's SVG rasterised to PNG |
 
@@ -27,6 +28,7 @@ pub mod body_metamer;
 pub mod chromaticity;
 pub mod compare;
 pub mod convergence;
+pub mod error_map;
 pub mod figure_plot;
 pub mod image;
 pub mod mismatch;

@@ -27,6 +27,66 @@ pub fn channel_colour(c: usize) -> Color32 {
     CHANNELS[c % CHANNELS.len()]
 }
 
+/// A region's truth is averaged over at most this many of its pixels, taken evenly (the view
+/// is drawn every frame; the label says when it is a sample).
+pub const TRUTH_SAMPLE: usize = 16_384;
+
+/// A truth to draw: its legend name, its values, and for a region the min and max per wavelength.
+type TruthCurve = (String, Vec<f64>, Option<(Vec<f64>, Vec<f64>)>);
+
+/// The truth of a spectral image at the selection, in the current mode: a pixel's spectrum, or a
+/// region's mean with its min–max, each per wavelength.
+fn cube_truth(session: &Session) -> Option<TruthCurve> {
+    use crate::core::image::cube_truth::CubeTruth;
+    let cube = session.cube.as_ref()?;
+    let setup = session.setup.as_ref().ok()?;
+    let mode = Mode::parse(&setup.settings.mode).ok()?;
+    let truth = CubeTruth::new(cube.clone(), &setup.settings.grid).ok()?;
+    match session.selection {
+        Selection::Pixel { x, y } if x < cube.width && y < cube.height => {
+            let i = y * cube.width + x;
+            let values = truth.spectrum_in_mode(i, &mode).ok()?;
+            Some((format!("truth: pixel ({x}, {y})"), values, None))
+        }
+        Selection::Region(r) => {
+            let r = r.clipped(cube.width, cube.height)?;
+            let step = (r.area() / TRUTH_SAMPLE).max(1);
+            let l = setup.settings.grid.len();
+            let (mut sum, mut lo, mut hi) = (
+                vec![0.0; l],
+                vec![f64::INFINITY; l],
+                vec![f64::NEG_INFINITY; l],
+            );
+            let mut n = 0usize;
+            for k in (0..r.area()).step_by(step) {
+                let (x, y) = (r.x + k % r.width, r.y + k / r.width);
+                let i = y * cube.width + x;
+                if !truth.is_finite(i) {
+                    continue;
+                }
+                let s = truth.spectrum_in_mode(i, &mode).ok()?;
+                for j in 0..l {
+                    sum[j] += s[j];
+                    lo[j] = lo[j].min(s[j]);
+                    hi[j] = hi[j].max(s[j]);
+                }
+                n += 1;
+            }
+            if n == 0 {
+                return None;
+            }
+            let mean = sum.iter().map(|v| v / n as f64).collect();
+            let name = if step > 1 {
+                format!("truth: region mean (a sample of {n} pixels)")
+            } else {
+                format!("truth: region mean ({n} pixels)")
+            };
+            Some((name, mean, Some((lo, hi))))
+        }
+        _ => None,
+    }
+}
+
 /// The true spectrum of the selection in the current mode, if the scene knows it.
 fn truth(session: &Session) -> Option<(String, Vec<f64>)> {
     let scene = session.scene.as_ref()?;
@@ -96,6 +156,16 @@ pub fn figure(session: &Session) -> Option<(Figure, bool)> {
     let peak_of = |v: &[f64]| v.iter().cloned().fold(0.0, f64::max);
     if let Some((name, v)) = truth(session).filter(|_| view.show_truth) {
         peak = peak.max(peak_of(&v));
+        curves.push(Series::line(name, rgb(TRUTH), pts(&v)).width(2.0).dashed());
+    }
+    if let Some((name, v, spread)) = cube_truth(session).filter(|_| view.show_truth) {
+        peak = peak.max(peak_of(&v));
+        if let Some((lo, hi)) = spread {
+            peak = peak.max(peak_of(&hi));
+            curves.push(
+                Series::band("truth: region min–max", rgb(TRUTH), wl.clone(), lo, hi).fill(0.12),
+            );
+        }
         curves.push(Series::line(name, rgb(TRUTH), pts(&v)).width(2.0).dashed());
     }
     let live = session.live.as_ref().map(|l| &l.state);

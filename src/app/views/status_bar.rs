@@ -44,6 +44,8 @@ pub fn ui(ui: &mut egui::Ui, session: &mut Session, out: &mut Vec<Command>) {
             .on_hover_text("The CIE 1931 chromaticity diagram: spectral locus, the response set's gamut, the picks and the region's cloud, unreachable targets marked");
         ui.selectable_value(&mut session.saved.view.tab, Tab::AB, "A/B")
             .on_hover_text("Pinned spectrum A against the current pick and settings (B)");
+        ui.selectable_value(&mut session.saved.view.tab, Tab::ErrorMap, "Error map")
+            .on_hover_text("For a spectral image (.exr, .hdr, a folder of band images): every pixel recovered from its colour and scored against its true spectrum (RMSE, MRAE, spectral angle, ΔE00), as a map with its histogram");
         ui.separator();
         ui.menu_button("📂 Session", |ui| {
             if ui

@@ -30,12 +30,13 @@ use crate::core::spectra::grid::WavelengthGrid;
 use crate::core::spectra::space::{Mode, ResponseSpace};
 use crate::core::spectra::srgb::{xy_to_xyz_unit, xyz_to_srgb_matrix, SRGB_WHITE_XY};
 use rayon::prelude::*;
+use std::sync::Arc;
 
 /// A cube and the rule that puts its spectra on a working grid (module doc).
 #[derive(Debug, Clone)]
 pub struct CubeTruth {
-    /// The cube as read.
-    pub cube: SpectralCube,
+    /// The cube as read (shared: the explorer keeps one cube for every grid it is seen on).
+    pub cube: Arc<SpectralCube>,
     /// The working grid.
     pub grid: WavelengthGrid,
     /// Per grid sample: the band at or below it and the weight t of the band above (module doc).
@@ -48,7 +49,7 @@ pub struct CubeTruth {
 
 impl CubeTruth {
     /// The cube on `grid`; refused when no grid sample lies inside the cube's span.
-    pub fn new(cube: SpectralCube, grid: &WavelengthGrid) -> Result<Self> {
+    pub fn new(cube: Arc<SpectralCube>, grid: &WavelengthGrid) -> Result<Self> {
         let nm = &cube.wavelengths_nm;
         let (lo, hi) = (nm[0], nm[nm.len() - 1]);
         let grid_nm = grid.wavelengths_nm();
@@ -255,7 +256,7 @@ mod tests {
             SpectrumKind::Reflectance,
         );
         let grid = WavelengthGrid::new(390.0, 10.0, 9).unwrap(); // 390 … 470
-        let t = CubeTruth::new(c, &grid).unwrap();
+        let t = CubeTruth::new(Arc::new(c), &grid).unwrap();
         let s = t.spectrum(0);
         let expected = [4.0, 4.0, 4.1, 4.2, 4.3, 4.4, 4.5, 4.6];
         for (i, (a, b)) in s.iter().zip(expected).enumerate() {
@@ -283,7 +284,9 @@ mod tests {
             vec![1.0, 1.0],
             SpectrumKind::Reflectance,
         );
-        let e = CubeTruth::new(far, &grid).unwrap_err().to_string();
+        let e = CubeTruth::new(Arc::new(far), &grid)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("outside the working grid"), "{e}");
     }
 
@@ -310,7 +313,7 @@ mod tests {
                 spectrum.iter().map(|v| *v as f32).collect(),
                 kind,
             );
-            let t = CubeTruth::new(c, &grid).unwrap();
+            let t = CubeTruth::new(Arc::new(c), &grid).unwrap();
             let picture = t.picture("cube").unwrap();
             let patch = Patch {
                 name: "p".into(),

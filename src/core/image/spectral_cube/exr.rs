@@ -75,6 +75,19 @@ fn channel_name(name: &str) -> ChannelName {
     }
 }
 
+/// Whether the EXR at `path` has a spectral channel (`T.<λ>` or `S0.<λ>`) in its first part; false
+/// when its header cannot be read.
+pub fn has_spectral_channels(path: &Path) -> bool {
+    let Ok(meta) = ::exr::meta::MetaData::read_from_file(path, false) else {
+        return false;
+    };
+    meta.headers.first().is_some_and(|h| {
+        h.channels.list.iter().any(|c| {
+            matches!(channel_name(&c.name.to_string()), ChannelName::Spectral(p, _) if p == "T" || p == "S0")
+        })
+    })
+}
+
 impl SpectralCube {
     /// Reads a spectral OpenEXR (module doc).
     pub fn read_exr(path: &Path) -> Result<Self> {

@@ -120,6 +120,21 @@ impl SpectralCube {
     }
 }
 
+/// Whether `path` is read as a spectral image by the explorer and `metamer report --image`: a
+/// folder or an `.hdr` always (their errors are then the cube's), an `.exr` when its header has
+/// spectral channels of the layout (otherwise it is an RGB image).
+pub fn is_spectral_path(path: &Path) -> bool {
+    let extension = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match extension.as_deref() {
+        _ if path.is_dir() => true,
+        Some("hdr") => true,
+        Some("exr") => exr::has_spectral_channels(path),
+        _ => false,
+    }
+}
+
 /// Checks a cube's declared size before its array is made: width, height and bands at least 1,
 /// and no more than [`MAX_VALUES`] values (16 GiB of f32).
 pub(crate) fn check_size(what: &str, width: usize, height: usize, bands: usize) -> Result<usize> {
