@@ -9,5 +9,6 @@ mod explore;
 mod exports;
 mod metamers;
 mod snapshots;
+mod spectral;
 mod trust;
 mod trust_views;

@@ -50,8 +50,27 @@ pub fn ensure(session: &mut Session, exec: Exec, ctx: &egui::Context) {
         .as_ref()
         .and_then(|scene| scene.patch_at(pixel.0, pixel.1))
         .filter(|p| p.kind == PatchKind::Reflectance);
-    let truth_name = patch.map(|p| p.name.clone());
-    let truth = patch.map(|p| p.spectrum.clone());
+    let (mut truth_name, mut truth) = (
+        patch.map(|p| p.name.clone()),
+        patch.map(|p| p.spectrum.clone()),
+    );
+    // The truth of a reflectance spectral image's pixel, on the frame's grid (the default).
+    if let Some(cube) = session
+        .cube
+        .as_ref()
+        .filter(|c| c.kind == crate::core::image::spectral_cube::SpectrumKind::Reflectance)
+        .filter(|c| pixel.0 < c.width && pixel.1 < c.height)
+    {
+        use crate::core::image::cube_truth::CubeTruth;
+        use crate::core::spectra::grid::WavelengthGrid;
+        if let Ok(t) = CubeTruth::new(cube.clone(), &WavelengthGrid::default()) {
+            truth = Some(t.spectrum(pixel.1 * cube.width + pixel.0));
+            truth_name = Some(format!(
+                "pixel ({}, {}) of the spectral image",
+                pixel.0, pixel.1
+            ));
+        }
+    }
     let settings = session.setup.as_ref().ok().map(|s| s.settings.clone());
     session.compare.job = Some(Job::start("comparing", exec, ctx, move |p| {
         compare_pick(&prepared, settings, pixel, rgb, truth, truth_name, &|| {

@@ -117,7 +117,7 @@ fn header_ui(ui: &mut egui::Ui, shown: &Shown, failures: &[(String, String)]) {
             .on_hover_text("Every method reconstructs a reflectance under D65 whose colour is this pixel (linear sRGB, CIE 1931 2°), whatever the settings panel's mode");
         match &shown.truth_name {
             Some(name) => ui.label(format!("truth: {name}")),
-            None => ui.weak("no truth here (RMSE needs a reflectance patch of the built-in scene)"),
+            None => ui.weak("no truth here (RMSE needs a reflectance patch of the built-in scene or a reflectance spectral image)"),
         };
     });
     if let Some(note) = &shown.settings_note {
