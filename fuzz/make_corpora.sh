@@ -6,9 +6,18 @@
 # libFuzzer adds what it finds there.
 set -eu
 cd "$(dirname "$0")"
-for t in curves_csv rgb_file rgb_npy image session; do mkdir -p "corpus/$t"; done
+for t in curves_csv rgb_file rgb_npy image session spectral_envi spectral_exr band_folder; do mkdir -p "corpus/$t"; done
 cp ../assets/curves/*.csv ../assets/scene/*.csv ../tests/data/*.csv corpus/curves_csv/
 cp seeds/rgb_file/* corpus/rgb_file/
 cp seeds/rgb_npy/* corpus/rgb_npy/
 cp seeds/image/* ../tests/data/*.exr corpus/image/
 cp ../screenshots/sessions/*.json corpus/session/
+# spectral_envi: a header, a NUL, the data (seeds/spectral_envi/, small cubes in each layout).
+cp seeds/spectral_envi/* corpus/spectral_envi/
+# spectral_exr: the shipped Ohta 1997 EXR, `metamer cube`'s spectral EXR and the EXRs above.
+cp ../assets/cubes/ohta1997_colorchecker.exr seeds/image/spectral.exr ../tests/data/*.exr corpus/spectral_exr/
+# band_folder: a name, a NUL, a band image, a NUL, another (the 8- and 16-bit PNGs of seeds/image/).
+printf 'x_550nm.png\000' > corpus/band_folder/pngs
+cat seeds/image/rgb16.png >> corpus/band_folder/pngs
+printf '\000' >> corpus/band_folder/pngs
+cat seeds/image/rgb8.png >> corpus/band_folder/pngs

@@ -1,5 +1,5 @@
 #!/usr/bin/env sh
-# Runs the fuzz targets (all five, or those named) for RUNS executions each (default 1 000 000)
+# Runs the fuzz targets (all eight, or those named) for RUNS executions each (default 1 000 000)
 # from the seed corpora, one after the other, and prints the count of each from libFuzzer's final
 # statistics. Needs nightly and cargo-fuzz (`cargo install cargo-fuzz`); the session target builds
 # the explorer too (`--features session`). A crash, panic, leak, time-out (10 s) or memory blow-up
@@ -10,7 +10,7 @@ RUNS=${RUNS:-1000000}
 # MAX_TIME (seconds) caps each target's run; the count reached is printed either way.
 LIMIT=""
 [ -n "${MAX_TIME:-}" ] && LIMIT="-max_total_time=$MAX_TIME"
-TARGETS=${*:-curves_csv rgb_file rgb_npy image session}
+TARGETS=${*:-curves_csv rgb_file rgb_npy image session spectral_envi spectral_exr band_folder}
 sh make_corpora.sh
 mkdir -p logs
 for t in $TARGETS; do
@@ -21,6 +21,8 @@ for t in $TARGETS; do
     # allocate up to the image crate's 512 MiB limit.
     max_len=65536
     [ "$t" = image ] && max_len=16384
+    [ "$t" = spectral_exr ] && max_len=65536
+    [ "$t" = band_folder ] && max_len=16384
     if ! cargo +nightly fuzz run -O $features "$t" "corpus/$t" -- \
         -runs="$RUNS" $LIMIT -max_len="$max_len" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 \
         > "logs/$t.log" 2>&1; then

@@ -252,3 +252,66 @@ fn an_npy_header_nested_too_deep_is_refused_before_parsing() {
         "{e}"
     );
 }
+
+/// An ENVI seed split as the fuzz target splits it: the header's text, then the data.
+fn envi_parts(bytes: &[u8]) -> Option<(String, Vec<u8>)> {
+    let split = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
+    let header = String::from_utf8(bytes[..split].to_vec()).ok()?;
+    Some((header, bytes.get(split + 1..).unwrap_or(&[]).to_vec()))
+}
+
+#[test]
+fn the_spectral_seeds_read_as_written() {
+    use metamer::core::image::spectral_cube::SpectralCube;
+    // The ENVI seeds: a 3 × 2 cube of 4 bands, value 60·b + 10·y + x, stored ×100 in u16 ones
+    // (their reflectance scale factor is 100).
+    for bytes in seeds_in("spectral_envi") {
+        let (header, data) = envi_parts(&bytes).unwrap();
+        let cube = SpectralCube::envi_from_bytes(&header, &data).unwrap();
+        for y in 0..2 {
+            for x in 0..3 {
+                let expected: Vec<f32> = (0..4)
+                    .map(|b| (60 * b + 10 * y + x) as f32 / 100.0)
+                    .collect();
+                assert_eq!(cube.spectrum(x, y), expected);
+            }
+        }
+    }
+    let exr = std::fs::read(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("assets/cubes/ohta1997_colorchecker.exr"),
+    )
+    .unwrap();
+    let cube = SpectralCube::exr_from_bytes("ohta", &exr).unwrap();
+    assert_eq!((cube.width, cube.height, cube.bands()), (6, 4, 16));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1500, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn damaged_envi_cubes_are_read_or_refused_never_a_panic(seed in 0usize..6, e in edits()) {
+        use metamer::core::image::spectral_cube::SpectralCube;
+        let seeds = seeds_in("spectral_envi");
+        let damaged = mutate(&seeds[seed % seeds.len()], &e);
+        if let Some((header, data)) = envi_parts(&damaged) {
+            if let Ok(cube) = SpectralCube::envi_from_bytes(&header, &data) {
+                prop_assert_eq!(cube.values.len(), cube.pixels() * cube.bands());
+            }
+        }
+    }
+
+    #[test]
+    fn damaged_spectral_exrs_are_read_or_refused_never_a_panic(seed in 0usize..2, e in edits()) {
+        use metamer::core::image::spectral_cube::SpectralCube;
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let seeds = [
+            root.join("assets/cubes/ohta1997_colorchecker.exr"),
+            root.join("fuzz/seeds/image/spectral.exr"),
+        ];
+        let damaged = mutate(&std::fs::read(&seeds[seed]).unwrap(), &e);
+        if let Ok(cube) = SpectralCube::exr_from_bytes("damaged", &damaged) {
+            prop_assert_eq!(cube.values.len(), cube.pixels() * cube.bands());
+        }
+    }
+}

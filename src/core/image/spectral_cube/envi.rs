@@ -25,6 +25,10 @@ use std::collections::HashMap;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
+/// A data file being read: any reader that can also seek (a file, bytes in memory).
+trait ReadSeek: Read + Seek {}
+impl<T: Read + Seek> ReadSeek for T {}
+
 /// How an ENVI data file orders its numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Interleave {
@@ -173,9 +177,35 @@ fn data_path(hdr: &Path, fields: &HashMap<String, String>) -> Result<PathBuf> {
 impl SpectralCube {
     /// Reads the ENVI cube whose header is `hdr` (module doc).
     pub fn read_envi(hdr: &Path) -> Result<Self> {
-        let in_file = |e: Error| Error::BadArgument(format!("{}: {e}", hdr.display()));
         let text = std::fs::read_to_string(hdr).map_err(|e| Error::read(hdr, e))?;
-        let fields = header_fields(&text).map_err(in_file)?;
+        Self::envi_with(hdr, &text, |fields| {
+            let data = data_path(hdr, fields)?;
+            let len = std::fs::metadata(&data)
+                .map_err(|e| Error::read(&data, e))?
+                .len();
+            let file = std::fs::File::open(&data).map_err(|e| Error::read(&data, e))?;
+            Ok((Box::new(std::io::BufReader::new(file)), len, data))
+        })
+    }
+
+    /// An ENVI cube from its header's text and its data's bytes (the fuzz target's entry point;
+    /// the same checks as [`SpectralCube::read_envi`], with the header named `cube.hdr`).
+    pub fn envi_from_bytes(header: &str, data: &[u8]) -> Result<Self> {
+        Self::envi_with(Path::new("cube.hdr"), header, |_| {
+            let cursor: Box<dyn ReadSeek + '_> = Box::new(std::io::Cursor::new(data));
+            Ok((cursor, data.len() as u64, PathBuf::from("cube.raw")))
+        })
+    }
+
+    /// Reads the cube of header `text` (named `hdr` in errors), its data opened by `open` from
+    /// the header's fields: a reader, its length in bytes and its name.
+    fn envi_with<'a>(
+        hdr: &Path,
+        text: &str,
+        open: impl FnOnce(&HashMap<String, String>) -> Result<(Box<dyn ReadSeek + 'a>, u64, PathBuf)>,
+    ) -> Result<Self> {
+        let in_file = |e: Error| Error::BadArgument(format!("{}: {e}", hdr.display()));
+        let fields = header_fields(text).map_err(in_file)?;
         let number = |key: &str| -> Result<usize> {
             let value = fields
                 .get(key)
@@ -239,16 +269,16 @@ impl SpectralCube {
                 }
             },
         };
-        let data = data_path(hdr, &fields)?;
         let size = dtype.size();
         let count = width
             .checked_mul(height)
             .and_then(|n| n.checked_mul(bands))
             .ok_or_else(|| in_file(Error::BadArgument("the cube's size overflows".into())))?;
-        let needed = count as u64 * size as u64 + offset as u64;
-        let found = std::fs::metadata(&data)
-            .map_err(|e| Error::read(&data, e))?
-            .len();
+        let needed = (count as u64)
+            .checked_mul(size as u64)
+            .and_then(|n| n.checked_add(offset as u64))
+            .ok_or_else(|| in_file(Error::BadArgument("the cube's size overflows".into())))?;
+        let (mut file, found, data) = open(&fields)?;
         if found != needed {
             return Err(Error::BadArgument(format!(
                 "{}: holds {found} bytes; the header's {width} × {height} × {bands} values of \
@@ -256,7 +286,6 @@ impl SpectralCube {
                 data.display()
             )));
         }
-        let mut file = std::fs::File::open(&data).map_err(|e| Error::read(&data, e))?;
         file.seek(SeekFrom::Start(offset as u64))
             .map_err(|e| Error::read(&data, e))?;
         let mut values = vec![0.0f32; count];

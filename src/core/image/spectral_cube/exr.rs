@@ -91,14 +91,32 @@ pub fn has_spectral_channels(path: &Path) -> bool {
 impl SpectralCube {
     /// Reads a spectral OpenEXR (module doc).
     pub fn read_exr(path: &Path) -> Result<Self> {
-        use ::exr::block::reader::ChunksReader;
-        let shown = path.display().to_string();
-        let bad = |why: String| Error::BadArgument(format!("{shown}: {why}"));
         let file_len = std::fs::metadata(path)
             .map_err(|e| Error::read(path, e))?
             .len();
         let file = std::fs::File::open(path).map_err(|e| Error::read(path, e))?;
-        let reader = ::exr::block::read(std::io::BufReader::new(file), false)
+        Self::exr_from(
+            std::io::BufReader::new(file),
+            file_len,
+            &path.display().to_string(),
+        )
+    }
+
+    /// A spectral OpenEXR from its bytes (the fuzz target's entry point), named `name` in errors.
+    pub fn exr_from_bytes(name: &str, bytes: &[u8]) -> Result<Self> {
+        Self::exr_from(std::io::Cursor::new(bytes), bytes.len() as u64, name)
+    }
+
+    /// Reads a spectral OpenEXR of `file_len` bytes from `source`, named `shown` in errors.
+    fn exr_from(
+        source: impl std::io::Read + std::io::Seek + Send,
+        file_len: u64,
+        shown: &str,
+    ) -> Result<Self> {
+        use ::exr::block::reader::ChunksReader;
+        let shown = shown.to_string();
+        let bad = |why: String| Error::BadArgument(format!("{shown}: {why}"));
+        let reader = ::exr::block::read(source, false)
             .map_err(|e| bad(format!("not a readable OpenEXR file ({e})")))?;
         let meta = reader.meta_data().clone();
         let header = meta
