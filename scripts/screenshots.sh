@@ -12,7 +12,8 @@ run --region 10,400,600,110 --screenshot screenshots/region.png
 run --view slices --screenshot screenshots/slices.png
 run --view compare --screenshot screenshots/compare.png
 run --view body --body-centre --screenshot screenshots/body.png
-for s in envelope mismatch xy ab; do
+run assets/cubes/ces99.hdr --region 0,0,12,6 --screenshot screenshots/spectral_region.png
+for s in envelope mismatch xy ab error_map error_map_plausible; do
     run --session "screenshots/sessions/$s.json" --screenshot "screenshots/$s.png"
 done
 photo="${TMPDIR:-/tmp}/photo_4096x2048.png"
