@@ -215,6 +215,13 @@ pub fn seen_in_mode(
     mode: &Mode,
     grid: &WavelengthGrid,
 ) -> Result<Vec<f64>> {
+    if matches!(
+        (kind, mode),
+        (SpectrumKind::Reflectance, Mode::Reflectance { .. })
+            | (SpectrumKind::Emission, Mode::Emission)
+    ) {
+        return Ok(native);
+    }
     let d65 = builtin::illuminant("d65")?.on_grid(grid).values.remove(0);
     let ybar = builtin::cie1931_xyz().on_grid(grid).values.remove(1);
     let norm = grid.integrate(&d65, &ybar);

@@ -244,7 +244,7 @@ pub fn evaluate(
 }
 
 /// One pixel's outcome: the five metrics, its status and the recovery's time in µs.
-type PixelScore = ([f32; 5], String, f64);
+type PixelScore = ([f32; 5], &'static str, f64);
 
 fn evaluate_one(
     truth: &CubeTruth,
@@ -276,7 +276,7 @@ fn evaluate_one(
     let accuracy = Accuracy::new(1e-6, 1).expect("a valid accuracy");
     let score = |i: usize, s: &mut Vec<f64>| -> Result<PixelScore> {
         if !truth.is_finite(i) {
-            return Ok(([f32::NAN; 5], INVALID.into(), f64::NAN));
+            return Ok(([f32::NAN; 5], INVALID, f64::NAN));
         }
         truth.spectrum_into(i, s);
         let (recovered, status, us) = match r {
@@ -292,7 +292,7 @@ fn evaluate_one(
                 } else {
                     seen_in_mode(mode_kind(mode), solution.values, &native_mode, &truth.grid)?
                 };
-                (back, solution.status.name().to_string(), us)
+                (back, solution.status.name(), us)
             }
             Recoverer::Reference { method, frame, .. } => {
                 let target = frame.target_of(s);
@@ -301,9 +301,9 @@ fn evaluate_one(
                 let us = started.elapsed().as_secs_f64() * 1e6;
                 let residual = target.distance(&frame.achieved_by(&recovery.values));
                 let status = if residual <= accuracy.threshold(&target) {
-                    Status::Converged.name().to_string()
+                    Status::Converged.name()
                 } else {
-                    NOT_CONVERGED.to_string()
+                    NOT_CONVERGED
                 };
                 (recovery.values, status, us)
             }
@@ -344,7 +344,7 @@ fn evaluate_one(
         for (m, v) in maps.iter_mut().zip(metrics) {
             m.push(v);
         }
-        *statuses.entry(status).or_insert(0) += 1;
+        *statuses.entry(status.to_string()).or_insert(0) += 1;
         if us.is_finite() {
             time += us;
             timed += 1;

@@ -2,6 +2,8 @@
 //! are in `envi.rs`; files written by colour-science and numpy are read in
 //! `python/tests/test_evaluate.py`).
 
+mod envi;
+
 use super::*;
 use crate::core::export::cube_file::{write_cube, CubeHeader, RowBlock};
 use std::path::PathBuf;
