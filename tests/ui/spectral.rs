@@ -194,3 +194,41 @@ fn a_spectral_exr_opens_with_its_truth_and_its_error_map() {
     // 400–700 nm inside the default grid: 20 samples outside are held, not scored.
     h.get_by_label_contains("24 converged");
 }
+
+#[test]
+fn the_picture_follows_the_illuminant_so_a_pick_solves_the_truth_s_colour_under_it() {
+    use metamer::core::image::cube_truth::CubeTruth;
+    use metamer::core::spectra::space::Mode;
+    let mut h = on_cube(Some((20, 10)));
+    let before = h.state().session.image.linear(10 * 66 + 20);
+    // The illuminant's combo box shows its value; A is tungsten light.
+    h.get_by_value("d65").click();
+    h.run();
+    h.get_by_label("a").click();
+    h.run();
+    let s = &h.state().session;
+    let setup = s.setup.clone().unwrap();
+    assert_eq!(setup.settings.mode, "reflectance:a");
+    assert_eq!(
+        s.selection,
+        Selection::Pixel { x: 20, y: 10 },
+        "the pick is kept"
+    );
+    let after = s.image.linear(10 * 66 + 20);
+    assert_ne!(before, after, "the picture is drawn under A");
+    // The pick's target is the truth's colour under A, to the picture's f32 rounding.
+    let truth = CubeTruth::new(s.cube.clone().unwrap(), &setup.settings.grid).unwrap();
+    let mode = Mode::parse(&setup.settings.mode).unwrap();
+    let seen = truth.spectrum_in_mode(10 * 66 + 20, &mode).unwrap();
+    let expected = setup.space.target_of(&seen);
+    let live = &s.live.as_ref().expect("the pick solved again").state;
+    for (a, b) in live.target.0.iter().zip(&expected.0) {
+        assert!(
+            (a - b).abs() < 1e-6 * (1.0 + b.abs()),
+            "{:?} vs {:?}",
+            live.target,
+            expected
+        );
+    }
+    assert_eq!(live.status, Some(Status::Converged));
+}

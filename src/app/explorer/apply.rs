@@ -177,6 +177,10 @@ impl Explorer {
         let s = &mut self.session;
         s.info(format!("loading {}…", path.display()));
         let ctx = self.ctx.clone();
+        let setup = s.setup.clone().ok();
+        s.cube_drawn_for = setup
+            .as_deref()
+            .map(crate::app::state::session::picture_key);
         s.load_job = Some(Job::start("load-image", self.exec, &self.ctx, move |_| {
             let (image, cube) = if is_spectral_path(&path) {
                 // A spectral image: its truth kept, its picture drawn from the spectra.
@@ -185,13 +189,14 @@ impl Explorer {
                     why: e.to_string(),
                 };
                 let cube = Arc::new(SpectralCube::open(&path).map_err(unreadable)?);
-                let truth =
-                    CubeTruth::new(cube.clone(), &WavelengthGrid::default()).map_err(unreadable)?;
                 let name = path.file_name().map_or_else(
                     || path.display().to_string(),
                     |n| n.to_string_lossy().into(),
                 );
-                (truth.picture(&name).map_err(unreadable)?, Some(cube))
+                (
+                    cube_picture(&cube, setup.as_deref(), &name).map_err(unreadable)?,
+                    Some(cube),
+                )
             } else {
                 (LinearImage::load(&path)?, None)
             };
@@ -237,6 +242,33 @@ impl Explorer {
             Selection::Region(_) => self.start_region(),
             Selection::None => {}
         }
+        self.redraw_cube();
+    }
+
+    /// A spectral image is drawn as the settings see it ([`cube_picture`]): after a change of
+    /// settings its picture is drawn again in the background, and swapped in when ready.
+    fn redraw_cube(&mut self) {
+        let s = &mut self.session;
+        let (Some(cube), Ok(setup)) = (s.cube.clone(), s.setup.clone()) else {
+            return;
+        };
+        let key = crate::app::state::session::picture_key(&setup);
+        if s.cube_drawn_for.as_ref() == Some(&key) {
+            return; // (the picture does not depend on what changed)
+        }
+        s.cube_drawn_for = Some(key);
+        let name = s.image.name.clone();
+        let ctx = self.ctx.clone();
+        let generation = s.settings_generation;
+        s.cube_redraw = Some((
+            generation,
+            Job::start("draw the spectral image", self.exec, &self.ctx, move |_| {
+                let image = cube_picture(&cube, Some(&setup), &name).map_err(|e| e.to_string())?;
+                let max_side = ctx.input(|i| i.max_texture_side);
+                let display = crate::app::state::display::display_image(&image, max_side);
+                Ok((image, display))
+            }),
+        ));
     }
 
     /// Saves a plot as SVG or PNG, in the background.
@@ -330,4 +362,23 @@ fn use_path(purpose: PathPurpose, path: PathBuf) -> Command {
         PathPurpose::Export(kind) => Command::ExportTo(kind, path),
         PathPurpose::SavePlot(figure, _) => Command::ExportPlotTo(figure, path),
     }
+}
+
+/// The picture of a spectral image: as `setup` sees it ([`CubeTruth::picture_in`]: each pixel's
+/// target is the truth's colour under the chosen response and illuminant), else, without
+/// settings or for a set of other than three channels, in linear sRGB under D65
+/// ([`CubeTruth::picture`]).
+pub(super) fn cube_picture(
+    cube: &Arc<SpectralCube>,
+    setup: Option<&crate::core::solve::reconstruct::Setup>,
+    name: &str,
+) -> crate::core::error::Result<LinearImage> {
+    if let Some(setup) = setup {
+        if let Ok(truth) = CubeTruth::new(cube.clone(), &setup.settings.grid) {
+            if let Some(image) = truth.picture_in(&setup.space, name)? {
+                return Ok(image);
+            }
+        }
+    }
+    CubeTruth::new(cube.clone(), &WavelengthGrid::default())?.picture(name)
 }

@@ -199,6 +199,36 @@ impl Explorer {
         self.image_view.reset();
     }
 
+    /// Swaps in the spectral image's picture drawn for the current settings, keeping the
+    /// selection (which is solved again on the new picture) and the message shown.
+    fn poll_cube_redraw(&mut self) {
+        let s = &mut self.session;
+        let Some((generation, job)) = &mut s.cube_redraw else {
+            return;
+        };
+        let Some(result) = job.poll() else {
+            return;
+        };
+        let current = *generation == s.settings_generation;
+        s.cube_redraw = None;
+        match result {
+            Ok((image, display)) if current => {
+                let (selection, notice) = (s.selection, s.notice.take());
+                self.replace_image(image, display);
+                self.session.notice = notice;
+                match selection {
+                    Selection::Pixel { x, y } => self.apply(Command::Pick { x, y }),
+                    Selection::Region(r) => self.apply(Command::SelectRegion(r)),
+                    Selection::None => {}
+                }
+            }
+            Ok(_) => {} // (drawn for settings changed since; a newer drawing is under way)
+            Err(e) => self
+                .session
+                .error(format!("drawing the spectral image: {e}")),
+        }
+    }
+
     fn poll_load(&mut self) {
         let Some(job) = &mut self.session.load_job else {
             return;
@@ -309,6 +339,7 @@ impl Explorer {
 
     fn poll_jobs(&mut self) {
         self.poll_load();
+        self.poll_cube_redraw();
         let s = &mut self.session;
         if let Some(live) = &mut s.live {
             live.poll();

@@ -180,6 +180,10 @@ pub struct Session {
     pub scene: Option<Arc<Scene>>,
     /// The truth behind the image, when it is a spectral image (its picture is `image`).
     pub cube: Option<Arc<SpectralCube>>,
+    /// The spectral image drawn again for new settings: (settings generation, job).
+    pub cube_redraw: Option<(u64, Job<Result<(LinearImage, egui::ColorImage), String>>)>,
+    /// What the spectral image's picture was drawn for ([`picture_key`]).
+    pub cube_drawn_for: Option<String>,
     /// The error map of the spectral image, and the job computing it.
     pub error_map: crate::app::state::error_map_state::ErrorMapState,
     /// The problem the settings build, or why they build none.
@@ -253,6 +257,8 @@ impl Session {
             image_path: None,
             scene: Some(scene),
             cube: None,
+            cube_redraw: None,
+            cube_drawn_for: None,
             error_map: Default::default(),
             setup,
             settings_generation: 1,
@@ -309,6 +315,14 @@ impl Session {
             || self.plot_export.is_some()
             || self.pin_job.is_some()
             || self.error_map.job.is_some()
+            || self.cube_redraw.is_some()
             || self.live.as_ref().is_some_and(|l| l.state.playing)
     }
+}
+
+/// What a spectral image's picture depends on: the response set, the mode and illuminant, the
+/// grid and the luminance rule (not the basis, the constraints or the tolerance).
+pub fn picture_key(setup: &Setup) -> String {
+    let s = &setup.settings;
+    format!("{:?}", (&s.response, &s.mode, s.grid, &s.luminance))
 }

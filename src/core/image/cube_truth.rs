@@ -16,7 +16,10 @@
 //! as it does for grid samples outside the cube. (colour-science interpolates uniform data with
 //! Sprague's quintic instead; on a grid whose samples are the cube's bands the two agree exactly.)
 //!
-//! **The picture.** For the explorer the cube is drawn in linear sRGB as the built-in scene is
+//! **The picture.** [`CubeTruth::picture_in`] draws the cube as the explorer's settings see it:
+//! each pixel is the linear-sRGB pixel whose target is the truth's colour under the chosen
+//! response and illuminant, so a pick solves exactly that colour. Without settings (or for a set
+//! of other than three channels) the cube is drawn in linear sRGB as the built-in scene is
 //! ([`crate::core::image::scene::patch_colour`]): a reflectance ρ under D65 has XYZ =
 //! ∫ρ·D65·x̄ dλ / ∫D65·ȳ dλ, scaled by the ratio of the sRGB white to the tabulated D65 white; an
 //! emission S has XYZ = ∫S·x̄ dλ; the pixel is M⁻¹·XYZ. Since both are linear in the spectrum,
@@ -163,6 +166,43 @@ impl CubeTruth {
             self.cube.height,
             &pixels,
         ))
+    }
+}
+
+impl CubeTruth {
+    /// The picture of the cube as `space` sees it: each pixel the linear-sRGB pixel whose target
+    /// in `space` ([`ResponseSpace::target_from_linear_srgb`]) is the truth's colour there, A·s
+    /// with s seen in the space's mode ([`seen_in_mode`]), so that a pick's target is the truth's
+    /// colour under the chosen response and illuminant. Exact (to f32) for a set of 3 channels,
+    /// whose mapping M is invertible; `None` for another number of channels (the caller then
+    /// draws [`CubeTruth::picture`]).
+    pub fn picture_in(&self, space: &ResponseSpace, name: &str) -> Result<Option<LinearImage>> {
+        if space.channels() != 3 || space.grid() != &self.grid {
+            return Ok(None);
+        }
+        let (w, l) = (self.cube.width, self.grid.len());
+        let kind = self.cube.kind;
+        let mode = space.mode.clone();
+        let mut pixels = vec![[0.0f32; 3]; self.pixels()];
+        pixels
+            .par_chunks_mut(w)
+            .enumerate()
+            .try_for_each(|(y, row)| -> Result<()> {
+                let mut s = vec![0.0; l];
+                for (x, p) in row.iter_mut().enumerate() {
+                    self.spectrum_into(y * w + x, &mut s);
+                    let seen = seen_in_mode(kind, s.clone(), &mode, &self.grid)?;
+                    let rgb = space.linear_srgb_of(&space.target_of(&seen).0).0;
+                    *p = [rgb[0] as f32, rgb[1] as f32, rgb[2] as f32];
+                }
+                Ok(())
+            })?;
+        Ok(Some(LinearImage::from_linear(
+            name,
+            self.cube.width,
+            self.cube.height,
+            &pixels,
+        )))
     }
 }
 
