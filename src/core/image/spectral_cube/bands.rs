@@ -30,9 +30,12 @@ pub fn band_number(path: &Path) -> Option<f64> {
     }
     let stem = path.file_stem()?.to_string_lossy().to_string();
     let stem = stem.strip_suffix("nm").unwrap_or(&stem);
+    // (After the last character that is not a digit or a dot, whatever its width in UTF-8: the
+    // fuzz target `band_folder` found a name ending in a 3-byte character.)
     let start = stem
-        .rfind(|c: char| !(c.is_ascii_digit() || c == '.'))
-        .map_or(0, |i| i + 1);
+        .char_indices()
+        .rfind(|(_, c)| !(c.is_ascii_digit() || *c == '.'))
+        .map_or(0, |(i, c)| i + c.len_utf8());
     stem[start..]
         .trim_matches('.')
         .parse::<f64>()

@@ -246,6 +246,10 @@ fn band_numbers_are_read_from_the_end_of_the_name() {
         ("x.png", None),
         ("x_550.txt", None),
         ("x_550.jpg", None),
+        // A name ending in a character of several bytes (found by the fuzz target band_folder).
+        ("x_55\u{FFFD}nm.png", None),
+        ("é_550.png", Some(550.0)),
+        ("x_550\u{FFFD}.png", None),
     ] {
         assert_eq!(bands::band_number(Path::new(name)), n, "{name}");
     }
