@@ -12,6 +12,7 @@ mod delta_e;
 mod engine_contracts;
 mod envelope;
 mod errors;
+mod evaluate;
 mod exact_contracts;
 mod extreme_scales;
 mod given_curves;
