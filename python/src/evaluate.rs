@@ -80,15 +80,15 @@ pub(crate) fn evaluate<'py>(
             "an empty cube: shape ({h}, {w}, {l})"
         )));
     }
-    if let Some(p) = wavelengths.windows(2).find(|p| !(p[1] > p[0])) {
-        return Err(PyValueError::new_err(format!(
-            "the wavelengths must increase: {} nm is followed by {} nm",
-            p[0], p[1]
-        )));
-    }
     if let Some(v) = wavelengths.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
         return Err(PyValueError::new_err(format!(
             "wavelength {v} is not a positive number"
+        )));
+    }
+    if let Some(p) = wavelengths.windows(2).find(|p| p[1] <= p[0]) {
+        return Err(PyValueError::new_err(format!(
+            "the wavelengths must increase: {} nm is followed by {} nm",
+            p[0], p[1]
         )));
     }
     let methods = methods

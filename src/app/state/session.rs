@@ -156,7 +156,11 @@ pub struct Notice {
     pub error: bool,
 }
 
-/// An image read in the background: the image, its display form and the file it came from.
+/// A spectral image's picture drawn again, with its display form.
+pub type DrawnPicture = (LinearImage, egui::ColorImage);
+
+/// An image read in the background: the image, its display form, the file it came from and, for
+/// a spectral image, its cube (the truth).
 pub type LoadedImage = (
     LinearImage,
     egui::ColorImage,
@@ -181,7 +185,7 @@ pub struct Session {
     /// The truth behind the image, when it is a spectral image (its picture is `image`).
     pub cube: Option<Arc<SpectralCube>>,
     /// The spectral image drawn again for new settings: (settings generation, job).
-    pub cube_redraw: Option<(u64, Job<Result<(LinearImage, egui::ColorImage), String>>)>,
+    pub cube_redraw: Option<(u64, Job<Result<DrawnPicture, String>>)>,
     /// What the spectral image's picture was drawn for ([`picture_key`]).
     pub cube_drawn_for: Option<String>,
     /// The error map of the spectral image, and the job computing it.

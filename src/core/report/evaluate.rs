@@ -10,7 +10,7 @@
 //!   D65, linear sRGB, [`crate::core::methods::Frame`]);
 //! - the recovered spectrum r is taken back to the cube's kind where the paper ran in the other
 //!   mode ([`seen_in_mode`]), and scored over the scored grid samples ([`CubeTruth::scored`]):
-//!   RMSE, MRAE and the spectral angle of [`recovery_metrics`];
+//!   RMSE, MRAE and the spectral angle of [`crate::core::report::recovery_metrics`];
 //! - ΔE₀₀ between s and r, CIE 1931 2°, under the first light (the illuminant of a reflectance
 //!   mode, else D65) and under the second light (`second_light`, F11 by default). An emission cube
 //!   has no light: its first ΔE₀₀ is taken against a D65 white of the brightest truth's Y, and its
