@@ -195,7 +195,12 @@ impl Explorer {
         crate::app::jobs::compare::forget(&mut s.compare);
         s.envelope = Default::default();
         s.mismatch = Default::default();
-        s.error_map = Default::default();
+        // (The map is of the old image; the method and metric chosen stay.)
+        if let Some((_, job)) = s.error_map.job.take() {
+            job.cancel();
+        }
+        s.error_map.map = None;
+        s.error_map.texture = None;
         self.image_view.reset();
     }
 
