@@ -12,7 +12,10 @@ use std::path::PathBuf;
 
 /// Reconstruct light spectra from RGB colours with the paper's iterative per-channel method.
 #[derive(Debug, Parser)]
-#[command(name = "metamer", version, about, long_about = None, args_conflicts_with_subcommands = true)]
+// (Not `args_conflicts_with_subcommands`: with it a global flag before the subcommand, `metamer
+// --quiet curves`, made the subcommand's name the explorer's IMAGE. The explorer's own flags with
+// a subcommand are refused in `cli::main` instead, by `ExplorerArgs::given`.)
+#[command(name = "metamer", version, about, long_about = None)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -52,6 +55,25 @@ pub struct ExplorerArgs {
     /// there would), e.g. for a screenshot.
     #[arg(long)]
     pub body_centre: bool,
+}
+
+impl ExplorerArgs {
+    /// The explorer's flags that were given, as typed (for the error when a subcommand is given too).
+    pub fn given(&self) -> Vec<&'static str> {
+        [
+            (self.image.is_some(), "IMAGE"),
+            (self.screenshot.is_some(), "--screenshot"),
+            (self.pick.is_some(), "--pick"),
+            (self.region.is_some(), "--region"),
+            (self.view.is_some(), "--view"),
+            (self.session.is_some(), "--session"),
+            (self.frame_stats, "--frame-stats"),
+            (self.body_centre, "--body-centre"),
+        ]
+        .into_iter()
+        .filter_map(|(given, name)| given.then_some(name))
+        .collect()
+    }
 }
 
 /// The subcommands.

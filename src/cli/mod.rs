@@ -56,6 +56,13 @@ pub fn main(args: Vec<String>) -> ExitCode {
         }
     };
     output::set_quiet(cli.quiet);
+    if cli.command.is_some() && !cli.explorer.given().is_empty() {
+        eprintln!(
+            "metamer: {} open the explorer and go without a subcommand",
+            cli.explorer.given().join(", ")
+        );
+        return ExitCode::from(2);
+    }
     let result = match cli.command {
         None => match &cli.explorer.image {
             // A word that is neither a subcommand nor a file is most likely a mistyped subcommand.

@@ -78,3 +78,18 @@ fn without_the_explorer_no_subcommand_prints_the_help_and_explorer_flags_are_ref
         assert_one_line_error(&o, "built without the `gui` feature");
     }
 }
+
+#[test]
+fn a_global_flag_goes_before_or_after_the_subcommand_and_explorer_flags_go_without_one() {
+    for args in [vec!["--quiet", "curves"], vec!["curves", "--quiet"]] {
+        let o = metamer(&args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        assert!(o.stderr.is_empty(), "{args:?}: {}", stderr(&o));
+        assert!(stdout(&o).contains("srgb"), "{args:?}");
+    }
+    let o = metamer(&["--quiet", "reconstruct", "--rgb", "0.2,0.3,0.1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = metamer(&["--pick", "1,2", "curves"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_one_line_error(&o, "--pick open the explorer and go without a subcommand");
+}
