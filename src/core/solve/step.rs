@@ -133,7 +133,12 @@ pub(crate) fn step(
 /// (`FMA` is a constant of each clone: the test costs nothing at run time.)
 macro_rules! mul_add {
     ($a:expr, $b:expr, $c:expr) => {{
+        // (FMA is an x86 feature name: elsewhere, the web's wasm32 among them, the clones
+        // multiply and add.)
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
         const FMA: bool = multiversion::target::selected_target!().supports_feature_str("fma");
+        #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
+        const FMA: bool = false;
         if FMA {
             $a.mul_add($b, $c)
         } else {
@@ -270,7 +275,10 @@ fn fused_clamp<const N: usize, const M: usize, const CAPPED: bool>(
     for colour in &colours {
         assert!(colour.values.len() == l && colour.basis.len() == l && colour.residual.len() == N);
     }
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
     const FMA: bool = multiversion::target::selected_target!().supports_feature_str("fma");
+    #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
+    const FMA: bool = false;
     let bounds = (lo, hi);
     let blocks = rows
         .blocked

@@ -146,7 +146,7 @@ pub(crate) fn check_size(what: &str, width: usize, height: usize, bands: usize) 
     width
         .checked_mul(height)
         .and_then(|n| n.checked_mul(bands))
-        .filter(|n| *n <= MAX_VALUES)
+        .filter(|n| *n as u64 <= MAX_VALUES)
         .ok_or_else(|| {
             Error::BadArgument(format!(
                 "{what}: {width} × {height} pixels × {bands} bands is beyond the {} values \
@@ -156,8 +156,9 @@ pub(crate) fn check_size(what: &str, width: usize, height: usize, bands: usize) 
         })
 }
 
-/// The most values a cube may hold (4 Gi values, 16 GiB as f32).
-pub const MAX_VALUES: usize = 1 << 32;
+/// The most values a cube may hold (4 Gi values, 16 GiB as f32; on a 32-bit target, such as the
+/// web's, the address space refuses less).
+pub const MAX_VALUES: u64 = 1 << 32;
 
 /// The wavelengths must increase strictly: the first pair that does not, as an error.
 pub(crate) fn check_increasing(what: &str, nm: &[f64]) -> Result<()> {
