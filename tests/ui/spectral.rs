@@ -232,3 +232,29 @@ fn the_picture_follows_the_illuminant_so_a_pick_solves_the_truth_s_colour_under_
     }
     assert_eq!(live.status, Some(Status::Converged));
 }
+
+#[test]
+fn a_radiance_hdr_picture_opens_as_an_rgb_image_not_as_a_cube() {
+    let hdr = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fuzz/seeds/image/float.hdr"
+    ));
+    let h = harness_with(
+        Exec::Inline,
+        StartOptions {
+            image: Some(hdr),
+            ..StartOptions::default()
+        },
+    );
+    let s = &h.state().session;
+    assert!(s.cube.is_none());
+    assert_eq!(
+        s.image_path.as_ref().and_then(|p| p.file_name()).unwrap(),
+        "float.hdr"
+    );
+    assert!(
+        !s.notice.as_ref().is_some_and(|n| n.error),
+        "{:?}",
+        s.notice
+    );
+}

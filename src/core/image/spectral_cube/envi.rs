@@ -25,6 +25,16 @@ use std::collections::HashMap;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
+/// Whether the file at `path` starts like an ENVI header (its first line `ENVI`), as opposed to a
+/// Radiance HDR picture of the same extension; false when it cannot be read.
+pub fn starts_like_envi(path: &Path) -> bool {
+    let mut start = [0u8; 4];
+    std::fs::File::open(path)
+        .and_then(|mut f| f.read_exact(&mut start))
+        .is_ok()
+        && &start == b"ENVI"
+}
+
 /// A data file being read: any reader that can also seek (a file, bytes in memory).
 trait ReadSeek: Read + Seek {}
 impl<T: Read + Seek> ReadSeek for T {}

@@ -121,15 +121,16 @@ impl SpectralCube {
 }
 
 /// Whether `path` is read as a spectral image by the explorer and `metamer report --image`: a
-/// folder or an `.hdr` always (their errors are then the cube's), an `.exr` when its header has
-/// spectral channels of the layout (otherwise it is an RGB image).
+/// folder always (its errors are then the cube's); an `.hdr` whose text starts with `ENVI` (a
+/// Radiance HDR picture, `#?RADIANCE`, shares the extension and is an RGB image); an `.exr` when
+/// its header has spectral channels of the layout (otherwise it is an RGB image).
 pub fn is_spectral_path(path: &Path) -> bool {
     let extension = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     match extension.as_deref() {
         _ if path.is_dir() => true,
-        Some("hdr") => true,
+        Some("hdr") => envi::starts_like_envi(path),
         Some("exr") => exr::has_spectral_channels(path),
         _ => false,
     }

@@ -323,3 +323,18 @@ fn the_shipped_ces99_cube_holds_the_shipped_csv_in_its_documented_layout() {
     assert_eq!((ohta.width, ohta.height, ohta.bands()), (6, 4, 16));
     assert_eq!(ohta.kind, SpectrumKind::Reflectance);
 }
+
+#[test]
+fn a_radiance_hdr_is_an_rgb_image_and_an_envi_header_a_cube() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let radiance = root.join("fuzz/seeds/image/float.hdr");
+    assert!(!is_spectral_path(&radiance));
+    assert!(crate::core::image::LinearImage::load(&radiance).is_ok());
+    assert!(is_spectral_path(&root.join("assets/cubes/ces99.hdr")));
+    assert!(is_spectral_path(
+        &root.join("assets/cubes/ohta1997_colorchecker.exr")
+    ));
+    assert!(!is_spectral_path(&root.join("fuzz/seeds/image/float.exr")));
+    assert!(!is_spectral_path(&root.join("assets/photos/astronaut.png")));
+    assert!(is_spectral_path(&root.join("assets/cubes")));
+}
