@@ -32,7 +32,8 @@ from . import _metamer
 from ._chunks import reconstruct_chunks
 from ._curves import CurveSet
 from ._evaluate import Evaluation, MethodScores, SpectralImage, evaluate, read_cube
-from ._names import python_words, spelled
+from ._names import call as _call
+from ._names import spelled
 from ._problem import colours as _colours
 from ._problem import grid_arguments
 from ._problem import problem as _problem
@@ -91,14 +92,6 @@ def _single(dtype: Any) -> bool:
     if d not in (np.dtype(np.float32), np.dtype(np.float64)):
         raise ValueError(f"dtype={dtype!r}: the spectra are float64 (default) or float32")
     return d == np.dtype(np.float32)
-
-
-def _call(function, *args, **kwargs):
-    """An extension call whose ValueError speaks in this package's keywords."""
-    try:
-        return function(*args, **kwargs)
-    except ValueError as e:
-        raise ValueError(python_words(str(e))) from None
 
 
 def reconstruct(

@@ -11,18 +11,11 @@ from typing import Any, Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from . import _metamer
-from ._names import python_words
+from ._names import call as _call
 from ._problem import problem as _problem
 
 METRICS = ("rmse", "mrae", "sam_deg", "de2000", "de2000_second_light")
 """The per-pixel errors, in the order of ``metamer evaluate``'s tables."""
-
-
-def _call(function, *args, **kwargs):
-    try:
-        return function(*args, **kwargs)
-    except ValueError as e:
-        raise ValueError(python_words(str(e))) from None
 
 
 @dataclass

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import os
 import re
-from typing import Dict
+from typing import Any, Callable, Dict
 
 # colour-science's names of the curves Metamer ships, lower-cased (colour.MSDS_CMFS,
 # colour.SDS_ILLUMINANTS, colour.RGB_COLOURSPACES), and what Metamer calls them.
@@ -101,3 +101,11 @@ def python_words(message: str) -> str:
     'the cycle diverged; dual_basis=True cures it'
     """
     return _FLAG.sub(lambda m: _FLAGS[m.group(0)], message)
+
+
+def call(function: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+    """An extension call whose ValueError speaks in this package's keywords."""
+    try:
+        return function(*args, **kwargs)
+    except ValueError as e:
+        raise ValueError(python_words(str(e))) from None

@@ -7,7 +7,9 @@ use crate::py_error;
 use metamer::core::image::cube_truth::CubeTruth;
 use metamer::core::image::spectral_cube::{SpectralCube, SpectrumKind};
 use metamer::core::methods::{Method, Preparation};
-use metamer::core::report::evaluate::{evaluate as score, reference, Recoverer, METRICS};
+use metamer::core::report::evaluate::{
+    check_kind, evaluate as score, reference, Recoverer, METRICS,
+};
 use metamer::core::solve::Control;
 use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyReadonlyArray3};
@@ -96,12 +98,8 @@ pub(crate) fn evaluate<'py>(
         .map(|n| Method::parse(n))
         .collect::<Result<Vec<_>, _>>()
         .map_err(py_error)?;
-    if kind == SpectrumKind::Emission && !methods.is_empty() {
-        return Err(PyValueError::new_err(
-            "the reference methods recover reflectances under D65, and this cube holds emission \
-             spectra; evaluate it with the paper's method (in emission mode)",
-        ));
-    }
+    let names: Vec<&str> = methods.iter().map(|m| m.name()).collect();
+    check_kind(kind, &names).map_err(py_error)?;
     let setup = problem.prepare_cached()?;
     let cube = SpectralCube {
         width: w,
@@ -135,16 +133,7 @@ pub(crate) fn evaluate<'py>(
     })?
     .map_err(py_error)?;
     let out = PyDict::new(py);
-    let scored: Vec<f64> = setup
-        .settings
-        .grid
-        .wavelengths_nm()
-        .into_iter()
-        .zip(&truth.scored)
-        .filter(|(_, s)| **s)
-        .map(|(l, _)| l)
-        .collect();
-    out.set_item("wavelengths", scored)?;
+    out.set_item("wavelengths", truth.scored_wavelengths())?;
     out.set_item("first_light", &evaluation.first_light)?;
     out.set_item("second_viewing", &evaluation.second_viewing)?;
     out.set_item("notes", &truth.notes)?;

@@ -77,7 +77,22 @@ def test_exr_written_by_colour_science_reads_back_exactly(tmp_path):
     ours = metamer.read_cube(path)
     np.testing.assert_allclose(ours.wavelengths, wavelengths)
     np.testing.assert_array_equal(ours.values, values.astype(np.float32))
-    assert colour is not None
+    # colour-science's own test images: the same bands and values as its reader gives, with the
+    # polarised and bispectral extras left out (and said so).
+    resources = pathlib.Path(colour.__file__).parent / "io" / "tests" / "resources"
+    for name, prefix, kind, note in (
+        ("Ohta1997.exr", "T", "reflectance", None),
+        ("D65.exr", "S0", "emission", None),
+        ("Polarised.exr", "S0", "emission", "polarised"),
+        ("BiSpectral.exr", "T", "reflectance", "re-radiation"),
+    ):
+        ours = metamer.read_cube(resources / name)
+        assert ours.kind == kind, name
+        wavelengths, values = read_spectral_image_Fichet2021(str(resources / name))[prefix]
+        np.testing.assert_allclose(ours.wavelengths, wavelengths, err_msg=name)
+        np.testing.assert_array_equal(ours.values, values.astype(np.float32), err_msg=name)
+        if note:
+            assert any(note in n for n in ours.notes), (name, ours.notes)
 
 
 def _nan_stats(a):

@@ -9,7 +9,9 @@ use metamer::core::error::Error;
 use metamer::core::image::cube_truth::CubeTruth;
 use metamer::core::image::spectral_cube::{SpectralCube, SpectrumKind};
 use metamer::core::methods::{Method, Preparation};
-use metamer::core::report::evaluate::{evaluate, reference, Evaluation, Recoverer, METRICS};
+use metamer::core::report::evaluate::{
+    check_kind, evaluate, reference, Evaluation, Recoverer, METRICS,
+};
 use metamer::core::report::evaluate_files::write_evaluation;
 use std::path::{Path, PathBuf};
 
@@ -43,7 +45,7 @@ pub(super) fn run_evaluate(args: &EvaluateArgs) -> Result<(), Error> {
         (None, None) => None,
     };
     let started = std::time::Instant::now();
-    let cube = read_cube(&args.image, bands.as_deref())?;
+    let cube = std::sync::Arc::new(read_cube(&args.image, bands.as_deref())?);
     let evaluation = evaluate_cube(
         cube,
         &args.image,
@@ -88,7 +90,7 @@ fn defaults_for(kind: SpectrumKind) -> Defaults {
 /// Evaluates `cube` (read from `source`) with the paper's method under `flags` and each of
 /// `methods`, writing into `out`.
 pub(super) fn evaluate_cube(
-    cube: SpectralCube,
+    cube: std::sync::Arc<SpectralCube>,
     source: &Path,
     methods: &[Method],
     second_light: &str,
@@ -98,16 +100,9 @@ pub(super) fn evaluate_cube(
     let setup = settings_from(flags, defaults_for(cube.kind))?.prepare()?;
     let (kind, width, height) = (cube.kind, cube.width, cube.height);
     let cube_nm = cube.wavelengths_nm.clone();
-    if kind == SpectrumKind::Emission {
-        if let Some(m) = methods.first() {
-            return Err(Error::BadArgument(format!(
-                "{}: the reference methods recover reflectances under D65, and this cube holds \
-                 emission spectra; evaluate it with the paper's method (in emission mode)",
-                m.name()
-            )));
-        }
-    }
-    let truth = CubeTruth::new(std::sync::Arc::new(cube), &setup.settings.grid)?;
+    let names: Vec<&str> = methods.iter().map(|m| m.name()).collect();
+    check_kind(kind, &names)?;
+    let truth = CubeTruth::new(cube, &setup.settings.grid)?;
     let how = Preparation {
         cache_dir: Preparation::default_cache_dir(),
         ..Preparation::default()
@@ -120,15 +115,7 @@ pub(super) fn evaluate_cube(
     let evaluation = with_progress(quiet(), "evaluate", |control| {
         evaluate(&truth, &recoverers, second_light, control)
     })?;
-    let scored: Vec<f64> = setup
-        .settings
-        .grid
-        .wavelengths_nm()
-        .into_iter()
-        .zip(&truth.scored)
-        .filter(|(_, s)| **s)
-        .map(|(l, _)| l)
-        .collect();
+    let scored = truth.scored_wavelengths();
     let frames: Vec<serde_json::Value> = methods
         .iter()
         .filter(|m| m.name() != "paper")

@@ -14,6 +14,7 @@ use metamer::core::solve::ChannelOrder;
 use metamer::core::solve::SolverKind;
 use metamer::core::spectra::basis::BASES;
 use metamer::core::spectra::builtin::{ILLUMINANTS, REFLECTANCES, RESPONSES};
+use std::sync::Arc;
 
 /// The command line as typed, for the record in report.md: `metamer` and the arguments, each
 /// quoted where it holds a space or a quote.
@@ -73,30 +74,26 @@ pub(super) fn write_report(
 }
 
 /// The spectral cube at `path` if it is one ([`is_spectral_path`]).
-fn spectral_image(path: &std::path::Path) -> Result<Option<SpectralCube>, Error> {
+fn spectral_image(path: &std::path::Path) -> Result<Option<Arc<SpectralCube>>, Error> {
     if is_spectral_path(path) {
-        SpectralCube::open(path).map(Some)
+        SpectralCube::open(path).map(|c| Some(Arc::new(c)))
     } else {
         Ok(None)
     }
 }
 
 /// A cube's picture on the default grid (its colours join the report's test sets).
-fn cube_picture(cube: &SpectralCube) -> Result<LinearImage, Error> {
+fn cube_picture(cube: &Arc<SpectralCube>) -> Result<LinearImage, Error> {
     use metamer::core::image::cube_truth::CubeTruth;
     use metamer::core::spectra::grid::WavelengthGrid;
-    CubeTruth::new(
-        std::sync::Arc::new(cube.clone()),
-        &WavelengthGrid::default(),
-    )?
-    .picture("spectral image")
+    CubeTruth::new(cube.clone(), &WavelengthGrid::default())?.picture("spectral image")
 }
 
 /// `metamer evaluate`'s files for the cube, with the paper's method at the defaults and the
 /// report's methods, and their table appended to report.md.
 fn write_spectral_section(
     dir: &std::path::Path,
-    cube: SpectralCube,
+    cube: Arc<SpectralCube>,
     path: &std::path::Path,
     methods: &[Method],
 ) -> Result<(), Error> {

@@ -210,18 +210,6 @@ fn the_slices_are_shown() {
     assert_eq!(h.state().session.slices.generation, generation);
 }
 
-#[derive(Debug)]
-struct Dropped(std::path::PathBuf);
-
-impl egui::DroppedFile for Dropped {
-    fn path(&self) -> &std::path::Path {
-        &self.0
-    }
-    fn bytes(&self) -> Result<Vec<u8>, String> {
-        std::fs::read(&self.0).map_err(|e| e.to_string())
-    }
-}
-
 #[test]
 fn a_bad_file_gives_a_message_and_the_image_stays() {
     let mut h = harness();

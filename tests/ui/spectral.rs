@@ -28,18 +28,6 @@ fn on_cube(pick: Option<(usize, usize)>) -> egui_kittest::Harness<'static, metam
     )
 }
 
-#[derive(Debug)]
-struct Dropped(PathBuf);
-
-impl egui::DroppedFile for Dropped {
-    fn path(&self) -> &std::path::Path {
-        &self.0
-    }
-    fn bytes(&self) -> Result<Vec<u8>, String> {
-        std::fs::read(&self.0).map_err(|e| e.to_string())
-    }
-}
-
 #[test]
 fn a_spectral_image_opens_with_its_truth_beside_a_pick() {
     let mut h = on_cube(Some((20, 10)));

@@ -111,6 +111,16 @@ impl CubeTruth {
         })
     }
 
+    /// The scored grid samples' wavelengths, nm ([`CubeTruth::scored`]).
+    pub fn scored_wavelengths(&self) -> Vec<f64> {
+        self.grid
+            .wavelengths_nm()
+            .into_iter()
+            .zip(&self.scored)
+            .filter_map(|(l, s)| s.then_some(l))
+            .collect()
+    }
+
     /// Pixels in the image.
     pub fn pixels(&self) -> usize {
         self.cube.pixels()

@@ -38,8 +38,8 @@ impl ErrorAxis {
 /// rounding, not a difference anyone can see.
 pub const FLOOR: f64 = 1e-10;
 
-/// Distinct colours for up to 12 methods (then they repeat).
-const PALETTE: [[u8; 3]; 12] = [
+/// Distinct colours for up to 12 methods (then they repeat); `metamer evaluate`'s plot uses them too.
+pub const PALETTE: [[u8; 3]; 12] = [
     [0x1f, 0x77, 0xb4],
     [0xd6, 0x27, 0x28],
     [0x2c, 0xa0, 0x2c],

@@ -185,6 +185,19 @@ fn viewings(
     }
 }
 
+/// Refuses reference methods (named in `references`) on an emission cube: they recover
+/// reflectances under D65. Callers check before preparing the methods (the Jakob table takes
+/// seconds); [`evaluate`] checks again.
+pub fn check_kind(kind: SpectrumKind, references: &[&str]) -> Result<()> {
+    match (kind, references.first()) {
+        (SpectrumKind::Emission, Some(name)) => Err(Error::BadArgument(format!(
+            "{name}: the reference methods recover reflectances under D65, and this cube holds \
+             emission spectra; evaluate it with the paper's method (in emission mode)"
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// What [`evaluate`] returns: every method's errors, and how the second ΔE₀₀ was taken.
 #[derive(Debug, Clone)]
 pub struct Evaluation {
@@ -217,19 +230,13 @@ pub fn evaluate(
             _ => None,
         })
         .unwrap_or_else(|| "d65".into());
+    let references: Vec<&str> = recoverers
+        .iter()
+        .filter(|r| matches!(r, Recoverer::Reference { .. }))
+        .map(|r| r.name())
+        .collect();
+    check_kind(truth.cube.kind, &references)?;
     let (views, second_viewing) = viewings(truth, &first_light, second_light)?;
-    if truth.cube.kind == SpectrumKind::Emission {
-        if let Some(r) = recoverers
-            .iter()
-            .find(|r| matches!(r, Recoverer::Reference { .. }))
-        {
-            return Err(Error::BadArgument(format!(
-                "{}: the reference methods recover reflectances under D65, and this cube holds \
-                 emission spectra; evaluate it with the paper's method (in emission mode)",
-                r.name()
-            )));
-        }
-    }
     let total = truth.pixels() * recoverers.len().max(1);
     let done = AtomicUsize::new(0);
     let mut methods = Vec::with_capacity(recoverers.len());

@@ -17,6 +17,7 @@ use crate::core::error::Result;
 use crate::core::figure::data::{Figure, Marker, PointNote, Series};
 use crate::core::figure::svg_file::write_svg;
 use crate::core::partial_file::{write_bytes, write_error};
+use crate::core::report::error_plot::PALETTE;
 use crate::core::report::evaluate::{Evaluation, METRICS};
 use crate::core::report::recovery_metrics::Stats;
 use serde_json::{json, Value};
@@ -200,16 +201,6 @@ pub fn csv_text(evaluation: &Evaluation) -> String {
     }
     String::from_utf8(out.into_inner().expect("flushed")).expect("UTF-8 in, UTF-8 out")
 }
-
-/// Distinct colours per method (as the report's plot).
-const PALETTE: [[u8; 3]; 6] = [
-    [0x1f, 0x77, 0xb4],
-    [0xd6, 0x27, 0x28],
-    [0x2c, 0xa0, 0x2c],
-    [0xff, 0x7f, 0x0e],
-    [0x94, 0x67, 0xbd],
-    [0x8c, 0x56, 0x4b],
-];
 
 /// Mean RMSE against µs per pixel, log10 on both axes, one labelled point per method.
 pub fn time_figure(evaluation: &Evaluation) -> Figure {

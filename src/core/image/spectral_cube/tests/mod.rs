@@ -272,29 +272,6 @@ fn open_names_what_it_reads_for_other_paths() {
     assert!(e.contains("missing.cube"), "{e}");
 }
 
-/// When `METAMER_COLOUR_RESOURCES` names colour-science's `colour/io/tests/resources`, its
-/// spectral EXRs are read (a manual check; the Python tests read them in CI).
-#[test]
-fn colour_science_resources_read_when_given() {
-    let Some(dir) = std::env::var_os("METAMER_COLOUR_RESOURCES") else {
-        return;
-    };
-    for name in ["Ohta1997.exr", "D65.exr", "Polarised.exr", "BiSpectral.exr"] {
-        let cube = SpectralCube::open(&Path::new(&dir).join(name)).unwrap();
-        eprintln!(
-            "{name}: {}×{}, {} bands {}–{} nm, {:?}, notes {:?}, first {:?}",
-            cube.width,
-            cube.height,
-            cube.bands(),
-            cube.wavelengths_nm[0],
-            cube.wavelengths_nm[cube.bands() - 1],
-            cube.kind,
-            cube.notes,
-            &cube.pixel(0)[..3]
-        );
-    }
-}
-
 #[test]
 fn the_shipped_ces99_cube_holds_the_shipped_csv_in_its_documented_layout() {
     use crate::core::spectra::builtin;
